@@ -46,7 +46,8 @@ static double cpu_now(void)
 
 /* Factor the effective matrix K + a0 M + a1 C exactly as the integrator
  * does (defaults: dt 2e-4, beta 1/4, gamma 1/2) and time bare solves. */
-static double bare_solve_seconds(const vtb_track *t, int n_solves, int *n_dof, size_t *nnz_l)
+static double bare_solve_seconds(const vtb_track *t, int n_solves, int ordered, int *n_dof,
+                                 size_t *nnz_l)
 {
     struct vtb_fe fe;
     if (vtb_fe_build(t, &fe, NULL) != VTB_OK) return -1.0;
@@ -64,7 +65,13 @@ static double bare_solve_seconds(const vtb_track *t, int n_solves, int *n_dof, s
         }
     vtb_spd *s = NULL;
     double per = -1.0;
-    if (vtb_spd_create((size_t)fe.n_dof, nnz, rows, fe.col, vals, &s, NULL) == VTB_OK) {
+    int *perm = malloc((size_t)fe.n_dof * sizeof(int));
+    vtb_fe_band_ordering(&fe, perm);
+    int made = ordered ? vtb_spd_create_ordered((size_t)fe.n_dof, nnz, rows, fe.col, vals, perm,
+                                                &s, NULL)
+                       : vtb_spd_create((size_t)fe.n_dof, nnz, rows, fe.col, vals, &s, NULL);
+    free(perm);
+    if (made == VTB_OK) {
         for (int i = 0; i < fe.n_dof; ++i) b[i] = (double)(i % 7) - 3.0;
         vtb_spd_solve(s, b, x); /* warm */
         double t0 = now();
@@ -74,7 +81,7 @@ static double bare_solve_seconds(const vtb_track *t, int n_solves, int *n_dof, s
         }
         per = (now() - t0) / n_solves;
         *n_dof = fe.n_dof;
-        *nnz_l = vtb_spd_factor_nnz(s);
+        *nnz_l = ordered ? vtb_spd_envelope_size(s) : vtb_spd_factor_nnz(s);
     }
     vtb_spd_free(s);
     free(rows);
@@ -167,17 +174,20 @@ static int bench_case(int kind, int n_cars, int64_t steps_wanted, int repeat, do
     if (rc == 0) {
         int n_dof = 0;
         size_t nnz_l = 0;
-        double solve = bare_solve_seconds(t, 200000, &n_dof, &nnz_l);
+        double solve = bare_solve_seconds(t, 200000, 0, &n_dof, &nnz_l);
+        size_t envelope = 0;
+        int n_dof2 = 0;
+        double lib_solve = bare_solve_seconds(t, 200000, 1, &n_dof2, &envelope);
         double per_step = best / steps;
         printf("{\"track\": \"%s\", \"cars\": %d, \"track_length_m\": %g, "
                "\"elements_per_span\": %.0f, \"element_bending\": %.0f, \"track_dof\": %d, "
                "\"factor_nnz\": %zu, \"steps\": %.0f, "
                "\"mean_iterations\": %.4f, \"wall_s\": %.4f, \"steps_per_s\": %.0f, "
                "\"step_us\": %.3f, \"step_cpu_us\": %.3f, \"bare_solve_us\": %.3f, "
-               "\"step_over_solve\": %.3f}\n",
+               "\"step_over_solve\": %.3f, \"library_solve_us\": %.3f, \"envelope\": %zu}\n",
                kind == VTB_TRACK_LONG ? "long" : "circular", n_cars, length, per_span, bend,
                n_dof, nnz_l, steps, iters, best, steps / best, 1e6 * per_step,
-               1e6 * best_cpu / steps, 1e6 * solve, per_step / solve);
+               1e6 * best_cpu / steps, 1e6 * solve, per_step / solve, 1e6 * lib_solve, envelope);
         fflush(stdout);
     }
     vtb_vehicle_free(v);

@@ -117,9 +117,11 @@ int vtbi_factor_track(vtb_integrator *it, int effective, vtb_spd **out)
     size_t nnz = (size_t)fe->row_ptr[fe->n_dof];
     int *rows = malloc(nnz * sizeof(int));
     double *vals = malloc(nnz * sizeof(double));
-    if (rows == NULL || vals == NULL) {
+    int *perm = malloc((size_t)fe->n_dof * sizeof(int));
+    if (rows == NULL || vals == NULL || perm == NULL) {
         free(rows);
         free(vals);
+        free(perm);
         return vtb_fail(it->err, VTB_E_NOMEM, "track matrix: out of memory");
     }
     const double ar = it->tp.track->p[VTB_TRACK_AR], br = it->tp.track->p[VTB_TRACK_BR];
@@ -133,9 +135,13 @@ int vtbi_factor_track(vtb_integrator *it, int effective, vtb_spd **out)
             }
             vals[q] = v;
         }
-    int s = vtb_spd_create((size_t)fe->n_dof, nnz, rows, fe->col, vals, out, it->err);
+    /* two bands (bending, axial): the solves sweep them without indices */
+    vtb_fe_band_ordering(fe, perm);
+    int s = vtb_spd_create_ordered((size_t)fe->n_dof, nnz, rows, fe->col, vals, perm, out,
+                                   it->err);
     free(rows);
     free(vals);
+    free(perm);
     return s;
 }
 

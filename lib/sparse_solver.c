@@ -16,7 +16,28 @@ struct vtb_spd {
     cholmod_dense *E; /* workspace of cholmod_solve2 */
     size_t n;
     size_t y_rows; /* rows of Y as cholmod_solve2 allocated it */
+    /* The envelope solve of vtb_spd_create_ordered (NULL otherwise): the
+     * strictly lower factor by rows (row i holds columns row_first[i] ..
+     * i-1 from row_val + row_start[i]) for the forward sweep and by columns
+     * (column j holds rows j+1 .. col_last[j] from col_val + col_start[j])
+     * for the backward one, so that both are contiguous dot products. */
+    int *perm; /* factor position k holds row perm[k] of A */
+    int *row_first, *col_last;
+    size_t *row_start, *col_start;
+    double *row_val, *col_val, *dinv, *work;
+    size_t envelope;
+    /* The same factor as diagonal blocks of narrow bands (0 blocks if some
+     * block is wider than BAND_MAX): block b is rows block_start[b] ..
+     * block_start[b + 1] - 1 with half-bandwidth block_bw[b]; row i of it
+     * keeps L[i][i - k] at band_fwd[band_off[b] + (i - start) bw + k - 1]
+     * and L[i + k][i] at band_bwd[...] likewise, zeros outside the block. */
+    int n_blocks;
+    int *block_start, *block_bw;
+    size_t *band_off;
+    double *band_fwd, *band_bwd;
 };
+
+#define BAND_MAX 8
 
 void vtb_spd_free(vtb_spd *s)
 {
@@ -27,6 +48,20 @@ void vtb_spd_free(vtb_spd *s)
     cholmod_free_dense(&s->Y, &s->common);
     cholmod_free_dense(&s->E, &s->common);
     cholmod_finish(&s->common);
+    free(s->perm);
+    free(s->row_first);
+    free(s->col_last);
+    free(s->row_start);
+    free(s->col_start);
+    free(s->row_val);
+    free(s->col_val);
+    free(s->dinv);
+    free(s->work);
+    free(s->block_start);
+    free(s->block_bw);
+    free(s->band_off);
+    free(s->band_fwd);
+    free(s->band_bwd);
     free(s);
 }
 
@@ -71,8 +106,115 @@ static cholmod_sparse *upper_triangle_csc(size_t n, size_t nnz, const int *rows,
     return A;
 }
 
-int vtb_spd_create(size_t n, size_t nnz, const int *rows, const int *cols,
-                   const double *vals, vtb_spd **out, char *err)
+/* Split the envelope into diagonal blocks (a row's envelope never reaches
+ * back before its block) and copy each into a band of its own width. */
+static int build_bands(vtb_spd *s)
+{
+    const int n = (int)s->n;
+    int *reach = malloc((size_t)n * sizeof(int)); /* min row_first over rows >= i */
+    s->block_start = malloc(((size_t)n + 1) * sizeof(int));
+    s->block_bw = malloc((size_t)n * sizeof(int));
+    s->band_off = malloc(((size_t)n + 1) * sizeof(size_t));
+    if (reach == NULL || s->block_start == NULL || s->block_bw == NULL || s->band_off == NULL) {
+        free(reach);
+        return VTB_E_NOMEM;
+    }
+    int m = n;
+    for (int i = n - 1; i >= 0; --i) {
+        if (s->row_first[i] < m) m = s->row_first[i];
+        reach[i] = m;
+    }
+    int nb = 0;
+    size_t total = 0;
+    for (int start = 0; start < n;) {
+        int end = start + 1;
+        while (end < n && reach[end] < end) ++end;
+        int bw = 0;
+        for (int i = start; i < end; ++i)
+            if (i - s->row_first[i] > bw) bw = i - s->row_first[i];
+        s->block_start[nb] = start;
+        s->block_bw[nb] = bw;
+        s->band_off[nb] = total;
+        total += (size_t)(end - start) * (size_t)bw;
+        ++nb;
+        if (bw > BAND_MAX) { /* too wide: the envelope sweep serves */
+            free(reach);
+            s->n_blocks = 0;
+            return VTB_OK;
+        }
+        start = end;
+    }
+    free(reach);
+    s->block_start[nb] = n;
+    s->band_off[nb] = total;
+    s->band_fwd = calloc(total + 1, sizeof(double));
+    s->band_bwd = calloc(total + 1, sizeof(double));
+    if (s->band_fwd == NULL || s->band_bwd == NULL) return VTB_E_NOMEM;
+    for (int b = 0; b < nb; ++b) {
+        const int start = s->block_start[b], bw = s->block_bw[b];
+        for (int i = start; i < s->block_start[b + 1]; ++i) {
+            const double *l = s->row_val + s->row_start[i] - s->row_first[i];
+            for (int j = s->row_first[i]; j < i; ++j) {
+                const int k = i - j;
+                s->band_fwd[s->band_off[b] + (size_t)(i - start) * bw + k - 1] = l[j];
+                s->band_bwd[s->band_off[b] + (size_t)(j - start) * bw + k - 1] = l[j];
+            }
+        }
+    }
+    s->n_blocks = nb;
+    return VTB_OK;
+}
+
+/* Copy the simplicial LDL' factor into the envelope layout. */
+static int build_envelope(vtb_spd *s)
+{
+    const cholmod_factor *L = s->L;
+    const size_t n = s->n;
+    const int *colp = L->p, *count = L->nz, *ri = L->i, *lp = L->Perm;
+    const double *lx = L->x;
+    s->perm = malloc(n * sizeof(int));
+    s->row_first = malloc(n * sizeof(int));
+    s->col_last = malloc(n * sizeof(int));
+    s->row_start = malloc((n + 1) * sizeof(size_t));
+    s->col_start = malloc((n + 1) * sizeof(size_t));
+    s->dinv = malloc(n * sizeof(double));
+    s->work = malloc(n * sizeof(double));
+    if (s->perm == NULL || s->row_first == NULL || s->col_last == NULL ||
+        s->row_start == NULL || s->col_start == NULL || s->dinv == NULL || s->work == NULL)
+        return VTB_E_NOMEM;
+    for (size_t i = 0; i < n; ++i) {
+        s->perm[i] = lp != NULL ? lp[i] : (int)i;
+        s->row_first[i] = (int)i;
+        s->col_last[i] = (int)i;
+    }
+    for (size_t j = 0; j < n; ++j) {
+        s->dinv[j] = 1.0 / lx[colp[j]];
+        for (int q = colp[j] + 1; q < colp[j] + count[j]; ++q) {
+            int i = ri[q];
+            if (s->row_first[i] > (int)j) s->row_first[i] = (int)j;
+            if (s->col_last[j] < i) s->col_last[j] = i;
+        }
+    }
+    s->row_start[0] = s->col_start[0] = 0;
+    for (size_t i = 0; i < n; ++i) {
+        s->row_start[i + 1] = s->row_start[i] + (i - (size_t)s->row_first[i]);
+        s->col_start[i + 1] = s->col_start[i] + ((size_t)s->col_last[i] - i);
+    }
+    s->row_val = calloc(s->row_start[n] + 1, sizeof(double));
+    s->col_val = calloc(s->col_start[n] + 1, sizeof(double));
+    if (s->row_val == NULL || s->col_val == NULL) return VTB_E_NOMEM;
+    for (size_t j = 0; j < n; ++j)
+        for (int q = colp[j] + 1; q < colp[j] + count[j]; ++q) {
+            size_t i = (size_t)ri[q];
+            s->row_val[s->row_start[i] + (j - (size_t)s->row_first[i])] = lx[q];
+            s->col_val[s->col_start[j] + (i - j - 1)] = lx[q];
+        }
+    s->envelope = n + s->row_start[n];
+    return build_bands(s);
+}
+
+static int spd_create(size_t n, size_t nnz, const int *rows, const int *cols,
+                      const double *vals, const int *perm, vtb_spd **out, char *err)
 {
     if (out == NULL) return VTB_E_NULL;
     *out = NULL;
@@ -95,12 +237,20 @@ int vtb_spd_create(size_t n, size_t nnz, const int *rows, const int *cols,
     s->common.supernodal = CHOLMOD_SIMPLICIAL; /* banded and small: LDL' is fastest */
     s->common.final_ll = 0;
 
+    if (perm != NULL) {
+        /* exactly the caller's ordering: no postordering of the etree */
+        s->common.nmethods = 1;
+        s->common.method[0].ordering = CHOLMOD_GIVEN;
+        s->common.postorder = 0;
+    }
+
     cholmod_sparse *A = upper_triangle_csc(n, nnz, rows, cols, vals, &s->common);
     if (A == NULL) {
         vtb_spd_free(s);
         return vtb_fail(err, VTB_E_NOMEM, "sparse solver: cannot build the matrix");
     }
-    s->L = cholmod_analyze(A, &s->common);
+    s->L = perm != NULL ? cholmod_analyze_p(A, (int *)perm, NULL, 0, &s->common)
+                        : cholmod_analyze(A, &s->common);
     int ok = s->L != NULL && cholmod_factorize(A, s->L, &s->common);
     cholmod_free_sparse(&A, &s->common);
     if (!ok || s->common.status == CHOLMOD_OUT_OF_MEMORY) {
@@ -115,6 +265,14 @@ int vtb_spd_create(size_t n, size_t nnz, const int *rows, const int *cols,
         return vtb_fail(err, VTB_E_SOLVER,
                         "sparse solver: the %zu x %zu matrix is not positive definite", n,
                         n);
+    }
+    if (perm != NULL) {
+        if (build_envelope(s) != VTB_OK) {
+            vtb_spd_free(s);
+            return vtb_fail(err, VTB_E_NOMEM, "sparse solver: out of memory");
+        }
+        *out = s;
+        return VTB_OK;
     }
     s->B = cholmod_zeros(n, 1, CHOLMOD_REAL, &s->common);
     if (s->B == NULL) {
@@ -134,6 +292,104 @@ int vtb_spd_create(size_t n, size_t nnz, const int *rows, const int *cols,
     return VTB_OK;
 }
 
+int vtb_spd_create(size_t n, size_t nnz, const int *rows, const int *cols,
+                   const double *vals, vtb_spd **out, char *err)
+{
+    return spd_create(n, nnz, rows, cols, vals, NULL, out, err);
+}
+
+int vtb_spd_create_ordered(size_t n, size_t nnz, const int *rows, const int *cols,
+                           const double *vals, const int *perm, vtb_spd **out, char *err)
+{
+    if (out == NULL) return VTB_E_NULL;
+    *out = NULL;
+    if (perm == NULL)
+        return vtb_fail(err, VTB_E_INVALID, "sparse solver: NULL ordering");
+    /* a permutation: every row exactly once */
+    unsigned char *seen = calloc(n > 0 ? n : 1, 1);
+    if (seen == NULL) return vtb_fail(err, VTB_E_NOMEM, "sparse solver: out of memory");
+    for (size_t k = 0; k < n; ++k) {
+        if (perm[k] < 0 || (size_t)perm[k] >= n || seen[perm[k]]) {
+            free(seen);
+            return vtb_fail(err, VTB_E_INVALID,
+                            "sparse solver: the ordering is not a permutation of 0..%zu "
+                            "(entry %zu)",
+                            n - 1, k);
+        }
+        seen[perm[k]] = 1;
+    }
+    free(seen);
+    return spd_create(n, nnz, rows, cols, vals, perm, out, err);
+}
+
+/* L D L' w = w in place, over the envelope. */
+static void envelope_solve(const vtb_spd *s, double *restrict w)
+{
+    const int n = (int)s->n;
+    const int *restrict first = s->row_first, *restrict last = s->col_last;
+    const size_t *restrict rs = s->row_start, *restrict cs = s->col_start;
+    const double *restrict rv = s->row_val, *restrict cv = s->col_val, *restrict dinv = s->dinv;
+    for (int i = 0; i < n; ++i) {
+        const double *restrict l = rv + rs[i] - first[i];
+        double acc = w[i];
+        for (int j = first[i]; j < i; ++j) acc -= l[j] * w[j];
+        w[i] = acc;
+    }
+    for (int j = n - 1; j >= 0; --j) {
+        const double *restrict l = cv + cs[j] - (j + 1);
+        double acc = w[j] * dinv[j];
+        for (int i = j + 1; i <= last[j]; ++i) acc -= l[i] * w[i];
+        w[j] = acc;
+    }
+}
+
+/* L D L' w = w in place for one block of half-bandwidth BW (a constant
+ * where it is inlined): the last BW values live in registers, so the
+ * chain from one row to the next is one multiply and one subtract, the
+ * newest term coming last. */
+static inline __attribute__((always_inline)) void
+band_solve(int rows, const double *restrict fwd, const double *restrict bwd,
+           const double *restrict dinv, double *restrict w, const int BW)
+{
+    double r[BAND_MAX] = {0};
+    for (int i = 0; i < rows; ++i, fwd += BW) {
+        double acc = w[i];
+        for (int k = BW - 1; k >= 0; --k) acc -= fwd[k] * r[k];
+        for (int k = BW - 1; k > 0; --k) r[k] = r[k - 1];
+        r[0] = acc;
+        w[i] = acc;
+    }
+    for (int k = 0; k < BW; ++k) r[k] = 0.0;
+    bwd += (size_t)rows * BW;
+    for (int i = rows - 1; i >= 0; --i) {
+        bwd -= BW;
+        double acc = w[i] * dinv[i];
+        for (int k = BW - 1; k >= 0; --k) acc -= bwd[k] * r[k];
+        for (int k = BW - 1; k > 0; --k) r[k] = r[k - 1];
+        r[0] = acc;
+        w[i] = acc;
+    }
+}
+
+static void band_solve_block(const vtb_spd *s, int b, double *w)
+{
+    const int start = s->block_start[b], rows = s->block_start[b + 1] - start;
+    const double *fwd = s->band_fwd + s->band_off[b], *bwd = s->band_bwd + s->band_off[b];
+    const double *dinv = s->dinv + start;
+    w += start;
+    switch (s->block_bw[b]) {
+    case 0: for (int i = 0; i < rows; ++i) w[i] *= dinv[i]; break;
+    case 1: band_solve(rows, fwd, bwd, dinv, w, 1); break;
+    case 2: band_solve(rows, fwd, bwd, dinv, w, 2); break;
+    case 3: band_solve(rows, fwd, bwd, dinv, w, 3); break;
+    case 4: band_solve(rows, fwd, bwd, dinv, w, 4); break;
+    case 5: band_solve(rows, fwd, bwd, dinv, w, 5); break;
+    case 6: band_solve(rows, fwd, bwd, dinv, w, 6); break;
+    case 7: band_solve(rows, fwd, bwd, dinv, w, 7); break;
+    default: band_solve(rows, fwd, bwd, dinv, w, BAND_MAX); break;
+    }
+}
+
 /* cholmod_solve2 (CHOLMOD 3) allocates its simplicial workspace Y as
  * y_rows x n, then leaves Y->nrow and Y->d at the width of the last block of
  * right-hand sides it solved; the next call finds Y "the wrong size" and
@@ -151,6 +407,18 @@ static void restore_workspace_shape(vtb_spd *s)
 
 int vtb_spd_solve(vtb_spd *s, const double *b, double *x)
 {
+    if (s->perm != NULL) {
+        const size_t n = s->n;
+        const int *restrict perm = s->perm;
+        double *restrict w = s->work;
+        for (size_t k = 0; k < n; ++k) w[k] = b[perm[k]];
+        if (s->n_blocks > 0)
+            for (int blk = 0; blk < s->n_blocks; ++blk) band_solve_block(s, blk, w);
+        else
+            envelope_solve(s, w);
+        for (size_t k = 0; k < n; ++k) x[perm[k]] = w[k];
+        return VTB_OK;
+    }
     memcpy(s->B->x, b, s->n * sizeof(double));
     restore_workspace_shape(s);
     if (!cholmod_solve2(CHOLMOD_A, s->L, s->B, NULL, &s->X, NULL, &s->Y, &s->E,
@@ -166,4 +434,9 @@ size_t vtb_spd_factor_nnz(const vtb_spd *s)
     size_t total = 0;
     for (size_t j = 0; j < s->L->n; ++j) total += (size_t)count[j];
     return total;
+}
+
+size_t vtb_spd_envelope_size(const vtb_spd *s)
+{
+    return s->perm != NULL ? s->envelope : 0;
 }

@@ -1,7 +1,8 @@
 /*
  * Sparse symmetric positive definite solver: factor once, solve many times.
  *
- * A thin shell over CHOLMOD (simplicial LDL', AMD ordering).  Each solver
+ * A thin shell over CHOLMOD (simplicial LDL', AMD ordering, or an
+ * ordering the caller gives and an envelope solve of its own).  Each solver
  * owns its own cholmod_common, so solvers in different threads never share
  * state.  After the first solve, vtb_spd_solve() allocates nothing: the
  * right-hand side and CHOLMOD's workspace (cholmod_solve2) are reused.
@@ -27,12 +28,31 @@ VTB_HIDDEN int vtb_spd_create(size_t n, size_t nnz, const int *rows,
                               const int *cols, const double *vals,
                               vtb_spd **out, char *err);
 
+/*
+ * As vtb_spd_create(), with the ordering given: perm[k] is the row of A
+ * that comes k-th in the factor (a permutation of 0..n-1).  CHOLMOD still
+ * factors (simplicial LDL', no fill-reducing ordering of its own); the
+ * solves then run over the factor's envelope, copied out as contiguous
+ * rows (forward) and columns (backward) with the permutation applied once:
+ * no index per nonzero.  An ordering that makes A a band (or blocks of
+ * bands) is what this is for; any permutation solves correctly, at the
+ * cost of its envelope.
+ */
+VTB_HIDDEN int vtb_spd_create_ordered(size_t n, size_t nnz, const int *rows, const int *cols,
+                                      const double *vals, const int *perm, vtb_spd **out,
+                                      char *err);
+
 /* Solve A x = b; x and b may alias.  0 on success, VTB_E_SOLVER on a
  * CHOLMOD failure. */
 VTB_HIDDEN int vtb_spd_solve(vtb_spd *s, const double *b, double *x);
 
 /* Number of nonzeros in the factor L (diagonal included). */
 VTB_HIDDEN size_t vtb_spd_factor_nnz(const vtb_spd *s);
+
+/* Entries of the envelope the solves sweep (diagonal included): the
+ * factor's nonzeros and the zeros between them; 0 for a solver of
+ * vtb_spd_create(), which solves with cholmod_solve2. */
+VTB_HIDDEN size_t vtb_spd_envelope_size(const vtb_spd *s);
 
 VTB_HIDDEN void vtb_spd_free(vtb_spd *s);
 

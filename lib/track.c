@@ -475,6 +475,24 @@ nomem:
     return vtb_fail(err, VTB_E_NOMEM, "track finite elements: out of memory");
 }
 
+void vtb_fe_band_ordering(const struct vtb_fe *fe, int *perm)
+{
+    const int nn = fe->n_nodes;
+    int k = 0;
+    for (int pass = 0; pass < 2; ++pass)
+        for (int p = 0; p < nn; ++p) {
+            /* the p-th node of the ordering */
+            int i = !fe->periodic ? p : (p % 2 == 0 ? p / 2 : nn - 1 - p / 2);
+            const int *nd = &fe->node_dof[3 * i];
+            if (pass == 0) {
+                if (nd[0] >= 0) perm[k++] = nd[0];
+                if (nd[1] >= 0) perm[k++] = nd[1];
+            } else if (nd[2] >= 0) {
+                perm[k++] = nd[2];
+            }
+        }
+}
+
 void vtb_fe_element_product(const struct vtb_fe *fe, char which, const double *restrict w,
                             double *restrict out)
 {

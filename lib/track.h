@@ -74,6 +74,14 @@ struct vtb_fe {
 VTB_HIDDEN void vtb_fe_element_product(const struct vtb_fe *fe, char which,
                                        const double *restrict w, double *restrict out);
 
+/* An ordering of the free DOFs (perm[k] = the DOF k-th in the factor,
+ * n_dof entries) that makes the track matrix two bands: the bending DOFs
+ * (z, th) first, then the axial ones (x), which do not couple with them;
+ * in each, the nodes in order along a long track, and alternately from
+ * both sides of node 0 round the ring (0, n-1, 1, n-2, ...), which turns
+ * the wrap-round into a band twice as wide instead of a dense border. */
+VTB_HIDDEN void vtb_fe_band_ordering(const struct vtb_fe *fe, int *perm);
+
 VTB_HIDDEN int vtb_fe_build(const vtb_track *t, struct vtb_fe *fe, char *err);
 VTB_HIDDEN void vtb_fe_free(struct vtb_fe *fe);
 

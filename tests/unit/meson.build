@@ -15,6 +15,8 @@ unit_tests = {
   # regression tests of bugs found by the tests above
   'test_long_track_default' : vtbrake_dep,
   'test_spd_singular' : vtbrake_internal_dep,
+  # the track's two-band solve against CHOLMOD's full solve
+  'test_track_solve' : vtbrake_internal_dep,
 }
 
 foreach name, dep : unit_tests

@@ -1,0 +1,216 @@
+/*
+ * test_track_solve: the track's own solve (vtb_spd_create_ordered with the
+ * two-band ordering of vtb_fe_band_ordering, the one the integrator uses)
+ * against CHOLMOD's full solve (AMD ordering, cholmod_solve2) of the same
+ * effective track matrix, on the ring, a finer ring and the long track;
+ * the envelope sweep that serves orderings which are not narrow bands; and
+ * the ordering's checks.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sparse_solver.h"
+#include "track.h"
+#include "vtb_check.h"
+#include "vtbrake.h"
+
+static unsigned long long rng_state = 88172645463325252ULL;
+static double urand(void) /* uniform in [-1, 1) */
+{
+    rng_state ^= rng_state << 13;
+    rng_state ^= rng_state >> 7;
+    rng_state ^= rng_state << 17;
+    return (double)(rng_state >> 11) / 9007199254740992.0 * 2.0 - 1.0;
+}
+
+/* The effective matrix K + a0 M + a1 (Cs) of the default step (dt 2e-4,
+ * beta 1/4, gamma 1/2), as triplets of the CSR pattern. */
+struct system {
+    struct vtb_fe fe;
+    int *rows;
+    double *vals;
+    size_t nnz;
+};
+
+static int build_system(int kind, double length, double per_span, struct system *sy)
+{
+    vtb_track *t = NULL;
+    vtb_track_create(kind, &t);
+    if (length > 0.0) vtb_track_set(t, VTB_TRACK_LENGTH, length);
+    if (per_span > 0.0) vtb_track_set(t, VTB_TRACK_ELEMENTS_PER_SPAN, per_span);
+    int st = vtb_fe_build(t, &sy->fe, NULL);
+    vtb_track_free(t);
+    if (st != VTB_OK) return st;
+    const double dt = 2e-4, a0 = 1.0 / (0.25 * dt * dt), a1 = 0.5 / (0.25 * dt);
+    const struct vtb_fe *fe = &sy->fe;
+    sy->nnz = (size_t)fe->row_ptr[fe->n_dof];
+    sy->rows = malloc(sy->nnz * sizeof(int));
+    sy->vals = malloc(sy->nnz * sizeof(double));
+    for (int r = 0; r < fe->n_dof; ++r)
+        for (int q = fe->row_ptr[r]; q < fe->row_ptr[r + 1]; ++q) {
+            sy->rows[q] = r;
+            sy->vals[q] = fe->k[q] + a0 * fe->m[q] +
+                          (fe->col[q] == r ? a1 * fe->support_damping[r] : 0.0);
+        }
+    return VTB_OK;
+}
+
+static void free_system(struct system *sy)
+{
+    vtb_fe_free(&sy->fe);
+    free(sy->rows);
+    free(sy->vals);
+}
+
+/* max |A x - b| / (max |A| max |x|): round-off is ~1e-16 times a modest
+ * factor for a well-conditioned system */
+static double relative_residual(const struct system *sy, const double *x, const double *b)
+{
+    const struct vtb_fe *fe = &sy->fe;
+    double rmax = 0.0, amax = 0.0, xmax = 0.0;
+    for (int r = 0; r < fe->n_dof; ++r) {
+        double s = -b[r];
+        for (int q = fe->row_ptr[r]; q < fe->row_ptr[r + 1]; ++q) {
+            s += sy->vals[q] * x[fe->col[q]];
+            amax = fmax(amax, fabs(sy->vals[q]));
+        }
+        rmax = fmax(rmax, fabs(s));
+        xmax = fmax(xmax, fabs(x[r]));
+    }
+    return rmax / (amax * xmax);
+}
+
+/* Solve with the given ordering and with CHOLMOD's own; compare. */
+static void compare(const char *what, const struct system *sy, const int *perm,
+                    int expect_band_envelope)
+{
+    const int n = sy->fe.n_dof;
+    vtb_spd *ref = NULL, *ord = NULL;
+    char err[VTB_ERRMSG_SIZE] = "";
+    int st = vtb_spd_create((size_t)n, sy->nnz, sy->rows, sy->fe.col, sy->vals, &ref, err);
+    CHECK_INT("reference factor (CHOLMOD, AMD)", st, VTB_OK);
+    st = vtb_spd_create_ordered((size_t)n, sy->nnz, sy->rows, sy->fe.col, sy->vals, perm, &ord,
+                                err);
+    check(st == VTB_OK, "%s: ordered factor status %d (%s)", what, st, err);
+    if (ref == NULL || ord == NULL) {
+        vtb_spd_free(ref);
+        vtb_spd_free(ord);
+        return;
+    }
+    size_t env = vtb_spd_envelope_size(ord);
+    printf("%s: %d DOFs, factor nnz %zu (AMD), envelope %zu (ordered)\n", what, n,
+           vtb_spd_factor_nnz(ref), env);
+    if (expect_band_envelope)
+        /* bending rows reach back at most 5 DOFs (two nodes of the
+         * zig-zag), axial ones 2: at most 1 + 5 (2/3) + 2 (1/3) = 5 a DOF */
+        check(env <= 5 * (size_t)n, "%s: envelope %zu <= 5 n = %d (two narrow bands)", what, env,
+              5 * n);
+    else
+        check(env > 5 * (size_t)n, "%s: envelope %zu > 5 n = %d (a wide border)", what, env,
+              5 * n);
+    double *b = malloc((size_t)n * sizeof(double)), *x_ref = malloc((size_t)n * sizeof(double)),
+           *x = malloc((size_t)n * sizeof(double));
+    double worst_diff = 0.0, worst_res = 0.0, worst_res_ref = 0.0;
+    for (int trial = 0; trial < 4; ++trial) {
+        for (int i = 0; i < n; ++i) b[i] = trial == 0 ? (i == n / 2 ? 1e5 : 0.0) : urand();
+        vtb_spd_solve(ref, b, x_ref);
+        st = vtb_spd_solve(ord, b, x);
+        CHECK_INT_Q("ordered solve status", st, VTB_OK);
+        double dmax = 0.0, xmax = 0.0;
+        for (int i = 0; i < n; ++i) {
+            dmax = fmax(dmax, fabs(x[i] - x_ref[i]));
+            xmax = fmax(xmax, fabs(x_ref[i]));
+        }
+        worst_diff = fmax(worst_diff, dmax / xmax);
+        worst_res = fmax(worst_res, relative_residual(sy, x, b));
+        worst_res_ref = fmax(worst_res_ref, relative_residual(sy, x_ref, b));
+    }
+    check(worst_diff < 1e-12, "%s: max |x - x_cholmod| / max |x| = %.3g < 1e-12", what,
+          worst_diff);
+    check(worst_res < 1e-14, "%s: residual %.3g < 1e-14 (CHOLMOD's own: %.3g)", what, worst_res,
+          worst_res_ref);
+    /* x and b may alias */
+    memcpy(x, b, (size_t)n * sizeof(double));
+    vtb_spd_solve(ord, x, x);
+    vtb_spd_solve(ord, b, x_ref);
+    check(memcmp(x, x_ref, (size_t)n * sizeof(double)) == 0, "%s: in-place solve identical",
+          what);
+    free(b);
+    free(x_ref);
+    free(x);
+    vtb_spd_free(ref);
+    vtb_spd_free(ord);
+}
+
+static void track_case(const char *what, int kind, double length, double per_span)
+{
+    struct system sy;
+    if (build_system(kind, length, per_span, &sy) != VTB_OK) {
+        check(0, "%s: track builds", what);
+        return;
+    }
+    const int n = sy.fe.n_dof;
+    int *perm = malloc((size_t)n * sizeof(int));
+    vtb_fe_band_ordering(&sy.fe, perm);
+    char name[160];
+    snprintf(name, sizeof name, "%s, band ordering", what);
+    compare(name, &sy, perm, 1);
+    /* the bending DOFs first, then the axial ones */
+    int split = 1;
+    for (int k = 0; k < n; ++k) {
+        int axial = 0;
+        for (int i = 0; i < 3 * sy.fe.n_nodes; ++i)
+            if (sy.fe.node_dof[i] == perm[k]) axial = i % 3 == 2;
+        split &= axial == (k >= 2 * n / 3);
+    }
+    check(split, "%s: the ordering puts bending (z, th) before axial (x)", what);
+    if (sy.fe.periodic) {
+        /* natural order on the ring: the wrap-round fills a border, which
+         * the envelope sweep (not the narrow bands) solves */
+        for (int k = 0; k < n; ++k) perm[k] = k;
+        snprintf(name, sizeof name, "%s, natural ordering", what);
+        compare(name, &sy, perm, 0);
+    }
+    free(perm);
+    free_system(&sy);
+}
+
+static void bad_orderings(void)
+{
+    struct system sy;
+    if (build_system(VTB_TRACK_CIRCULAR, 0.0, 0.0, &sy) != VTB_OK) return;
+    const int n = sy.fe.n_dof;
+    int *perm = malloc((size_t)n * sizeof(int));
+    for (int k = 0; k < n; ++k) perm[k] = k;
+    perm[1] = 0; /* 0 twice, 1 never */
+    vtb_spd *s = NULL;
+    char err[VTB_ERRMSG_SIZE] = "";
+    int st = vtb_spd_create_ordered((size_t)n, sy.nnz, sy.rows, sy.fe.col, sy.vals, perm, &s, err);
+    check(st == VTB_E_INVALID && s == NULL, "a repeated row is rejected: %d (\"%s\")", st, err);
+    perm[1] = n;
+    st = vtb_spd_create_ordered((size_t)n, sy.nnz, sy.rows, sy.fe.col, sy.vals, perm, &s, err);
+    check(st == VTB_E_INVALID && s == NULL, "a row out of range is rejected: %d (\"%s\")", st,
+          err);
+    st = vtb_spd_create_ordered((size_t)n, sy.nnz, sy.rows, sy.fe.col, sy.vals, NULL, &s, err);
+    check(st == VTB_E_INVALID && s == NULL, "a NULL ordering is rejected: %d", st);
+    /* not positive definite: the ordered path checks the factor as well */
+    for (int k = 0; k < n; ++k) perm[k] = k;
+    for (size_t q = 0; q < sy.nnz; ++q)
+        if (sy.rows[q] == sy.fe.col[q] && sy.rows[q] == n / 2) sy.vals[q] = -sy.vals[q];
+    st = vtb_spd_create_ordered((size_t)n, sy.nnz, sy.rows, sy.fe.col, sy.vals, perm, &s, err);
+    check(st == VTB_E_SOLVER && s == NULL, "an indefinite matrix is rejected: %d (\"%s\")", st,
+          err);
+    free(perm);
+    free_system(&sy);
+}
+
+int main(void)
+{
+    track_case("default ring (120 m)", VTB_TRACK_CIRCULAR, 0.0, 0.0);
+    track_case("ring of 4 elements a span", VTB_TRACK_CIRCULAR, 0.0, 4.0);
+    track_case("long track (720 m)", VTB_TRACK_LONG, 720.0, 0.0);
+    bad_orderings();
+    return check_summary("test_track_solve");
+}
