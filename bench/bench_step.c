@@ -7,6 +7,21 @@
  *   bench_step [--track circular|long] [--repeat N] [--cars N] [--steps N]
  *              [--elements N] [--bending 0|1]
  *   bench_step --train-sweep [--track circular|long] [--repeat N] [--steps N]
+ *
+ * What is compared with what (all CPU times, the best of the repeats):
+ *   step_cpu_us          a step of the integrator;
+ *   bare_solve_us        one cholmod_solve2 of the same track's effective
+ *                        matrix, factored as CHOLMOD chooses (AMD, simplicial
+ *                        LDL', the whole matrix): the reference issue 12
+ *                        measured against, and step_over_solve's denominator;
+ *   library_solve_us     the solve the integrator uses now (the same matrix in
+ *                        the two-band ordering, vtb_spd_create_ordered), and
+ *                        step_over_library_solve;
+ *   breakdown_cpu_us     the library's kernels timed on the run's last state,
+ *                        times the calls a step makes: the full track solve,
+ *                        the history's mass product, the incremental rail
+ *                        updates of the later passes, and the rest (vehicle
+ *                        Newton and contact, the history and commit sweeps).
  * --cars N brakes a train of N default cars (all at 7 kN m); on the ring,
  * for N > 1, the shortest ring of whole support spacings that holds the
  * train's wheel span plus 20 m each side (as vtbrake-run chooses it); on the
@@ -24,6 +39,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "integrator_impl.h"
 #include "sparse_solver.h"
 #include "track.h"
 #include "vtbrake.h"
@@ -74,12 +90,15 @@ static double bare_solve_seconds(const vtb_track *t, int n_solves, int ordered, 
     if (made == VTB_OK) {
         for (int i = 0; i < fe.n_dof; ++i) b[i] = (double)(i % 7) - 3.0;
         vtb_spd_solve(s, b, x); /* warm */
-        double t0 = now();
-        for (int k = 0; k < n_solves; ++k) {
-            b[k % fe.n_dof] += 1e-3;
-            vtb_spd_solve(s, b, x);
+        for (int rep = 0; rep < 3; ++rep) { /* the best of three */
+            double t0 = cpu_now();
+            for (int k = 0; k < n_solves; ++k) {
+                b[k % fe.n_dof] += 1e-3;
+                vtb_spd_solve(s, b, x);
+            }
+            double t = (cpu_now() - t0) / n_solves;
+            if (per < 0.0 || t < per) per = t;
         }
-        per = (now() - t0) / n_solves;
         *n_dof = fe.n_dof;
         *nnz_l = ordered ? vtb_spd_envelope_size(s) : vtb_spd_factor_nnz(s);
     }
@@ -90,6 +109,49 @@ static double bare_solve_seconds(const vtb_track *t, int n_solves, int ordered, 
     free(x);
     vtb_fe_free(&fe);
     return per;
+}
+
+/* Where a step's time goes: the library's own kernels timed on the state
+ * a run left (its track solve, the history's mass product, one
+ * incremental rail update of the second and later passes), each times the
+ * number of calls a step makes; the rest (the vehicles' Newton, contact
+ * laws, the history and commit sweeps, bookkeeping) is the step's time
+ * less these. */
+struct breakdown {
+    double solve, product, incremental;
+};
+
+static struct breakdown time_kernels(vtb_integrator *it, int n_calls)
+{
+    struct breakdown b = {0.0, 0.0, 0.0};
+    if (!it->tp.has_track) return b;
+    const int n = it->tp.fe.n_dof;
+    double *x = calloc((size_t)n + 1, sizeof(double)), *y = calloc((size_t)n + 1, sizeof(double));
+    for (int i = 0; i < n; ++i) x[i] = it->ts.rhs_hist[i];
+    double t0 = cpu_now();
+    for (int k = 0; k < n_calls; ++k) {
+        x[k % n] += 1e-3;
+        vtb_spd_solve(it->tp.solver, x, y);
+    }
+    b.solve = (cpu_now() - t0) / n_calls;
+    for (int i = 0; i < n; ++i) x[i] = it->ts.u[i];
+    t0 = cpu_now();
+    for (int k = 0; k < n_calls; ++k) {
+        x[k % n] += 1e-9;
+        vtb_fe_element_product(&it->tp.fe, 'm', x, y);
+    }
+    b.product = (cpu_now() - t0) / n_calls;
+    /* the loads moved by the last step: a fair sample of what a pass moves */
+    if (vtbi_point_loads_local(it)) {
+        t0 = cpu_now();
+        for (int k = 0; k < n_calls; ++k)
+            for (int c = 0; c < it->n_cars; ++c)
+                vtbi_update_track_incrementally(it, &it->car_steps[c]);
+        b.incremental = (cpu_now() - t0) / n_calls;
+    }
+    free(x);
+    free(y);
+    return b;
 }
 
 /* The shortest ring of whole support spacings holding a wheel span plus
@@ -139,7 +201,8 @@ static int bench_case(int kind, int n_cars, int64_t steps_wanted, int repeat, do
     const vtb_vehicle *cars[VTB_MAX_CARS];
     for (int k = 0; k < n_cars; ++k) cars[k] = v;
 
-    double best = 1e30, best_cpu = 1e30, steps = 0, iters = 0;
+    double best = 1e30, best_cpu = 1e30, steps = 0, iters = 0, br = 0.0;
+    struct breakdown kern = {0.0, 0.0, 0.0};
     int rc = 0;
     for (int r = 0; r < repeat && rc == 0; ++r) {
         vtb_integrator *it = NULL;
@@ -168,6 +231,11 @@ static int bench_case(int kind, int n_cars, int64_t steps_wanted, int repeat, do
             vtb_integrator_get(it, VTB_Q_MEAN_ITERATIONS, &iters);
             if (el < best) best = el;
             if (el_cpu < best_cpu) best_cpu = el_cpu;
+            struct breakdown b = time_kernels(it, 20000);
+            if (r == 0 || b.solve < kern.solve) kern.solve = b.solve;
+            if (r == 0 || b.product < kern.product) kern.product = b.product;
+            if (r == 0 || b.incremental < kern.incremental) kern.incremental = b.incremental;
+            br = it->tp.has_track ? it->tp.track->p[VTB_TRACK_BR] : 0.0;
         }
         vtb_integrator_free(it);
     }
@@ -179,15 +247,27 @@ static int bench_case(int kind, int n_cars, int64_t steps_wanted, int repeat, do
         int n_dof2 = 0;
         double lib_solve = bare_solve_seconds(t, 200000, 1, &n_dof2, &envelope);
         double per_step = best / steps;
+        /* a step: one full track solve, the mass product (and a stiffness
+         * one for stiffness-proportional rail damping), an incremental
+         * update for each pass after the first (all of them on the ring;
+         * near the ends of a long track a pass may solve again instead) */
+        const double per_cpu = best_cpu / steps;
+        const double b_solve = kern.solve, b_product = kern.product * (br != 0.0 ? 2.0 : 1.0),
+                     b_inc = kern.incremental * (iters - 1.0);
         printf("{\"track\": \"%s\", \"cars\": %d, \"track_length_m\": %g, "
                "\"elements_per_span\": %.0f, \"element_bending\": %.0f, \"track_dof\": %d, "
-               "\"factor_nnz\": %zu, \"steps\": %.0f, "
+               "\"factor_nnz\": %zu, \"envelope\": %zu, \"steps\": %.0f, "
                "\"mean_iterations\": %.4f, \"wall_s\": %.4f, \"steps_per_s\": %.0f, "
-               "\"step_us\": %.3f, \"step_cpu_us\": %.3f, \"bare_solve_us\": %.3f, "
-               "\"step_over_solve\": %.3f, \"library_solve_us\": %.3f, \"envelope\": %zu}\n",
+               "\"step_us\": %.3f, \"step_cpu_us\": %.3f, "
+               "\"bare_solve_us\": %.3f, \"step_over_solve\": %.3f, "
+               "\"library_solve_us\": %.3f, \"step_over_library_solve\": %.3f, "
+               "\"breakdown_cpu_us\": {\"track_solve\": %.3f, \"history_product\": %.3f, "
+               "\"incremental_updates\": %.3f, \"rest\": %.3f}}\n",
                kind == VTB_TRACK_LONG ? "long" : "circular", n_cars, length, per_span, bend,
-               n_dof, nnz_l, steps, iters, best, steps / best, 1e6 * per_step,
-               1e6 * best_cpu / steps, 1e6 * solve, per_step / solve, 1e6 * lib_solve, envelope);
+               n_dof, nnz_l, envelope, steps, iters, best, steps / best, 1e6 * per_step,
+               1e6 * per_cpu, 1e6 * solve, per_cpu / solve, 1e6 * lib_solve,
+               per_cpu / lib_solve, 1e6 * b_solve, 1e6 * b_product, 1e6 * b_inc,
+               1e6 * (per_cpu - b_solve - b_product - b_inc));
         fflush(stdout);
     }
     vtb_vehicle_free(v);

@@ -80,31 +80,6 @@ static int point_load_local(const vtb_integrator *it, int r)
     return j - w >= 1 && j + w <= it->tp.fe.n_nodes - 2;
 }
 
-/* u += K_eff^-1 (value on DOF r): exact to round-off for a uniform track,
- * at the cost of a few hundred multiply-adds (per element in a span)
- * instead of a solve. */
-static void add_point_load(vtb_integrator *it, int r, double value, double *u)
-{
-    const struct vtb_fe *fe = &it->tp.fe;
-    const int nn = fe->n_nodes, d = it->tp.dof_type[r], node = it->tp.dof_node[r];
-    const int phase = node % fe->per_span;
-    const int w = d < 2 ? it->tp.green_wv : it->tp.green_wx;
-    const double *g = d < 2 ? it->tp.green_zt + (size_t)(phase * 2 + d) * (2 * w + 1) * 2
-                            : it->tp.green_x + (size_t)phase * (2 * w + 1);
-    int j = node - w;
-    if (j < 0) j += nn;
-    for (int o = 0; o <= 2 * w; ++o, ++j) {
-        if (j == nn) j = 0;
-        const int *nd = &fe->node_dof[3 * j];
-        if (d < 2) {
-            u[nd[0]] += value * g[2 * o];
-            u[nd[1]] += value * g[2 * o + 1];
-        } else {
-            u[nd[2]] += value * g[o];
-        }
-    }
-}
-
 /* Put the wheel loads (P down, F forward on the rail) into f. */
 void vtbi_add_wheel_loads(const struct vtb_rail_point *pt, const double *P, const double *F,
                           double *f)
@@ -135,32 +110,77 @@ int vtbi_point_loads_local(const vtb_integrator *it)
     return 1;
 }
 
+/* u += K_eff^-1 of the loads v[a] on the 6 DOFs of element e (local
+ * order z1, th1, x1, z2, th2, x2; 0 where a DOF is fixed): one sweep over
+ * the nodes the stored responses of its two nodes reach, instead of one a
+ * DOF.  The free DOFs are numbered node after node, 3 a node. */
+static void add_element_loads(vtb_integrator *it, int e, const double v[6], double *u)
+{
+    const struct vtb_fe *fe = &it->tp.fe;
+    const int nn = fe->n_nodes, ps = fe->per_span;
+    const int n0 = e, n1 = e + 1 == nn ? 0 : e + 1;
+    const int wv = it->tp.green_wv, wx = it->tp.green_wx, lv = 2 * wv + 1;
+    /* responses to z and th at either node, and to x */
+    const double *z0 = it->tp.green_zt + (size_t)((n0 % ps) * 2) * lv * 2,
+                 *t0 = z0 + (size_t)lv * 2,
+                 *z1 = it->tp.green_zt + (size_t)((n1 % ps) * 2) * lv * 2,
+                 *t1 = z1 + (size_t)lv * 2;
+    const double *x0 = it->tp.green_x + (size_t)(n0 % ps) * (2 * wx + 1),
+                 *x1 = it->tp.green_x + (size_t)(n1 % ps) * (2 * wx + 1);
+    /* node j = n0 - wv + o sees node 0's response at o, node 1's at o - 1 */
+    int j = n0 - wv;
+    if (j < 0) j += nn;
+    if (v[0] != 0.0 || v[1] != 0.0 || v[3] != 0.0 || v[4] != 0.0)
+        for (int o = 0; o <= lv; ++o, ++j) {
+            if (j == nn) j = 0;
+            double dz = 0.0, dt = 0.0;
+            if (o < lv) {
+                dz += v[0] * z0[2 * o] + v[1] * t0[2 * o];
+                dt += v[0] * z0[2 * o + 1] + v[1] * t0[2 * o + 1];
+            }
+            if (o > 0) {
+                dz += v[3] * z1[2 * (o - 1)] + v[4] * t1[2 * (o - 1)];
+                dt += v[3] * z1[2 * (o - 1) + 1] + v[4] * t1[2 * (o - 1) + 1];
+            }
+            const int r = fe->node_dof[3 * j];
+            u[r] += dz;
+            u[r + 1] += dt;
+        }
+    if (v[2] != 0.0 || v[5] != 0.0) {
+        j = n0 - wx;
+        if (j < 0) j += nn;
+        const int lx = 2 * wx + 1;
+        for (int o = 0; o <= lx; ++o, ++j) {
+            if (j == nn) j = 0;
+            double dx = 0.0;
+            if (o < lx) dx += v[2] * x0[o];
+            if (o > 0) dx += v[5] * x1[o - 1];
+            u[fe->node_dof[3 * j] + 2] += dx;
+        }
+    }
+}
+
 void vtbi_update_track_incrementally(vtb_integrator *it, const struct vtbi_car_step *cs)
 {
-    /* net change per DOF: old and new loads mostly share their DOFs */
-    enum { MAX_LOADED_DOFS = 2 * 6 * VTB_CAR_WHEELS }; /* old and new, 6 a wheel */
-    int dofs[MAX_LOADED_DOFS], m = 0;
-    double vals[MAX_LOADED_DOFS];
-    for (int k = 0; k < VTB_CAR_WHEELS; ++k)
-        for (int side = 0; side < 2; ++side) {
-            const struct vtb_rail_point *pt = side == 0 ? &cs->pts_loaded[k] : &cs->pts[k];
-            double P = side == 0 ? cs->P_loaded[k] : cs->rv.P_guess[k],
-                   F = side == 0 ? cs->F_loaded[k] : cs->F_guess[k];
-            double sign = side == 0 ? -1.0 : 1.0;
-            for (int a = 0; a < 6; ++a) {
-                int r = pt->dof[a];
-                double v = sign * (-P * pt->nz[a] + F * pt->nx[a]);
-                if (r < 0 || v == 0.0) continue;
-                int q = 0;
-                while (q < m && dofs[q] != r) ++q;
-                if (q == m) {
-                    dofs[m] = r;
-                    vals[m++] = v;
-                } else {
-                    vals[q] += v;
-                }
-            }
+    /* each wheel's change of load, element by element: the load as
+     * carried off, the load as wanted on (mostly the same element) */
+    for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
+        const struct vtb_rail_point *old_pt = &cs->pts_loaded[k], *new_pt = &cs->pts[k];
+        double v_old[6], v_new[6];
+        for (int a = 0; a < 6; ++a) {
+            v_old[a] = old_pt->dof[a] < 0 ? 0.0
+                                          : -(-cs->P_loaded[k] * old_pt->nz[a] +
+                                              cs->F_loaded[k] * old_pt->nx[a]);
+            v_new[a] = new_pt->dof[a] < 0 ? 0.0
+                                          : -cs->rv.P_guess[k] * new_pt->nz[a] +
+                                                cs->F_guess[k] * new_pt->nx[a];
         }
-    for (int q = 0; q < m; ++q)
-        if (vals[q] != 0.0) add_point_load(it, dofs[q], vals[q], it->ts.u_new);
+        if (old_pt->element == new_pt->element) {
+            for (int a = 0; a < 6; ++a) v_new[a] += v_old[a];
+            add_element_loads(it, new_pt->element, v_new, it->ts.u_new);
+        } else {
+            add_element_loads(it, old_pt->element, v_old, it->ts.u_new);
+            add_element_loads(it, new_pt->element, v_new, it->ts.u_new);
+        }
+    }
 }

@@ -458,6 +458,25 @@ int vtb_fe_build(const vtb_track *t, struct vtb_fe *fe, char *err)
             }
         }
     }
+    /* a free node's rows: its left element sees it as local node 2 (DOFs
+     * 3, 4, 5), its right one as local node 1 (DOFs 0, 1, 2) */
+    for (int w = 0; w < 2; ++w) {
+        const double *A = w == 0 ? me : ke;
+        double *S = w == 0 ? fe->ms : fe->ks;
+        for (int d = 0; d < 2; ++d) {
+            const int lrow = 3 + d, rrow = d; /* the row in the left and right element */
+            double *o = S + 6 * d;
+            o[0] = A[lrow * 6 + 0];
+            o[1] = A[lrow * 6 + 1];
+            o[2] = A[lrow * 6 + 3] + A[rrow * 6 + 0];
+            o[3] = A[lrow * 6 + 4] + A[rrow * 6 + 1];
+            o[4] = A[rrow * 6 + 3];
+            o[5] = A[rrow * 6 + 4];
+        }
+        S[12] = A[5 * 6 + 2];
+        S[13] = A[5 * 6 + 5] + A[2 * 6 + 2];
+        S[14] = A[2 * 6 + 5];
+    }
     /* Discrete supports on the span ends: springs into K, dashpots aside. */
     for (int i = 0; i < fe->n_nodes; i += per_span) {
         int rz = fe->node_dof[3 * i], rx = fe->node_dof[3 * i + 2];
@@ -493,28 +512,36 @@ void vtb_fe_band_ordering(const struct vtb_fe *fe, int *perm)
         }
 }
 
+/* One free node's three rows: l, c, r are (z, th, x) of the nodes before,
+ * at and after it. */
+static inline void node_rows(const double *restrict S, const double *l, const double *c,
+                             const double *r, double *restrict o)
+{
+    o[0] = S[0] * l[0] + S[1] * l[1] + S[2] * c[0] + S[3] * c[1] + S[4] * r[0] + S[5] * r[1];
+    o[1] = S[6] * l[0] + S[7] * l[1] + S[8] * c[0] + S[9] * c[1] + S[10] * r[0] + S[11] * r[1];
+    o[2] = S[12] * l[2] + S[13] * c[2] + S[14] * r[2];
+}
+
 void vtb_fe_element_product(const struct vtb_fe *fe, char which, const double *restrict w,
                             double *restrict out)
 {
-    const double *A = which == 'm' ? fe->me : fe->ke;
-    /* bending couples local DOFs {0,1,3,4}, axial {2,5} */
-    const double b00 = A[0], b01 = A[1], b03 = A[3], b04 = A[4];
-    const double b11 = A[7], b13 = A[9], b14 = A[10];
-    const double b33 = A[21], b34 = A[22], b44 = A[28];
-    const double x22 = A[14], x25 = A[17], x55 = A[35];
-    const int n = fe->n_dof;
-    for (int i = 0; i <= n; ++i) out[i] = 0.0;
-    const int *ed = fe->element_dof;
-    for (int e = 0; e < fe->n_elements; ++e, ed += 6) {
-        double z1 = w[ed[0]], t1 = w[ed[1]], x1 = w[ed[2]];
-        double z2 = w[ed[3]], t2 = w[ed[4]], x2 = w[ed[5]];
-        out[ed[0]] += b00 * z1 + b01 * t1 + b03 * z2 + b04 * t2;
-        out[ed[1]] += b01 * z1 + b11 * t1 + b13 * z2 + b14 * t2;
-        out[ed[3]] += b03 * z1 + b13 * t1 + b33 * z2 + b34 * t2;
-        out[ed[4]] += b04 * z1 + b14 * t1 + b34 * z2 + b44 * t2;
-        out[ed[2]] += x22 * x1 + x25 * x2;
-        out[ed[5]] += x25 * x1 + x55 * x2;
+    const double *S = which == 'm' ? fe->ms : fe->ks;
+    static const double fixed[3] = {0.0, 0.0, 0.0};
+    const int nf = fe->n_dof / 3; /* free nodes, numbered 3 DOFs after 3 */
+    out[fe->n_dof] = 0.0;
+    if (nf == 1) {
+        node_rows(S, fe->periodic ? w : fixed, w, fe->periodic ? w : fixed, out);
+        return;
     }
+    /* the first and last free nodes: their neighbour round the ring, or a
+     * fixed end of the long track */
+    const double *last = w + 3 * (nf - 1);
+    node_rows(S, fe->periodic ? last : fixed, w, w + 3, out);
+    for (int k = 1; k < nf - 1; ++k) {
+        const double *c = w + 3 * k;
+        node_rows(S, c - 3, c, c + 3, out + 3 * k);
+    }
+    node_rows(S, last - 3, last, fe->periodic ? w : fixed, out + 3 * (nf - 1));
 }
 
 double vtb_fe_track_position(const struct vtb_fe *fe, double x)

@@ -66,11 +66,18 @@ struct vtb_fe {
      * element's 6 DOFs, a fixed DOF mapped to the scratch slot n_dof. */
     int *element_dof;
     double me[36], ke[36]; /* the (identical) element matrices */
+    /* The rows of the assembled M and K (without supports) at a node, the
+     * same at every free node of the uniform mesh: z and th rows on (z, th)
+     * of the nodes before, at and after it (6 each), the x row on their x
+     * (3): ms[0..5] z, ms[6..11] th, ms[12..14] x. */
+    double ms[15], ks[15];
 };
 
 /* out = A w over free DOFs, A the mass (which = 'm') or the bending and
- * axial stiffness without supports (which = 'k').  w and out have
- * n_dof + 1 entries; w[n_dof] must be 0, out[n_dof] is scratch. */
+ * axial stiffness without supports (which = 'k'), node by node with the
+ * assembled rows (ms, ks): the free DOFs are numbered node after node, 3
+ * a node.  w and out have n_dof + 1 entries; w[n_dof] must be 0, out[n_dof]
+ * is scratch. */
 VTB_HIDDEN void vtb_fe_element_product(const struct vtb_fe *fe, char which,
                                        const double *restrict w, double *restrict out);
 

@@ -3,7 +3,8 @@
  * two-band ordering of vtb_fe_band_ordering, the one the integrator uses)
  * against CHOLMOD's full solve (AMD ordering, cholmod_solve2) of the same
  * effective track matrix, on the ring, a finer ring and the long track;
- * the envelope sweep that serves orderings which are not narrow bands; and
+ * the node-by-node mass and stiffness products against element-by-element
+ * sums; the envelope sweep that serves orderings which are not narrow bands; and
  * the ordering's checks.
  */
 #include <math.h>
@@ -177,6 +178,40 @@ static void track_case(const char *what, int kind, double length, double per_spa
     free_system(&sy);
 }
 
+/* vtb_fe_element_product (node by node with the assembled rows) against
+ * the element-by-element sum of the element matrices it replaced. */
+static void products(const char *what, int kind, double length, double per_span)
+{
+    struct system sy;
+    if (build_system(kind, length, per_span, &sy) != VTB_OK) return;
+    const struct vtb_fe *fe = &sy.fe;
+    const int n = fe->n_dof;
+    double *w = calloc((size_t)n + 1, sizeof(double)), *got = calloc((size_t)n + 1, sizeof(double)),
+           *want = calloc((size_t)n + 1, sizeof(double));
+    for (int i = 0; i < n; ++i) w[i] = urand();
+    for (int which = 0; which < 2; ++which) {
+        const double *A = which == 0 ? fe->me : fe->ke;
+        memset(want, 0, ((size_t)n + 1) * sizeof(double));
+        for (int e = 0; e < fe->n_elements; ++e) {
+            const int *ed = fe->element_dof + 6 * e;
+            for (int a = 0; a < 6; ++a)
+                for (int b = 0; b < 6; ++b) want[ed[a]] += A[a * 6 + b] * w[ed[b]];
+        }
+        vtb_fe_element_product(fe, which == 0 ? 'm' : 'k', w, got);
+        double dmax = 0.0, ymax = 0.0;
+        for (int i = 0; i < n; ++i) {
+            dmax = fmax(dmax, fabs(got[i] - want[i]));
+            ymax = fmax(ymax, fabs(want[i]));
+        }
+        check(dmax <= 1e-13 * ymax, "%s: %c w node by node = element by element (%.3g rel)",
+              what, which == 0 ? 'M' : 'K', dmax / ymax);
+    }
+    free(w);
+    free(got);
+    free(want);
+    free_system(&sy);
+}
+
 static void bad_orderings(void)
 {
     struct system sy;
@@ -211,6 +246,10 @@ int main(void)
     track_case("default ring (120 m)", VTB_TRACK_CIRCULAR, 0.0, 0.0);
     track_case("ring of 4 elements a span", VTB_TRACK_CIRCULAR, 0.0, 4.0);
     track_case("long track (720 m)", VTB_TRACK_LONG, 720.0, 0.0);
+    products("default ring", VTB_TRACK_CIRCULAR, 0.0, 0.0);
+    products("ring of 4 elements a span", VTB_TRACK_CIRCULAR, 0.0, 4.0);
+    products("ring of 3 spans", VTB_TRACK_CIRCULAR, 1.8, 0.0);
+    products("long track", VTB_TRACK_LONG, 720.0, 0.0);
     bad_orderings();
     return check_summary("test_track_solve");
 }
