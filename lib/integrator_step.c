@@ -348,9 +348,22 @@ static int step_check(vtb_integrator *it, struct vtbi_step *st)
 
 /* ---- phase 5: commit the track ------------------------------------------ */
 
-/* Newmark update of the rail.  Its damping work, the base work and the
- * creep work on the rail are summed in the same sweep over the DOFs: a
- * second sweep would cost as much as the update itself. */
+/* Sum of n[a] (un - u)[dof[a]]: vtbi_dot6 of the step's increment, read
+ * before u is overwritten. */
+static double dot6_increment(const int dof[6], const double n[6], const double *un,
+                             const double *u)
+{
+    double s = 0.0;
+    for (int a = 0; a < 6; ++a)
+        if (dof[a] >= 0) s += n[a] * (un[dof[a]] - u[dof[a]]);
+    return s;
+}
+
+/* Newmark update of the rail.  Its damping work is summed in the same
+ * sweep over the DOFs (a second sweep would cost as much as the update
+ * itself); the increment and mean velocity are kept as vectors only where
+ * mass- or stiffness-proportional damping or base motion wants them after
+ * it; the creep work on the rail reads the increment at the wheels first. */
 static void step_commit_track(vtb_integrator *it)
 {
     if (!it->tp.has_track) return;
@@ -359,35 +372,13 @@ static void step_commit_track(vtb_integrator *it)
     double *restrict u = it->ts.u, *restrict ud = it->ts.ud, *restrict udd = it->ts.udd;
     const double *restrict un = it->ts.u_new, *restrict cs = it->tp.fe.support_damping;
     double *restrict du = it->ts.work1, *restrict vb = it->ts.work2;
-    double damp = 0.0;
-    for (int i = 0; i < n; ++i) {
-        double d = un[i] - u[i];
-        double v_new = vtbi_newmark_velocity(&nm, d, ud[i], udd[i]);
-        udd[i] = vtbi_newmark_acceleration(&nm, d, ud[i], udd[i]);
-        du[i] = d;
-        vb[i] = 0.5 * (ud[i] + v_new);
-        damp += cs[i] * d * vb[i];
-        u[i] = un[i];
-        ud[i] = v_new;
-    }
-    const double ar = it->tp.track->p[VTB_TRACK_AR], br = it->tp.track->p[VTB_TRACK_BR];
-    if (ar != 0.0) damp += ar * vtbi_csr_quadratic(&it->tp.fe, it->tp.fe.m, du, vb);
-    if (br != 0.0) damp += br * vtbi_csr_quadratic(&it->tp.fe, it->tp.fe.k, du, vb);
-    it->en.track_damping += damp;
-    if (it->ts.base_active || it->ts.base_active_old) {
-        double wb = 0.0;
-        for (int i = 0; i < n; ++i)
-            wb += du[i] * 0.5 * (it->ts.base_force_old[i] + it->ts.base_force[i]);
-        it->en.base += wb;
-        memcpy(it->ts.base_force_old, it->ts.base_force, (size_t)n * sizeof(double));
-        it->ts.base_active_old = it->ts.base_active;
-    }
+    /* the creep work on the rail, at the wheels' DOFs before u moves on */
     for (int c = 0; c < it->n_cars; ++c) {
         const struct vtbi_car *car = &it->cars[c];
         const struct vtbi_car_step *st = &it->car_steps[c];
         for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
-            double old_x = vtbi_dot6(car->vs.w[k].point.dof, car->vs.w[k].point.nx, du);
-            double new_x = vtbi_dot6(st->pts[k].dof, st->pts[k].nx, du);
+            double old_x = dot6_increment(car->vs.w[k].point.dof, car->vs.w[k].point.nx, un, u);
+            double new_x = dot6_increment(st->pts[k].dof, st->pts[k].nx, un, u);
             it->en.creep_on_rail += 0.5 * (car->vs.w[k].F * old_x + st->e[k].F * new_x);
             /* and on the loaded element's own stretching, which stores it
              * (1/2 cx F^2, in the elastic energy) */
@@ -396,6 +387,42 @@ static void step_commit_track(vtb_integrator *it)
                     0.5 * (st->pts[k].cx * st->e[k].F * st->e[k].F -
                            car->vs.w[k].point.cx * car->vs.w[k].F * car->vs.w[k].F);
         }
+    }
+    const double ar = it->tp.track->p[VTB_TRACK_AR], br = it->tp.track->p[VTB_TRACK_BR];
+    const int base = it->ts.base_active || it->ts.base_active_old;
+    double damp = 0.0;
+    if (ar != 0.0 || br != 0.0 || base) {
+        /* the increment and the mean velocity are wanted after the sweep */
+        for (int i = 0; i < n; ++i) {
+            double d = un[i] - u[i];
+            double v_new = vtbi_newmark_velocity(&nm, d, ud[i], udd[i]);
+            udd[i] = vtbi_newmark_acceleration(&nm, d, ud[i], udd[i]);
+            du[i] = d;
+            vb[i] = 0.5 * (ud[i] + v_new);
+            damp += cs[i] * d * vb[i];
+            u[i] = un[i];
+            ud[i] = v_new;
+        }
+    } else {
+        for (int i = 0; i < n; ++i) {
+            double d = un[i] - u[i];
+            double v_new = vtbi_newmark_velocity(&nm, d, ud[i], udd[i]);
+            udd[i] = vtbi_newmark_acceleration(&nm, d, ud[i], udd[i]);
+            damp += cs[i] * d * (0.5 * (ud[i] + v_new));
+            u[i] = un[i];
+            ud[i] = v_new;
+        }
+    }
+    if (ar != 0.0) damp += ar * vtbi_csr_quadratic(&it->tp.fe, it->tp.fe.m, du, vb);
+    if (br != 0.0) damp += br * vtbi_csr_quadratic(&it->tp.fe, it->tp.fe.k, du, vb);
+    it->en.track_damping += damp;
+    if (base) {
+        double wb = 0.0;
+        for (int i = 0; i < n; ++i)
+            wb += du[i] * 0.5 * (it->ts.base_force_old[i] + it->ts.base_force[i]);
+        it->en.base += wb;
+        memcpy(it->ts.base_force_old, it->ts.base_force, (size_t)n * sizeof(double));
+        it->ts.base_active_old = it->ts.base_active;
     }
 }
 
