@@ -5,7 +5,7 @@
  * Runs the paper's case (185 km/h, 7 kN m, flat, dry, default 120 m ring)
  * to standstill and prints one JSON object.  Measures; asserts nothing.
  *   bench_step [--track circular|long] [--repeat N] [--cars N] [--steps N]
- *              [--elements N] [--bending 0|1]
+ *              [--elements N] [--bending 0|1] [--solves N]
  *   bench_step --train-sweep [--track circular|long] [--repeat N] [--steps N]
  *
  * What is compared with what (all CPU times, the best of the repeats):
@@ -30,7 +30,8 @@
  * much).  --train-sweep measures 1, 2, 4, 8 and 16 cars, 20000 steps each
  * unless --steps says otherwise, one JSON line each.  --elements and
  * --bending set VTB_TRACK_ELEMENTS_PER_SPAN and VTB_TRACK_ELEMENT_BENDING
- * (library defaults otherwise).
+ * (library defaults otherwise).  --solves N times N bare solves (200000;
+ * fewer under callgrind) and N/10 calls of each kernel of the breakdown.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
@@ -169,7 +170,7 @@ static double ring_for_train(double span, double spacing)
  * stop if steps is 0, else `steps` steps), keep the best, and print one
  * JSON line with the bare track solve of the same track.  Returns 0 or 1. */
 static int bench_case(int kind, int n_cars, int64_t steps_wanted, int repeat, double elements,
-                      double bending)
+                      double bending, int n_solves)
 {
     vtb_vehicle *v;
     vtb_track *t;
@@ -231,7 +232,7 @@ static int bench_case(int kind, int n_cars, int64_t steps_wanted, int repeat, do
             vtb_integrator_get(it, VTB_Q_MEAN_ITERATIONS, &iters);
             if (el < best) best = el;
             if (el_cpu < best_cpu) best_cpu = el_cpu;
-            struct breakdown b = time_kernels(it, 20000);
+            struct breakdown b = time_kernels(it, n_solves / 10 > 0 ? n_solves / 10 : 1);
             if (r == 0 || b.solve < kern.solve) kern.solve = b.solve;
             if (r == 0 || b.product < kern.product) kern.product = b.product;
             if (r == 0 || b.incremental < kern.incremental) kern.incremental = b.incremental;
@@ -242,10 +243,10 @@ static int bench_case(int kind, int n_cars, int64_t steps_wanted, int repeat, do
     if (rc == 0) {
         int n_dof = 0;
         size_t nnz_l = 0;
-        double solve = bare_solve_seconds(t, 200000, 0, &n_dof, &nnz_l);
+        double solve = bare_solve_seconds(t, n_solves, 0, &n_dof, &nnz_l);
         size_t envelope = 0;
         int n_dof2 = 0;
-        double lib_solve = bare_solve_seconds(t, 200000, 1, &n_dof2, &envelope);
+        double lib_solve = bare_solve_seconds(t, n_solves, 1, &n_dof2, &envelope);
         double per_step = best / steps;
         /* a step: one full track solve, the mass product (and a stiffness
          * one for stiffness-proportional rail damping), an incremental
@@ -279,13 +280,13 @@ static int bench_case(int kind, int n_cars, int64_t steps_wanted, int repeat, do
 static int usage(void)
 {
     fprintf(stderr, "usage: bench_step [--track circular|long] [--repeat N] [--cars N] "
-                    "[--steps N] [--elements N] [--bending 0|1] [--train-sweep]\n");
+                    "[--steps N] [--elements N] [--bending 0|1] [--solves N] [--train-sweep]\n");
     return 2;
 }
 
 int main(int argc, char **argv)
 {
-    int kind = VTB_TRACK_CIRCULAR, repeat = 3, n_cars = 1, sweep = 0;
+    int kind = VTB_TRACK_CIRCULAR, repeat = 3, n_cars = 1, sweep = 0, n_solves = 200000;
     long long steps = -1; /* -1: a whole stop, or 20000 in the sweep */
     double elements = 0.0, bending = -1.0; /* unset: the library's defaults */
     for (int i = 1; i < argc; ++i) {
@@ -304,6 +305,9 @@ int main(int argc, char **argv)
             elements = atof(argv[++i]);
         } else if (strcmp(argv[i], "--bending") == 0 && i + 1 < argc) {
             bending = atof(argv[++i]);
+        } else if (strcmp(argv[i], "--solves") == 0 && i + 1 < argc) {
+            n_solves = atoi(argv[++i]);
+            if (n_solves < 1) return usage();
         } else if (strcmp(argv[i], "--train-sweep") == 0) {
             sweep = 1;
         } else {
@@ -311,10 +315,11 @@ int main(int argc, char **argv)
         }
     }
     if (repeat < 1) return usage();
-    if (!sweep) return bench_case(kind, n_cars, steps > 0 ? steps : 0, repeat, elements, bending);
+    if (!sweep) return bench_case(kind, n_cars, steps > 0 ? steps : 0, repeat, elements, bending, n_solves);
     static const int sizes[] = {1, 2, 4, 8, 16};
     for (size_t k = 0; k < sizeof sizes / sizeof sizes[0]; ++k)
-        if (bench_case(kind, sizes[k], steps > 0 ? steps : 20000, repeat, elements, bending) != 0)
+        if (bench_case(kind, sizes[k], steps > 0 ? steps : 20000, repeat, elements, bending,
+                       n_solves) != 0)
             return 1;
     return 0;
 }

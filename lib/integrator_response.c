@@ -127,36 +127,44 @@ static void add_element_loads(vtb_integrator *it, int e, const double v[6], doub
                  *t1 = z1 + (size_t)lv * 2;
     const double *x0 = it->tp.green_x + (size_t)(n0 % ps) * (2 * wx + 1),
                  *x1 = it->tp.green_x + (size_t)(n1 % ps) * (2 * wx + 1);
-    /* node j = n0 - wv + o sees node 0's response at o, node 1's at o - 1 */
+    /* node n0 - w + o sees node 0's response at o, node 1's at o - 1; its
+     * first free DOF is r, 3 a node, wrapping round the ring (a long
+     * track's windows stay off its ends: vtbi_point_loads_local) */
+    const int n = fe->n_dof;
     int j = n0 - wv;
     if (j < 0) j += nn;
-    if (v[0] != 0.0 || v[1] != 0.0 || v[3] != 0.0 || v[4] != 0.0)
-        for (int o = 0; o <= lv; ++o, ++j) {
-            if (j == nn) j = 0;
-            double dz = 0.0, dt = 0.0;
-            if (o < lv) {
-                dz += v[0] * z0[2 * o] + v[1] * t0[2 * o];
-                dt += v[0] * z0[2 * o + 1] + v[1] * t0[2 * o + 1];
-            }
-            if (o > 0) {
-                dz += v[3] * z1[2 * (o - 1)] + v[4] * t1[2 * (o - 1)];
-                dt += v[3] * z1[2 * (o - 1) + 1] + v[4] * t1[2 * (o - 1) + 1];
-            }
-            const int r = fe->node_dof[3 * j];
-            u[r] += dz;
-            u[r + 1] += dt;
+    int r = fe->node_dof[3 * j];
+    if (v[0] != 0.0 || v[1] != 0.0 || v[3] != 0.0 || v[4] != 0.0) {
+        const double v0 = v[0], v1 = v[1], v3 = v[3], v4 = v[4];
+        u[r] += v0 * z0[0] + v1 * t0[0];
+        u[r + 1] += v0 * z0[1] + v1 * t0[1];
+        for (int o = 1; o < lv; ++o) {
+            r += 3;
+            if (r == n) r = 0;
+            const int q = 2 * o, p = q - 2;
+            u[r] += v0 * z0[q] + v1 * t0[q] + v3 * z1[p] + v4 * t1[p];
+            u[r + 1] += v0 * z0[q + 1] + v1 * t0[q + 1] + v3 * z1[p + 1] + v4 * t1[p + 1];
         }
+        r += 3;
+        if (r == n) r = 0;
+        u[r] += v3 * z1[2 * lv - 2] + v4 * t1[2 * lv - 2];
+        u[r + 1] += v3 * z1[2 * lv - 1] + v4 * t1[2 * lv - 1];
+    }
     if (v[2] != 0.0 || v[5] != 0.0) {
+        const double v2 = v[2], v5 = v[5];
+        const int lx = 2 * wx + 1;
         j = n0 - wx;
         if (j < 0) j += nn;
-        const int lx = 2 * wx + 1;
-        for (int o = 0; o <= lx; ++o, ++j) {
-            if (j == nn) j = 0;
-            double dx = 0.0;
-            if (o < lx) dx += v[2] * x0[o];
-            if (o > 0) dx += v[5] * x1[o - 1];
-            u[fe->node_dof[3 * j] + 2] += dx;
+        r = fe->node_dof[3 * j] + 2;
+        u[r] += v2 * x0[0];
+        for (int o = 1; o < lx; ++o) {
+            r += 3;
+            if (r >= n) r -= n;
+            u[r] += v2 * x0[o] + v5 * x1[o - 1];
         }
+        r += 3;
+        if (r >= n) r -= n;
+        u[r] += v5 * x1[lx - 1];
     }
 }
 

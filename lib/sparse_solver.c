@@ -343,17 +343,21 @@ static void envelope_solve(const vtb_spd *s, double *restrict w)
     }
 }
 
-/* L D L' w = w in place for one block of half-bandwidth BW (a constant
- * where it is inlined): the last BW values live in registers, so the
- * chain from one row to the next is one multiply and one subtract, the
- * newest term coming last. */
+/* x = (L D L')^-1 b for one block of half-bandwidth BW (a constant where
+ * it is inlined), the block's rows of b and x at perm[0 .. rows - 1]: the
+ * permutation is applied as the sweeps read b and write x, and the last BW
+ * values live in registers, so the chain from one row to the next is one
+ * multiply and one subtract, the newest term coming last.  w holds the
+ * forward sweep's values; all of the block's b is read before any of its x
+ * is written. */
 static inline __attribute__((always_inline)) void
-band_solve(int rows, const double *restrict fwd, const double *restrict bwd,
-           const double *restrict dinv, double *restrict w, const int BW)
+band_solve(int rows, const int *restrict perm, const double *restrict fwd,
+           const double *restrict bwd, const double *restrict dinv, const double *b,
+           double *restrict w, double *x, const int BW)
 {
     double r[BAND_MAX] = {0};
     for (int i = 0; i < rows; ++i, fwd += BW) {
-        double acc = w[i];
+        double acc = b[perm[i]];
         for (int k = BW - 1; k >= 0; --k) acc -= fwd[k] * r[k];
         for (int k = BW - 1; k > 0; --k) r[k] = r[k - 1];
         r[0] = acc;
@@ -367,26 +371,33 @@ band_solve(int rows, const double *restrict fwd, const double *restrict bwd,
         for (int k = BW - 1; k >= 0; --k) acc -= bwd[k] * r[k];
         for (int k = BW - 1; k > 0; --k) r[k] = r[k - 1];
         r[0] = acc;
-        w[i] = acc;
+        x[perm[i]] = acc;
     }
 }
 
-static void band_solve_block(const vtb_spd *s, int b, double *w)
+/* x = A^-1 b block by block. */
+static void band_solve_all(const vtb_spd *s, const double *b, double *x)
 {
-    const int start = s->block_start[b], rows = s->block_start[b + 1] - start;
-    const double *fwd = s->band_fwd + s->band_off[b], *bwd = s->band_bwd + s->band_off[b];
-    const double *dinv = s->dinv + start;
-    w += start;
-    switch (s->block_bw[b]) {
-    case 0: for (int i = 0; i < rows; ++i) w[i] *= dinv[i]; break;
-    case 1: band_solve(rows, fwd, bwd, dinv, w, 1); break;
-    case 2: band_solve(rows, fwd, bwd, dinv, w, 2); break;
-    case 3: band_solve(rows, fwd, bwd, dinv, w, 3); break;
-    case 4: band_solve(rows, fwd, bwd, dinv, w, 4); break;
-    case 5: band_solve(rows, fwd, bwd, dinv, w, 5); break;
-    case 6: band_solve(rows, fwd, bwd, dinv, w, 6); break;
-    case 7: band_solve(rows, fwd, bwd, dinv, w, 7); break;
-    default: band_solve(rows, fwd, bwd, dinv, w, BAND_MAX); break;
+    /* forward and backward of one block read and write only its own rows
+     * of b and x (the blocks do not couple), so block by block is safe
+     * even when x aliases b */
+    for (int blk = 0; blk < s->n_blocks; ++blk) {
+        const int start = s->block_start[blk], rows = s->block_start[blk + 1] - start;
+        const int *perm = s->perm + start;
+        const double *fwd = s->band_fwd + s->band_off[blk], *bwd = s->band_bwd + s->band_off[blk];
+        const double *dinv = s->dinv + start;
+        double *w = s->work + start;
+        switch (s->block_bw[blk]) {
+        case 0: band_solve(rows, perm, fwd, bwd, dinv, b, w, x, 0); break;
+        case 1: band_solve(rows, perm, fwd, bwd, dinv, b, w, x, 1); break;
+        case 2: band_solve(rows, perm, fwd, bwd, dinv, b, w, x, 2); break;
+        case 3: band_solve(rows, perm, fwd, bwd, dinv, b, w, x, 3); break;
+        case 4: band_solve(rows, perm, fwd, bwd, dinv, b, w, x, 4); break;
+        case 5: band_solve(rows, perm, fwd, bwd, dinv, b, w, x, 5); break;
+        case 6: band_solve(rows, perm, fwd, bwd, dinv, b, w, x, 6); break;
+        case 7: band_solve(rows, perm, fwd, bwd, dinv, b, w, x, 7); break;
+        default: band_solve(rows, perm, fwd, bwd, dinv, b, w, x, BAND_MAX); break;
+        }
     }
 }
 
@@ -408,14 +419,15 @@ static void restore_workspace_shape(vtb_spd *s)
 int vtb_spd_solve(vtb_spd *s, const double *b, double *x)
 {
     if (s->perm != NULL) {
+        if (s->n_blocks > 0) {
+            band_solve_all(s, b, x);
+            return VTB_OK;
+        }
         const size_t n = s->n;
         const int *restrict perm = s->perm;
         double *restrict w = s->work;
         for (size_t k = 0; k < n; ++k) w[k] = b[perm[k]];
-        if (s->n_blocks > 0)
-            for (int blk = 0; blk < s->n_blocks; ++blk) band_solve_block(s, blk, w);
-        else
-            envelope_solve(s, w);
+        envelope_solve(s, w);
         for (size_t k = 0; k < n; ++k) x[perm[k]] = w[k];
         return VTB_OK;
     }
