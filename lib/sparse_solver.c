@@ -39,6 +39,13 @@ struct vtb_spd {
 
 #define BAND_MAX 8
 
+/* Full unrolling of the band sweeps' short loops of constant length. */
+#if defined(__GNUC__) && !defined(__clang__)
+#define VTB_UNROLL _Pragma("GCC unroll 8")
+#else
+#define VTB_UNROLL
+#endif
+
 void vtb_spd_free(vtb_spd *s)
 {
     if (s == NULL) return;
@@ -355,23 +362,49 @@ band_solve(int rows, const int *restrict perm, const double *restrict fwd,
            const double *restrict bwd, const double *restrict dinv, const double *b,
            double *restrict w, double *x, const int BW)
 {
-    double r[BAND_MAX] = {0};
-    for (int i = 0; i < rows; ++i, fwd += BW) {
+    /* row j's value sits in slot j % BW of r (forward; (rows - 1 - j) % BW
+     * backward): unrolled BW rows at a time, every slot is a constant and
+     * r stays in registers without being shifted */
+    double r[BAND_MAX + 1] = {0};
+    int i = 0;
+    for (; i + BW <= rows; i += BW) {
+        VTB_UNROLL
+        for (int c = 0; c < BW; ++c, fwd += BW) {
+            double acc = b[perm[i + c]];
+            VTB_UNROLL
+            for (int k = BW - 1; k >= 0; --k) acc -= fwd[k] * r[(c - 1 - k + 2 * BW) % BW];
+            r[c] = acc;
+            w[i + c] = acc;
+        }
+    }
+    for (; i < rows; ++i, fwd += BW) { /* the last rows, fewer than BW */
         double acc = b[perm[i]];
-        for (int k = BW - 1; k >= 0; --k) acc -= fwd[k] * r[k];
-        for (int k = BW - 1; k > 0; --k) r[k] = r[k - 1];
-        r[0] = acc;
+        for (int k = BW - 1; k >= 0; --k) acc -= fwd[k] * (i - 1 - k >= 0 ? w[i - 1 - k] : 0.0);
         w[i] = acc;
     }
-    for (int k = 0; k < BW; ++k) r[k] = 0.0;
+    /* backward: the first BW rows from the end read the forward's values
+     * of rows past the block as zero, which the padding of bwd is */
+    for (int k = 0; k <= BW; ++k) r[k] = 0.0;
     bwd += (size_t)rows * BW;
-    for (int i = rows - 1; i >= 0; --i) {
+    i = rows - 1;
+    for (; i - BW + 1 >= 0; i -= BW) {
+        VTB_UNROLL
+        for (int c = 0; c < BW; ++c) {
+            bwd -= BW;
+            double acc = w[i - c] * dinv[i - c];
+            VTB_UNROLL
+            for (int k = BW - 1; k >= 0; --k) acc -= bwd[k] * r[(c - 1 - k + 2 * BW) % BW];
+            r[c] = acc;
+            x[perm[i - c]] = acc;
+            w[i - c] = acc;
+        }
+    }
+    for (; i >= 0; --i) {
         bwd -= BW;
         double acc = w[i] * dinv[i];
-        for (int k = BW - 1; k >= 0; --k) acc -= bwd[k] * r[k];
-        for (int k = BW - 1; k > 0; --k) r[k] = r[k - 1];
-        r[0] = acc;
+        for (int k = BW - 1; k >= 0; --k) acc -= bwd[k] * (i + 1 + k < rows ? w[i + 1 + k] : 0.0);
         x[perm[i]] = acc;
+        w[i] = acc;
     }
 }
 
