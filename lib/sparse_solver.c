@@ -350,88 +350,172 @@ static void envelope_solve(const vtb_spd *s, double *restrict w)
     }
 }
 
-/* x = (L D L')^-1 b for one block of half-bandwidth BW (a constant where
- * it is inlined), the block's rows of b and x at perm[0 .. rows - 1]: the
- * permutation is applied as the sweeps read b and write x, and the last BW
- * values live in registers, so the chain from one row to the next is one
- * multiply and one subtract, the newest term coming last.  w holds the
- * forward sweep's values; all of the block's b is read before any of its x
- * is written. */
-static inline __attribute__((always_inline)) void
-band_solve(int rows, const int *restrict perm, const double *restrict fwd,
-           const double *restrict bwd, const double *restrict dinv, const double *b,
-           double *restrict w, double *x, const int BW)
+/* One block's sweep in progress: the next row i, its coefficients f, and
+ * the last values in r, row j's in slot j % BW (forward) or
+ * (rows - 1 - j) % BW (backward).  Kept in the caller's registers: every
+ * use is inlined with BW a constant. */
+struct band_sweep {
+    int rows, i;
+    const int *perm;
+    const double *f, *dinv;
+    double *w;
+    double r[BAND_MAX];
+};
+
+#define BAND_INLINE static inline __attribute__((always_inline))
+
+BAND_INLINE void sweep_start(struct band_sweep *s, const vtb_spd *sp, int blk, int backward)
 {
-    /* row j's value sits in slot j % BW of r (forward; (rows - 1 - j) % BW
-     * backward): unrolled BW rows at a time, every slot is a constant and
-     * r stays in registers without being shifted */
-    double r[BAND_MAX + 1] = {0};
-    int i = 0;
-    for (; i + BW <= rows; i += BW) {
+    const int start = sp->block_start[blk], bw = sp->block_bw[blk];
+    s->rows = sp->block_start[blk + 1] - start;
+    s->perm = sp->perm + start;
+    s->dinv = sp->dinv + start;
+    s->w = sp->work + start;
+    s->i = backward ? s->rows - 1 : 0;
+    s->f = backward ? sp->band_bwd + sp->band_off[blk] + (size_t)s->rows * bw
+                    : sp->band_fwd + sp->band_off[blk];
+    for (int k = 0; k < BAND_MAX; ++k) s->r[k] = 0.0;
+}
+
+/* Forward (L y = P b): BW rows, if the block has them left.  The chain
+ * from one row to the next is one multiply and one subtract, the newest
+ * term coming last. */
+BAND_INLINE int forward_chunk(struct band_sweep *s, const double *b, const int BW)
+{
+    if (s->i + BW > s->rows) return 0;
+    VTB_UNROLL
+    for (int c = 0; c < BW; ++c, s->f += BW) {
+        double acc = b[s->perm[s->i + c]];
         VTB_UNROLL
-        for (int c = 0; c < BW; ++c, fwd += BW) {
-            double acc = b[perm[i + c]];
-            VTB_UNROLL
-            for (int k = BW - 1; k >= 0; --k) acc -= fwd[k] * r[(c - 1 - k + 2 * BW) % BW];
-            r[c] = acc;
-            w[i + c] = acc;
-        }
+        for (int k = BW - 1; k >= 0; --k) acc -= s->f[k] * s->r[(c - 1 - k + 2 * BW) % BW];
+        s->r[c] = acc;
+        s->w[s->i + c] = acc;
     }
-    for (; i < rows; ++i, fwd += BW) { /* the last rows, fewer than BW */
-        double acc = b[perm[i]];
-        for (int k = BW - 1; k >= 0; --k) acc -= fwd[k] * (i - 1 - k >= 0 ? w[i - 1 - k] : 0.0);
-        w[i] = acc;
-    }
-    /* backward: the first BW rows from the end read the forward's values
-     * of rows past the block as zero, which the padding of bwd is */
-    for (int k = 0; k <= BW; ++k) r[k] = 0.0;
-    bwd += (size_t)rows * BW;
-    i = rows - 1;
-    for (; i - BW + 1 >= 0; i -= BW) {
-        VTB_UNROLL
-        for (int c = 0; c < BW; ++c) {
-            bwd -= BW;
-            double acc = w[i - c] * dinv[i - c];
-            VTB_UNROLL
-            for (int k = BW - 1; k >= 0; --k) acc -= bwd[k] * r[(c - 1 - k + 2 * BW) % BW];
-            r[c] = acc;
-            x[perm[i - c]] = acc;
-            w[i - c] = acc;
-        }
-    }
-    for (; i >= 0; --i) {
-        bwd -= BW;
-        double acc = w[i] * dinv[i];
-        for (int k = BW - 1; k >= 0; --k) acc -= bwd[k] * (i + 1 + k < rows ? w[i + 1 + k] : 0.0);
-        x[perm[i]] = acc;
-        w[i] = acc;
+    s->i += BW;
+    return 1;
+}
+
+/* The last rows of the forward sweep, fewer than BW. */
+BAND_INLINE void forward_rest(struct band_sweep *s, const double *b, const int BW)
+{
+    for (; s->i < s->rows; ++s->i, s->f += BW) {
+        const int i = s->i;
+        double acc = b[s->perm[i]];
+        for (int k = BW - 1; k >= 0; --k) acc -= s->f[k] * (i - 1 - k >= 0 ? s->w[i - 1 - k] : 0.0);
+        s->w[i] = acc;
     }
 }
 
-/* x = A^-1 b block by block. */
+/* Backward (D L' z = y, x = P' z): BW rows from the end, if left. */
+BAND_INLINE int backward_chunk(struct band_sweep *s, double *x, const int BW)
+{
+    if (s->i - BW + 1 < 0) return 0;
+    VTB_UNROLL
+    for (int c = 0; c < BW; ++c) {
+        s->f -= BW;
+        const int i = s->i - c;
+        double acc = s->w[i] * s->dinv[i];
+        VTB_UNROLL
+        for (int k = BW - 1; k >= 0; --k) acc -= s->f[k] * s->r[(c - 1 - k + 2 * BW) % BW];
+        s->r[c] = acc;
+        s->w[i] = acc;
+        x[s->perm[i]] = acc;
+    }
+    s->i -= BW;
+    return 1;
+}
+
+BAND_INLINE void backward_rest(struct band_sweep *s, double *x, const int BW)
+{
+    for (; s->i >= 0; --s->i) {
+        const int i = s->i;
+        s->f -= BW;
+        double acc = s->w[i] * s->dinv[i];
+        for (int k = BW - 1; k >= 0; --k)
+            acc -= s->f[k] * (i + 1 + k < s->rows ? s->w[i + 1 + k] : 0.0);
+        s->w[i] = acc;
+        x[s->perm[i]] = acc;
+    }
+}
+
+/* Whether block B is behind block A in proportion to their rows (done:
+ * the rows each has swept). */
+BAND_INLINE int lagging(const struct band_sweep *A, int a_done, const struct band_sweep *B,
+                        int b_done)
+{
+    return (long long)b_done * A->rows <= (long long)a_done * B->rows;
+}
+
+/* Solve blocks a and b (half-bandwidths BWA, BWB) together: the two
+ * sweeps' chains are independent, so interleaving their rows keeps the
+ * processor busy while each row waits for the one before.  b < 0: block a
+ * alone.  Every forward sweep ends before a backward one starts, so x may
+ * alias b. */
+BAND_INLINE void band_solve_pair(const vtb_spd *sp, int a, int b_blk, const double *b, double *x,
+                                 const int BWA, const int BWB)
+{
+    struct band_sweep A, B;
+    sweep_start(&A, sp, a, 0);
+    if (b_blk >= 0) sweep_start(&B, sp, b_blk, 0);
+    else B.rows = B.i = 0;
+    while (forward_chunk(&A, b, BWA))
+        while (lagging(&A, A.i, &B, B.i) && forward_chunk(&B, b, BWB)) continue;
+    forward_rest(&A, b, BWA);
+    if (b_blk >= 0) {
+        while (forward_chunk(&B, b, BWB)) continue;
+        forward_rest(&B, b, BWB);
+    }
+    sweep_start(&A, sp, a, 1);
+    if (b_blk >= 0) sweep_start(&B, sp, b_blk, 1);
+    else B.rows = 0, B.i = -1;
+    while (backward_chunk(&A, x, BWA))
+        while (lagging(&A, A.rows - 1 - A.i, &B, B.rows - 1 - B.i) && backward_chunk(&B, x, BWB))
+            continue;
+    backward_rest(&A, x, BWA);
+    if (b_blk >= 0) {
+        while (backward_chunk(&B, x, BWB)) continue;
+        backward_rest(&B, x, BWB);
+    }
+}
+
+/* A block of the diagonal alone (half-bandwidth 0). */
+static void diagonal_solve(const vtb_spd *sp, int blk, const double *b, double *x)
+{
+    const int start = sp->block_start[blk], rows = sp->block_start[blk + 1] - start;
+    const int *perm = sp->perm + start;
+    for (int i = 0; i < rows; ++i) x[perm[i]] = b[perm[i]] * sp->dinv[start + i];
+}
+
+static void band_solve_one(const vtb_spd *sp, int blk, const double *b, double *x)
+{
+    switch (sp->block_bw[blk]) {
+    case 0: diagonal_solve(sp, blk, b, x); break;
+    case 1: band_solve_pair(sp, blk, -1, b, x, 1, 1); break;
+    case 2: band_solve_pair(sp, blk, -1, b, x, 2, 2); break;
+    case 3: band_solve_pair(sp, blk, -1, b, x, 3, 3); break;
+    case 4: band_solve_pair(sp, blk, -1, b, x, 4, 4); break;
+    case 5: band_solve_pair(sp, blk, -1, b, x, 5, 5); break;
+    case 6: band_solve_pair(sp, blk, -1, b, x, 6, 6); break;
+    case 7: band_solve_pair(sp, blk, -1, b, x, 7, 7); break;
+    default: band_solve_pair(sp, blk, -1, b, x, BAND_MAX, BAND_MAX); break;
+    }
+}
+
+/* x = A^-1 b block by block; the track's two bands (bending 5 and axial 2
+ * round the ring, 3 and 1 along a long track: vtb_fe_band_ordering)
+ * together.  A block's sweeps read and write only
+ * its own rows of b and x (the blocks do not couple), so x may alias b. */
 static void band_solve_all(const vtb_spd *s, const double *b, double *x)
 {
-    /* forward and backward of one block read and write only its own rows
-     * of b and x (the blocks do not couple), so block by block is safe
-     * even when x aliases b */
-    for (int blk = 0; blk < s->n_blocks; ++blk) {
-        const int start = s->block_start[blk], rows = s->block_start[blk + 1] - start;
-        const int *perm = s->perm + start;
-        const double *fwd = s->band_fwd + s->band_off[blk], *bwd = s->band_bwd + s->band_off[blk];
-        const double *dinv = s->dinv + start;
-        double *w = s->work + start;
-        switch (s->block_bw[blk]) {
-        case 0: band_solve(rows, perm, fwd, bwd, dinv, b, w, x, 0); break;
-        case 1: band_solve(rows, perm, fwd, bwd, dinv, b, w, x, 1); break;
-        case 2: band_solve(rows, perm, fwd, bwd, dinv, b, w, x, 2); break;
-        case 3: band_solve(rows, perm, fwd, bwd, dinv, b, w, x, 3); break;
-        case 4: band_solve(rows, perm, fwd, bwd, dinv, b, w, x, 4); break;
-        case 5: band_solve(rows, perm, fwd, bwd, dinv, b, w, x, 5); break;
-        case 6: band_solve(rows, perm, fwd, bwd, dinv, b, w, x, 6); break;
-        case 7: band_solve(rows, perm, fwd, bwd, dinv, b, w, x, 7); break;
-        default: band_solve(rows, perm, fwd, bwd, dinv, b, w, x, BAND_MAX); break;
-        }
+    if (s->n_blocks == 2 && s->block_bw[0] == 5 && s->block_bw[1] == 2) { /* ring */
+        band_solve_pair(s, 0, 1, b, x, 5, 2);
+        return;
     }
+    if (s->n_blocks == 2 && s->block_bw[0] == 3 && s->block_bw[1] == 1) { /* long track */
+        band_solve_pair(s, 0, 1, b, x, 3, 1);
+        return;
+    }
+    for (int blk = 0; blk < s->n_blocks; ++blk) band_solve_one(s, blk, b, x);
 }
 
 /* cholmod_solve2 (CHOLMOD 3) allocates its simplicial workspace Y as

@@ -167,6 +167,13 @@ static void track_case(const char *what, int kind, double length, double per_spa
         split &= axial == (k >= 2 * n / 3);
     }
     check(split, "%s: the ordering puts bending (z, th) before axial (x)", what);
+    /* axial first, then bending: two bands in the other order, solved
+     * one after the other rather than together */
+    int *swapped = malloc((size_t)n * sizeof(int));
+    for (int k = 0; k < n; ++k) swapped[k] = perm[(k + 2 * n / 3) % n];
+    snprintf(name, sizeof name, "%s, axial band first", what);
+    compare(name, &sy, swapped, 1);
+    free(swapped);
     if (sy.fe.periodic) {
         /* natural order on the ring: the wrap-round fills a border, which
          * the envelope sweep (not the narrow bands) solves */
