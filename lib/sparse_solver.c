@@ -2,6 +2,7 @@
 #include "sparse_solver.h"
 
 #include <float.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -38,6 +39,14 @@ struct vtb_spd {
 };
 
 #define BAND_MAX 8
+
+/* Entries of the unit lower factor below this are kept as zeros.  Round a
+ * ring the factor's fill between the two sides of the zig-zag decays like
+ * the rail's response, by ~1e-16 every 15 spans, and reaches the subnormal
+ * range (slow arithmetic: a ring solve 4x slower) past ~300 spans; an
+ * entry this small changes no sum of O(1) coefficients times the solution
+ * by as much as its last bit. */
+#define FACTOR_FLUSH 1e-200
 
 /* Full unrolling of the band sweeps' short loops of constant length. */
 #if defined(__GNUC__) && !defined(__clang__)
@@ -213,8 +222,9 @@ static int build_envelope(vtb_spd *s)
     for (size_t j = 0; j < n; ++j)
         for (int q = colp[j] + 1; q < colp[j] + count[j]; ++q) {
             size_t i = (size_t)ri[q];
-            s->row_val[s->row_start[i] + (j - (size_t)s->row_first[i])] = lx[q];
-            s->col_val[s->col_start[j] + (i - j - 1)] = lx[q];
+            const double v = fabs(lx[q]) < FACTOR_FLUSH ? 0.0 : lx[q];
+            s->row_val[s->row_start[i] + (j - (size_t)s->row_first[i])] = v;
+            s->col_val[s->col_start[j] + (i - j - 1)] = v;
         }
     s->envelope = n + s->row_start[n];
     return build_bands(s);
