@@ -252,6 +252,9 @@ int main(void)
 {
     track_case("default ring (120 m)", VTB_TRACK_CIRCULAR, 0.0, 0.0);
     track_case("ring of 4 elements a span", VTB_TRACK_CIRCULAR, 0.0, 4.0);
+    /* 392 spans: the factor's fill round the ring decays to subnormals,
+     * which the solve keeps as zeros */
+    track_case("ring of 392 spans (235.2 m)", VTB_TRACK_CIRCULAR, 235.2, 0.0);
     track_case("long track (720 m)", VTB_TRACK_LONG, 720.0, 0.0);
     products("default ring", VTB_TRACK_CIRCULAR, 0.0, 0.0);
     products("ring of 4 elements a span", VTB_TRACK_CIRCULAR, 0.0, 4.0);
