@@ -53,7 +53,7 @@ extern "C" {
 /* ------------------------------------------------------------------------ */
 
 #define VTB_VERSION_MAJOR 1
-#define VTB_VERSION_MINOR 1
+#define VTB_VERSION_MINOR 2
 #define VTB_VERSION_PATCH 0
 /** MAJOR*10000 + MINOR*100 + PATCH, e.g. 10000 for 1.0.0. */
 #define VTB_VERSION_NUMBER \
@@ -628,7 +628,12 @@ VTB_API int vtb_integrator_set_callback(vtb_integrator *integrator,
  */
 VTB_API int vtb_integrator_init(vtb_integrator *integrator);
 /** Return to the unprepared initial state, keeping options, torques and
- *  the callback; clears a failed state. */
+ *  the callbacks; clears a failed state.  Base motion of the supports:
+ *  what was given BEFORE init (the deflected start, see
+ *  vtb_integrator_set_support_motion) is kept like an option and enters
+ *  the next init's static equilibrium again; what was given during the
+ *  run is dropped (since 1.2; before, every base motion was dropped,
+ *  there being none before init). */
 VTB_API int vtb_integrator_reset(vtb_integrator *integrator);
 /**
  * Advance up to nsteps steps (nsteps >= 0).  Stepping ends early, with
@@ -638,6 +643,16 @@ VTB_API int vtb_integrator_reset(vtb_integrator *integrator);
  * step stays readable, and further steps return VTB_E_STATE until reset.
  */
 VTB_API int vtb_integrator_step(vtb_integrator *integrator, int64_t nsteps);
+/**
+ * As vtb_integrator_step(), and *taken (if taken is not NULL) receives the
+ * number of steps actually completed by this call: less than nsteps when
+ * the vehicle stopped (VTB_OK) or a step failed (the error status); 0 on
+ * an integrator that had already stopped, with VTB_OK.  So a host that
+ * advances its own structure in step with the integrator can test
+ * *taken == nsteps instead of VTB_Q_STOPPED.  Since 1.2.
+ */
+VTB_API int vtb_integrator_advance(vtb_integrator *integrator, int64_t nsteps,
+                                   int64_t *taken);
 /** Step until the vehicle stops or the simulated time reaches t_max (s).
  *  VTB_OK either way; VTB_Q_STOPPED tells which. */
 VTB_API int vtb_integrator_run_until_stop(vtb_integrator *integrator,
@@ -689,12 +704,19 @@ VTB_API const char *vtb_integrator_errmsg(const vtb_integrator *integrator);
  * Every rail node with a discrete support (a rail pad to the ground or to a
  * host structure) is a "support", numbered 0..n-1 along the track.  A host
  * that models the structure itself reads the forces the supports transmit
- * and may prescribe the motion of the support bases:
+ * and may prescribe the motion of the support bases.  Order of calls:
  *
- *   each step:  vtb_integrator_get_supports()        forces out
+ *   create, options (SPEED, START_CHAINAGE, ...)
+ *   vtb_integrator_support_count()               works before init
+ *   vtb_integrator_get_support_range(chainage)   before init: chainages only
+ *   vtb_integrator_update_support_motion()       optional: the deflected
+ *                                                start (kept by init)
+ *   vtb_integrator_init()                        static equilibrium on
+ *                                                those bases
+ *   each step:  vtb_integrator_get_support_range()     forces out
  *               (host advances its structure with them)
- *               vtb_integrator_set_support_motion()  base motion in
- *               vtb_integrator_step(it, 1)
+ *               vtb_integrator_update_support_motion() base motion in
+ *               vtb_integrator_advance(it, 1, &taken)
  *
  * That staggered exchange lags the structure by one step.  For strong
  * coupling, an iteration callback (vtb_integrator_set_iteration_callback)
@@ -702,11 +724,30 @@ VTB_API const char *vtb_integrator_errmsg(const vtb_integrator *integrator);
  * supports' forces of the current iterate, solves the structure, sets the
  * base motion and asks for another iteration until its own test passes.
  * Base motion enters the track's right-hand side only; nothing is
- * refactored.
+ * refactored.  None of these calls prepares the integrator (since 1.2;
+ * before, vtb_integrator_set_support_motion() ran init itself).
+ *
+ * The model is a half vehicle on ONE rail: its wheel loads are those of
+ * half the vehicle, and the supports are that rail's pads.  Pair it with
+ * the share of the structure that carries that rail (half of a deck whose
+ * two rails load it alike, e.g. half its mass, stiffness and bearing
+ * stiffness; docs/bridge.md section 5).
+ *
+ * Which supports belong to a structure: the library attaches none; the
+ * host gives ranges by index.  The rule of docs/bridge.md: a structure
+ * over chainages [x_begin, x_end] takes the supports with
+ * x_begin <= x_s <= x_end (a pad right over a bearing rides on the deck's
+ * end); where two structures meet at one chainage, the pad there belongs
+ * to the structure behind it (lower chainage), and the one ahead takes
+ * x_begin < x_s <= x_end.  Ranges given by update calls may overlap: the
+ * last call wins for a support.
  */
 
-/** Number of supports into *n (0 on the rigid track).  The integrator
- *  must be prepared (vtb_integrator_init). */
+/** Number of supports into *n (0 on the rigid track).  Works before init
+ *  (since 1.2; before, VTB_E_STATE): the count follows from the track,
+ *  n = length / spacing on the ring, length / spacing - 1 on the long
+ *  track (its two end nodes are fixed); VTB_E_INVALID if the track's
+ *  length is not a whole number of spacings (as init would say). */
 VTB_API int vtb_integrator_support_count(const vtb_integrator *integrator, int *n);
 /**
  * Copy out, for all n supports (n must equal vtb_integrator_support_count),
@@ -715,28 +756,91 @@ VTB_API int vtb_integrator_support_count(const vtb_integrator *integrator, int *
  * cz1 (dz_rail - dz_base))) and the longitudinal force (N, positive pushing
  * the base forward: kx1 (x_rail - x_base) + cx1 (dx_rail - dx_base)).  Any
  * array may be NULL.  On the circular track a support's chainage is the
- * absolute chainage of its ring node within half a ring of the car body,
- * so the ring's supports follow the vehicle along the line.  Inside an
- * iteration callback the forces are those of the current iterate;
- * otherwise those of the last completed step, with the base motion that
- * step used (a motion already set for the next step does not count yet).
+ * absolute chainage of its ring node within half a ring of the middle of
+ * the train (the car body for one car), so the ring's supports follow the
+ * vehicle along the line.  Inside an iteration callback the forces are
+ * those of the current iterate; otherwise those of the last completed
+ * step, with the base motion that step used (a motion already set for the
+ * next step does not count yet).  Copies every support: a host that needs
+ * a few should use vtb_integrator_get_support_range().
  */
 VTB_API int vtb_integrator_get_supports(const vtb_integrator *integrator, int n,
                                         double *chainage, double *force_vertical,
                                         double *force_longitudinal);
 /**
+ * As vtb_integrator_get_supports() for supports first .. first+n-1 only:
+ * entry j of each array is support first + j.  Same meanings, signs and
+ * state (inside the iteration callback, the current iterate); any array
+ * may be NULL.  On the circular track the range wraps round the ring's end
+ * (support (first + j) mod count), as for the motion calls; on the long
+ * track a range past the end is VTB_E_RANGE.  0 <= first < count and
+ * 0 <= n <= count; n == 0 reads nothing (VTB_OK).  Costs O(n), not
+ * O(count): cheap enough for every strong-coupling iteration.  Before
+ * init only the chainages can be read (the start's, for finding a
+ * structure's supports); a force array then gives VTB_E_STATE.
+ * VTB_E_STATE on the rigid track (no supports).  Since 1.2.
+ */
+VTB_API int vtb_integrator_get_support_range(const vtb_integrator *integrator, int first,
+                                             int n, double *chainage,
+                                             double *force_vertical,
+                                             double *force_longitudinal);
+/**
+ * Resultant of the forces supports first .. first+n-1 transmit to what is
+ * below (range rules of vtb_integrator_get_support_range(); state as
+ * there): *force_vertical = sum fv_s (N, positive down on the base),
+ * *force_longitudinal = sum fl_s (N, positive forward), and *moment =
+ * sum fv_s (x_s - x_ref) (N m), the moment of the vertical forces about
+ * the point at chainage x_ref (m) on the level of the pad bases: positive
+ * when it turns the structure nose-down (the loads ahead of x_ref, in the
+ * direction of travel, press down more), the opposite sense to the
+ * vehicle's pitch.  The model is 2-D with the pads at rail-foot level, so
+ * the longitudinal forces act on the level of the reference point and
+ * have no lever arm in *moment: a host whose reference axis (a deck's
+ * neutral axis) lies e below the pad bases adds e * *force_longitudinal
+ * (same sense: a forward push above the axis turns it nose-down).  Any
+ * output may be NULL.  Since 1.2.
+ */
+VTB_API int vtb_integrator_get_support_resultant(const vtb_integrator *integrator, int first,
+                                                 int n, double x_ref,
+                                                 double *force_vertical,
+                                                 double *force_longitudinal,
+                                                 double *moment);
+/**
  * Prescribe the base motion of supports first .. first+n-1 (wrapping round
  * the ring on the circular track): vertical displacement z and velocity zd,
  * longitudinal displacement x and velocity xd (m, m/s; any array NULL means
  * zeros).  The values are those at the end of the next step.  Each call
- * replaces the whole base motion: every other support is fixed ground.
- * n == 0 fixes them all.  Values must be finite, |z|, |x| <= 1 m and
- * |zd|, |xd| <= 100 m/s.  The static equilibrium at the start assumes
- * fixed bases: a host starts its structure at rest.
+ * replaces the whole base motion: every other support is fixed ground
+ * (vtb_integrator_update_support_motion() changes a range only).  n == 0
+ * fixes them all.  Values must be finite, |z|, |x| <= 1 m and
+ * |zd|, |xd| <= 100 m/s.
+ *
+ * Before init (since 1.2): the motion is kept and init's static
+ * equilibrium is found on it (the rail and the wheel loads sit on the
+ * deflected bases: the displacements enter the static track solve as
+ * kz1 z, kx1 x; the velocities act from the first step, the rail starting
+ * at rest).  So a host that starts its structure in static equilibrium
+ * under the vehicle gives that deflection here before init and sees no
+ * transient.  This call no longer runs init (in 1.1 it did, after which
+ * SPEED or START_CHAINAGE were refused).  vtb_integrator_reset() keeps a
+ * motion given before init and drops one given during the run.
+ * Inside the iteration callback it sets the motion of the current
+ * iterate.  VTB_E_STATE on the rigid track.
  */
 VTB_API int vtb_integrator_set_support_motion(vtb_integrator *integrator, int first, int n,
                                               const double *z, const double *zd,
                                               const double *x, const double *xd);
+/**
+ * As vtb_integrator_set_support_motion() for supports first .. first+n-1,
+ * leaving every other support's base motion as it was (several structures
+ * under one track: one call per structure).  Range rules of
+ * vtb_integrator_get_support_range(); n == 0 changes nothing.  Before init
+ * it sets the start's motion, as set_support_motion does.  Costs O(n).
+ * Since 1.2.
+ */
+VTB_API int vtb_integrator_update_support_motion(vtb_integrator *integrator, int first,
+                                                 int n, const double *z, const double *zd,
+                                                 const double *x, const double *xd);
 /**
  * Called after each vehicle/track iteration of a step with its number
  * (1, 2, ...).  Return 0 when the host is satisfied, 1 to ask for another

@@ -130,6 +130,7 @@ void vtb_integrator_free(vtb_integrator *it)
     if (it == NULL) return;
     vtbi_release_prepared(it);
     vtb_track_free(it->tp.track);
+    free(it->bs.zx);
     free(it->cars);
     free(it->car_steps);
     free(it->couplers);
@@ -316,8 +317,9 @@ static int check_steppable(vtb_integrator *it)
     return vtb_integrator_init(it);
 }
 
-int vtb_integrator_step(vtb_integrator *it, int64_t nsteps)
+int vtb_integrator_advance(vtb_integrator *it, int64_t nsteps, int64_t *taken)
 {
+    if (taken != NULL) *taken = 0;
     if (it == NULL) return VTB_E_NULL;
     if (nsteps < 0)
         return vtb_fail(it->err, VTB_E_INVALID, "nsteps must be >= 0, got %lld",
@@ -327,9 +329,15 @@ int vtb_integrator_step(vtb_integrator *it, int64_t nsteps)
     for (int64_t n = 0; n < nsteps && !it->run.stopped; ++n) {
         s = vtbi_step_once(it);
         if (s != VTB_OK) return s;
+        if (taken != NULL) ++*taken;
     }
     it->err[0] = '\0';
     return VTB_OK;
+}
+
+int vtb_integrator_step(vtb_integrator *it, int64_t nsteps)
+{
+    return vtb_integrator_advance(it, nsteps, NULL);
 }
 
 int vtb_integrator_run_until_stop(vtb_integrator *it, double t_max)

@@ -165,6 +165,15 @@ struct vtbi_track_state {
     int base_dirty; /* base motion changed since the last full track solve */
 };
 
+/* Base motion of the supports given before init, z, zd, x, xd of each
+ * support: kept like an option (reset keeps it) until init puts the rail
+ * on it (integrator_supports.c). */
+struct vtbi_base_start {
+    double *zx; /* 4 per support, allocated at the first such call */
+    int n;      /* supports */
+    int active;
+};
+
 /* One car of the train: its vehicle, its state, its brakes and where it
  * sits in the train. */
 struct vtbi_car {
@@ -241,6 +250,7 @@ struct vtb_integrator {
     struct vtbi_car_step *car_steps; /* step scratch, one per car */
     struct vtbi_track_plan tp;
     struct vtbi_track_state ts;
+    struct vtbi_base_start bs;
     struct vtbi_run run;
     struct vtbi_energy en;
     struct vtbi_brake_params bp; /* brake control and heat (brake.h) */
@@ -338,6 +348,12 @@ VTB_HIDDEN void vtbi_coupler_law(const struct vtbi_coupler *cp, double d, double
 VTB_HIDDEN void vtbi_coupler_pull(const vtb_integrator *it, int c, double *fx, double *fth);
 /* The train's brake application: distances count from here. */
 VTB_HIDDEN void vtbi_apply_train_brake(vtb_integrator *it, double v, double t);
+
+/* ---- supports (integrator_supports.c) ---- */
+/* The base motion given before init into the track's base-force vectors
+ * (after prepare_track), and its static part k b into a right-hand side. */
+VTB_HIDDEN void vtbi_apply_start_base_motion(vtb_integrator *it);
+VTB_HIDDEN void vtbi_add_start_base_statics(const vtb_integrator *it, double *rhs);
 
 /* ---- point responses (integrator_response.c) ---- */
 VTB_HIDDEN int vtbi_prepare_point_responses(vtb_integrator *it);

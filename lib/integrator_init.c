@@ -259,6 +259,8 @@ static int static_equilibrium(vtb_integrator *it)
                 }
                 vtbi_add_wheel_loads(pts, P, F, it->ts.rhs);
             }
+            /* the rail on the bases as the host gave them before init */
+            vtbi_add_start_base_statics(it, it->ts.rhs);
             s = vtb_spd_solve(stat, it->ts.rhs, it->ts.u);
             vtb_spd_free(stat);
             if (s != VTB_OK) return vtb_fail(it->err, VTB_E_SOLVER, "static track solve failed");
@@ -432,6 +434,7 @@ int vtb_integrator_init(vtb_integrator *it)
     if (s == VTB_OK) s = vtbi_brake_check(it);
     for (int c = 0; c < it->n_cars && s == VTB_OK; ++c) s = prepare_vehicle(it, &it->cars[c]);
     if (s == VTB_OK) s = prepare_track(it);
+    if (s == VTB_OK) vtbi_apply_start_base_motion(it);
     if (s == VTB_OK) s = static_equilibrium(it);
     if (s != VTB_OK) {
         vtbi_release_prepared(it);

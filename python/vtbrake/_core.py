@@ -5,7 +5,7 @@ import operator
 import re
 import time as _time
 import weakref
-from ctypes import byref, c_double, c_int, c_void_p
+from ctypes import byref, c_double, c_int, c_int64, c_void_p
 
 from . import _arrays
 from ._errors import StopRun, VtbClosedError, VtbInvalidError, VtbStateError, make_error
@@ -1636,8 +1636,8 @@ class Integrator(_Handle):
 
     @property
     def support_count(self):
-        """Number of rail supports (0 on the rigid track); needs the run
-        prepared."""
+        """Number of rail supports (0 on the rigid track); known from the
+        track, so also before init (since 1.2)."""
         n = c_int()
         s = L.vtb_integrator_support_count(self._h, byref(n))
         if s != 0:
@@ -1656,12 +1656,79 @@ class Integrator(_Handle):
             self._fail(s, "vtb_integrator_get_supports")
         return tuple(b.result() for b in bufs)
 
+    def support_range(self, first, n, forces=True):
+        """(chainage, force_vertical, force_longitudinal) of supports
+        first .. first+n-1 only (wrapping round the ring; past the end of
+        the long track is an error), as supports() gives them, at O(n)
+        cost.  forces=False reads the chainages alone, which works before
+        init (the forces are then None).  Since 1.2."""
+        first, n = operator.index(first), operator.index(n)
+        bufs = [_arrays.OutArray(max(n, 0)) for _ in range(3 if forces else 1)]
+        ptrs = [b.ptr for b in bufs] + [None] * (3 - len(bufs))
+        s = L.vtb_integrator_get_support_range(self._h, first, n, *ptrs)
+        if s != 0:
+            self._fail(s, "vtb_integrator_get_support_range")
+        out = [b.result() for b in bufs]
+        return tuple(out + [None] * (3 - len(out)))
+
+    def support_resultant(self, first, n, x_ref=0.0):
+        """(force_vertical, force_longitudinal, moment) of supports
+        first .. first+n-1: N (sum, positive down on the base), N (sum,
+        positive forward), N m (sum of fv (x_s - x_ref), positive turning
+        the structure nose-down; the longitudinal forces act at the level
+        of the pad bases and add nothing).  Since 1.2."""
+        fv, fl, m = c_double(), c_double(), c_double()
+        s = L.vtb_integrator_get_support_resultant(self._h, operator.index(first),
+                                                   operator.index(n), float(x_ref),
+                                                   byref(fv), byref(fl), byref(m))
+        if s != 0:
+            self._fail(s, "vtb_integrator_get_support_resultant")
+        return fv.value, fl.value, m.value
+
+    def update_support_motion(self, first, z=None, zd=None, x=None, xd=None, n=None):
+        """As set_support_motion() for supports first .. first+n-1 only,
+        leaving every other support's base motion as it was (several
+        structures under one track).  n is the arrays' length (give it
+        when all four are None, meaning zeros).  Before init it sets the
+        start's motion, which init's static equilibrium sits on.
+        Since 1.2."""
+        arrays, keep, n = self._motion_arrays(z, zd, x, xd, n, "update_support_motion")
+        s = L.vtb_integrator_update_support_motion(self._h, operator.index(first), n,
+                                                   *arrays)
+        if s != 0:
+            self._fail(s, "vtb_integrator_update_support_motion")
+
+    def advance(self, n=1):
+        """Advance up to n steps (vtb_integrator_advance); returns the
+        number of steps this call completed, 0 on a stopped integrator.
+        Since 1.2 (step() counts the same from VTB_Q_STEPS)."""
+        taken = c_int64(0)
+        self._run(lambda h, m: L.vtb_integrator_advance(h, m, byref(taken)), "advance",
+                  operator.index(n))
+        return int(taken.value)
+
+    @staticmethod
+    def _motion_arrays(z, zd, x, xd, n, fn):
+        arrays, keep = [], []
+        for name, values in (("z", z), ("zd", zd), ("x", x), ("xd", xd)):
+            if values is None:
+                arrays.append(None)
+                continue
+            m, ptr, k = _arrays.as_c_array(values, name)
+            if n is not None and m != n:
+                raise ValueError("%s: %s has %d values, expected %d" % (fn, name, m, n))
+            n = m
+            arrays.append(ptr)
+            keep.append(k)
+        return arrays, keep, operator.index(n or 0)
+
     def set_support_motion(self, z=None, zd=None, x=None, xd=None, first=0):
         """Prescribe the base motion (values at the end of the next step) of
         supports first .. first+n-1: vertical displacement z and velocity
         zd, longitudinal x and xd (m, m/s; sequences of one length n, None
         meaning zeros).  Every other support is fixed ground; all None fixes
-        them all."""
+        them all.  Before init (since 1.2) it sets the start's motion, which
+        init's static equilibrium sits on; it does not prepare the run."""
         arrays, keep, n = [], [], None
         for name, values in (("z", z), ("zd", zd), ("x", x), ("xd", xd)):
             if values is None:

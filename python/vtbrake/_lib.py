@@ -125,6 +125,16 @@ PROTOTYPES = {
                                                   c_double_p]),
     "vtb_integrator_set_iteration_callback": (c_int, [_I, ITERATION_CALLBACK,
                                                       c_void_p]),
+    # bridge hosts, second round (1.2)
+    "vtb_integrator_get_support_range": (c_int, [_I, c_int, c_int, c_double_p,
+                                                 c_double_p, c_double_p]),
+    "vtb_integrator_get_support_resultant": (c_int, [_I, c_int, c_int, c_double,
+                                                     c_double_p, c_double_p,
+                                                     c_double_p]),
+    "vtb_integrator_update_support_motion": (c_int, [_I, c_int, c_int, c_double_p,
+                                                     c_double_p, c_double_p,
+                                                     c_double_p]),
+    "vtb_integrator_advance": (c_int, [_I, c_int64, POINTER(c_int64)]),
     # random irregularity
     "vtb_spectrum_psd": (c_int, [c_int, c_double, c_double_p]),
     "vtb_spectrum_variance": (c_int, [c_int, c_double, c_double, c_double_p]),

@@ -57,6 +57,7 @@ if is_variable('py3') and py3.found()
     'brake' : 180,
     'run-case' : 180,
     'sweep' : 300,
+    'bridge' : 120,
   }
   foreach name, timeout : py_tests
     test('python-' + name, py3,

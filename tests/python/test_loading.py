@@ -30,7 +30,7 @@ class Lookup(unittest.TestCase):
         p = child(PRINT_LIB, VTBRAKE_LIBRARY=None)
         self.assertEqual(p.returncode, 0, p.stderr)
         version, path = p.stdout.split()
-        self.assertEqual(version, "1.1.0")
+        self.assertEqual(version, "1.2.0")
         self.assertEqual(os.path.realpath(path),
                          os.path.realpath(vtbtest.env_path("VTBRAKE_TEST_BUILD_LIBRARY")))
 
@@ -137,6 +137,8 @@ def _ctype_of(decl):
         return POINTER(c_double)
     if stars == 1 and base == "int":
         return POINTER(c_int)
+    if stars == 1 and base == "int64_t":
+        return POINTER(c_int64)
     if stars == 1 and base == "char":
         return c_char_p
     if stars == 1 and (base.startswith("vtb_") or base == "void"):

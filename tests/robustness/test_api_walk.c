@@ -792,6 +792,70 @@ static void support_overflow_case(vtb_integrator *it, const char *what, int firs
     KNOWN_BUG(BUG_SUPPORT_OVERFLOW, name, has_word(msg, last));
 }
 
+/* The range calls of 1.2 on a prepared integrator with ns supports: the
+ * ring wraps, the long track refuses a range past its end; bad ranges,
+ * NULL outputs, a bad x_ref, advance's count of steps. */
+static void walk_support_range(vtb_integrator *it, int ns, int ring)
+{
+    char what[160];
+#define MSG vtb_integrator_errmsg(it)
+    const struct {
+        int first, n;
+    } bad[] = {{-1, 1}, {INT_MIN, 1}, {ns, 1}, {INT_MAX, 1}, {0, -1}, {0, ns + 1},
+               {0, INT_MAX}, {0, INT_MIN}, {5, INT_MAX}, {INT_MAX - 1, 3}};
+    double ch[4], fv[4], fl[4], z[4] = {0};
+    for (int j = 0; j < COUNT(bad); ++j) {
+        snprintf(what, sizeof what, "%s, first %d, n %d", ring ? "ring" : "long", bad[j].first,
+                 bad[j].n);
+        BAD("vtb_integrator_get_support_range", what,
+            vtb_integrator_get_support_range(it, bad[j].first, bad[j].n, NULL, NULL, NULL),
+            VTB_E_RANGE, MSG, "outside");
+        BAD("vtb_integrator_get_support_resultant", what,
+            vtb_integrator_get_support_resultant(it, bad[j].first, bad[j].n, 0.0, NULL, NULL,
+                                                 NULL),
+            VTB_E_RANGE, MSG, "outside");
+        BAD("vtb_integrator_update_support_motion", what,
+            vtb_integrator_update_support_motion(it, bad[j].first, bad[j].n, NULL, NULL, NULL,
+                                                 NULL),
+            VTB_E_RANGE, MSG, "outside");
+    }
+    /* past the end: the ring wraps, the long track refuses */
+    int st = vtb_integrator_get_support_range(it, ns - 2, 4, ch, fv, fl);
+    snprintf(what, sizeof what, "%s, first ns-2, n 4", ring ? "ring wraps" : "long: past the end");
+    if (ring) GOOD("vtb_integrator_get_support_range", what, st);
+    else BAD("vtb_integrator_get_support_range", what, st, VTB_E_RANGE, MSG, "outside");
+    st = vtb_integrator_update_support_motion(it, ns - 2, 4, z, z, z, z);
+    if (ring) GOOD("vtb_integrator_update_support_motion", what, st);
+    else BAD("vtb_integrator_update_support_motion", what, st, VTB_E_RANGE, MSG, "outside");
+    GOOD("vtb_integrator_get_support_range", "n 0",
+         vtb_integrator_get_support_range(it, 0, 0, NULL, NULL, NULL));
+    GOOD("vtb_integrator_get_support_range", "all arrays NULL",
+         vtb_integrator_get_support_range(it, 1, 3, NULL, NULL, NULL));
+    GOOD("vtb_integrator_get_support_resultant", "all outputs NULL",
+         vtb_integrator_get_support_resultant(it, 1, 3, 0.0, NULL, NULL, NULL));
+    const double bad_x[] = {NAN, INFINITY, -INFINITY};
+    for (int j = 0; j < 3; ++j) {
+        snprintf(what, sizeof what, "x_ref %g", bad_x[j]);
+        BAD("vtb_integrator_get_support_resultant", what,
+            vtb_integrator_get_support_resultant(it, 0, 3, bad_x[j], fv, NULL, NULL),
+            VTB_E_INVALID, MSG, "x_ref");
+    }
+    double huge[3] = {0.0, 2.0, 0.0};
+    BAD("vtb_integrator_update_support_motion", "z[1] = 2",
+        vtb_integrator_update_support_motion(it, 0, 3, huge, NULL, NULL, NULL), VTB_E_INVALID,
+        MSG, "z[1]");
+    GOOD("vtb_integrator_update_support_motion", "n 0 changes nothing",
+         vtb_integrator_update_support_motion(it, 0, 0, NULL, NULL, NULL, NULL));
+    int64_t taken = -1;
+    GOOD("vtb_integrator_advance", "taken NULL", vtb_integrator_advance(it, 1, NULL));
+    GOOD("vtb_integrator_advance", "2 steps", vtb_integrator_advance(it, 2, &taken));
+    CHECK_TRUE_Q("advance: 2 steps taken", taken == 2);
+    GOOD("vtb_integrator_advance", "0 steps", vtb_integrator_advance(it, 0, &taken));
+    CHECK_TRUE_Q("advance: 0 steps taken", taken == 0);
+    MUST(vtb_integrator_set_support_motion(it, 0, 0, NULL, NULL, NULL, NULL));
+#undef MSG
+}
+
 static void walk_integrator(void)
 {
     char what[160], val[64];
@@ -812,11 +876,24 @@ static void walk_integrator(void)
         vtb_integrator_get_monitor(it, 0, VTB_M_CHAINAGE, &d), VTB_E_STATE, MSG, "prepared");
     BAD("vtb_integrator_get_state", "before init", vtb_integrator_get_state(it, q, q, q),
         VTB_E_STATE, MSG, "prepared");
-    BAD("vtb_integrator_support_count", "before init", vtb_integrator_support_count(it, &n),
-        VTB_E_STATE, MSG, "prepared");
     BAD("vtb_integrator_get_supports", "before init",
         vtb_integrator_get_supports(it, 0, NULL, NULL, NULL), VTB_E_STATE, MSG, "prepared");
     CHECK_TRUE_Q("failed queries leave outputs alone", d == 12345.0 && n == 12345);
+    /* the supports are known from the track: count and chainages before
+     * init (1.2), the forces only once prepared */
+    GOOD("vtb_integrator_support_count", "before init", vtb_integrator_support_count(it, &n));
+    CHECK_INT("before init: 60 m ring at 0.6 m, 100 supports", n, 100);
+    {
+        double ch[3] = {0}, fv[3] = {0};
+        GOOD("vtb_integrator_get_support_range", "before init, chainages",
+             vtb_integrator_get_support_range(it, 99, 3, ch, NULL, NULL));
+        BAD("vtb_integrator_get_support_range", "before init, forces",
+            vtb_integrator_get_support_range(it, 0, 3, ch, fv, NULL), VTB_E_STATE, MSG,
+            "prepared");
+        BAD("vtb_integrator_get_support_resultant", "before init",
+            vtb_integrator_get_support_resultant(it, 0, 3, 0.0, fv, NULL, NULL), VTB_E_STATE,
+            MSG, "prepared");
+    }
 
     /* torques: wheel and value classes */
     BAD("vtb_integrator_set_brake_torque", "handle NULL",
@@ -885,6 +962,16 @@ static void walk_integrator(void)
     }
     BAD("vtb_integrator_step", "handle NULL", vtb_integrator_step(NULL, 1), VTB_E_NULL, NULL,
         NULL);
+    for (int j = 0; j < 3; ++j) {
+        int64_t taken = 77;
+        snprintf(val, sizeof val, "%lld", (long long)bad_steps[j]);
+        snprintf(what, sizeof what, "nsteps %s", val);
+        BAD("vtb_integrator_advance", what, vtb_integrator_advance(it, bad_steps[j], &taken),
+            VTB_E_INVALID, MSG, val);
+        CHECK_TRUE_Q("a refused advance reports 0 steps taken", taken == 0);
+    }
+    BAD("vtb_integrator_advance", "handle NULL", vtb_integrator_advance(NULL, 1, NULL),
+        VTB_E_NULL, NULL, NULL);
     for (int j = 0; j < NVCLASS; ++j) {
         double v = vclass[j];
         if (isfinite(v) && v >= 0.0) continue; /* valid; huge ones would run long */
@@ -1020,6 +1107,7 @@ static void walk_integrator(void)
                                               NULL, NULL),
             VTB_E_RANGE, MSG, bad_range[j].needle);
     }
+    walk_support_range(it, ns, 1);
     GOOD("vtb_integrator_set_support_motion", "ring wraps: first ns-1, n ns",
          vtb_integrator_set_support_motion(it, ns - 1, ns, zb, zb, zb, zb));
     GOOD("vtb_integrator_set_support_motion", "n 0 (all fixed), NULL arrays",
@@ -1154,6 +1242,7 @@ static void walk_integrator(void)
     }
     GOOD("vtb_integrator_set_support_motion", "long track, the last support",
          vtb_integrator_set_support_motion(it, ns - 1, 1, zb, NULL, NULL, NULL));
+    walk_support_range(it, ns, 0);
     vtb_integrator_free(it);
     c.track_kind = VTB_TRACK_RIGID;
     it = build_case(&c);
@@ -1162,8 +1251,20 @@ static void walk_integrator(void)
         "rigid");
     MUST(vtb_integrator_support_count(it, &ns));
     CHECK_INT("rigid track: 0 supports", ns, 0);
+    /* the motion calls no longer prepare the integrator (1.2) */
+    BAD("vtb_integrator_get_supports", "rigid, before init",
+        vtb_integrator_get_supports(it, 0, NULL, NULL, NULL), VTB_E_STATE, MSG, "prepared");
+    MUST(vtb_integrator_init(it));
     BAD("vtb_integrator_get_supports", "rigid, n 1",
         vtb_integrator_get_supports(it, 1, NULL, NULL, NULL), VTB_E_RANGE, MSG, "1");
+    BAD("vtb_integrator_get_support_range", "rigid track",
+        vtb_integrator_get_support_range(it, 0, 0, NULL, NULL, NULL), VTB_E_STATE, MSG, "rigid");
+    BAD("vtb_integrator_get_support_resultant", "rigid track",
+        vtb_integrator_get_support_resultant(it, 0, 0, 0.0, NULL, NULL, NULL), VTB_E_STATE, MSG,
+        "rigid");
+    BAD("vtb_integrator_update_support_motion", "rigid track",
+        vtb_integrator_update_support_motion(it, 0, 0, NULL, NULL, NULL, NULL), VTB_E_STATE, MSG,
+        "rigid");
     vtb_integrator_free(it);
     free(zb);
 #undef MSG
@@ -1207,6 +1308,15 @@ static void walk_failed_state(void)
     BAD("vtb_integrator_set_support_motion", "after a failure",
         vtb_integrator_set_support_motion(it, 0, 0, NULL, NULL, NULL, NULL), VTB_E_STATE,
         vtb_integrator_errmsg(it), "failed");
+    BAD("vtb_integrator_update_support_motion", "after a failure",
+        vtb_integrator_update_support_motion(it, 0, 0, NULL, NULL, NULL, NULL), VTB_E_STATE,
+        vtb_integrator_errmsg(it), "failed");
+    {
+        int64_t taken = 77;
+        BAD("vtb_integrator_advance", "after a failure", vtb_integrator_advance(it, 3, &taken),
+            VTB_E_STATE, vtb_integrator_errmsg(it), "failed");
+        CHECK_TRUE_Q("advance after a failure: taken 0", taken == 0);
+    }
     CHECK_NEAR("the refused calls did not step", get_nan(it, VTB_Q_STEPS), steps, 0.0);
     CHECK_TRUE("failed state: queries still work",
                vtb_integrator_get(it, VTB_Q_TIME, &(double){0}) == VTB_OK);
