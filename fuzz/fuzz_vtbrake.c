@@ -329,12 +329,22 @@ static void query_all(struct fz *z)
     int ns = -1;
     st = vtb_integrator_support_count(it, &ns);
     check_status(st, __LINE__);
+    /* the support count is known before init (1.2); the forces only once
+     * prepared, which a quantity read tells */
+    int prepared = vtb_integrator_get(it, VTB_Q_TIME, &v) == VTB_OK;
     if (st == VTB_OK && ns > 0) {
         double *f = malloc(3 * (size_t)ns * sizeof *f);
         if (f == NULL) abort();
+        st = vtb_integrator_get_support_range(it, 0, ns, f, NULL, NULL);
+        ASSERT(st == VTB_OK, "get_support_range of the chainages failed");
+        for (int j = 0; j < ns; ++j) check_value(st, f[j], __LINE__);
         st = vtb_integrator_get_supports(it, ns, f, f + ns, f + 2 * ns);
-        ASSERT(st == VTB_OK, "get_supports with the right n failed");
-        for (int j = 0; j < 3 * ns; ++j) check_value(st, f[j], __LINE__);
+        if (prepared) {
+            ASSERT(st == VTB_OK, "get_supports with the right n failed");
+            for (int j = 0; j < 3 * ns; ++j) check_value(st, f[j], __LINE__);
+        } else {
+            ASSERT(st == VTB_E_STATE, "get_supports before init did not say VTB_E_STATE");
+        }
         free(f);
     }
     check_msg(vtb_integrator_errmsg(it), __LINE__);
@@ -641,8 +651,10 @@ static void op(struct fz *z, unsigned code)
         int n = rd_int(in, ns - 1, ns + 1);
         if (n == ns) break;
         double buf[4];
+        double t = 0.0; /* before init (the count is known then, 1.2) the state says no */
+        int want = vtb_integrator_get(z->it, VTB_Q_TIME, &t) == VTB_OK ? VTB_E_RANGE : VTB_E_STATE;
         st = vtb_integrator_get_supports(z->it, n, buf, buf, buf);
-        ASSERT(st == VTB_E_RANGE, "get_supports with a wrong n not rejected");
+        ASSERT(st == want, "get_supports with a wrong n not rejected");
         after_call(st, vtb_integrator_errmsg(z->it), __LINE__);
         break;
     }

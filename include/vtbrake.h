@@ -407,7 +407,29 @@ enum vtb_option {
      *  linearly from 0 at BRAKE_TIME to its target at BRAKE_TIME + RISE. */
     VTB_OPT_BRAKE_RISE = 8,
     /** Initial chainage of the car body centre, m (50). */
-    VTB_OPT_START_CHAINAGE = 9
+    VTB_OPT_START_CHAINAGE = 9,
+    /** Standstill, s, [0, 1e9] (0).  0: the run counts as stopped as soon
+     *  as every car body is below VTB_OPT_STOP_SPEED once the brakes are
+     *  applied, and a run starting at or below it is stopped at init and
+     *  takes no step (libvtbrake 1.1).  > 0: at that moment the train
+     *  starts to STAND, and the run counts as stopped (VTB_Q_STOPPED)
+     *  only after it has stood for this long.  While it stands, every
+     *  wheel is held: its spin and longitudinal motion are at rest (a
+     *  parking or holding brake, whatever the brake torque), and the
+     *  longitudinal contact force is the reaction that the wheel's
+     *  equilibrium needs (on a grade, the car's share of m g sin(theta)),
+     *  not the Polach law's, whose creepage slip / max(v, V_MIN) would
+     *  otherwise let a held vehicle creep downhill.  A wheel whose
+     *  reaction exceeds mu0 P slides: it is released to the Polach law
+     *  for that step (VTB_W_LOCKED stays 1).  Everything else keeps being
+     *  integrated, the vertical vehicle/track dynamics and the car bodies'
+     *  motion on their suspension, so a host can settle a deck under a
+     *  parked vehicle.  Speed 0 (or below the stop speed) at init stands
+     *  from the first step when the brakes apply at t = 0.  The braking
+     *  distance and time are those of the moment standing began.  Not
+     *  with VTB_VEHICLE_BRAKE_REACTION = 1 (init refuses it: the holding
+     *  torque's reaction on the bogie is not modelled).  Since 1.2. */
+    VTB_OPT_STAND_TIME = 10
 };
 
 enum vtb_quantity {

@@ -57,7 +57,7 @@
 #define GREEN_WV 20
 #define GREEN_WX 40
 
-enum { OPT_COUNT = 10 };
+enum { OPT_COUNT = 11 };
 
 /* Newmark-beta constants of the incremental form (dt, beta, gamma). */
 struct vtbi_newmark {
@@ -216,6 +216,10 @@ struct vtbi_run {
     double x_brake, v_brake, t_brake_actual;
     double braking_distance, braking_time;
     int stopped;
+    /* VTB_OPT_STAND_TIME: the train stands (every wheel held) from
+     * stand_start until it counts as stopped */
+    int standing;
+    double stand_start;
 };
 
 /* Work done and dissipated since the start, J (docs/MODEL.md section 7). */
@@ -382,6 +386,10 @@ struct wheel_eval {
     double F, dF_dz, dF_dx, dF_dphi;
     double creepage, slip, mu, r, r_slope;
 };
+
+/* cs->locked[k]: 0 rolling, 1 the brake holds the spin, WHEEL_HELD the
+ * train stands (VTB_OPT_STAND_TIME): spin and longitudinal motion held. */
+#define WHEEL_HELD 2
 
 /* What the phases of one step share for one car. */
 struct vtbi_car_step {

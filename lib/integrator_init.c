@@ -432,6 +432,13 @@ int vtb_integrator_init(vtb_integrator *it)
 
     int s = check_composition(it);
     if (s == VTB_OK) s = vtbi_brake_check(it);
+    for (int c = 0; c < it->n_cars && s == VTB_OK; ++c)
+        if (it->opt[VTB_OPT_STAND_TIME] > 0.0 &&
+            it->cars[c].vp.veh[VTB_VEHICLE_BRAKE_REACTION] != 0.0)
+            s = vtb_fail(it->err, VTB_E_INVALID,
+                         "VTB_OPT_STAND_TIME with VTB_VEHICLE_BRAKE_REACTION = 1 (car %d) is not "
+                         "modelled: the holding torque's reaction on the bogie",
+                         c);
     for (int c = 0; c < it->n_cars && s == VTB_OK; ++c) s = prepare_vehicle(it, &it->cars[c]);
     if (s == VTB_OK) s = prepare_track(it);
     if (s == VTB_OK) vtbi_apply_start_base_motion(it);
@@ -473,6 +480,8 @@ int vtb_integrator_init(vtb_integrator *it)
     double v0 = it->opt[VTB_OPT_SPEED];
     it->prepared = 1;
     it->run.stopped = 0;
+    it->run.standing = 0;
+    it->run.stand_start = 0.0;
     it->run.braking = 0;
     it->run.braking_distance = it->run.braking_time = 0.0;
     it->en.initial_kinetic = vtbi_kinetic_energy(it);
@@ -480,7 +489,11 @@ int vtb_integrator_init(vtb_integrator *it)
         it->en.initial_kinetic + vtbi_potential_energy(it) + vtbi_elastic_energy(it);
     vtbi_brake_init(it);
     if (it->opt[VTB_OPT_BRAKE_TIME] <= 0.0) vtbi_apply_train_brake(it, v0, 0.0);
-    if (v0 <= it->opt[VTB_OPT_STOP_SPEED]) {
+    if (v0 <= it->opt[VTB_OPT_STOP_SPEED] && it->opt[VTB_OPT_STAND_TIME] > 0.0) {
+        /* it stands from the start once the brakes apply (at t = 0, or
+         * when step_detect_brake_and_stop sees them apply) */
+        it->run.standing = it->run.braking;
+    } else if (v0 <= it->opt[VTB_OPT_STOP_SPEED]) {
         it->run.stopped = 1; /* nothing to stop: the run is over before it starts */
         double t_brake = it->run.t_brake_actual;
         vtbi_apply_train_brake(it, v0, t_brake);

@@ -26,6 +26,7 @@ static const struct vtbi_key_info option_table[OPT_COUNT] = {
     /* +-1e7 m keeps chainages far from where a double loses the mm */
     [VTB_OPT_START_CHAINAGE] = {"start_chainage", 50.0, -1e7, 1e7, 0, 0, 0, 0,
                                 "within +-1e7 m"},
+    [VTB_OPT_STAND_TIME] = {"stand_time", 0.0, 0.0, 1e9, 0, 0, 0, 0, "in [0, 1e9] s"},
 };
 
 void vtbi_default_options(double *opt)

@@ -328,6 +328,10 @@ static int step_check(vtb_integrator *it, struct vtbi_step *st)
                 cs->qdd_new[DOF_PHI(k)] = 0.0;    /* a locked wheel does not accelerate */
                 cs->tau_new[k] = Rw * cs->e[k].F; /* the brake holds what the creep applies */
             }
+            if (cs->locked[k] == WHEEL_HELD) { /* standing: the wheel does not move */
+                cs->qd_new[DOF_XW(k)] = 0.0;
+                cs->qdd_new[DOF_XW(k)] = 0.0;
+            }
         }
         for (int i = 0; i < ND; ++i)
             if (!vtb_finite(cs->dq[i]) || !vtb_finite(cs->qd_new[i]) ||
@@ -411,7 +415,7 @@ static void step_commit_wheels(vtb_integrator *it, const struct vtbi_step *st)
             struct wheel_state *w = &car->vs.w[k];
             struct wheel_summary *ws = &car->vs.ws[k];
             const struct wheel_eval *e = &cs->e[k];
-            const int locked = cs->locked[k];
+            const int locked = cs->locked[k] != 0;
             if (locked && !w->locked && ws->lock_events++ == 0) ws->first_lock_time = st->t1;
             if (!locked && w->locked) ws->release_events++;
             car->vs.P_prev[k] = w->P;
@@ -492,11 +496,22 @@ static void step_detect_brake_and_stop(vtb_integrator *it)
     if (!run->braking && run->t >= it->opt[VTB_OPT_BRAKE_TIME])
         vtbi_apply_train_brake(it, lead->vs.qd[DOF_XC], run->t);
     if (!run->braking) return;
-    for (int c = 0; c < it->n_cars; ++c)
-        if (!(it->cars[c].vs.qd[DOF_XC] < it->opt[VTB_OPT_STOP_SPEED])) return;
-    run->stopped = 1;
-    run->braking_distance = lead->vs.q[DOF_XC] - run->x_brake;
-    run->braking_time = run->t - run->t_brake_actual;
+    const double stand_time = it->opt[VTB_OPT_STAND_TIME];
+    if (!run->standing) {
+        for (int c = 0; c < it->n_cars; ++c)
+            if (!(it->cars[c].vs.qd[DOF_XC] < it->opt[VTB_OPT_STOP_SPEED])) return;
+        run->braking_distance = lead->vs.q[DOF_XC] - run->x_brake;
+        run->braking_time = run->t - run->t_brake_actual;
+        if (stand_time > 0.0) { /* it stands from here on (VTB_OPT_STAND_TIME) */
+            run->standing = 1;
+            run->stand_start = run->t;
+            return;
+        }
+        run->stopped = 1;
+        return;
+    }
+    /* half a step of slack: t is a sum of steps */
+    if (run->t - run->stand_start >= stand_time - 0.5 * it->opt[VTB_OPT_DT]) run->stopped = 1;
 }
 
 /* One time step.  Errors of the phases that run before anything is

@@ -126,8 +126,9 @@ static int wheel_constraint(const vtb_integrator *it, const struct vtbi_car *car
         *target = c == 2 ? dx : dx / car->vp.veh[VTB_VEHICLE_RW];
         return 1;
     }
-    if (c == 1 && locked[k]) {
-        /* spin rate exactly zero at the end of the step */
+    if ((c == 1 && locked[k]) || (c == 2 && locked[k] == WHEEL_HELD)) {
+        /* spin rate (and, held, the longitudinal speed) exactly zero at
+         * the end of the step */
         *target = (it->nm.a4 * car->vs.qd[gi] + it->nm.a5 * car->vs.qdd[gi]) / it->nm.a1;
         return 1;
     }
@@ -273,10 +274,46 @@ static int newton_wheels(vtb_integrator *it, struct vtbi_car *car, const double 
                     NEWTON_MAX, t1);
 }
 
+/* Back-substitute the body DOFs of a car from its wheel increments dqw:
+ * K_bb dq_b = H_b + f_b - K_bw dq_w; dq_full receives all 21. */
+static void back_substitute(const struct vtbi_car *car, const double *H, const double *dqw,
+                            const int *locked, const struct wheel_eval *e, const double *torque,
+                            double *dq_full)
+{
+    const double Rw = car->vp.veh[VTB_VEHICLE_RW];
+    double b[NB];
+    for (int i = 0; i < NB; ++i) {
+        double s = H[i];
+        for (int a = 0; a < NW; ++a) s -= car->vp.Kbw[i * NW + a] * dqw[a];
+        b[i] = s;
+    }
+    if (car->vp.veh[VTB_VEHICLE_BRAKE_REACTION] != 0.0)
+        for (int k = 0; k < VTB_CAR_WHEELS; ++k)
+            b[DOF_THT(BOGIE_OF_WHEEL(k))] -= locked[k] ? Rw * e[k].F : torque[k];
+    vtb_chol_solve(NB, car->vp.Lbb, b);
+    for (int i = 0; i < NB; ++i) dq_full[i] = b[i];
+    for (int a = 0; a < NW; ++a) dq_full[NB + a] = dqw[a];
+}
+
+/* The longitudinal contact force that holds wheel k to its increment:
+ * its longitudinal equilibrium (the wheel rows of H carry no coupler
+ * force), F positive braking the wheel. */
+static double holding_force(const struct vtbi_car *car, int k, const double *dq_full)
+{
+    int gx = DOF_XW(k);
+    double f = car->vs.H[gx];
+    for (int j = 0; j < ND; ++j) f -= car->vp.Keff[gx * ND + j] * dq_full[j];
+    return f;
+}
+
 /* Solve a car for one rail view, with brake lock complementarity: a
  * rolling wheel whose spin would reverse locks; a locked wheel whose creep
- * torque exceeds the brake torque is released.  Reads the iterate's rail
- * view, torques and coupler pull from cs; writes dq, e and locked there. */
+ * torque exceeds the brake torque is released.  While the train stands
+ * (VTB_OPT_STAND_TIME) every wheel is held instead (WHEEL_HELD: spin and
+ * longitudinal speed zero) and its creep force is the holding force,
+ * unless that exceeds mu0 P: then the wheel slides (spin locked, the
+ * Polach law) for this step.  Reads the iterate's rail view, torques and
+ * coupler pull from cs; writes dq, e and locked there. */
 int vtbi_solve_vehicle(vtb_integrator *it, struct vtbi_car *car, struct vtbi_car_step *cs,
                        double t1, int warm)
 {
@@ -299,7 +336,8 @@ int vtbi_solve_vehicle(vtb_integrator *it, struct vtbi_car *car, struct vtbi_car
         gw = cs->gw;
     }
     double dqw[NW];
-    for (int k = 0; k < VTB_CAR_WHEELS; ++k) locked[k] = car->vs.w[k].locked;
+    const int hold = it->run.standing && it->law == VTB_CONTACT_POLACH;
+    for (int k = 0; k < VTB_CAR_WHEELS; ++k) locked[k] = hold ? WHEEL_HELD : car->vs.w[k].locked;
     int flipped[VTB_CAR_WHEELS] = {0};
     for (int pass = 0; pass < LOCK_PASSES; ++pass) {
         /* start from the last vehicle/track pass if there is one, else from
@@ -314,6 +352,17 @@ int vtbi_solve_vehicle(vtb_integrator *it, struct vtbi_car *car, struct vtbi_car
         if (s != VTB_OK) return s;
         if (it->law != VTB_CONTACT_POLACH) break;
         int changed = 0;
+        if (hold) { /* static friction: a wheel held beyond mu0 P slides */
+            back_substitute(car, H, dqw, locked, e, torque, dq_full);
+            for (int k = 0; k < VTB_CAR_WHEELS; ++k)
+                if (locked[k] == WHEEL_HELD &&
+                    fabs(holding_force(car, k, dq_full)) > it->cp[VTB_CONTACT_MU0] * e[k].P) {
+                    locked[k] = 1;
+                    changed = 1;
+                }
+            if (!changed) break;
+            continue;
+        }
         for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
             if (flipped[k]) continue;
             int gp = DOF_PHI(k);
@@ -329,28 +378,11 @@ int vtbi_solve_vehicle(vtb_integrator *it, struct vtbi_car *car, struct vtbi_car
         }
         if (!changed) break;
     }
-    /* back-substitute the body DOFs: K_bb dq_b = H_b + f_b - K_bw dq_w */
-    double b[NB];
-    for (int i = 0; i < NB; ++i) {
-        double s = H[i];
-        for (int a = 0; a < NW; ++a) s -= car->vp.Kbw[i * NW + a] * dqw[a];
-        b[i] = s;
-    }
-    if (car->vp.veh[VTB_VEHICLE_BRAKE_REACTION] != 0.0)
-        for (int k = 0; k < VTB_CAR_WHEELS; ++k)
-            b[DOF_THT(BOGIE_OF_WHEEL(k))] -= locked[k] ? Rw * e[k].F : torque[k];
-    vtb_chol_solve(NB, car->vp.Lbb, b);
-    for (int i = 0; i < NB; ++i) dq_full[i] = b[i];
-    for (int a = 0; a < NW; ++a) dq_full[NB + a] = dqw[a];
-    /* rigid contact: the creep force is what holds each wheel to its
-     * prescribed motion, from its longitudinal equilibrium (the wheel rows
-     * of H carry no coupler force) */
-    if (it->law == VTB_CONTACT_RIGID)
-        for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
-            int gx = DOF_XW(k);
-            double f = car->vs.H[gx];
-            for (int j = 0; j < ND; ++j) f -= car->vp.Keff[gx * ND + j] * dq_full[j];
-            e[k].F = f;
-        }
+    back_substitute(car, H, dqw, locked, e, torque, dq_full);
+    /* rigid contact, and a held wheel: the creep force is what holds the
+     * wheel to its prescribed motion */
+    for (int k = 0; k < VTB_CAR_WHEELS; ++k)
+        if (it->law == VTB_CONTACT_RIGID || locked[k] == WHEEL_HELD)
+            e[k].F = holding_force(car, k, dq_full);
     return VTB_OK;
 }

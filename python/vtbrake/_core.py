@@ -21,7 +21,8 @@ _E_CALLBACK = int(Status.E_CALLBACK)
 #: The library version (vtb_version_number) that introduced a key; keys not
 #: listed are 1.0's.  parameters() and energy() leave out what an older
 #: 1.x library does not know.
-_SINCE = {VehicleKey.LENGTH: 10100, Quantity.ENERGY_COUPLER_DAMPING: 10100}
+_SINCE = {VehicleKey.LENGTH: 10100, Quantity.ENERGY_COUPLER_DAMPING: 10100,
+          Option.STAND_TIME: 10200}
 
 
 def _known(key):
@@ -685,6 +686,10 @@ _OPTIONS = [
      "to its target at brake_time + brake_rise."),
     ("start_chainage", Option.START_CHAINAGE,
      "Initial chainage of the car body centre, m (50).  Only before the run is prepared."),
+    ("stand_time", Option.STAND_TIME,
+     "Standstill, s (0): > 0, the train stands with every wheel held for this long "
+     "before the run counts as stopped, and a run may start at speed 0; since 1.2.  "
+     "Only before the run is prepared."),
 ]
 _OPTION_NAMES = {name: key for name, key, _ in _OPTIONS}
 _OPTION_NAMES["speed"] = Option.SPEED

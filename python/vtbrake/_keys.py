@@ -131,6 +131,7 @@ class Option(enum.IntEnum):
     BRAKE_TIME = 7
     BRAKE_RISE = 8
     START_CHAINAGE = 9
+    STAND_TIME = 10
 
 
 class Quantity(enum.IntEnum):

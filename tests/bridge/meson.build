@@ -11,6 +11,8 @@ bridge_tests = {
   'test_bridge_base_motion' : [['bridge', 'valgrind'], 120],
   'test_bridge_energy' : [['bridge'], 300],
   'test_bridge_range' : [['bridge'], 300],
+  'test_bridge_deflected_start' : [['bridge'], 300],
+  'test_bridge_stand' : [['bridge'], 300],
 }
 foreach name, spec : bridge_tests
   exe = executable(name, name + '.c', dependencies : [vtb_test_dep, vtbrake_dep, m_dep])

@@ -21,6 +21,6 @@ KEY_API(track, "track", vtb_track, vtb_track_set, vtb_track_get, vtb_track_errms
 KEY_API(contact, "contact", vtb_contact, vtb_contact_set, vtb_contact_get, vtb_contact_errmsg,
         VTB_CONTACT_RIGID_DECEL + 1)
 KEY_API(option, "integrator option", vtb_integrator, vtb_integrator_set_option,
-        vtb_integrator_get_option, vtb_integrator_errmsg, VTB_OPT_START_CHAINAGE + 1)
+        vtb_integrator_get_option, vtb_integrator_errmsg, VTB_OPT_STAND_TIME + 1)
 KEY_API(brake, "brake", vtb_integrator, vtb_integrator_set_brake, vtb_integrator_get_brake,
         vtb_integrator_errmsg, VTB_BRAKE_HEAT_FADE_MIN + 1)

@@ -83,6 +83,19 @@ class Motion(unittest.TestCase):
         self.assertAlmostEqual(it.wheel(0, "rail_vertical") - fixed.wheel(0, "rail_vertical"),
                                -2e-3, delta=1e-9)
 
+    def test_stand_on_a_grade(self):
+        """stand_time: speed 0 takes steps, the held wheels do not move, and
+        their creep forces carry the along-track weight."""
+        it = Integrator(speed=0.0, torque=0.0, stand_time=2.0, tolerance=1.0,
+                        track=Track("circular", gradient=20.0)).init()
+        x0 = [it.wheel(k, "chainage") for k in range(4)]
+        self.assertEqual(it.advance(100000), 10000)
+        self.assertTrue(it.stopped)
+        self.assertEqual([it.wheel(k, "chainage") for k in range(4)], x0)
+        F = sum(it.wheel(k, "creep_force") for k in range(4))
+        self.assertAlmostEqual(F / (vtbrake.Vehicle().total_mass * 9.81 * 0.02), 1.0, delta=2e-3)
+        self.assertEqual(Integrator(speed=0.0).init().advance(10), 0)  # without: stopped
+
     def test_advance(self):
         it = Integrator(speed=1.0, torque=7e3)
         self.assertEqual(it.advance(10), 10)

@@ -216,6 +216,7 @@ static const struct keyrule option_rules[] = {
     {VTB_OPT_BRAKE_RISE, "brake_rise", R_NONNEG, 0, 0, 0, 0, 0, {0}},
     {VTB_OPT_START_CHAINAGE, "start_chainage", R_RANGE, -1e7, 1e7, 0, 0,
      EX(1e7, -1e7, 1.0000001e7, -1.0000001e7)},
+    {VTB_OPT_STAND_TIME, "stand_time", R_RANGE, 0.0, 1e9, 0, 0, EX(0.0, 1e9, -1e-9, 1.0000001e9)},
 };
 /* the brake system's keys (vtb_integrator_set_brake, since 1.1), restated
  * from vtbrake.h; the inner radius's open upper end 2 is its predecessor */
@@ -1062,7 +1063,8 @@ static void walk_integrator(void)
         int runtime = k == VTB_OPT_TOLERANCE || k == VTB_OPT_MAX_ITERATIONS ||
                       k == VTB_OPT_STOP_SPEED;
         int docfrozen = k == VTB_OPT_DT || k == VTB_OPT_BETA || k == VTB_OPT_GAMMA ||
-                        k == VTB_OPT_SPEED || k == VTB_OPT_START_CHAINAGE;
+                        k == VTB_OPT_SPEED || k == VTB_OPT_START_CHAINAGE ||
+                        k == VTB_OPT_STAND_TIME;
         double cur = NAN;
         vtb_integrator_get_option(it, k, &cur);
         int st = vtb_integrator_set_option(it, k, cur);

@@ -190,6 +190,7 @@ static const struct keyspec option_keys[] = {
     {VTB_OPT_BRAKE_TIME, "brake_time", NB(-0.1), 0.0},
     {VTB_OPT_BRAKE_RISE, "brake_rise", NB(-0.1), 0.05},
     {VTB_OPT_START_CHAINAGE, "start_chainage", NB(1.1e7, -1.1e7), -100.0},
+    {VTB_OPT_STAND_TIME, "stand_time", NB(-1.0, 1.1e9), 5.0},
 };
 
 /* the brake system's keys (vtb_integrator_set_brake, since 1.1) */
