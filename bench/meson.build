@@ -4,3 +4,6 @@ bench_step = executable('bench_step', 'bench_step.c',
 # The mesh-convergence study of docs/rail-mesh.md (prints its tables)
 rail_mesh_study = executable('rail_mesh_study', 'rail_mesh_study.c',
   dependencies : [vtbrake_dep, m_dep])
+# What a bridge host's calls cost on the long track (docs/bridge.md section 4)
+bench_bridge = executable('bench_bridge', 'bench_bridge.c',
+  dependencies : [vtbrake_dep, m_dep])

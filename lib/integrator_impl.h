@@ -163,6 +163,10 @@ struct vtbi_track_state {
     double *base_force, *base_force_old;
     int base_active, base_active_old;
     int base_dirty; /* base motion changed since the last full track solve */
+    /* DOFs lo..hi outside which base_force (and base_force_old) is zero,
+     * so that a host moving a few supports of a long track costs the step
+     * O(those supports), not O(track); empty: lo > hi */
+    int base_lo, base_hi, base_lo_old, base_hi_old;
 };
 
 /* Base motion of the supports given before init, z, zd, x, xd of each

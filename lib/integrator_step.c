@@ -188,8 +188,9 @@ static int load_track(vtb_integrator *it, struct vtbi_step *st, int iter)
             const struct vtbi_car_step *cs = &it->car_steps[c];
             vtbi_add_wheel_loads(cs->pts, cs->rv.P_guess, cs->F_guess, it->ts.rhs);
         }
-        if (it->ts.base_active)
-            for (int i = 0; i < it->tp.fe.n_dof; ++i) it->ts.rhs[i] += it->ts.base_force[i];
+        if (it->ts.base_active) /* zero outside base_lo..base_hi */
+            for (int i = it->ts.base_lo; i <= it->ts.base_hi; ++i)
+                it->ts.rhs[i] += it->ts.base_force[i];
         if (vtb_spd_solve(it->tp.solver, it->ts.rhs, it->ts.u_new) != VTB_OK)
             return vtb_fail(it->err, VTB_E_SOLVER, "track solve failed at t = %g s", st->t1);
         it->ts.base_dirty = 0;
@@ -379,11 +380,18 @@ static void step_commit_track(vtb_integrator *it)
     if (br != 0.0) damp += br * vtbi_csr_quadratic(&it->tp.fe, it->tp.fe.k, du, vb);
     it->en.track_damping += damp;
     if (it->ts.base_active || it->ts.base_active_old) {
+        /* both vectors are zero outside the union of their spans */
+        int lo = it->ts.base_lo < it->ts.base_lo_old ? it->ts.base_lo : it->ts.base_lo_old;
+        int hi = it->ts.base_hi > it->ts.base_hi_old ? it->ts.base_hi : it->ts.base_hi_old;
         double wb = 0.0;
-        for (int i = 0; i < n; ++i)
+        for (int i = lo; i <= hi; ++i)
             wb += du[i] * 0.5 * (it->ts.base_force_old[i] + it->ts.base_force[i]);
         it->en.base += wb;
-        memcpy(it->ts.base_force_old, it->ts.base_force, (size_t)n * sizeof(double));
+        if (lo <= hi)
+            memcpy(it->ts.base_force_old + lo, it->ts.base_force + lo,
+                   (size_t)(hi - lo + 1) * sizeof(double));
+        it->ts.base_lo_old = it->ts.base_lo;
+        it->ts.base_hi_old = it->ts.base_hi;
         it->ts.base_active_old = it->ts.base_active;
     }
     for (int c = 0; c < it->n_cars; ++c) {

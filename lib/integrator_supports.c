@@ -7,6 +7,7 @@
  * chainages can be read before init, and a base motion given before init
  * is kept (it->bs) until init's static equilibrium puts the rail on it.
  */
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -240,6 +241,14 @@ static int check_motion(vtb_integrator *it, struct support_layout *L, int first,
     return VTB_OK;
 }
 
+/* Widen the span of DOFs that may carry a base force. */
+static void widen_base_span(vtb_integrator *it, int rz, int rx)
+{
+    int lo = rz < rx ? rz : rx, hi = rz > rx ? rz : rx;
+    if (lo < it->ts.base_lo) it->ts.base_lo = lo;
+    if (hi > it->ts.base_hi) it->ts.base_hi = hi;
+}
+
 /* Write supports first .. first+n-1 of the base motion: the track's
  * base-force vector once prepared, else the start's motion it->bs. */
 static int write_motion(vtb_integrator *it, const struct support_layout *L, int first, int n,
@@ -264,6 +273,7 @@ static int write_motion(vtb_integrator *it, const struct support_layout *L, int 
     for (int j = 0; j < n; ++j) {
         int node = it->tp.support_node[(first + j) % it->tp.n_support];
         int rz = it->tp.fe.node_dof[3 * node], rx = it->tp.fe.node_dof[3 * node + 2];
+        widen_base_span(it, rz, rx);
         double bz = z ? z[j] : 0.0, bzd = zd ? zd[j] : 0.0, bx = x ? x[j] : 0.0,
                bxd = xd ? xd[j] : 0.0;
         it->ts.base_force[rz] = p[VTB_TRACK_KZ1] * bz + p[VTB_TRACK_CZ1] * bzd;
@@ -284,9 +294,14 @@ int vtb_integrator_set_support_motion(vtb_integrator *it, int first, int n, cons
     struct support_layout L;
     int s = check_motion(it, &L, first, n, arr);
     if (s != VTB_OK) return s;
-    /* replace all: every support not in the range is fixed ground */
+    /* replace all: every support not in the range is fixed ground (the
+     * base forces are zero outside their span) */
     if (it->prepared) {
-        memset(it->ts.base_force, 0, (size_t)(it->tp.fe.n_dof + 1) * sizeof(double));
+        if (it->ts.base_lo <= it->ts.base_hi)
+            memset(it->ts.base_force + it->ts.base_lo, 0,
+                   (size_t)(it->ts.base_hi - it->ts.base_lo + 1) * sizeof(double));
+        it->ts.base_lo = INT_MAX;
+        it->ts.base_hi = -1;
         it->ts.base_active = 0;
         it->ts.base_dirty = 1;
     } else {
@@ -316,6 +331,8 @@ int vtb_integrator_update_support_motion(vtb_integrator *it, int first, int n, c
 
 void vtbi_apply_start_base_motion(vtb_integrator *it)
 {
+    it->ts.base_lo = it->ts.base_lo_old = INT_MAX; /* no base force yet */
+    it->ts.base_hi = it->ts.base_hi_old = -1;
     if (!it->bs.active || !it->tp.has_track) return;
     const double *p = it->tp.track->p;
     for (int j = 0; j < it->tp.n_support && j < it->bs.n; ++j) {
@@ -324,7 +341,10 @@ void vtbi_apply_start_base_motion(vtb_integrator *it)
         int rz = it->tp.fe.node_dof[3 * node], rx = it->tp.fe.node_dof[3 * node + 2];
         it->ts.base_force[rz] = p[VTB_TRACK_KZ1] * b[0] + p[VTB_TRACK_CZ1] * b[1];
         it->ts.base_force[rx] = p[VTB_TRACK_KX1] * b[2] + p[VTB_TRACK_CX1] * b[3];
+        widen_base_span(it, rz, rx);
     }
+    it->ts.base_lo_old = it->ts.base_lo;
+    it->ts.base_hi_old = it->ts.base_hi;
     size_t bytes = (size_t)(it->tp.fe.n_dof + 1) * sizeof(double);
     memcpy(it->ts.base_force_old, it->ts.base_force, bytes);
     it->ts.base_active = it->ts.base_active_old = 1;
