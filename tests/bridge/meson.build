@@ -10,7 +10,7 @@ bridge_tests = {
   'test_bridge_strong' : [['bridge'], 300],
   'test_bridge_base_motion' : [['bridge', 'valgrind'], 120],
   'test_bridge_energy' : [['bridge'], 300],
-  'test_bridge_range' : [['bridge'], 300],
+  'test_bridge_range' : [['bridge', 'valgrind'], 300],
   'test_bridge_deflected_start' : [['bridge'], 300],
   'test_bridge_stand' : [['bridge'], 300],
 }

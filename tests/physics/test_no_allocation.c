@@ -114,6 +114,34 @@ int main(void)
           "steps made %ld allocations",
           dumps, during);
     vtb_integrator_free(it);
+
+    /* a bridge host's 1.2 calls each step (the range read, the resultant,
+     * the range update, advance), a deflected start given before init, and
+     * the vehicle braking to a stop and then standing (VTB_OPT_STAND_TIME) */
+    c = paper_case();
+    c.speed = 2.0;
+    it = build_case(&c);
+    MUST(vtb_integrator_set_option(it, VTB_OPT_STAND_TIME, 1.0));
+    double zb[40], fv[40], fl[40], rv, rl, rm;
+    for (int j = 0; j < 40; ++j) zb[j] = -1e-4 * (double)(j % 7);
+    MUST(vtb_integrator_update_support_motion(it, 60, 40, zb, NULL, NULL, NULL));
+    MUST(vtb_integrator_init(it));
+    MUST(vtb_integrator_step(it, 10));
+    before = allocations;
+    int64_t taken = 1, total = 0;
+    while (taken == 1) {
+        MUST(vtb_integrator_get_support_range(it, 60, 40, NULL, fv, fl));
+        MUST(vtb_integrator_get_support_resultant(it, 60, 40, 40.0, &rv, &rl, &rm));
+        MUST(vtb_integrator_update_support_motion(it, 60, 40, zb, NULL, NULL, NULL));
+        MUST(vtb_integrator_advance(it, 1, &taken));
+        total += taken;
+    }
+    during = allocations - before;
+    check(during == 0 && total > 5000,
+          "a host's range calls through a stop and 1 s of standing: %lld steps made %ld "
+          "allocations",
+          (long long)total, during);
+    vtb_integrator_free(it);
     free(fz);
     free(x);
     free(r);
