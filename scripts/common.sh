@@ -6,12 +6,12 @@
 # vtb_setup_build DIR  configure DIR (or reconfigure it if it exists)
 
 # Everything `scripts/test.sh` and `.ci/run` use: the build (meson, ninja,
-# pkg-config, CHOLMOD), the C++ consumer test (g++), the sanitizer and
+# pkg-config, CHOLMOD, jansson for the tools' case files), the C++ consumer test (g++), the sanitizer and
 # valgrind stages, the ABI check (abigail-tools), a second compiler (clang),
 # the plotting scripts (numpy, matplotlib) and the Python package's studies
 # (vtbrake.sweep on Dask: distributed; to_frame: pandas; psutil for the
 # test that the cluster leaves no process behind).
-VTB_PACKAGES="meson ninja-build pkg-config libsuitesparse-dev abigail-tools valgrind g++ clang python3-numpy python3-matplotlib python3-distributed python3-pandas python3-psutil"
+VTB_PACKAGES="meson ninja-build pkg-config libsuitesparse-dev libjansson-dev abigail-tools valgrind g++ clang python3-numpy python3-matplotlib python3-distributed python3-pandas python3-psutil"
 
 # Print the packages of VTB_PACKAGES that are not installed.  dpkg-query's
 # status, not just "dpkg -s succeeds": a removed package whose config files

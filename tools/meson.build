@@ -24,12 +24,26 @@ else
   tools_rpath = '/'.join(['$ORIGIN'] + tools_ups + [tools_libdir])
 endif
 
+# Case files (tools/case.c, docs/cases.md) are parsed with jansson: its
+# json_error_t gives the line and column of a syntax error, it can reject
+# duplicate keys, and its API has been stable for a decade (Debian:
+# libjansson-dev).  The tools only: libvtbrake depends on CHOLMOD and libm.
+jansson_dep = dependency('jansson')
+tools_args = ['-DVTBRAKE_TOOLS_VERSION="' + meson.project_version() + '"']
+vtb_case_lib = static_library('vtbcase', 'case.c',
+  dependencies : [vtbrake_dep, jansson_dep, m_dep])
+vtb_case_dep = declare_dependency(link_with : vtb_case_lib,
+  include_directories : include_directories('.'),
+  dependencies : [vtbrake_dep, jansson_dep, m_dep])
+
 vtbrake_run = executable('vtbrake-run', 'vtbrake-run.c',
-  dependencies : [vtbrake_dep, m_dep],
+  c_args : tools_args,
+  dependencies : [vtb_case_dep],
   install_rpath : tools_rpath,
   install : true)
 vtbrake_sweep = executable('vtbrake-sweep', 'vtbrake-sweep.c',
-  dependencies : [vtbrake_dep, m_dep, thread_dep],
+  c_args : tools_args,
+  dependencies : [vtb_case_dep, thread_dep],
   install_rpath : tools_rpath,
   install : true)
 

@@ -2,62 +2,51 @@
  * vtbrake-run: run one braking case and print one JSON object on stdout.
  *
  *   vtbrake-run --speed-kmh 185 --torque-knm 7 --surface dry
+ *   vtbrake-run --print-case > my.json; vtbrake-run --case my.json --tmax 5
  *
- * Convenience units (km/h, kN m, per mille) live here, not in the library.
- * --cars N runs a train of N default cars joined by N - 1 couplers
- * (docs/MODEL.md section 10); one car is vtb_integrator_create() as before.
+ * The case (every parameter, tools/case.h) starts from the defaults, takes
+ * a --case file over them and then the flags over that.  Convenience units
+ * (km/h, kN m, per mille, degrees C) live in the flags, not in the library
+ * nor in the case file (the library's units).  --cars N runs a train of N
+ * cars joined by N - 1 couplers (docs/MODEL.md section 10).
+ *
+ * Exit status: 0 success, 2 invalid input (a flag, a value, a case file:
+ * nothing is run), 1 a run that failed (solver, convergence, output file).
  */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
+#include <getopt.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <time.h>
+#include <unistd.h>
 
+#include "case.h"
 #include "vtbrake.h"
 
-#define MAX_SEGMENTS 64
 #define STR_(x) #x
 #define STR(x) STR_(x)
-/* Where the body centre of a single car, and of a train's last car, starts
- * (the library's default VTB_OPT_START_CHAINAGE), m. */
-#define START_CHAINAGE 50.0
-
-struct options {
-    double speed_kmh, torque_knm, gradient, decel, ring_length, track_length, dt, tmax;
-    double tolerance, brake_rise, monitor;
-    int have_monitor, have_ring_length;
-    /* trains */
-    double cars_value; /* --cars as given */
-    int cars;
-    int n_car_torques; /* --car-torques-knm, 0 if not given */
-    double car_torques_knm[VTB_MAX_CARS];
-    double coupler_stiffness, coupler_damping, coupler_slack, brake_delay;
-    int have_coupler_stiffness, have_coupler_damping, have_coupler_slack;
-    int wet, rigid_contact, track_kind;
-    const char *out_dir;
-    int spectrum;   /* enum vtb_spectrum, or -1 for a smooth rail */
-    int short_wave; /* superpose the short-wave spectrum */
-    double seed, profile_length, sample_rate;
-    int n_segments; /* --gradient-profile */
-    double segment_x[MAX_SEGMENTS], segment_permille[MAX_SEGMENTS];
-    /* brake control and heat (issue 13): see parse_brake_arg() */
-    int have_speed, have_tmax;
-    double hold_kmh, distance_max;
-    int wsp, heat;
-    double ambient_c, disc_initial_c, discs, emissivity, fade;
-};
+#ifndef VTBRAKE_TOOLS_VERSION
+#define VTBRAKE_TOOLS_VERSION "unknown"
+#endif
 
 static void usage(FILE *f)
 {
     fputs("usage: vtbrake-run [options]\n"
           "Simulate a railway vehicle braking on a grade; print one JSON object.\n\n"
+          "  --case FILE           read the case from a JSON case file (docs/cases.md);\n"
+          "                        the flags override its values wherever they stand\n"
+          "  --print-case          print the effective case as JSON and exit (run nothing)\n"
+          "  --progress, --no-progress\n"
+          "                        a progress line on stderr (default: when stderr is a\n"
+          "                        terminal); stdout stays one JSON object\n"
           "  --speed-kmh V         initial speed, km/h (185)\n"
           "  --torque-knm T        brake torque per wheel, kN m (7)\n"
           "  --gradient-permille I gradient, per mille, positive downhill (0)\n"
-          "  --surface dry|wet     Polach preset (dry)\n"
+          "  --surface dry|wet     Polach preset (dry); resets the case's mu0, ka, ks, a, b\n"
           "  --contact polach|rigid  longitudinal contact law (polach)\n"
           "  --decel A             deceleration of the rigid law, m/s^2 (2.55)\n"
           "  --track circular|long|rigid  track model (circular)\n"
@@ -67,7 +56,7 @@ static void usage(FILE *f)
           "  --tmax T              maximum simulated time, s (60)\n"
           "  --tolerance N         vehicle/track iteration tolerance, N (100)\n"
           "  --brake-rise T        brake torque rise time, s (0)\n"
-          "  --monitor X           chainage of a rail monitor point, m\n"
+          "  --monitor X           chainage of a rail monitor point, m (replaces the case's)\n"
           "  --irregularity none|german-low|german-high|fra-1..fra-6\n"
           "                        random vertical rail profile, wavelengths 1-80 m (none)\n"
           "  --short-wave on|off   superpose short-wave irregularity, 0.1-1 m (off)\n"
@@ -77,9 +66,11 @@ static void usage(FILE *f)
           "                        piecewise-constant gradient: i_j per mille from\n"
           "                        chainage x_j (overrides --gradient-permille)\n"
           "  --out DIR             write CSV time histories to DIR\n"
-          "  --sample-rate HZ      sampling rate of the CSV histories, Hz (1000)\n"
-          "\nTrains (N default cars, 25 m over couplers, joined by N-1 couplers):\n"
-          "  --cars N              number of cars, 1.." STR(VTB_MAX_CARS) " (1)\n"
+          "  --sample-rate HZ      sampling rate of the CSV histories, Hz (1000)\n",
+          f);
+    fputs("\nTrains (N cars, 25 m over couplers, joined by N-1 couplers):\n"
+          "  --cars N              number of cars, 1.." STR(VTB_MAX_CARS) " (1); new cars copy\n"
+          "                        the case's last car\n"
           "  --car-torques-knm T1,T2,...\n"
           "                        brake torque per wheel of each car, front to rear,\n"
           "                        kN m: exactly N values (overrides --torque-knm)\n"
@@ -96,8 +87,9 @@ static void usage(FILE *f)
           "  starts where one car does (on every track kind).  The JSON adds \"cars\",\n"
           "  each wheel's \"car\", \"couplers\" and \"car_summary\"; --out adds\n"
           "  couplers.csv and wheels.csv covers all 4N wheels.  The coupler flags have\n"
-          "  no effect on one car.\n"
-          "brake control and heat (off unless asked for):\n"
+          "  no effect on one car.\n",
+          f);
+    fputs("brake control and heat (off unless asked for):\n"
           "  --hold-speed-kmh V    hold V km/h with the built-in controller from the start\n"
           "                        (the initial speed is V unless --speed-kmh is given)\n"
           "  --distance-max M      end the run after M metres (then --tmax defaults to 1e6 s)\n"
@@ -108,14 +100,12 @@ static void usage(FILE *f)
           "  --discs-per-wheel N   brake discs per wheel, i.e. per half wheelset (2)\n"
           "  --emissivity E        emissivity of the discs' faces (0.6)\n"
           "  --fade-per-k F        torque lost per kelvin above 400 C (0: no fade)\n"
-          "  --help                this text\n",
+          "  --version             the program's and the loaded library's version\n"
+          "  --help                this text\n"
+          "\nExit status: 0 success; 2 invalid input (an unknown flag, a missing or bad\n"
+          "value, a bad case file: nothing is run); 1 a run that failed (solver,\n"
+          "convergence, an output file that cannot be written).\n",
           f);
-}
-
-static int bad(const char *msg, const char *arg)
-{
-    fprintf(stderr, "vtbrake-run: %s%s%s\n", msg, arg ? ": " : "", arg ? arg : "");
-    return 2;
 }
 
 static int parse_number(const char *s, double *out)
@@ -128,13 +118,13 @@ static int parse_number(const char *s, double *out)
     return 0;
 }
 
-/* "x0:i0,x1:i1,..." into the segment arrays. */
-static int parse_profile(const char *s, struct options *o)
+/* "x0:i0,x1:i1,..." into the case's gradient segments. */
+static int parse_profile(const char *s, struct vtb_case *c)
 {
-    o->n_segments = 0;
+    int n = 0;
     const char *p = s;
     while (*p != '\0') {
-        if (o->n_segments == MAX_SEGMENTS) return -1;
+        if (n == VTBC_MAX_SEGMENTS) return -1;
         char *end;
         errno = 0;
         double x = strtod(p, &end);
@@ -142,120 +132,416 @@ static int parse_profile(const char *s, struct options *o)
         p = end + 1;
         double g = strtod(p, &end);
         if (end == p || errno != 0 || !isfinite(g)) return -1;
-        if (o->n_segments > 0 && !(x > o->segment_x[o->n_segments - 1])) return -1;
-        o->segment_x[o->n_segments] = x;
-        o->segment_permille[o->n_segments] = g;
-        o->n_segments++;
+        if (n > 0 && !(x > c->segment_x[n - 1])) return -1;
+        c->segment_x[n] = x;
+        c->segment_permille[n] = g;
+        n++;
         p = end;
         if (*p == ',') ++p;
         else if (*p != '\0') return -1;
     }
-    return o->n_segments > 0 ? 0 : -1;
+    if (n == 0) return -1;
+    c->n_segments = n;
+    return 0;
 }
 
-/* "T1,T2,..." (kN m, each finite and >= 0) into the car torques. */
-static int parse_car_torques(const char *s, struct options *o)
+/* "T1,T2,..." (kN m, each finite and >= 0). */
+static int parse_car_torques(const char *s, double *t, int *n)
 {
-    o->n_car_torques = 0;
+    *n = 0;
     const char *p = s;
     while (*p != '\0') {
-        if (o->n_car_torques == VTB_MAX_CARS) return -1;
+        if (*n == VTB_MAX_CARS) return -1;
         char *end;
         errno = 0;
-        double t = strtod(p, &end);
-        if (end == p || errno != 0 || !isfinite(t) || t < 0.0) return -1;
-        o->car_torques_knm[o->n_car_torques++] = t;
+        double v = strtod(p, &end);
+        if (end == p || errno != 0 || !isfinite(v) || v < 0.0) return -1;
+        t[(*n)++] = v;
         p = end;
         if (*p == ',') ++p;
         else if (*p != '\0') return -1;
     }
-    return o->n_car_torques > 0 ? 0 : -1;
+    return *n > 0 ? 0 : -1;
 }
 
-/* The random rail profile of the options: a medium-long-wave spectrum over
- * 1-80 m, optionally plus short wave over 0.1-1 m (another seed), sampled
- * over the line the run can cover: from 40 m behind the start of the last
- * car's body centre to 40 m beyond the profile length ahead of it plus the
- * train's length (`train`, the leading car's start minus the last car's).
- * Returns 0 or a library status. */
-static int make_profile(const struct options *o, double start, double train, size_t *n,
-                        double **x, double **r)
+
+/* ---- flags ---------------------------------------------------------------- */
+
+enum flag {
+    F_CASE = 256, F_PRINT_CASE, F_PROGRESS, F_NO_PROGRESS, F_VERSION, F_HELP,
+    F_SPEED, F_TORQUE, F_GRADIENT, F_SURFACE, F_CONTACT, F_DECEL, F_TRACK, F_RING,
+    F_TRACK_LENGTH, F_DT, F_TMAX, F_TOLERANCE, F_RISE, F_MONITOR, F_IRREGULARITY,
+    F_SHORT_WAVE, F_SEED, F_PROFILE_LENGTH, F_GRADIENT_PROFILE, F_OUT, F_SAMPLE_RATE,
+    F_CARS, F_CAR_TORQUES, F_COUPLER_STIFFNESS, F_COUPLER_DAMPING, F_COUPLER_SLACK,
+    F_BRAKE_DELAY, F_HOLD_SPEED, F_DISTANCE_MAX, F_WSP, F_HEAT, F_AMBIENT, F_DISC_INITIAL,
+    F_DISCS, F_EMISSIVITY, F_FADE
+};
+
+static const struct option long_options[] = {
+    {"case", required_argument, NULL, F_CASE},
+    {"print-case", no_argument, NULL, F_PRINT_CASE},
+    {"progress", no_argument, NULL, F_PROGRESS},
+    {"no-progress", no_argument, NULL, F_NO_PROGRESS},
+    {"version", no_argument, NULL, F_VERSION},
+    {"help", no_argument, NULL, F_HELP},
+    {"speed-kmh", required_argument, NULL, F_SPEED},
+    {"torque-knm", required_argument, NULL, F_TORQUE},
+    {"gradient-permille", required_argument, NULL, F_GRADIENT},
+    {"surface", required_argument, NULL, F_SURFACE},
+    {"contact", required_argument, NULL, F_CONTACT},
+    {"decel", required_argument, NULL, F_DECEL},
+    {"track", required_argument, NULL, F_TRACK},
+    {"ring-length", required_argument, NULL, F_RING},
+    {"track-length", required_argument, NULL, F_TRACK_LENGTH},
+    {"dt", required_argument, NULL, F_DT},
+    {"tmax", required_argument, NULL, F_TMAX},
+    {"tolerance", required_argument, NULL, F_TOLERANCE},
+    {"brake-rise", required_argument, NULL, F_RISE},
+    {"monitor", required_argument, NULL, F_MONITOR},
+    {"irregularity", required_argument, NULL, F_IRREGULARITY},
+    {"short-wave", required_argument, NULL, F_SHORT_WAVE},
+    {"seed", required_argument, NULL, F_SEED},
+    {"profile-length", required_argument, NULL, F_PROFILE_LENGTH},
+    {"gradient-profile", required_argument, NULL, F_GRADIENT_PROFILE},
+    {"out", required_argument, NULL, F_OUT},
+    {"sample-rate", required_argument, NULL, F_SAMPLE_RATE},
+    {"cars", required_argument, NULL, F_CARS},
+    {"car-torques-knm", required_argument, NULL, F_CAR_TORQUES},
+    {"coupler-stiffness", required_argument, NULL, F_COUPLER_STIFFNESS},
+    {"coupler-damping", required_argument, NULL, F_COUPLER_DAMPING},
+    {"coupler-slack", required_argument, NULL, F_COUPLER_SLACK},
+    {"brake-delay", required_argument, NULL, F_BRAKE_DELAY},
+    {"hold-speed-kmh", required_argument, NULL, F_HOLD_SPEED},
+    {"distance-max", required_argument, NULL, F_DISTANCE_MAX},
+    {"wsp", required_argument, NULL, F_WSP},
+    {"heat", required_argument, NULL, F_HEAT},
+    {"ambient-c", required_argument, NULL, F_AMBIENT},
+    {"disc-initial-c", required_argument, NULL, F_DISC_INITIAL},
+    {"discs-per-wheel", required_argument, NULL, F_DISCS},
+    {"emissivity", required_argument, NULL, F_EMISSIVITY},
+    {"fade-per-k", required_argument, NULL, F_FADE},
+    {NULL, 0, NULL, 0}};
+
+/* The case's key paths (indices left out) each flag sets: a value the
+ * library refuses is reported against the flag that gave it. */
+static const struct {
+    int flag;
+    const char *path;
+} flag_paths[] = {
+    {F_SPEED, "integrator.speed"}, {F_TORQUE, "cars.torque"}, {F_GRADIENT, "track.gradient"},
+    {F_DECEL, "contact.rigid_decel"}, {F_RING, "track.length"}, {F_RING, "init"},
+    {F_TRACK_LENGTH, "track.length"}, {F_TRACK_LENGTH, "init"}, {F_DT, "integrator.dt"},
+    {F_TOLERANCE, "integrator.tolerance"}, {F_RISE, "integrator.brake_rise"},
+    {F_MONITOR, "track.monitors"}, {F_SEED, "track.irregularity"},
+    {F_PROFILE_LENGTH, "track.irregularity"}, {F_PROFILE_LENGTH, "init"},
+    {F_GRADIENT_PROFILE, "track.gradient"}, {F_CARS, "cars"}, {F_CARS, "init"},
+    {F_CAR_TORQUES, "cars.torque"}, {F_COUPLER_STIFFNESS, "couplers.stiffness"},
+    {F_COUPLER_STIFFNESS, "couplers.stiffness_compression"},
+    {F_COUPLER_DAMPING, "couplers.damping"}, {F_COUPLER_SLACK, "couplers.slack"},
+    {F_BRAKE_DELAY, "cars.brake_delay"}, {F_HOLD_SPEED, "brake.hold_speed"},
+    {F_HOLD_SPEED, "integrator.speed"}, {F_AMBIENT, "brake.heat_ambient"},
+    {F_DISC_INITIAL, "brake.heat_initial"}, {F_DISCS, "brake.heat_discs"},
+    {F_EMISSIVITY, "brake.heat_emissivity"}, {F_FADE, "brake.heat_fade"}};
+
+struct given {
+    int flag;
+    const char *value;
+};
+
+struct run_args {
+    const char *case_file;
+    int print_case, progress; /* progress: -1 when stderr is a terminal */
+    struct given flags[256];
+    int n_flags;
+};
+
+static const char *flag_name(int flag)
 {
-    double dx = o->short_wave ? 0.01 : 0.1;
-    double x0 = start - 40.0, length = o->profile_length + 80.0 + train;
-    *n = (size_t)ceil(length / dx) + 1;
-    *x = malloc(*n * sizeof(double));
-    *r = malloc(*n * sizeof(double));
-    double *tmp = o->short_wave ? malloc(*n * sizeof(double)) : NULL;
-    if (*x == NULL || *r == NULL || (o->short_wave && tmp == NULL)) {
-        free(tmp);
-        return VTB_E_NOMEM;
-    }
-    uint64_t seed = (uint64_t)o->seed;
-    int s = VTB_OK;
-    if (o->spectrum >= 0) s = vtb_irregularity_generate(o->spectrum, 1.0, 80.0, x0, dx, *n, seed, *r);
-    else memset(*r, 0, *n * sizeof(double));
-    if (s == VTB_OK && o->short_wave)
-        s = vtb_irregularity_generate(VTB_SPECTRUM_SHORT_WAVE, 0.1, 1.0, x0, dx, *n, seed + 1,
-                                      tmp);
-    for (size_t i = 0; i < *n; ++i) {
-        (*x)[i] = x0 + dx * (double)i;
-        if (tmp != NULL) (*r)[i] += tmp[i];
-    }
-    free(tmp);
-    return s;
+    for (const struct option *o = long_options; o->name != NULL; ++o)
+        if (o->val == flag) return o->name;
+    return "?";
 }
 
-/* ---- brake control and heat (issue 13) -------------------------------- */
-
-/* One of the brake flags: 1 if `a` was one (its value stored), 0 if not,
- * -1 (after a message) for a bad value. */
-static int parse_brake_arg(const char *a, const char *v, struct options *o)
+static int bad_value(int flag, const char *value, const char *why)
 {
-    struct {
-        const char *name;
-        double *dst;
-        int heat; /* the flag turns the heat model on */
-    } nums[] = {{"--hold-speed-kmh", &o->hold_kmh, 0},    {"--distance-max", &o->distance_max, 0},
-                {"--ambient-c", &o->ambient_c, 1},        {"--disc-initial-c", &o->disc_initial_c, 1},
-                {"--discs-per-wheel", &o->discs, 1},      {"--emissivity", &o->emissivity, 1},
-                {"--fade-per-k", &o->fade, 1}};
-    for (size_t k = 0; k < sizeof nums / sizeof nums[0]; ++k)
-        if (strcmp(a, nums[k].name) == 0) {
-            if (parse_number(v, nums[k].dst) != 0) return bad("not a number", v), -1;
-            if (nums[k].heat) o->heat = 1;
-            return 1;
+    fprintf(stderr, "vtbrake-run: --%s %s: %s\n", flag_name(flag), value, why);
+    return 2;
+}
+
+/* The last flag given that sets `path` (a key path, indices dropped), or 0. */
+static const struct given *flag_of(const struct run_args *a, const char *path)
+{
+    char plain[256];
+    size_t n = 0;
+    for (const char *p = path; *p != '\0' && n + 1 < sizeof plain; ++p) {
+        if (*p == '[') {
+            while (*p != '\0' && *p != ']') ++p;
+            if (*p == '\0') break;
+            continue;
         }
-    int *onoff = strcmp(a, "--wsp") == 0 ? &o->wsp : strcmp(a, "--heat") == 0 ? &o->heat : NULL;
-    if (onoff == NULL) return 0;
-    if (strcmp(v, "on") == 0) *onoff = 1;
-    else if (strcmp(v, "off") == 0) *onoff = 0;
-    else return bad(onoff == &o->wsp ? "--wsp must be on or off, got" : "--heat must be on or off, got", v), -1;
-    return 1;
+        plain[n++] = *p;
+    }
+    plain[n] = '\0';
+    for (int i = a->n_flags - 1; i >= 0; --i)
+        for (size_t k = 0; k < sizeof flag_paths / sizeof flag_paths[0]; ++k)
+            if (flag_paths[k].flag == a->flags[i].flag && strcmp(flag_paths[k].path, plain) == 0)
+                return &a->flags[i];
+    return NULL;
 }
 
-/* The brake keys of the options; returns a library status. */
-static int apply_brake_options(vtb_integrator *it, const struct options *o)
+/* A bad input found in the case as a whole: said against the flag that set
+ * it, else against the case file; returns 2. */
+static int bad_case(const struct run_args *a, const char *path, const char *msg)
 {
-    struct {
-        int key, on;
-        double value;
-    } keys[] = {{VTB_BRAKE_HOLD_SPEED, o->hold_kmh > 0.0, o->hold_kmh / 3.6},
-                {VTB_BRAKE_WSP, o->wsp, 1.0},
-                {VTB_BRAKE_HEAT, o->heat, 1.0},
-                {VTB_BRAKE_HEAT_AMBIENT, o->heat, o->ambient_c + 273.15},
-                {VTB_BRAKE_HEAT_INITIAL, o->heat && !isnan(o->disc_initial_c),
-                 o->disc_initial_c + 273.15},
-                {VTB_BRAKE_HEAT_DISCS, o->heat && o->discs != 0.0, o->discs},
-                {VTB_BRAKE_HEAT_EMISSIVITY, o->heat && !isnan(o->emissivity), o->emissivity},
-                {VTB_BRAKE_HEAT_FADE, o->heat, o->fade}};
-    for (size_t k = 0; k < sizeof keys / sizeof keys[0]; ++k) {
-        if (!keys[k].on) continue;
-        int s = vtb_integrator_set_brake(it, keys[k].key, keys[k].value);
-        if (s != VTB_OK) return s;
-    }
-    return VTB_OK;
+    const struct given *g = flag_of(a, path);
+    if (g != NULL) fprintf(stderr, "vtbrake-run: --%s %s: %s\n", flag_name(g->flag), g->value, msg);
+    else if (a->case_file != NULL) fprintf(stderr, "vtbrake-run: %s: %s\n", a->case_file, msg);
+    else fprintf(stderr, "vtbrake-run: %s\n", msg);
+    return 2;
 }
+
+static int on_off(const char *v, int *out)
+{
+    if (strcmp(v, "on") == 0) *out = 1;
+    else if (strcmp(v, "off") == 0) *out = 0;
+    else return -1;
+    return 0;
+}
+
+/* The first pass: the flags into `a` (checked by getopt_long), nothing
+ * applied yet.  Returns -1 to go on, else the exit status. */
+static int parse_args(int argc, char **argv, struct run_args *a)
+{
+    memset(a, 0, sizeof *a);
+    a->progress = -1;
+    opterr = 0;
+    int c, index;
+    while ((c = getopt_long(argc, argv, ":", long_options, &index)) != -1) {
+        switch (c) {
+        case '?':
+            if (optopt != 0)
+                fprintf(stderr, "vtbrake-run: unknown option: -%c (see --help)\n", optopt);
+            else fprintf(stderr, "vtbrake-run: unknown option: %s (see --help)\n", argv[optind - 1]);
+            return 2;
+        case ':':
+            fprintf(stderr, "vtbrake-run: missing value for %s\n", argv[optind - 1]);
+            return 2;
+        case F_HELP: usage(stdout); return 0;
+        case F_VERSION:
+            printf("vtbrake-run %s, libvtbrake %s (built against %d.%d.%d)\n",
+                   VTBRAKE_TOOLS_VERSION, vtb_version_string(), VTB_VERSION_MAJOR,
+                   VTB_VERSION_MINOR, VTB_VERSION_PATCH);
+            return 0;
+        case F_CASE:
+            if (a->case_file != NULL) {
+                fprintf(stderr, "vtbrake-run: --case given twice\n");
+                return 2;
+            }
+            a->case_file = optarg;
+            break;
+        case F_PRINT_CASE: a->print_case = 1; break;
+        case F_PROGRESS: a->progress = 1; break;
+        case F_NO_PROGRESS: a->progress = 0; break;
+        default:
+            if (a->n_flags == (int)(sizeof a->flags / sizeof a->flags[0])) {
+                fprintf(stderr, "vtbrake-run: too many flags\n");
+                return 2;
+            }
+            a->flags[a->n_flags].flag = c;
+            a->flags[a->n_flags++].value = optarg;
+        }
+    }
+    if (optind < argc) {
+        fprintf(stderr, "vtbrake-run: unexpected argument: %s (see --help)\n", argv[optind]);
+        return 2;
+    }
+    return -1;
+}
+
+static const int numeric_flags[] = {
+    F_SPEED, F_TORQUE, F_GRADIENT, F_DECEL, F_RING, F_TRACK_LENGTH, F_DT, F_TMAX, F_TOLERANCE,
+    F_RISE, F_MONITOR, F_SEED, F_PROFILE_LENGTH, F_SAMPLE_RATE, F_CARS, F_COUPLER_STIFFNESS,
+    F_COUPLER_DAMPING, F_COUPLER_SLACK, F_BRAKE_DELAY, F_HOLD_SPEED, F_DISTANCE_MAX, F_AMBIENT,
+    F_DISC_INITIAL, F_DISCS, F_EMISSIVITY, F_FADE};
+
+/* The second pass: the flags onto the case, in order; the ones that depend
+ * on others (the number of cars, the track kind) after.  Returns 0 or 2. */
+static int apply_flags(const struct run_args *a, struct vtb_case *c)
+{
+    double ring = NAN, track_length = NAN, gradient = NAN, delay = NAN, hold = NAN;
+    double coupler[VTBC_N_COUPLER];
+    int have_coupler[VTBC_N_COUPLER] = {0};
+    double torques[VTB_MAX_CARS];
+    int n_torques = 0, have_speed = 0, have_tmax = 0, have_profile = 0, have_distance = 0;
+    double torque = NAN;
+    for (int i = 0; i < a->n_flags; ++i) {
+        const int f = a->flags[i].flag;
+        const char *v = a->flags[i].value;
+        double x = 0.0;
+        int is_number = 0;
+        for (size_t k = 0; k < sizeof numeric_flags / sizeof numeric_flags[0]; ++k)
+            is_number |= numeric_flags[k] == f;
+        if (is_number && parse_number(v, &x) != 0) return bad_value(f, v, "not a number");
+        int on = 0;
+        switch (f) {
+        case F_SPEED: c->option[VTB_OPT_SPEED] = x / 3.6; have_speed = 1; break;
+        case F_TORQUE: torque = x; break;
+        case F_GRADIENT: gradient = x; break;
+        case F_SURFACE:
+            if (strcmp(v, "dry") != 0 && strcmp(v, "wet") != 0)
+                return bad_value(f, v, "must be dry or wet");
+            vtbc_set_surface(c, strcmp(v, "wet") == 0 ? VTB_SURFACE_WET : VTB_SURFACE_DRY);
+            break;
+        case F_CONTACT:
+            if (strcmp(v, "polach") == 0) c->law = VTB_CONTACT_POLACH;
+            else if (strcmp(v, "rigid") == 0) c->law = VTB_CONTACT_RIGID;
+            else return bad_value(f, v, "must be polach or rigid");
+            break;
+        case F_DECEL: c->contact[VTB_CONTACT_RIGID_DECEL] = x; break;
+        case F_TRACK:
+            if (strcmp(v, "circular") == 0) c->track_kind = VTB_TRACK_CIRCULAR;
+            else if (strcmp(v, "long") == 0) c->track_kind = VTB_TRACK_LONG;
+            else if (strcmp(v, "rigid") == 0) c->track_kind = VTB_TRACK_RIGID;
+            else return bad_value(f, v, "must be circular, long or rigid");
+            c->track[VTB_TRACK_LENGTH] = NAN; /* the new kind's default */
+            break;
+        case F_RING: ring = x; break;
+        case F_TRACK_LENGTH: track_length = x; break;
+        case F_DT: c->option[VTB_OPT_DT] = x; break;
+        case F_TMAX:
+            if (!(x >= 0.0)) return bad_value(f, v, "must be >= 0 s");
+            c->t_max = x;
+            have_tmax = 1;
+            break;
+        case F_TOLERANCE: c->option[VTB_OPT_TOLERANCE] = x; break;
+        case F_RISE: c->option[VTB_OPT_BRAKE_RISE] = x; break;
+        case F_MONITOR: c->monitor[0] = x; c->n_monitors = 1; break;
+        case F_IRREGULARITY:
+            c->spectrum = vtbc_spectrum_parse(v);
+            if (c->spectrum == -2)
+                return bad_value(f, v, "must be none, german-low, german-high or fra-1..fra-6");
+            break;
+        case F_SHORT_WAVE:
+            if (on_off(v, &c->short_wave) != 0) return bad_value(f, v, "must be on or off");
+            break;
+        case F_SEED:
+            if (!(x >= 0 && x == floor(x) && x <= 9e15))
+                return bad_value(f, v, "must be a whole number >= 0");
+            c->seed = x;
+            break;
+        case F_PROFILE_LENGTH: c->profile_length = x; break;
+        case F_GRADIENT_PROFILE:
+            if (parse_profile(v, c) != 0)
+                return bad_value(f, v, "wants \"x0:i0,x1:i1,...\" with increasing x");
+            have_profile = 1;
+            break;
+        case F_OUT:
+            if (v[0] == '\0' || strlen(v) >= sizeof c->out)
+                return bad_value(f, v, "must be a directory name");
+            snprintf(c->out, sizeof c->out, "%s", v);
+            break;
+        case F_SAMPLE_RATE:
+            if (!(x > 0.0)) return bad_value(f, v, "must be > 0 Hz");
+            c->sample_rate = x;
+            break;
+        case F_CARS:
+            if (!(x >= 1 && x <= VTB_MAX_CARS && x == floor(x)))
+                return bad_value(f, v, "must be a whole number in 1.." STR(VTB_MAX_CARS));
+            vtbc_set_cars(c, (int)x);
+            /* the ring and the start of the new train */
+            if (c->track_kind == VTB_TRACK_CIRCULAR) c->track[VTB_TRACK_LENGTH] = NAN;
+            c->option[VTB_OPT_START_CHAINAGE] = NAN;
+            break;
+        case F_CAR_TORQUES:
+            if (parse_car_torques(v, torques, &n_torques) != 0)
+                return bad_value(f, v, "wants \"T1,T2,...\", kN m, each >= 0");
+            break;
+        case F_COUPLER_STIFFNESS:
+            coupler[VTB_COUPLER_STIFFNESS] = coupler[VTB_COUPLER_STIFFNESS_COMPRESSION] = x;
+            have_coupler[VTB_COUPLER_STIFFNESS] = have_coupler[VTB_COUPLER_STIFFNESS_COMPRESSION] = 1;
+            break;
+        case F_COUPLER_DAMPING:
+            coupler[VTB_COUPLER_DAMPING] = x;
+            have_coupler[VTB_COUPLER_DAMPING] = 1;
+            break;
+        case F_COUPLER_SLACK:
+            coupler[VTB_COUPLER_SLACK] = x;
+            have_coupler[VTB_COUPLER_SLACK] = 1;
+            break;
+        case F_BRAKE_DELAY:
+            if (!(x >= 0.0)) return bad_value(f, v, "must be >= 0 s");
+            delay = x;
+            break;
+        case F_HOLD_SPEED: hold = x; break;
+        case F_DISTANCE_MAX:
+            if (!(x >= 0.0)) return bad_value(f, v, "must be >= 0 m");
+            c->distance_max = x;
+            have_distance = 1;
+            break;
+        case F_WSP:
+            if (on_off(v, &on) != 0) return bad_value(f, v, "must be on or off");
+            c->brake[VTB_BRAKE_WSP] = on;
+            break;
+        case F_HEAT:
+            if (on_off(v, &on) != 0) return bad_value(f, v, "must be on or off");
+            c->brake[VTB_BRAKE_HEAT] = on;
+            break;
+        case F_AMBIENT: c->brake[VTB_BRAKE_HEAT_AMBIENT] = x + 273.15; c->brake[VTB_BRAKE_HEAT] = 1; break;
+        case F_DISC_INITIAL: c->brake[VTB_BRAKE_HEAT_INITIAL] = x + 273.15; c->brake[VTB_BRAKE_HEAT] = 1; break;
+        case F_DISCS: c->brake[VTB_BRAKE_HEAT_DISCS] = x; c->brake[VTB_BRAKE_HEAT] = 1; break;
+        case F_EMISSIVITY: c->brake[VTB_BRAKE_HEAT_EMISSIVITY] = x; c->brake[VTB_BRAKE_HEAT] = 1; break;
+        case F_FADE: c->brake[VTB_BRAKE_HEAT_FADE] = x; c->brake[VTB_BRAKE_HEAT] = 1; break;
+        default: break;
+        }
+    }
+    if (!isnan(ring) && c->track_kind == VTB_TRACK_CIRCULAR) c->track[VTB_TRACK_LENGTH] = ring;
+    if (!isnan(track_length) && c->track_kind == VTB_TRACK_LONG)
+        c->track[VTB_TRACK_LENGTH] = track_length;
+    if (!isnan(gradient) && !have_profile) {
+        c->n_segments = 1;
+        c->segment_x[0] = 0.0;
+        c->segment_permille[0] = gradient;
+    }
+    if (!isnan(torque))
+        for (int k = 0; k < c->n_cars; ++k) c->car[k].torque = torque * 1e3;
+    if (n_torques > 0) {
+        if (n_torques != c->n_cars) {
+            fprintf(stderr,
+                    "vtbrake-run: --car-torques-knm gives %d torque%s for %d car%s: give one a "
+                    "car\n",
+                    n_torques, n_torques == 1 ? "" : "s", c->n_cars, c->n_cars == 1 ? "" : "s");
+            return 2;
+        }
+        for (int k = 0; k < c->n_cars; ++k) c->car[k].torque = torques[k] * 1e3;
+    }
+    if (!isnan(delay))
+        for (int k = 0; k < c->n_cars; ++k) c->car[k].brake_delay = (double)k * delay;
+    /* the library's rules for a coupler, also where one car has none */
+    vtb_coupler *check = NULL;
+    if (vtb_coupler_create(&check) != VTB_OK) return 1;
+    for (int j = 0; j < VTBC_N_COUPLER; ++j)
+        if (have_coupler[j] && vtb_coupler_set(check, j, coupler[j]) != VTB_OK) {
+            static const int flags[] = {F_COUPLER_STIFFNESS, F_COUPLER_STIFFNESS, F_COUPLER_DAMPING,
+                                        F_COUPLER_SLACK, 0};
+            char msg[512];
+            snprintf(msg, sizeof msg, "%s", vtb_coupler_errmsg(check));
+            vtb_coupler_free(check);
+            for (int i = a->n_flags - 1; i >= 0; --i)
+                if (a->flags[i].flag == flags[j]) return bad_value(flags[j], a->flags[i].value, msg);
+            return 2;
+        }
+    vtb_coupler_free(check);
+    for (int j = 0; j < VTBC_N_COUPLER; ++j)
+        for (int k = 0; have_coupler[j] && k + 1 < c->n_cars; ++k) c->coupler[k][j] = coupler[j];
+    if (!isnan(hold)) {
+        c->brake[VTB_BRAKE_HOLD_SPEED] = hold / 3.6;
+        if (hold > 0.0 && !have_speed) c->option[VTB_OPT_SPEED] = hold / 3.6;
+    }
+    if (have_distance && c->distance_max > 0.0 && !have_tmax) c->t_max = 1e6;
+    return 0;
+}
+
+/* ---- running ---------------------------------------------------------------- */
 
 /* Car body travel since the brake application (t = 0 here), m. */
 static double travelled(const vtb_integrator *it)
@@ -370,104 +656,6 @@ static void print_brake_json(const vtb_integrator *it)
     printf("  ],\n");
 }
 
-/* ---- end of brake control and heat -------------------------------------- */
-
-static int parse_args(int argc, char **argv, struct options *o)
-{
-    for (int i = 1; i < argc; ++i) {
-        const char *a = argv[i];
-        if (strcmp(a, "--help") == 0) {
-            usage(stdout);
-            exit(0);
-        }
-        if (i + 1 >= argc) return bad("missing value for", a);
-        const char *v = argv[++i];
-        struct {
-            const char *name;
-            double *dst;
-            int *seen; /* set to 1 when the option is given, or NULL */
-        } nums[] = {{"--speed-kmh", &o->speed_kmh, NULL},
-                    {"--torque-knm", &o->torque_knm, NULL},
-                    {"--gradient-permille", &o->gradient, NULL},
-                    {"--decel", &o->decel, NULL},
-                    {"--ring-length", &o->ring_length, &o->have_ring_length},
-                    {"--track-length", &o->track_length, NULL},
-                    {"--dt", &o->dt, NULL},
-                    {"--tmax", &o->tmax, NULL},
-                    {"--tolerance", &o->tolerance, NULL},
-                    {"--brake-rise", &o->brake_rise, NULL},
-                    {"--monitor", &o->monitor, &o->have_monitor},
-                    {"--seed", &o->seed, NULL},
-                    {"--profile-length", &o->profile_length, NULL},
-                    {"--sample-rate", &o->sample_rate, NULL},
-                    {"--cars", &o->cars_value, NULL},
-                    {"--coupler-stiffness", &o->coupler_stiffness, &o->have_coupler_stiffness},
-                    {"--coupler-damping", &o->coupler_damping, &o->have_coupler_damping},
-                    {"--coupler-slack", &o->coupler_slack, &o->have_coupler_slack},
-                    {"--brake-delay", &o->brake_delay, NULL}};
-        int handled = 0;
-        for (size_t k = 0; k < sizeof nums / sizeof nums[0]; ++k)
-            if (strcmp(a, nums[k].name) == 0) {
-                if (parse_number(v, nums[k].dst) != 0) return bad("not a number", v);
-                if (nums[k].seen != NULL) *nums[k].seen = 1;
-                if (nums[k].dst == &o->speed_kmh) o->have_speed = 1;
-                if (nums[k].dst == &o->tmax) o->have_tmax = 1;
-                handled = 1;
-            }
-        if (handled && (o->seed < 0 || o->seed != floor(o->seed) || o->seed > 9e15))
-            return bad("--seed must be a whole number >= 0, got", v);
-        if (handled && (o->cars_value < 1 || o->cars_value > VTB_MAX_CARS ||
-                        o->cars_value != floor(o->cars_value)))
-            return bad("--cars must be a whole number in 1.." STR(VTB_MAX_CARS) ", got", v);
-        if (handled && o->brake_delay < 0.0) return bad("--brake-delay must be >= 0 s, got", v);
-        if (handled) continue;
-        int brake = parse_brake_arg(a, v, o); /* issue 13 */
-        if (brake < 0) return 2;
-        if (brake > 0) continue;
-        if (strcmp(a, "--surface") == 0) {
-            if (strcmp(v, "dry") == 0) o->wet = 0;
-            else if (strcmp(v, "wet") == 0) o->wet = 1;
-            else return bad("--surface must be dry or wet, got", v);
-        } else if (strcmp(a, "--contact") == 0) {
-            if (strcmp(v, "polach") == 0) o->rigid_contact = 0;
-            else if (strcmp(v, "rigid") == 0) o->rigid_contact = 1;
-            else return bad("--contact must be polach or rigid, got", v);
-        } else if (strcmp(a, "--track") == 0) {
-            if (strcmp(v, "circular") == 0) o->track_kind = VTB_TRACK_CIRCULAR;
-            else if (strcmp(v, "long") == 0) o->track_kind = VTB_TRACK_LONG;
-            else if (strcmp(v, "rigid") == 0) o->track_kind = VTB_TRACK_RIGID;
-            else return bad("--track must be circular, long or rigid, got", v);
-        } else if (strcmp(a, "--out") == 0) {
-            o->out_dir = v;
-        } else if (strcmp(a, "--irregularity") == 0) {
-            static const char *names[] = {"german-low", "german-high", "fra-1", "fra-2", "fra-3",
-                                          "fra-4",      "fra-5",       "fra-6"};
-            o->spectrum = -2;
-            if (strcmp(v, "none") == 0) o->spectrum = -1;
-            for (int k = 0; k < 8; ++k)
-                if (strcmp(v, names[k]) == 0) o->spectrum = VTB_SPECTRUM_GERMAN_LOW + k;
-            if (o->spectrum == -2)
-                return bad("--irregularity must be none, german-low, german-high or fra-1..fra-6, "
-                           "got",
-                           v);
-        } else if (strcmp(a, "--short-wave") == 0) {
-            if (strcmp(v, "on") == 0) o->short_wave = 1;
-            else if (strcmp(v, "off") == 0) o->short_wave = 0;
-            else return bad("--short-wave must be on or off, got", v);
-        } else if (strcmp(a, "--car-torques-knm") == 0) {
-            if (parse_car_torques(v, o) != 0)
-                return bad("--car-torques-knm wants \"T1,T2,...\", kN m, each >= 0, got", v);
-        } else if (strcmp(a, "--gradient-profile") == 0) {
-            if (parse_profile(v, o) != 0)
-                return bad("--gradient-profile wants \"x0:i0,x1:i1,...\" with increasing x, got", v);
-        } else {
-            return bad("unknown option", a);
-        }
-    }
-    return 0;
-}
-
-/* Report a library failure on stderr; returns the exit status. */
 static int lib_error(const char *what, int status, const char *msg)
 {
     fprintf(stderr, "vtbrake-run: %s: %s (%s)\n", what, msg, vtb_strerror(status));
@@ -687,257 +875,148 @@ static void print_json(const vtb_integrator *it, int n_cars, double wall)
     printf("}\n");
 }
 
-/* The library's margin of track on each side of a train's wheels on the
- * ring (docs/MODEL.md section 10), m. */
-#define RING_MARGIN 20.0
+/* ---- progress --------------------------------------------------------------- */
 
-/* The shortest ring of whole support spacings holding a wheel span plus the
- * margin each side: the library rejects a ring shorter than that. */
-static double ring_for_train(double span, double spacing)
+struct progress {
+    int on;
+    double t_max, distance_max, speed0;
+    struct timespec start, last;
+    long calls;
+    int printed;
+};
+
+static double seconds_since(const struct timespec *a, const struct timespec *b)
 {
-    double need = span + 2.0 * RING_MARGIN;
-    double n = ceil(need / spacing);
-    if ((n - 1.0) * spacing >= need) n -= 1.0; /* need / spacing rounded up past a whole */
-    while (n * spacing < need) n += 1.0;
-    return n * spacing;
+    return (double)(b->tv_sec - a->tv_sec) + 1e-9 * (double)(b->tv_nsec - a->tv_nsec);
 }
 
-/* Check the coupler options on a coupler handle, so that the library's
- * rules and messages apply; a bad value is bad input (status 2). */
-static int make_coupler(const struct options *o, vtb_coupler **out)
+/* The step callback: a line on stderr about four times a second.  It only
+ * reads the integrator, so the results are those of a run without it. */
+static int progress_step(vtb_integrator *it, void *user)
 {
-    int s = vtb_coupler_create(out);
-    if (s != VTB_OK) return lib_error("coupler", s, "cannot create");
-    struct {
-        int given;
-        const char *flag;
-        int key;
-        double value;
-    } set[] = {{o->have_coupler_stiffness, "--coupler-stiffness", VTB_COUPLER_STIFFNESS,
-                o->coupler_stiffness},
-               {o->have_coupler_stiffness, "--coupler-stiffness",
-                VTB_COUPLER_STIFFNESS_COMPRESSION, o->coupler_stiffness},
-               {o->have_coupler_damping, "--coupler-damping", VTB_COUPLER_DAMPING,
-                o->coupler_damping},
-               {o->have_coupler_slack, "--coupler-slack", VTB_COUPLER_SLACK, o->coupler_slack}};
-    for (size_t i = 0; i < sizeof set / sizeof set[0]; ++i)
-        if (set[i].given && (s = vtb_coupler_set(*out, set[i].key, set[i].value)) != VTB_OK)
-            return bad(set[i].flag, vtb_coupler_errmsg(*out));
+    struct progress *p = user;
+    if (++p->calls % 64 != 0) return 0;
+    struct timespec now;
+    clock_gettime(CLOCK_MONOTONIC, &now);
+    if (seconds_since(&p->last, &now) < 0.25) return 0;
+    p->last = now;
+    double t = 0.0, v = 0.0, d = 0.0, steps = 0.0;
+    vtb_integrator_get(it, VTB_Q_TIME, &t);
+    vtb_integrator_get(it, VTB_Q_SPEED, &v);
+    vtb_integrator_get(it, VTB_Q_DISTANCE, &d);
+    vtb_integrator_get(it, VTB_Q_STEPS, &steps);
+    double wall = seconds_since(&p->start, &now);
+    /* the time left: the share of the run done by the largest of time,
+     * distance and kinetic energy shed (a stop ends most runs) */
+    double done = p->t_max > 0.0 && p->t_max < 1e5 ? t / p->t_max : 0.0;
+    if (p->distance_max > 0.0) done = fmax(done, d / p->distance_max);
+    if (p->speed0 > 0.0) done = fmax(done, 1.0 - (v * v) / (p->speed0 * p->speed0));
+    char eta[32] = "?";
+    if (done > 0.01 && done < 1.0) snprintf(eta, sizeof eta, "%.0f s", wall * (1.0 - done) / done);
+    fprintf(stderr, "\rt %.2f s  v %.1f km/h  %.1f m  %.0f steps/s  ETA %s   ", t, 3.6 * v, d,
+            wall > 0.0 ? steps / wall : 0.0, eta);
+    fflush(stderr);
+    p->printed = 1;
     return 0;
+}
+
+static void progress_end(struct progress *p)
+{
+    if (p->printed) fputc('\n', stderr);
 }
 
 int main(int argc, char **argv)
 {
-    struct options o;
-    memset(&o, 0, sizeof o);
-    o.speed_kmh = 185.0;
-    o.torque_knm = 7.0;
-    o.decel = 2.55;
-    o.ring_length = 120.0;
-    o.track_length = 1200.0;
-    o.dt = 2e-4;
-    o.tmax = 60.0;
-    o.tolerance = 100.0;
-    o.track_kind = VTB_TRACK_CIRCULAR;
-    o.spectrum = -1;
-    o.seed = 1.0;
-    o.profile_length = 3000.0;
-    o.sample_rate = 1000.0;
-    o.cars_value = 1.0;
-    o.ambient_c = 20.0; /* brake heat (issue 13) */
-    o.disc_initial_c = o.emissivity = NAN;
-    int rc = parse_args(argc, argv, &o);
-    if (rc != 0) return rc;
-    if (o.hold_kmh > 0.0 && !o.have_speed) o.speed_kmh = o.hold_kmh; /* issue 13 */
-    if (o.distance_max > 0.0 && !o.have_tmax) o.tmax = 1e6;
-    if (!(o.sample_rate > 0.0)) return bad("--sample-rate must be > 0", NULL);
-    o.cars = (int)o.cars_value;
-    if (o.n_car_torques > 0 && o.n_car_torques != o.cars) {
-        fprintf(stderr,
-                "vtbrake-run: --car-torques-knm gives %d torque%s for %d car%s: give one a car\n",
-                o.n_car_torques, o.n_car_torques == 1 ? "" : "s", o.cars, o.cars == 1 ? "" : "s");
+    struct run_args a;
+    int rc = parse_args(argc, argv, &a);
+    if (rc >= 0) return rc;
+    static struct vtb_case c; /* large: not on the stack */
+    char err[1024];
+    if (vtbc_defaults(&c, err, sizeof err) != 0) {
+        fprintf(stderr, "vtbrake-run: %s\n", err);
+        return 1;
+    }
+    if (a.case_file != NULL && vtbc_load_file(&c, a.case_file, err, sizeof err) != 0) {
+        fprintf(stderr, "vtbrake-run: %s\n", err);
         return 2;
     }
-
-    vtb_coupler *cpl = NULL;
-    vtb_vehicle *veh = NULL;
-    vtb_track *trk = NULL;
-    vtb_contact *con = NULL;
-    vtb_integrator *it = NULL;
-    int s;
-    if ((rc = make_coupler(&o, &cpl)) != 0) goto done;
-    rc = 1;
-    if ((s = vtb_vehicle_create(&veh)) != VTB_OK) {
-        rc = lib_error("vehicle", s, "cannot create");
-        goto done;
+    if ((rc = apply_flags(&a, &c)) != 0) return rc;
+    if (vtbc_resolve(&c, err, sizeof err) != 0) {
+        const char *colon = strchr(err, ':');
+        char path[128];
+        snprintf(path, sizeof path, "%.*s", colon ? (int)(colon - err) : 0, err);
+        return bad_case(&a, path, err);
     }
-    /* The train's geometry from the vehicle: car k's body centre starts
-     * k L behind the leading car's; the wheels span 2 (lc + lt) a car. */
-    double lc = 0.0, lt = 0.0, car_length = 0.0;
-    vtb_vehicle_get(veh, VTB_VEHICLE_LC, &lc);
-    vtb_vehicle_get(veh, VTB_VEHICLE_LT, &lt);
-    vtb_vehicle_get(veh, VTB_VEHICLE_LENGTH, &car_length);
-    const double train = (double)(o.cars - 1) * car_length; /* leading minus last body centre */
-    const double span = 2.0 * (lc + lt) + train;
-    /* The last car starts where one car does. */
-    const double start = START_CHAINAGE + train;
-    if ((s = vtb_track_create(o.track_kind, &trk)) != VTB_OK) {
-        rc = lib_error("track", s, "cannot create");
-        goto done;
-    }
-    double length = o.track_kind == VTB_TRACK_CIRCULAR ? o.ring_length : o.track_length;
-    if (o.track_kind == VTB_TRACK_CIRCULAR && o.cars > 1 && !o.have_ring_length) {
-        double spacing = 0.0;
-        vtb_track_get(trk, VTB_TRACK_SPACING, &spacing);
-        length = ring_for_train(span, spacing);
-    }
-    if (o.track_kind == VTB_TRACK_LONG && o.cars > 1 && !(start + lc + lt < length)) {
-        fprintf(stderr,
-                "vtbrake-run: a train of %d cars starts with its front wheel at %g m (its last "
-                "car's body centre at %g m), beyond the %g m long track: give a longer "
-                "--track-length\n",
-                o.cars, start + lc + lt, START_CHAINAGE, length);
-        rc = 2;
-        goto done;
-    }
-    if (o.track_kind != VTB_TRACK_RIGID &&
-        (s = vtb_track_set(trk, VTB_TRACK_LENGTH, length)) != VTB_OK) {
-        rc = lib_error("track", s, vtb_track_errmsg(trk));
-        goto done;
-    }
-    double x0 = 0.0, ip = o.gradient;
-    s = o.n_segments > 0
-            ? vtb_track_set_gradient(trk, (size_t)o.n_segments, o.segment_x, o.segment_permille)
-            : vtb_track_set_gradient(trk, 1, &x0, &ip);
-    if (s != VTB_OK) {
-        rc = lib_error("gradient", s, vtb_track_errmsg(trk));
-        goto done;
-    }
-    if (o.spectrum >= 0 || o.short_wave) {
-        size_t n = 0;
-        double *px = NULL, *pr = NULL;
-        s = make_profile(&o, START_CHAINAGE, train, &n, &px, &pr);
-        if (s == VTB_OK) s = vtb_track_set_irregularity(trk, n, px, pr);
-        free(px);
-        free(pr);
-        if (s != VTB_OK) {
-            rc = lib_error("irregularity", s, vtb_track_errmsg(trk));
-            goto done;
+    if (a.print_case) {
+        char *text = vtbc_to_json(&c);
+        if (text == NULL) {
+            fprintf(stderr, "vtbrake-run: cannot write the case as JSON\n");
+            return 1;
         }
-    }
-    if (o.have_monitor && (s = vtb_track_add_monitor(trk, o.monitor, NULL)) != VTB_OK) {
-        rc = lib_error("monitor", s, vtb_track_errmsg(trk));
-        goto done;
-    }
-    if ((s = vtb_contact_create(&con)) != VTB_OK ||
-        (s = vtb_contact_set_surface(con, o.wet ? VTB_SURFACE_WET : VTB_SURFACE_DRY)) != VTB_OK ||
-        (s = vtb_contact_set_law(con, o.rigid_contact ? VTB_CONTACT_RIGID : VTB_CONTACT_POLACH)) !=
-            VTB_OK ||
-        (s = vtb_contact_set(con, VTB_CONTACT_RIGID_DECEL, o.decel)) != VTB_OK) {
-        rc = lib_error("contact", s, vtb_contact_errmsg(con));
-        goto done;
-    }
-    if (o.cars == 1) {
-        s = vtb_integrator_create(veh, trk, con, &it);
-    } else {
-        const vtb_vehicle *cars[VTB_MAX_CARS];
-        const vtb_coupler *couplers[VTB_MAX_CARS];
-        for (int k = 0; k < o.cars; ++k) cars[k] = veh;
-        for (int k = 0; k + 1 < o.cars; ++k) couplers[k] = cpl;
-        s = vtb_integrator_create_train(o.cars, cars, couplers, trk, con, &it);
-    }
-    if (s != VTB_OK) {
-        rc = lib_error("integrator", s, "cannot create");
-        goto done;
-    }
-    struct {
-        int key;
-        double value;
-    } opts[] = {{VTB_OPT_SPEED, o.speed_kmh / 3.6},
-                {VTB_OPT_DT, o.dt},
-                {VTB_OPT_TOLERANCE, o.tolerance},
-                {VTB_OPT_BRAKE_RISE, o.brake_rise},
-                {VTB_OPT_START_CHAINAGE, start}};
-    /* one car: the library's default start, as always */
-    size_t n_opts = sizeof opts / sizeof opts[0] - (o.cars == 1 ? 1 : 0);
-    for (size_t i = 0; i < n_opts; ++i)
-        if ((s = vtb_integrator_set_option(it, opts[i].key, opts[i].value)) != VTB_OK) {
-            rc = lib_error("option", s, vtb_integrator_errmsg(it));
-            goto done;
-        }
-    if (o.n_car_torques > 0) {
-        for (int k = 0; k < o.cars; ++k)
-            if ((s = vtb_integrator_set_car_brake_torque(it, k, o.car_torques_knm[k] * 1e3)) !=
-                VTB_OK) {
-                rc = lib_error("torque", s, vtb_integrator_errmsg(it));
-                goto done;
-            }
-    } else if ((s = vtb_integrator_set_brake_torque(it, VTB_ALL_WHEELS, o.torque_knm * 1e3)) !=
-               VTB_OK) {
-        rc = lib_error("torque", s, vtb_integrator_errmsg(it));
-        goto done;
-    }
-    for (int k = 1; k < o.cars && o.brake_delay > 0.0; ++k)
-        if ((s = vtb_integrator_set_car_brake_delay(it, k, (double)k * o.brake_delay)) != VTB_OK) {
-            char what[64];
-            snprintf(what, sizeof what, "brake delay of car %d", k + 1);
-            rc = lib_error(what, s, vtb_integrator_errmsg(it));
-            goto done;
-        }
-    if ((s = apply_brake_options(it, &o)) != VTB_OK) { /* issue 13 */
-        rc = lib_error("brake", s, vtb_integrator_errmsg(it));
-        goto done;
-    }
-    if ((s = vtb_integrator_init(it)) != VTB_OK) {
-        rc = lib_error("init", s, vtb_integrator_errmsg(it));
-        goto done;
+        printf("%s\n", text);
+        free(text);
+        return 0;
     }
 
+    struct vtbc_handles h;
+    char path[128];
+    rc = vtbc_build(&c, &h, path, sizeof path, err, sizeof err);
+    if (rc == 2) {
+        vtbc_free_handles(&h);
+        return bad_case(&a, path, err);
+    }
+    if (rc != 0) {
+        fprintf(stderr, "vtbrake-run: %s\n", err);
+        vtbc_free_handles(&h);
+        return 1;
+    }
+    vtb_integrator *it = h.integrator;
+    struct progress prog = {0};
+    prog.on = a.progress >= 0 ? a.progress : isatty(STDERR_FILENO);
+    prog.t_max = c.t_max;
+    prog.distance_max = c.distance_max;
+    prog.speed0 = c.option[VTB_OPT_SPEED];
+    int s = VTB_OK;
     struct timespec t0, t1;
     clock_gettime(CLOCK_MONOTONIC, &t0);
-    if (o.out_dir != NULL) {
-        struct history h;
-        if (open_history(o.out_dir, &h, o.have_monitor, o.cars) != 0) {
-            close_history(&h);
-            fprintf(stderr, "vtbrake-run: cannot write to %s: %s\n", o.out_dir, strerror(errno));
-            goto done;
-        }
-        if (open_brake_history(o.out_dir, &h, it) != 0) { /* issue 13 */
-            close_history(&h);
-            fprintf(stderr, "vtbrake-run: cannot write to %s: %s\n", o.out_dir, strerror(errno));
+    prog.start = prog.last = t0;
+    if (prog.on) vtb_integrator_set_callback(it, progress_step, &prog);
+    rc = 1;
+    if (c.out[0] != '\0') {
+        struct history hist;
+        if (open_history(c.out, &hist, c.n_monitors > 0, c.n_cars) != 0 ||
+            open_brake_history(c.out, &hist, it) != 0) {
+            close_history(&hist);
+            fprintf(stderr, "vtbrake-run: cannot write to %s: %s\n", c.out, strerror(errno));
             goto done;
         }
         int reached = 0;
-        double dt = o.dt;
-        int64_t every = (int64_t)llround(1.0 / (o.sample_rate * dt));
+        double dt = c.option[VTB_OPT_DT];
+        int64_t every = (int64_t)llround(1.0 / (c.sample_rate * dt));
         if (every < 1) every = 1;
         double t = 0.0, stopped = 0.0;
-        write_history(it, &h);
-        write_brake_history(it, &h);
-        while (s == VTB_OK && stopped == 0.0 && !reached && t + 0.5 * dt < o.tmax) {
-            s = step_within(it, every, o.distance_max, &reached);
+        write_history(it, &hist);
+        write_brake_history(it, &hist);
+        while (s == VTB_OK && stopped == 0.0 && !reached && t + 0.5 * dt < c.t_max) {
+            s = step_within(it, every, c.distance_max, &reached);
             vtb_integrator_get(it, VTB_Q_TIME, &t);
             vtb_integrator_get(it, VTB_Q_STOPPED, &stopped);
-            write_history(it, &h);
-            write_brake_history(it, &h);
+            write_history(it, &hist);
+            write_brake_history(it, &hist);
         }
-        close_history(&h);
+        close_history(&hist);
     } else {
-        s = run_until(it, o.tmax, o.distance_max);
+        s = run_until(it, c.t_max, c.distance_max);
     }
     clock_gettime(CLOCK_MONOTONIC, &t1);
+    progress_end(&prog);
     if (s != VTB_OK) {
         rc = lib_error("run", s, vtb_integrator_errmsg(it));
         goto done;
     }
-    print_json(it, o.cars,
-               (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec));
+    print_json(it, c.n_cars, seconds_since(&t0, &t1));
     rc = 0;
 done:
-    vtb_integrator_free(it);
-    vtb_contact_free(con);
-    vtb_track_free(trk);
-    vtb_vehicle_free(veh);
-    vtb_coupler_free(cpl);
+    vtbc_free_handles(&h);
     return rc;
 }

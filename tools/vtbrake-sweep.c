@@ -4,17 +4,31 @@
  * the library has no global state, so the cases do not interfere.
  *
  *   vtbrake-sweep --torques 3:13:1 --gradients 5 --surface dry --format md
+ *   vtbrake-sweep --case wet.json --torques 5:9:1
+ *
+ * The base case is vtbrake-run's defaults with 120 s of simulated time, or
+ * a --case file (tools/case.h, docs/cases.md); each grid point sets the
+ * torque of every car and a constant gradient on it.
+ *
+ * Exit status: 0 success, 2 invalid input (nothing is run), 1 a case failed.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
+#include <getopt.h>
 #include <math.h>
 #include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
+#include "case.h"
 #include "vtbrake.h"
+
+#ifndef VTBRAKE_TOOLS_VERSION
+#define VTBRAKE_TOOLS_VERSION "unknown"
+#endif
 
 #define MAX_VALUES 256
 
@@ -29,25 +43,37 @@ struct result {
 };
 
 struct sweep {
-    double speed;
+    const struct vtb_case *base;
     int wet;
     int n_cases;
     struct result *results;
     pthread_mutex_t lock;
-    int next;
+    int next, done;
+    int progress;
+    struct timespec start, last;
 };
 
 static void usage(FILE *f)
 {
     fputs("usage: vtbrake-sweep [options]\n"
           "Run braking cases over torques and gradients in parallel; print a table.\n\n"
-          "  --torques LIST      kN m per wheel: a,b,c or from:to:step (7)\n"
-          "  --gradients LIST    per mille, positive downhill: a,b,c or from:to:step (0)\n"
-          "  --surface dry|wet   Polach preset (dry)\n"
-          "  --speed-kmh V       initial speed, km/h (185)\n"
-          "  --threads N         worker threads (the number of online CPUs)\n"
+          "  --case FILE         the base case, a JSON case file (docs/cases.md); its\n"
+          "                      run.t_max, else 120 s, bounds each run\n"
+          "  --torques LIST      kN m per wheel: a,b,c or from:to:step (the case's: 7)\n"
+          "  --gradients LIST    per mille, positive downhill: a,b,c or from:to:step\n"
+          "                      (the case's first gradient segment: 0)\n"
+          "  --surface dry|wet   Polach preset (the case's: dry)\n"
+          "  --speed-kmh V       initial speed, km/h (the case's: 185)\n"
+          "  --threads N         worker threads, 1..256 (the number of online CPUs)\n"
           "  --format md|csv     output format (md)\n"
-          "  --help              this text\n",
+          "  --progress, --no-progress\n"
+          "                      cases done / total on stderr (default: when stderr is a\n"
+          "                      terminal)\n"
+          "  --version           the program's and the loaded library's version\n"
+          "  --help              this text\n"
+          "\nThe table shows the leading car's four wheels.  Exit status: 0 success; 2\n"
+          "invalid input (an unknown flag, a missing or bad value, a bad case file:\n"
+          "nothing is run); 1 a case that failed (its row says why).\n",
           f);
 }
 
@@ -74,27 +100,41 @@ static int parse_list(const char *s, double *out, int *n)
     return *n > 0 ? 0 : -1;
 }
 
+static double seconds_since(const struct timespec *a, const struct timespec *b)
+{
+    return (double)(b->tv_sec - a->tv_sec) + 1e-9 * (double)(b->tv_nsec - a->tv_nsec);
+}
+
+/* The base case with the grid point's torque (every car) and gradient. */
+static void point_case(const struct vtb_case *base, double torque, double gradient,
+                       struct vtb_case *c)
+{
+    *c = *base;
+    for (int k = 0; k < c->n_cars; ++k) c->car[k].torque = 1e3 * torque;
+    c->n_segments = 1;
+    c->segment_x[0] = 0.0;
+    c->segment_permille[0] = gradient;
+}
+
 static void run_case(const struct sweep *sw, struct result *r)
 {
-    vtb_vehicle *v = NULL;
-    vtb_track *t = NULL;
-    vtb_contact *c = NULL;
-    vtb_integrator *it = NULL;
-    double x0 = 0.0;
-    int s = vtb_vehicle_create(&v);
-    if (s == VTB_OK) s = vtb_track_create(VTB_TRACK_CIRCULAR, &t);
-    if (s == VTB_OK) s = vtb_contact_create(&c);
-    if (s == VTB_OK) s = vtb_track_set_gradient(t, 1, &x0, &r->gradient);
-    if (s == VTB_OK) s = vtb_contact_set_surface(c, sw->wet ? VTB_SURFACE_WET : VTB_SURFACE_DRY);
-    if (s == VTB_OK) s = vtb_integrator_create(v, t, c, &it);
-    if (s == VTB_OK) s = vtb_integrator_set_option(it, VTB_OPT_SPEED, sw->speed);
-    if (s == VTB_OK) s = vtb_integrator_set_brake_torque(it, VTB_ALL_WHEELS, 1e3 * r->torque);
-    if (s == VTB_OK) s = vtb_integrator_run_until_stop(it, 120.0);
+    struct vtb_case *c = malloc(sizeof *c);
+    struct vtbc_handles h;
+    memset(&h, 0, sizeof h);
+    if (c == NULL) {
+        r->status = VTB_E_NOMEM;
+        snprintf(r->error, sizeof r->error, "%s", vtb_strerror(VTB_E_NOMEM));
+        return;
+    }
+    point_case(sw->base, r->torque, r->gradient, c);
+    int s = vtbc_build(c, &h, NULL, 0, r->error, sizeof r->error) == 0 ? VTB_OK : VTB_E_INVALID;
+    vtb_integrator *it = h.integrator;
+    if (s == VTB_OK) {
+        s = vtb_integrator_run_until_stop(it, c->t_max);
+        if (s != VTB_OK) snprintf(r->error, sizeof r->error, "%s", vtb_integrator_errmsg(it));
+    }
     r->status = s;
-    if (s != VTB_OK) {
-        snprintf(r->error, sizeof r->error, "%s", it != NULL ? vtb_integrator_errmsg(it)
-                                                             : vtb_strerror(s));
-    } else {
+    if (s == VTB_OK) {
         double stopped;
         vtb_integrator_get(it, VTB_Q_BRAKING_DISTANCE, &r->distance);
         vtb_integrator_get(it, VTB_Q_BRAKING_TIME, &r->time);
@@ -113,10 +153,25 @@ static void run_case(const struct sweep *sw, struct result *r)
             r->release_events[k] = (int)rel;
         }
     }
-    vtb_integrator_free(it);
-    vtb_contact_free(c);
-    vtb_track_free(t);
-    vtb_vehicle_free(v);
+    vtbc_free_handles(&h);
+    free(c);
+}
+
+/* Cases done / total on stderr, at most four times a second (and at the
+ * end); called with the lock held. */
+static void report(struct sweep *sw)
+{
+    if (!sw->progress) return;
+    struct timespec now;
+    clock_gettime(CLOCK_MONOTONIC, &now);
+    if (sw->done < sw->n_cases && seconds_since(&sw->last, &now) < 0.25) return;
+    sw->last = now;
+    double wall = seconds_since(&sw->start, &now);
+    char eta[32] = "?";
+    if (sw->done > 0) snprintf(eta, sizeof eta, "%.0f s", wall * (sw->n_cases - sw->done) / sw->done);
+    fprintf(stderr, "\r%d/%d cases done, %.0f s, ETA %s   %s", sw->done, sw->n_cases, wall, eta,
+            sw->done == sw->n_cases ? "\n" : "");
+    fflush(stderr);
 }
 
 static void *worker(void *arg)
@@ -128,6 +183,10 @@ static void *worker(void *arg)
         pthread_mutex_unlock(&sw->lock);
         if (i >= sw->n_cases) return NULL;
         run_case(sw, &sw->results[i]);
+        pthread_mutex_lock(&sw->lock);
+        sw->done++;
+        report(sw);
+        pthread_mutex_unlock(&sw->lock);
     }
 }
 
@@ -175,49 +234,169 @@ static void print_csv(const struct sweep *sw)
     }
 }
 
+enum flag { F_CASE = 256, F_TORQUES, F_GRADIENTS, F_SURFACE, F_SPEED, F_THREADS, F_FORMAT,
+            F_PROGRESS, F_NO_PROGRESS, F_VERSION, F_HELP };
+
+static const struct option long_options[] = {
+    {"case", required_argument, NULL, F_CASE},
+    {"torques", required_argument, NULL, F_TORQUES},
+    {"gradients", required_argument, NULL, F_GRADIENTS},
+    {"surface", required_argument, NULL, F_SURFACE},
+    {"speed-kmh", required_argument, NULL, F_SPEED},
+    {"threads", required_argument, NULL, F_THREADS},
+    {"format", required_argument, NULL, F_FORMAT},
+    {"progress", no_argument, NULL, F_PROGRESS},
+    {"no-progress", no_argument, NULL, F_NO_PROGRESS},
+    {"version", no_argument, NULL, F_VERSION},
+    {"help", no_argument, NULL, F_HELP},
+    {NULL, 0, NULL, 0}};
+
+static int bad_value(const char *flag, const char *value, const char *why)
+{
+    fprintf(stderr, "vtbrake-sweep: --%s %s: %s\n", flag, value, why);
+    return 2;
+}
+
+/* The base case and each grid value, checked by the library before
+ * anything runs: a value it refuses is bad input.  Returns 0 or 2. */
+static int check_grid(const struct vtb_case *base, const double *torques, int n_torques,
+                      const double *gradients, int n_gradients, const char *case_file)
+{
+    struct vtb_case *c = malloc(sizeof *c);
+    if (c == NULL) return 1;
+    char err[512], path[128];
+    struct vtbc_handles h;
+    point_case(base, torques[0], gradients[0], c);
+    int rc = vtbc_build(c, &h, path, sizeof path, err, sizeof err);
+    free(c);
+    if (rc != 0) {
+        if (strncmp(path, "cars", 4) == 0 && strstr(path, "torque") != NULL)
+            fprintf(stderr, "vtbrake-sweep: --torques: %s\n", err);
+        else if (strcmp(path, "track.gradient") == 0)
+            fprintf(stderr, "vtbrake-sweep: --gradients: %s\n", err);
+        else fprintf(stderr, "vtbrake-sweep: %s%s%s\n", case_file ? case_file : "",
+                     case_file ? ": " : "", err);
+        vtbc_free_handles(&h);
+        return rc;
+    }
+    for (int k = 0; k < n_torques && rc == 0; ++k)
+        if (vtb_integrator_set_brake_torque(h.integrator, VTB_ALL_WHEELS, 1e3 * torques[k]) !=
+            VTB_OK) {
+            fprintf(stderr, "vtbrake-sweep: --torques: %g kN m: %s\n", torques[k],
+                    vtb_integrator_errmsg(h.integrator));
+            rc = 2;
+        }
+    vtb_track *t = NULL;
+    if (rc == 0 && vtb_track_create(base->track_kind, &t) != VTB_OK) rc = 1;
+    double x0 = 0.0;
+    for (int k = 0; k < n_gradients && rc == 0; ++k)
+        if (vtb_track_set_gradient(t, 1, &x0, &gradients[k]) != VTB_OK) {
+            fprintf(stderr, "vtbrake-sweep: --gradients: %g per mille: %s\n", gradients[k],
+                    vtb_track_errmsg(t));
+            rc = 2;
+        }
+    vtb_track_free(t);
+    vtbc_free_handles(&h);
+    return rc;
+}
+
 int main(int argc, char **argv)
 {
-    double torques[MAX_VALUES] = {7.0}, gradients[MAX_VALUES] = {0.0};
-    int n_torques = 1, n_gradients = 1, threads = (int)sysconf(_SC_NPROCESSORS_ONLN), csv = 0;
+    double torques[MAX_VALUES], gradients[MAX_VALUES];
+    int n_torques = 0, n_gradients = 0, threads = (int)sysconf(_SC_NPROCESSORS_ONLN), csv = 0;
+    int progress = -1, surface = -1;
+    double speed_kmh = NAN;
+    const char *case_file = NULL;
     struct sweep sw;
     memset(&sw, 0, sizeof sw);
-    sw.speed = 185.0 / 3.6;
-    for (int i = 1; i < argc; ++i) {
-        const char *a = argv[i];
-        if (strcmp(a, "--help") == 0) {
-            usage(stdout);
+    opterr = 0;
+    int c, index;
+    while ((c = getopt_long(argc, argv, ":", long_options, &index)) != -1) {
+        const char *v = optarg;
+        char *end;
+        switch (c) {
+        case '?':
+            if (optopt != 0) fprintf(stderr, "vtbrake-sweep: unknown option: -%c (see --help)\n", optopt);
+            else fprintf(stderr, "vtbrake-sweep: unknown option: %s (see --help)\n", argv[optind - 1]);
+            return 2;
+        case ':':
+            fprintf(stderr, "vtbrake-sweep: missing value for %s\n", argv[optind - 1]);
+            return 2;
+        case F_HELP: usage(stdout); return 0;
+        case F_VERSION:
+            printf("vtbrake-sweep %s, libvtbrake %s (built against %d.%d.%d)\n",
+                   VTBRAKE_TOOLS_VERSION, vtb_version_string(), VTB_VERSION_MAJOR,
+                   VTB_VERSION_MINOR, VTB_VERSION_PATCH);
             return 0;
+        case F_CASE: case_file = v; break;
+        case F_TORQUES:
+            if (parse_list(v, torques, &n_torques) != 0)
+                return bad_value("torques", v, "wants a,b,c or from:to:step (kN m)");
+            break;
+        case F_GRADIENTS:
+            if (parse_list(v, gradients, &n_gradients) != 0)
+                return bad_value("gradients", v, "wants a,b,c or from:to:step (per mille)");
+            break;
+        case F_SURFACE:
+            if (strcmp(v, "dry") != 0 && strcmp(v, "wet") != 0)
+                return bad_value("surface", v, "must be dry or wet");
+            surface = strcmp(v, "wet") == 0 ? VTB_SURFACE_WET : VTB_SURFACE_DRY;
+            break;
+        case F_SPEED:
+            errno = 0;
+            speed_kmh = strtod(v, &end);
+            if (end == v || *end != '\0' || errno != 0 || !isfinite(speed_kmh))
+                return bad_value("speed-kmh", v, "not a number");
+            if (!(speed_kmh >= 0)) return bad_value("speed-kmh", v, "must be >= 0 km/h");
+            break;
+        case F_THREADS: {
+            errno = 0;
+            long n = strtol(v, &end, 10);
+            if (end == v || *end != '\0' || errno != 0 || n < 1 || n > 256)
+                return bad_value("threads", v, "must be a whole number in 1..256");
+            threads = (int)n;
+            break;
         }
-        if (i + 1 >= argc) {
-            fprintf(stderr, "vtbrake-sweep: missing value for %s\n", a);
-            return 2;
-        }
-        const char *v = argv[++i];
-        int bad = 0;
-        if (strcmp(a, "--torques") == 0) bad = parse_list(v, torques, &n_torques);
-        else if (strcmp(a, "--gradients") == 0) bad = parse_list(v, gradients, &n_gradients);
-        else if (strcmp(a, "--surface") == 0) {
-            sw.wet = strcmp(v, "wet") == 0;
-            bad = !sw.wet && strcmp(v, "dry") != 0;
-        } else if (strcmp(a, "--speed-kmh") == 0) {
-            char *end;
-            sw.speed = strtod(v, &end) / 3.6;
-            bad = *end != '\0' || !(sw.speed >= 0);
-        } else if (strcmp(a, "--threads") == 0) {
-            threads = atoi(v);
-            bad = threads < 1 || threads > 256;
-        } else if (strcmp(a, "--format") == 0) {
+        case F_FORMAT:
+            if (strcmp(v, "md") != 0 && strcmp(v, "csv") != 0)
+                return bad_value("format", v, "must be md or csv");
             csv = strcmp(v, "csv") == 0;
-            bad = !csv && strcmp(v, "md") != 0;
-        } else {
-            fprintf(stderr, "vtbrake-sweep: unknown option %s\n", a);
-            return 2;
-        }
-        if (bad) {
-            fprintf(stderr, "vtbrake-sweep: bad value for %s: %s\n", a, v);
-            return 2;
+            break;
+        case F_PROGRESS: progress = 1; break;
+        case F_NO_PROGRESS: progress = 0; break;
+        default: return 2;
         }
     }
+    if (optind < argc) {
+        fprintf(stderr, "vtbrake-sweep: unexpected argument: %s (see --help)\n", argv[optind]);
+        return 2;
+    }
+    static struct vtb_case base;
+    char err[1024];
+    if (vtbc_defaults(&base, err, sizeof err) != 0) {
+        fprintf(stderr, "vtbrake-sweep: %s\n", err);
+        return 1;
+    }
+    base.t_max = 120.0; /* the sweep's own default: every case runs to its stop */
+    if (case_file != NULL && vtbc_load_file(&base, case_file, err, sizeof err) != 0) {
+        fprintf(stderr, "vtbrake-sweep: %s\n", err);
+        return 2;
+    }
+    if (surface >= 0) vtbc_set_surface(&base, surface);
+    if (!isnan(speed_kmh)) base.option[VTB_OPT_SPEED] = speed_kmh / 3.6;
+    if (vtbc_resolve(&base, err, sizeof err) != 0) {
+        fprintf(stderr, "vtbrake-sweep: %s%s%s\n", case_file ? case_file : "", case_file ? ": " : "", err);
+        return 2;
+    }
+    if (n_torques == 0) torques[n_torques++] = base.car[0].torque / 1e3;
+    if (n_gradients == 0) gradients[n_gradients++] = base.segment_permille[0];
+    int rc = check_grid(&base, torques, n_torques, gradients, n_gradients, case_file);
+    if (rc != 0) return rc;
+    sw.base = &base;
+    sw.wet = base.surface == VTB_SURFACE_WET;
+    sw.progress = progress >= 0 ? progress : isatty(STDERR_FILENO);
+    clock_gettime(CLOCK_MONOTONIC, &sw.start);
+    sw.last = sw.start;
     if (threads < 1) threads = 1;
     sw.n_cases = n_torques * n_gradients;
     sw.results = calloc((size_t)sw.n_cases, sizeof *sw.results);

@@ -1,0 +1,902 @@
+/*
+ * case.c - the case model of case.h: defaults from the library's getters,
+ * the JSON case file (jansson) both ways, and set-up of the handles.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include "case.h"
+
+#include <errno.h>
+#include <jansson.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* The API's keys in lower case, in key order. */
+static const char *const vehicle_keys[VTBC_N_VEHICLE] = {
+    "mc", "jc", "mt", "jt", "mw", "jw", "ksz", "csz", "ksx", "csx", "kpz",
+    "cpz", "kpx", "cpx", "lc", "lt", "rw", "h1", "h2", "h3", "brake_reaction", "length"};
+static const char *const coupler_keys[VTBC_N_COUPLER] = {"stiffness", "stiffness_compression",
+                                                         "damping", "slack", "height"};
+static const char *const track_keys[VTBC_N_TRACK] = {
+    "e", "i", "a", "m1", "spacing", "kz1", "cz1", "kx1", "cx1", "ar", "br", "length",
+    "elements_per_span", "element_bending"};
+static const char *const contact_keys[VTBC_N_CONTACT] = {
+    "kh", "mu0", "ka", "ks", "a", "b", "semi_a", "semi_b", "c11", "g", "v_min", "rigid_decel"};
+static const char *const option_keys[VTBC_N_OPTION] = {
+    "dt",    "beta",       "gamma",      "tolerance", "max_iterations",
+    "stop_speed", "speed", "brake_time", "brake_rise", "start_chainage"};
+static const char *const brake_keys[VTBC_N_BRAKE] = {
+    "hold_speed", "hold_kp", "hold_ki", "hold_feedforward", "hold_torque_max", "hold_end_time",
+    "hold_end_distance", "hold_settle_band", "hold_settle_time", "wsp", "wsp_slip_abs",
+    "wsp_slip_rel", "wsp_decel_slip", "wsp_decel", "wsp_reaccel", "wsp_dump_rate",
+    "wsp_reapply_rate", "wsp_watchdog", "wsp_min_speed", "wsp_filter", "heat", "heat_discs",
+    "heat_outer_radius", "heat_inner_radius", "heat_thickness", "heat_density",
+    "heat_specific_heat", "heat_share", "heat_area_factor", "heat_air_conductivity",
+    "heat_air_viscosity", "heat_h_min", "heat_emissivity", "heat_ambient", "heat_initial",
+    "heat_fade", "heat_fade_onset", "heat_fade_min"};
+static const char *const spectrum_names[] = {"german-low", "german-high", "fra-1", "fra-2",
+                                             "fra-3",      "fra-4",       "fra-5", "fra-6"};
+static const char *const kind_names[] = {"circular", "long", "rigid"};
+static const char *const law_names[] = {"polach", "rigid"};
+static const char *const surface_names[] = {"dry", "wet"};
+
+static void say(char *err, size_t n, const char *fmt, ...)
+{
+    if (err == NULL || n == 0) return;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(err, n, fmt, ap);
+    va_end(ap);
+}
+
+const char *vtbc_spectrum_name(int spectrum)
+{
+    return spectrum >= 0 && spectrum < 8 ? spectrum_names[spectrum] : "none";
+}
+
+int vtbc_spectrum_parse(const char *name)
+{
+    if (strcmp(name, "none") == 0) return -1;
+    for (int k = 0; k < 8; ++k)
+        if (strcmp(name, spectrum_names[k]) == 0) return VTB_SPECTRUM_GERMAN_LOW + k;
+    return -2;
+}
+
+/* ---- defaults ------------------------------------------------------------ */
+
+int vtbc_set_surface(struct vtb_case *c, int surface)
+{
+    vtb_contact *con = NULL;
+    if (vtb_contact_create(&con) != VTB_OK) return -1;
+    int s = vtb_contact_set_surface(con, surface);
+    /* the preset's keys only: the others keep the case's values */
+    static const int preset[] = {VTB_CONTACT_MU0, VTB_CONTACT_KA, VTB_CONTACT_KS, VTB_CONTACT_A,
+                                 VTB_CONTACT_B};
+    for (size_t k = 0; s == VTB_OK && k < sizeof preset / sizeof preset[0]; ++k)
+        s = vtb_contact_get(con, preset[k], &c->contact[preset[k]]);
+    vtb_contact_free(con);
+    if (s != VTB_OK) return -1;
+    c->surface = surface;
+    return 0;
+}
+
+int vtbc_defaults(struct vtb_case *c, char *err, size_t n_err)
+{
+    memset(c, 0, sizeof *c);
+    vtb_vehicle *veh = NULL;
+    vtb_coupler *cpl = NULL;
+    vtb_track *trk = NULL;
+    vtb_contact *con = NULL;
+    vtb_integrator *it = NULL;
+    int s = vtb_vehicle_create(&veh);
+    if (s == VTB_OK) s = vtb_coupler_create(&cpl);
+    if (s == VTB_OK) s = vtb_track_create(VTB_TRACK_CIRCULAR, &trk);
+    if (s == VTB_OK) s = vtb_contact_create(&con);
+    if (s == VTB_OK) s = vtb_integrator_create(veh, trk, con, &it);
+    for (int k = 0; s == VTB_OK && k < VTBC_N_VEHICLE; ++k)
+        s = vtb_vehicle_get(veh, k, &c->car[0].vehicle[k]);
+    for (int k = 0; s == VTB_OK && k < VTBC_N_COUPLER; ++k)
+        s = vtb_coupler_get(cpl, k, &c->coupler[0][k]);
+    for (int k = 0; s == VTB_OK && k < VTBC_N_TRACK; ++k) s = vtb_track_get(trk, k, &c->track[k]);
+    for (int k = 0; s == VTB_OK && k < VTBC_N_CONTACT; ++k)
+        s = vtb_contact_get(con, k, &c->contact[k]);
+    for (int k = 0; s == VTB_OK && k < VTBC_N_OPTION; ++k)
+        s = vtb_integrator_get_option(it, k, &c->option[k]);
+    for (int k = 0; s == VTB_OK && k < VTBC_N_BRAKE; ++k)
+        s = vtb_integrator_get_brake(it, k, &c->brake[k]);
+    vtb_integrator_free(it);
+    vtb_contact_free(con);
+    vtb_track_free(trk);
+    vtb_coupler_free(cpl);
+    vtb_vehicle_free(veh);
+    if (s != VTB_OK) {
+        say(err, n_err, "cannot read the library's defaults: %s", vtb_strerror(s));
+        return -1;
+    }
+    /* vtbrake-run's own defaults */
+    c->n_cars = 1;
+    c->car[0].torque = 7e3;
+    c->car[0].brake_delay = 0.0;
+    c->track_kind = VTB_TRACK_CIRCULAR;
+    c->track[VTB_TRACK_LENGTH] = NAN;
+    c->n_segments = 1;
+    c->segment_x[0] = 0.0;
+    c->segment_permille[0] = 0.0;
+    c->spectrum = -1;
+    c->seed = 1.0;
+    c->profile_length = 3000.0;
+    c->law = VTB_CONTACT_POLACH;
+    c->surface = VTB_SURFACE_DRY;
+    c->option[VTB_OPT_SPEED] = 185.0 / 3.6;
+    c->option[VTB_OPT_START_CHAINAGE] = NAN;
+    c->t_max = 60.0;
+    c->distance_max = 0.0;
+    c->sample_rate = 1000.0;
+    return 0;
+}
+
+void vtbc_set_cars(struct vtb_case *c, int n)
+{
+    for (int k = c->n_cars; k < n; ++k) {
+        c->car[k] = c->car[k - 1];
+        if (k >= 2) memcpy(c->coupler[k - 1], c->coupler[k - 2], sizeof c->coupler[0]);
+    }
+    c->n_cars = n;
+}
+
+/* ---- JSON in ------------------------------------------------------------ */
+
+struct reader {
+    char *err;
+    size_t n_err;
+};
+
+static int fail(struct reader *r, const char *path, const char *fmt, ...)
+{
+    char msg[512];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    say(r->err, r->n_err, "%s: %s", path, msg);
+    return -1;
+}
+
+static const char *type_name(const json_t *v)
+{
+    switch (json_typeof(v)) {
+    case JSON_OBJECT: return "an object";
+    case JSON_ARRAY: return "an array";
+    case JSON_STRING: return "a string";
+    case JSON_INTEGER:
+    case JSON_REAL: return "a number";
+    case JSON_TRUE:
+    case JSON_FALSE: return "a boolean";
+    default: return "null";
+    }
+}
+
+static int want(struct reader *r, const char *path, const json_t *v, json_type t, const char *what)
+{
+    int ok = json_typeof(v) == t || (t == JSON_REAL && json_is_number(v));
+    if (!ok) return fail(r, path, "must be %s, got %s", what, type_name(v));
+    return 0;
+}
+
+static int number(struct reader *r, const char *path, const json_t *v, double *out)
+{
+    if (json_is_boolean(v)) { /* the on/off keys (wsp, heat, ...) */
+        *out = json_is_true(v) ? 1.0 : 0.0;
+        return 0;
+    }
+    if (want(r, path, v, JSON_REAL, "a number") != 0) return -1;
+    *out = json_number_value(v);
+    return 0;
+}
+
+static int choice(struct reader *r, const char *path, const json_t *v, const char *const *names,
+                  int n, int *out)
+{
+    if (want(r, path, v, JSON_STRING, "a string") != 0) return -1;
+    const char *s = json_string_value(v);
+    for (int k = 0; k < n; ++k)
+        if (strcmp(s, names[k]) == 0) {
+            *out = k;
+            return 0;
+        }
+    char list[256] = "";
+    for (int k = 0; k < n; ++k)
+        snprintf(list + strlen(list), sizeof list - strlen(list), "%s%s", k ? ", " : "", names[k]);
+    return fail(r, path, "must be one of %s, got \"%s\"", list, s);
+}
+
+static int unknown(struct reader *r, const char *path, const char *const *keys, int n)
+{
+    char list[1024] = "";
+    for (int k = 0; k < n; ++k)
+        snprintf(list + strlen(list), sizeof list - strlen(list), "%s%s", k ? ", " : "", keys[k]);
+    return fail(r, path, "unknown key (known here: %s)", list);
+}
+
+static int key_index(const char *key, const char *const *keys, int n)
+{
+    for (int k = 0; k < n; ++k)
+        if (strcmp(key, keys[k]) == 0) return k;
+    return -1;
+}
+
+/* An object of numeric keys into values[]; `extra` keys are skipped here
+ * (the caller reads them). */
+static int read_numbers(struct reader *r, const char *path, const json_t *obj,
+                        const char *const *keys, int n, double *values, const char *const *extra,
+                        int n_extra, int nullable_key)
+{
+    if (want(r, path, obj, JSON_OBJECT, "an object") != 0) return -1;
+    const char *key;
+    json_t *v;
+    json_object_foreach((json_t *)obj, key, v)
+    {
+        char p[256];
+        snprintf(p, sizeof p, "%s.%s", path, key);
+        if (key_index(key, extra, n_extra) >= 0) continue;
+        int k = key_index(key, keys, n);
+        if (k < 0) {
+            const char *all[64];
+            int m = 0;
+            for (int j = 0; j < n; ++j) all[m++] = keys[j];
+            for (int j = 0; j < n_extra; ++j) all[m++] = extra[j];
+            return unknown(r, p, all, m);
+        }
+        if (k == nullable_key && json_is_null(v)) {
+            values[k] = NAN;
+            continue;
+        }
+        if (number(r, p, v, &values[k]) != 0) return -1;
+    }
+    return 0;
+}
+
+static int read_vehicle(struct reader *r, const char *path, const json_t *obj, double *values)
+{
+    return read_numbers(r, path, obj, vehicle_keys, VTBC_N_VEHICLE, values, NULL, 0, -1);
+}
+
+static int read_cars(struct reader *r, struct vtb_case *c, const json_t *cars,
+                     const double *base)
+{
+    if (want(r, "cars", cars, JSON_ARRAY, "an array of cars") != 0) return -1;
+    size_t n = json_array_size(cars);
+    if (n < 1 || n > VTB_MAX_CARS)
+        return fail(r, "cars", "must hold 1..%d cars, got %zu", VTB_MAX_CARS, n);
+    struct vtbc_car first = c->car[0];
+    for (size_t k = 0; k < n; ++k) {
+        char p[64];
+        snprintf(p, sizeof p, "cars[%zu]", k);
+        const json_t *o = json_array_get(cars, k);
+        if (want(r, p, o, JSON_OBJECT, "an object") != 0) return -1;
+        struct vtbc_car *car = &c->car[k];
+        if (k >= (size_t)c->n_cars) *car = first;
+        memcpy(car->vehicle, base, sizeof car->vehicle);
+        static const char *const keys[] = {"vehicle", "torque", "brake_delay"};
+        const char *key;
+        json_t *v;
+        json_object_foreach((json_t *)o, key, v)
+        {
+            char q[128];
+            snprintf(q, sizeof q, "%s.%s", p, key);
+            int j = key_index(key, keys, 3);
+            if (j < 0) return unknown(r, q, keys, 3);
+            if (j == 0 && read_vehicle(r, q, v, car->vehicle) != 0) return -1;
+            if (j == 1 && number(r, q, v, &car->torque) != 0) return -1;
+            if (j == 2 && number(r, q, v, &car->brake_delay) != 0) return -1;
+        }
+    }
+    c->n_cars = (int)n;
+    return 0;
+}
+
+static int read_couplers(struct reader *r, struct vtb_case *c, const json_t *a)
+{
+    if (want(r, "couplers", a, JSON_ARRAY, "an array of couplers") != 0) return -1;
+    size_t n = json_array_size(a);
+    size_t need = (size_t)c->n_cars - 1;
+    if (n != need && n != 1)
+        return fail(r, "couplers", "%zu coupler%s for %d car%s: give %zu (or 1 for all)", n,
+                    n == 1 ? "" : "s", c->n_cars, c->n_cars == 1 ? "" : "s", need);
+    double one[VTBC_N_COUPLER];
+    memcpy(one, c->coupler[0], sizeof one);
+    for (size_t k = 0; k < n; ++k) {
+        char p[64];
+        snprintf(p, sizeof p, "couplers[%zu]", k);
+        double *dst = k == 0 ? one : c->coupler[k];
+        if (k > 0) memcpy(dst, one, sizeof one);
+        if (read_numbers(r, p, json_array_get(a, k), coupler_keys, VTBC_N_COUPLER, dst, NULL, 0,
+                         -1) != 0)
+            return -1;
+    }
+    size_t m = n == 1 ? (need > 0 ? need : 1) : n;
+    if (n == 1)
+        for (size_t k = 0; k < m; ++k) memcpy(c->coupler[k], one, sizeof one);
+    else memcpy(c->coupler[0], one, sizeof one);
+    return 0;
+}
+
+static int read_track(struct reader *r, struct vtb_case *c, const json_t *o)
+{
+    static const char *const extra[] = {"kind", "gradient", "irregularity", "monitors"};
+    if (want(r, "track", o, JSON_OBJECT, "an object") != 0) return -1;
+    const json_t *v;
+    if ((v = json_object_get(o, "kind")) != NULL &&
+        choice(r, "track.kind", v, kind_names, 3, &c->track_kind) != 0)
+        return -1;
+    if (read_numbers(r, "track", o, track_keys, VTBC_N_TRACK, c->track, extra, 4,
+                     VTB_TRACK_LENGTH) != 0)
+        return -1;
+    if ((v = json_object_get(o, "gradient")) != NULL) {
+        if (json_is_number(v)) {
+            c->n_segments = 1;
+            c->segment_x[0] = 0.0;
+            c->segment_permille[0] = json_number_value(v);
+        } else {
+            if (want(r, "track.gradient", v, JSON_ARRAY,
+                     "a number (per mille) or an array of [chainage, per mille]") != 0)
+                return -1;
+            size_t n = json_array_size(v);
+            if (n < 1 || n > VTBC_MAX_SEGMENTS)
+                return fail(r, "track.gradient", "must hold 1..%d segments, got %zu",
+                            VTBC_MAX_SEGMENTS, n);
+            for (size_t k = 0; k < n; ++k) {
+                char p[64];
+                snprintf(p, sizeof p, "track.gradient[%zu]", k);
+                const json_t *s = json_array_get(v, k);
+                if (!json_is_array(s) || json_array_size(s) != 2)
+                    return fail(r, p, "must be [chainage m, gradient per mille], got %s",
+                                type_name(s));
+                if (number(r, p, json_array_get(s, 0), &c->segment_x[k]) != 0 ||
+                    number(r, p, json_array_get(s, 1), &c->segment_permille[k]) != 0)
+                    return -1;
+            }
+            c->n_segments = (int)n;
+        }
+    }
+    if ((v = json_object_get(o, "irregularity")) != NULL) {
+        static const char *const keys[] = {"spectrum", "short_wave", "seed", "profile_length"};
+        if (want(r, "track.irregularity", v, JSON_OBJECT, "an object") != 0) return -1;
+        const char *key;
+        json_t *x;
+        json_object_foreach((json_t *)v, key, x)
+        {
+            char p[128];
+            snprintf(p, sizeof p, "track.irregularity.%s", key);
+            int j = key_index(key, keys, 4);
+            if (j < 0) return unknown(r, p, keys, 4);
+            if (j == 0) {
+                if (want(r, p, x, JSON_STRING, "a string") != 0) return -1;
+                int sp = vtbc_spectrum_parse(json_string_value(x));
+                if (sp == -2)
+                    return fail(r, p,
+                                "must be none, german-low, german-high or fra-1..fra-6, got "
+                                "\"%s\"",
+                                json_string_value(x));
+                c->spectrum = sp;
+            } else if (j == 1) {
+                if (!json_is_boolean(x))
+                    return fail(r, p, "must be true or false, got %s", type_name(x));
+                c->short_wave = json_is_true(x);
+            } else if (j == 2) {
+                if (number(r, p, x, &c->seed) != 0) return -1;
+                if (!(c->seed >= 0 && c->seed == floor(c->seed) && c->seed <= 9e15))
+                    return fail(r, p, "must be a whole number >= 0, got %.17g", c->seed);
+            } else if (number(r, p, x, &c->profile_length) != 0) {
+                return -1;
+            }
+        }
+    }
+    if ((v = json_object_get(o, "monitors")) != NULL) {
+        if (want(r, "track.monitors", v, JSON_ARRAY, "an array of chainages") != 0) return -1;
+        size_t n = json_array_size(v);
+        if (n > VTBC_MAX_MONITORS)
+            return fail(r, "track.monitors", "at most %d monitors, got %zu", VTBC_MAX_MONITORS, n);
+        for (size_t k = 0; k < n; ++k) {
+            char p[64];
+            snprintf(p, sizeof p, "track.monitors[%zu]", k);
+            if (number(r, p, json_array_get(v, k), &c->monitor[k]) != 0) return -1;
+        }
+        c->n_monitors = (int)n;
+    }
+    return 0;
+}
+
+static int read_contact(struct reader *r, struct vtb_case *c, const json_t *o)
+{
+    static const char *const extra[] = {"law", "surface"};
+    if (want(r, "contact", o, JSON_OBJECT, "an object") != 0) return -1;
+    const json_t *v;
+    if ((v = json_object_get(o, "surface")) != NULL) { /* the preset first, keys over it */
+        int surface;
+        if (choice(r, "contact.surface", v, surface_names, 2, &surface) != 0) return -1;
+        if (vtbc_set_surface(c, surface) != 0) return fail(r, "contact.surface", "refused");
+    }
+    if ((v = json_object_get(o, "law")) != NULL &&
+        choice(r, "contact.law", v, law_names, 2, &c->law) != 0)
+        return -1;
+    return read_numbers(r, "contact", o, contact_keys, VTBC_N_CONTACT, c->contact, extra, 2, -1);
+}
+
+static int read_run(struct reader *r, struct vtb_case *c, const json_t *o)
+{
+    static const char *const keys[] = {"t_max", "distance_max", "sample_rate", "out"};
+    if (want(r, "run", o, JSON_OBJECT, "an object") != 0) return -1;
+    const char *key;
+    json_t *v;
+    json_object_foreach((json_t *)o, key, v)
+    {
+        char p[128];
+        snprintf(p, sizeof p, "run.%s", key);
+        int j = key_index(key, keys, 4);
+        if (j < 0) return unknown(r, p, keys, 4);
+        double *dst[] = {&c->t_max, &c->distance_max, &c->sample_rate};
+        if (j < 3) {
+            if (number(r, p, v, dst[j]) != 0) return -1;
+        } else if (json_is_null(v)) {
+            c->out[0] = '\0';
+        } else {
+            if (want(r, p, v, JSON_STRING, "a directory name or null") != 0) return -1;
+            if (json_string_length(v) >= sizeof c->out || json_string_length(v) == 0)
+                return fail(r, p, "must be 1..%zu characters", sizeof c->out - 1);
+            snprintf(c->out, sizeof c->out, "%s", json_string_value(v));
+        }
+    }
+    if (!(c->sample_rate > 0.0)) return fail(r, "run.sample_rate", "must be > 0 Hz");
+    if (!(c->t_max >= 0.0)) return fail(r, "run.t_max", "must be >= 0 s");
+    if (!(c->distance_max >= 0.0)) return fail(r, "run.distance_max", "must be >= 0 m");
+    return 0;
+}
+
+int vtbc_from_json(struct vtb_case *c, const char *text, size_t length, char *err, size_t n_err)
+{
+    struct reader r = {err, n_err};
+    json_error_t je;
+    json_t *root = json_loadb(text, length, JSON_REJECT_DUPLICATES | JSON_DECODE_INT_AS_REAL, &je);
+    if (root == NULL) {
+        say(err, n_err, "line %d column %d: %s", je.line, je.column, je.text);
+        return -1;
+    }
+    int rc = 0;
+    if (!json_is_object(root)) {
+        rc = fail(&r, "(top level)", "must be an object, got %s", type_name(root));
+        goto done;
+    }
+    static const char *const top[] = {"vehicle", "cars",  "couplers", "track",
+                                      "contact", "integrator", "brake", "run", "format"};
+    const char *key;
+    json_t *v;
+    json_object_foreach(root, key, v) if (key_index(key, top, 9) < 0)
+    {
+        rc = unknown(&r, key, top, 9);
+        goto done;
+    }
+    if ((v = json_object_get(root, "format")) != NULL &&
+        (!json_is_string(v) || strcmp(json_string_value(v), "vtbrake-case 1") != 0)) {
+        rc = fail(&r, "format", "must be \"vtbrake-case 1\"");
+        goto done;
+    }
+    double base[VTBC_N_VEHICLE];
+    memcpy(base, c->car[0].vehicle, sizeof base);
+    if ((v = json_object_get(root, "vehicle")) != NULL &&
+        (rc = read_vehicle(&r, "vehicle", v, base)) != 0)
+        goto done;
+    if ((v = json_object_get(root, "cars")) != NULL) {
+        if ((rc = read_cars(&r, c, v, base)) != 0) goto done;
+    } else {
+        for (int k = 0; k < c->n_cars; ++k) memcpy(c->car[k].vehicle, base, sizeof base);
+    }
+    if ((v = json_object_get(root, "couplers")) != NULL && (rc = read_couplers(&r, c, v)) != 0)
+        goto done;
+    if ((v = json_object_get(root, "track")) != NULL && (rc = read_track(&r, c, v)) != 0)
+        goto done;
+    if ((v = json_object_get(root, "contact")) != NULL && (rc = read_contact(&r, c, v)) != 0)
+        goto done;
+    if ((v = json_object_get(root, "integrator")) != NULL &&
+        (rc = read_numbers(&r, "integrator", v, option_keys, VTBC_N_OPTION, c->option, NULL, 0,
+                           VTB_OPT_START_CHAINAGE)) != 0)
+        goto done;
+    if ((v = json_object_get(root, "brake")) != NULL &&
+        (rc = read_numbers(&r, "brake", v, brake_keys, VTBC_N_BRAKE, c->brake, NULL, 0, -1)) != 0)
+        goto done;
+    if ((v = json_object_get(root, "run")) != NULL && (rc = read_run(&r, c, v)) != 0) goto done;
+done:
+    json_decref(root);
+    return rc;
+}
+
+int vtbc_load_file(struct vtb_case *c, const char *path, char *err, size_t n_err)
+{
+    FILE *f = fopen(path, "rb");
+    if (f == NULL) {
+        say(err, n_err, "cannot read %s: %s", path, strerror(errno));
+        return -1;
+    }
+    size_t cap = 1 << 16, n = 0;
+    char *buf = malloc(cap);
+    for (;;) {
+        if (buf == NULL) break;
+        n += fread(buf + n, 1, cap - n, f);
+        if (n < cap || cap >= ((size_t)1 << 26)) break;
+        char *more = realloc(buf, cap * 2);
+        if (more == NULL) {
+            free(buf);
+            buf = NULL;
+            break;
+        }
+        buf = more;
+        cap *= 2;
+    }
+    int bad = ferror(f);
+    fclose(f);
+    if (buf == NULL || bad) {
+        free(buf);
+        say(err, n_err, "cannot read %s", path);
+        return -1;
+    }
+    char msg[768];
+    int rc = vtbc_from_json(c, buf, n, msg, sizeof msg);
+    free(buf);
+    if (rc != 0) say(err, n_err, "%s: %s", path, msg);
+    return rc;
+}
+
+/* ---- resolution --------------------------------------------------------- */
+
+/* Leading car's body centre minus the last car's at the start, m. */
+static double train_offset(const struct vtb_case *c)
+{
+    int same = 1;
+    for (int k = 1; k < c->n_cars; ++k)
+        same &= c->car[k].vehicle[VTB_VEHICLE_LENGTH] == c->car[0].vehicle[VTB_VEHICLE_LENGTH];
+    if (same) return (double)(c->n_cars - 1) * c->car[0].vehicle[VTB_VEHICLE_LENGTH];
+    double d = 0.0;
+    for (int k = 1; k < c->n_cars; ++k)
+        d += 0.5 * (c->car[k - 1].vehicle[VTB_VEHICLE_LENGTH] + c->car[k].vehicle[VTB_VEHICLE_LENGTH]);
+    return d;
+}
+
+/* The library's margin of track on each side of a train's wheels on the
+ * ring (docs/MODEL.md section 10), m. */
+#define RING_MARGIN 20.0
+
+/* The shortest ring of whole support spacings holding a wheel span plus the
+ * margin each side: the library rejects a ring shorter than that. */
+static double ring_for_train(double span, double spacing)
+{
+    double need = span + 2.0 * RING_MARGIN;
+    double n = ceil(need / spacing);
+    if ((n - 1.0) * spacing >= need) n -= 1.0; /* need / spacing rounded up past a whole */
+    while (n * spacing < need) n += 1.0;
+    return n * spacing;
+}
+
+int vtbc_resolve(struct vtb_case *c, char *err, size_t n_err)
+{
+    const struct vtbc_car *front = &c->car[0], *last = &c->car[c->n_cars - 1];
+    const double train = train_offset(c);
+    const double span = front->vehicle[VTB_VEHICLE_LC] + front->vehicle[VTB_VEHICLE_LT] +
+                        last->vehicle[VTB_VEHICLE_LC] + last->vehicle[VTB_VEHICLE_LT] + train;
+    if (isnan(c->track[VTB_TRACK_LENGTH])) {
+        double length = c->track_kind == VTB_TRACK_LONG ? 1200.0 : 120.0;
+        if (c->track_kind == VTB_TRACK_CIRCULAR && c->n_cars > 1)
+            length = ring_for_train(span, c->track[VTB_TRACK_SPACING]);
+        c->track[VTB_TRACK_LENGTH] = length;
+    }
+    if (isnan(c->option[VTB_OPT_START_CHAINAGE]))
+        c->option[VTB_OPT_START_CHAINAGE] = VTBC_START_CHAINAGE + train;
+    const double start = c->option[VTB_OPT_START_CHAINAGE];
+    const double length = c->track[VTB_TRACK_LENGTH];
+    if (c->track_kind == VTB_TRACK_LONG && c->n_cars > 1 &&
+        !(start + front->vehicle[VTB_VEHICLE_LC] + front->vehicle[VTB_VEHICLE_LT] < length)) {
+        say(err, n_err,
+            "track.length: a train of %d cars starts with its front wheel at %g m (its last "
+            "car's body centre at %g m), beyond the %g m long track: give a longer track",
+            c->n_cars, start + front->vehicle[VTB_VEHICLE_LC] + front->vehicle[VTB_VEHICLE_LT],
+            start - train, length);
+        return -1;
+    }
+    return 0;
+}
+
+/* ---- JSON out ----------------------------------------------------------- */
+
+static json_t *add_numbers(json_t *o, const char *const *keys, int n, const double *v)
+{
+    for (int k = 0; k < n; ++k) json_object_set_new(o, keys[k], json_real(v[k]));
+    return o;
+}
+
+static json_t *numbers(const char *const *keys, int n, const double *v)
+{
+    return add_numbers(json_object(), keys, n, v);
+}
+
+char *vtbc_to_json(const struct vtb_case *c)
+{
+    json_t *root = json_object();
+    json_object_set_new(root, "format", json_string("vtbrake-case 1"));
+    json_object_set_new(root, "vehicle", numbers(vehicle_keys, VTBC_N_VEHICLE, c->car[0].vehicle));
+    json_t *cars = json_array();
+    for (int k = 0; k < c->n_cars; ++k) {
+        json_t *o = json_object();
+        json_object_set_new(o, "torque", json_real(c->car[k].torque));
+        json_object_set_new(o, "brake_delay", json_real(c->car[k].brake_delay));
+        json_t *diff = json_object();
+        for (int j = 0; j < VTBC_N_VEHICLE; ++j)
+            if (memcmp(&c->car[k].vehicle[j], &c->car[0].vehicle[j], sizeof(double)) != 0)
+                json_object_set_new(diff, vehicle_keys[j], json_real(c->car[k].vehicle[j]));
+        if (json_object_size(diff) > 0) json_object_set_new(o, "vehicle", diff);
+        else json_decref(diff);
+        json_array_append_new(cars, o);
+    }
+    json_object_set_new(root, "cars", cars);
+    json_t *couplers = json_array();
+    for (int k = 0; k + 1 < c->n_cars; ++k)
+        json_array_append_new(couplers, numbers(coupler_keys, VTBC_N_COUPLER, c->coupler[k]));
+    json_object_set_new(root, "couplers", couplers);
+    json_t *track = json_object();
+    json_object_set_new(track, "kind", json_string(kind_names[c->track_kind]));
+    add_numbers(track, track_keys, VTBC_N_TRACK, c->track);
+    json_t *grad = json_array();
+    for (int k = 0; k < c->n_segments; ++k)
+        json_array_append_new(grad, json_pack("[f, f]", c->segment_x[k], c->segment_permille[k]));
+    json_object_set_new(track, "gradient", grad);
+    json_object_set_new(track, "irregularity",
+                        json_pack("{s:s, s:b, s:I, s:f}", "spectrum", vtbc_spectrum_name(c->spectrum),
+                                  "short_wave", c->short_wave, "seed", (json_int_t)c->seed,
+                                  "profile_length", c->profile_length));
+    json_t *mon = json_array();
+    for (int k = 0; k < c->n_monitors; ++k) json_array_append_new(mon, json_real(c->monitor[k]));
+    json_object_set_new(track, "monitors", mon);
+    json_object_set_new(root, "track", track);
+    json_t *contact = json_object();
+    json_object_set_new(contact, "law", json_string(law_names[c->law]));
+    json_object_set_new(contact, "surface", json_string(surface_names[c->surface]));
+    add_numbers(contact, contact_keys, VTBC_N_CONTACT, c->contact);
+    json_object_set_new(root, "contact", contact);
+    json_object_set_new(root, "integrator", numbers(option_keys, VTBC_N_OPTION, c->option));
+    json_object_set_new(root, "brake", numbers(brake_keys, VTBC_N_BRAKE, c->brake));
+    json_object_set_new(root, "run",
+                        json_pack("{s:f, s:f, s:f, s:o}", "t_max", c->t_max, "distance_max",
+                                  c->distance_max, "sample_rate", c->sample_rate, "out",
+                                  c->out[0] ? json_string(c->out) : json_null()));
+    char *text = json_dumps(root, JSON_INDENT(2) | JSON_REAL_PRECISION(17));
+    json_decref(root);
+    return text;
+}
+
+/* ---- set-up ------------------------------------------------------------- */
+
+/* The random rail profile: a medium-long-wave spectrum over 1-80 m,
+ * optionally plus short wave over 0.1-1 m (seed + 1), sampled over the
+ * line the run can cover: from 40 m behind the start of the last car's
+ * body centre (`start`) to 40 m beyond the profile length ahead of it plus
+ * the train's length (`train`).  Returns a library status. */
+static int make_profile(const struct vtb_case *c, double start, double train, size_t *n,
+                        double **x, double **r)
+{
+    double dx = c->short_wave ? 0.01 : 0.1;
+    double x0 = start - 40.0, length = c->profile_length + 80.0 + train;
+    if (!(length > 0.0) || length / dx > 1e8) return VTB_E_INVALID;
+    *n = (size_t)ceil(length / dx) + 1;
+    *x = malloc(*n * sizeof(double));
+    *r = malloc(*n * sizeof(double));
+    double *tmp = c->short_wave ? malloc(*n * sizeof(double)) : NULL;
+    if (*x == NULL || *r == NULL || (c->short_wave && tmp == NULL)) {
+        free(tmp);
+        return VTB_E_NOMEM;
+    }
+    uint64_t seed = (uint64_t)c->seed;
+    int s = VTB_OK;
+    if (c->spectrum >= 0)
+        s = vtb_irregularity_generate(c->spectrum, 1.0, 80.0, x0, dx, *n, seed, *r);
+    else memset(*r, 0, *n * sizeof(double));
+    if (s == VTB_OK && c->short_wave)
+        s = vtb_irregularity_generate(VTB_SPECTRUM_SHORT_WAVE, 0.1, 1.0, x0, dx, *n, seed + 1,
+                                      tmp);
+    for (size_t i = 0; i < *n; ++i) {
+        (*x)[i] = x0 + dx * (double)i;
+        if (tmp != NULL) (*r)[i] += tmp[i];
+    }
+    free(tmp);
+    return s;
+}
+
+/* A status of the set-up: 2 (bad input) for a refused value, 1 else. */
+static int input_status(int s)
+{
+    return s == VTB_E_INVALID || s == VTB_E_RANGE || s == VTB_E_KEY ? 2 : 1;
+}
+
+static int differs(double a, double b)
+{
+    return memcmp(&a, &b, sizeof a) != 0;
+}
+
+void vtbc_free_handles(struct vtbc_handles *h)
+{
+    vtb_integrator_free(h->integrator);
+    vtb_contact_free(h->contact);
+    vtb_track_free(h->track);
+    for (int k = 0; k < VTB_MAX_CARS; ++k) {
+        vtb_vehicle_free(h->vehicle[k]);
+        vtb_coupler_free(h->coupler[k]);
+    }
+    memset(h, 0, sizeof *h);
+}
+
+#define REFUSE(s, ...)                                                                            \
+    do {                                                                                          \
+        say(path, n_path, __VA_ARGS__);                                                           \
+        say(err, n_err, "%s: %s", path, msg);                                                     \
+        return input_status(s);                                                                   \
+    } while (0)
+
+int vtbc_build(const struct vtb_case *c, struct vtbc_handles *h, char *path, size_t n_path,
+               char *err, size_t n_err)
+{
+    memset(h, 0, sizeof *h);
+    char dummy[128];
+    if (path == NULL) {
+        path = dummy;
+        n_path = sizeof dummy;
+    }
+    const char *msg;
+    int s;
+    h->n_cars = c->n_cars;
+    for (int k = 0; k < c->n_cars; ++k) {
+        if ((s = vtb_vehicle_create(&h->vehicle[k])) != VTB_OK) {
+            msg = vtb_strerror(s);
+            REFUSE(s, "cars[%d]", k);
+        }
+        for (int j = 0; j < VTBC_N_VEHICLE; ++j) {
+            double now = 0.0;
+            vtb_vehicle_get(h->vehicle[k], j, &now);
+            if (differs(now, c->car[k].vehicle[j]) &&
+                (s = vtb_vehicle_set(h->vehicle[k], j, c->car[k].vehicle[j])) != VTB_OK) {
+                msg = vtb_vehicle_errmsg(h->vehicle[k]);
+                if (k == 0) REFUSE(s, "vehicle.%s", vehicle_keys[j]);
+                REFUSE(s, "cars[%d].vehicle.%s", k, vehicle_keys[j]);
+            }
+        }
+    }
+    for (int k = 0; k + 1 < c->n_cars; ++k) {
+        if ((s = vtb_coupler_create(&h->coupler[k])) != VTB_OK) {
+            msg = vtb_strerror(s);
+            REFUSE(s, "couplers[%d]", k);
+        }
+        for (int j = 0; j < VTBC_N_COUPLER; ++j) {
+            double now = 0.0;
+            vtb_coupler_get(h->coupler[k], j, &now);
+            if (differs(now, c->coupler[k][j]) &&
+                (s = vtb_coupler_set(h->coupler[k], j, c->coupler[k][j])) != VTB_OK) {
+                msg = vtb_coupler_errmsg(h->coupler[k]);
+                REFUSE(s, "couplers[%d].%s", k, coupler_keys[j]);
+            }
+        }
+    }
+    if ((s = vtb_track_create(c->track_kind, &h->track)) != VTB_OK) {
+        msg = vtb_strerror(s);
+        REFUSE(s, "track.kind");
+    }
+    for (int j = 0; j < VTBC_N_TRACK; ++j) {
+        double now = 0.0;
+        vtb_track_get(h->track, j, &now);
+        if (differs(now, c->track[j]) && (s = vtb_track_set(h->track, j, c->track[j])) != VTB_OK) {
+            msg = vtb_track_errmsg(h->track);
+            REFUSE(s, "track.%s", track_keys[j]);
+        }
+    }
+    if ((s = vtb_track_set_gradient(h->track, (size_t)c->n_segments, c->segment_x,
+                                    c->segment_permille)) != VTB_OK) {
+        msg = vtb_track_errmsg(h->track);
+        REFUSE(s, "track.gradient");
+    }
+    const double train = train_offset(c);
+    if (c->spectrum >= 0 || c->short_wave) {
+        size_t n = 0;
+        double *px = NULL, *pr = NULL;
+        s = make_profile(c, c->option[VTB_OPT_START_CHAINAGE] - train, train, &n, &px, &pr);
+        if (s == VTB_OK) s = vtb_track_set_irregularity(h->track, n, px, pr);
+        free(px);
+        free(pr);
+        if (s != VTB_OK) {
+            msg = vtb_track_errmsg(h->track);
+            REFUSE(s, "track.irregularity");
+        }
+    }
+    for (int k = 0; k < c->n_monitors; ++k)
+        if ((s = vtb_track_add_monitor(h->track, c->monitor[k], NULL)) != VTB_OK) {
+            msg = vtb_track_errmsg(h->track);
+            REFUSE(s, "track.monitors[%d]", k);
+        }
+    if ((s = vtb_contact_create(&h->contact)) != VTB_OK) {
+        msg = vtb_strerror(s);
+        REFUSE(s, "contact");
+    }
+    if ((s = vtb_contact_set_surface(h->contact, c->surface)) != VTB_OK) {
+        msg = vtb_contact_errmsg(h->contact);
+        REFUSE(s, "contact.surface");
+    }
+    if ((s = vtb_contact_set_law(h->contact, c->law)) != VTB_OK) {
+        msg = vtb_contact_errmsg(h->contact);
+        REFUSE(s, "contact.law");
+    }
+    for (int j = 0; j < VTBC_N_CONTACT; ++j) {
+        double now = 0.0;
+        vtb_contact_get(h->contact, j, &now);
+        if (differs(now, c->contact[j]) &&
+            (s = vtb_contact_set(h->contact, j, c->contact[j])) != VTB_OK) {
+            msg = vtb_contact_errmsg(h->contact);
+            REFUSE(s, "contact.%s", contact_keys[j]);
+        }
+    }
+    if (c->n_cars == 1) {
+        s = vtb_integrator_create(h->vehicle[0], h->track, h->contact, &h->integrator);
+    } else {
+        const vtb_vehicle *cars[VTB_MAX_CARS];
+        const vtb_coupler *couplers[VTB_MAX_CARS];
+        for (int k = 0; k < c->n_cars; ++k) cars[k] = h->vehicle[k];
+        for (int k = 0; k + 1 < c->n_cars; ++k) couplers[k] = h->coupler[k];
+        s = vtb_integrator_create_train(c->n_cars, cars, couplers, h->track, h->contact,
+                                        &h->integrator);
+    }
+    if (s != VTB_OK) {
+        msg = vtb_strerror(s);
+        REFUSE(s, "%s", c->n_cars == 1 ? "track" : "cars");
+    }
+    vtb_integrator *it = h->integrator;
+    for (int j = 0; j < VTBC_N_OPTION; ++j) {
+        double now = 0.0;
+        vtb_integrator_get_option(it, j, &now);
+        if (differs(now, c->option[j]) &&
+            (s = vtb_integrator_set_option(it, j, c->option[j])) != VTB_OK) {
+            msg = vtb_integrator_errmsg(it);
+            REFUSE(s, "integrator.%s", option_keys[j]);
+        }
+    }
+    int same = 1;
+    for (int k = 1; k < c->n_cars; ++k) same &= !differs(c->car[k].torque, c->car[0].torque);
+    if (same) {
+        if ((s = vtb_integrator_set_brake_torque(it, VTB_ALL_WHEELS, c->car[0].torque)) != VTB_OK) {
+            msg = vtb_integrator_errmsg(it);
+            REFUSE(s, "cars[0].torque");
+        }
+    } else {
+        for (int k = 0; k < c->n_cars; ++k)
+            if ((s = vtb_integrator_set_car_brake_torque(it, k, c->car[k].torque)) != VTB_OK) {
+                msg = vtb_integrator_errmsg(it);
+                REFUSE(s, "cars[%d].torque", k);
+            }
+    }
+    for (int k = 0; k < c->n_cars; ++k)
+        if (c->car[k].brake_delay != 0.0 &&
+            (s = vtb_integrator_set_car_brake_delay(it, k, c->car[k].brake_delay)) != VTB_OK) {
+            msg = vtb_integrator_errmsg(it);
+            REFUSE(s, "cars[%d].brake_delay", k);
+        }
+    for (int j = 0; j < VTBC_N_BRAKE; ++j) {
+        double now = 0.0;
+        vtb_integrator_get_brake(it, j, &now);
+        if (differs(now, c->brake[j]) &&
+            (s = vtb_integrator_set_brake(it, j, c->brake[j])) != VTB_OK) {
+            msg = vtb_integrator_errmsg(it);
+            REFUSE(s, "brake.%s", brake_keys[j]);
+        }
+    }
+    if ((s = vtb_integrator_init(it)) != VTB_OK) {
+        say(path, n_path, "init");
+        say(err, n_err, "init: %s (%s)", vtb_integrator_errmsg(it), vtb_strerror(s));
+        return input_status(s);
+    }
+    return 0;
+}

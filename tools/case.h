@@ -1,0 +1,102 @@
+/*
+ * case.h - one braking case as vtbrake-run runs it: the effective values of
+ * every parameter (vehicle and cars, couplers, track, contact, integrator
+ * options, brake control and heat, run controls), read from and written to
+ * the JSON case file format of docs/cases.md, and applied to library handles.
+ *
+ * Shared by vtbrake-run, vtbrake-sweep and the case-parser fuzz harness
+ * (fuzz/fuzz_case.c).  Uses jansson; libvtbrake itself does not.
+ *
+ * Values are in the library's units (SI, kelvin), named after its keys in
+ * lower case.  A value equal to what a fresh handle holds is not set on the
+ * handle, so the defaults run exactly as a program that sets nothing.
+ */
+#ifndef VTB_TOOLS_CASE_H
+#define VTB_TOOLS_CASE_H
+
+#include <stddef.h>
+
+#include "vtbrake.h"
+
+#define VTBC_N_VEHICLE 22 /* VTB_VEHICLE_MC .. VTB_VEHICLE_LENGTH */
+#define VTBC_N_COUPLER 5  /* VTB_COUPLER_STIFFNESS .. VTB_COUPLER_HEIGHT */
+#define VTBC_N_TRACK 14   /* VTB_TRACK_E .. VTB_TRACK_ELEMENT_BENDING */
+#define VTBC_N_CONTACT 12 /* VTB_CONTACT_KH .. VTB_CONTACT_RIGID_DECEL */
+#define VTBC_N_OPTION 10  /* VTB_OPT_DT .. VTB_OPT_START_CHAINAGE */
+#define VTBC_N_BRAKE 38   /* VTB_BRAKE_HOLD_SPEED .. VTB_BRAKE_HEAT_FADE_MIN */
+#define VTBC_MAX_SEGMENTS 64
+#define VTBC_MAX_MONITORS 16
+/* Where the body centre of one car, and of a train's last car, starts, m
+ * (the library's default VTB_OPT_START_CHAINAGE). */
+#define VTBC_START_CHAINAGE 50.0
+
+struct vtbc_car {
+    double vehicle[VTBC_N_VEHICLE];
+    double torque;      /* brake torque per wheel, N m */
+    double brake_delay; /* s */
+};
+
+struct vtb_case {
+    int n_cars;
+    struct vtbc_car car[VTB_MAX_CARS];
+    double coupler[VTB_MAX_CARS][VTBC_N_COUPLER]; /* n_cars - 1 of them */
+    int track_kind;                               /* enum vtb_track_kind */
+    double track[VTBC_N_TRACK]; /* [VTB_TRACK_LENGTH] NaN: the default for the kind and train */
+    int n_segments;
+    double segment_x[VTBC_MAX_SEGMENTS], segment_permille[VTBC_MAX_SEGMENTS];
+    int spectrum;   /* enum vtb_spectrum, or -1: smooth rail */
+    int short_wave; /* superpose the short-wave spectrum, 0.1-1 m */
+    double seed, profile_length;
+    int n_monitors;
+    double monitor[VTBC_MAX_MONITORS];
+    int law, surface; /* enum vtb_contact_law, enum vtb_surface */
+    double contact[VTBC_N_CONTACT];
+    double option[VTBC_N_OPTION]; /* [VTB_OPT_START_CHAINAGE] NaN: the default for the train */
+    double brake[VTBC_N_BRAKE];
+    double t_max, distance_max, sample_rate;
+    char out[1024]; /* CSV histories directory, "" for none */
+};
+
+/* The handles a case is applied to; vtbc_free_handles() frees them. */
+struct vtbc_handles {
+    vtb_vehicle *vehicle[VTB_MAX_CARS];
+    vtb_coupler *coupler[VTB_MAX_CARS];
+    vtb_track *track;
+    vtb_contact *contact;
+    vtb_integrator *integrator;
+    int n_cars;
+};
+
+/* vtbrake-run's defaults: the library's values, a torque of 7 kN m, 185
+ * km/h, 60 s.  Returns 0, or -1 with a message in err. */
+int vtbc_defaults(struct vtb_case *c, char *err, size_t n_err);
+
+/* Overlay a JSON case file's text onto c.  Returns 0, or -1 with one line
+ * in err (line and column of a syntax error, the key path of a bad key). */
+int vtbc_from_json(struct vtb_case *c, const char *text, size_t length, char *err, size_t n_err);
+/* vtbc_from_json() of a file's content; err names the file's problem. */
+int vtbc_load_file(struct vtb_case *c, const char *path, char *err, size_t n_err);
+
+/* Fill in the values left to the train (track length, start chainage).
+ * Returns 0, or -1 with a message in err. */
+int vtbc_resolve(struct vtb_case *c, char *err, size_t n_err);
+/* The resolved case as JSON text (malloc'd, the caller frees), or NULL. */
+char *vtbc_to_json(const struct vtb_case *c);
+
+/* Reset the contact's parameters to the preset of `surface`. */
+int vtbc_set_surface(struct vtb_case *c, int surface);
+/* Change the number of cars: new cars and couplers copy the last ones. */
+void vtbc_set_cars(struct vtb_case *c, int n);
+
+/* Create and prepare (vtb_integrator_init) the handles of a resolved case.
+ * Returns 0; 2 for a value the library refuses (err: "key.path: library
+ * message", *path the key path); 1 for another failure. */
+int vtbc_build(const struct vtb_case *c, struct vtbc_handles *h, char *path, size_t n_path,
+               char *err, size_t n_err);
+void vtbc_free_handles(struct vtbc_handles *h);
+
+/* The names of the spectra as the case file and the CLI spell them. */
+const char *vtbc_spectrum_name(int spectrum);
+int vtbc_spectrum_parse(const char *name); /* -1 none, -2 unknown */
+
+#endif
