@@ -71,6 +71,7 @@ for p in sys.argv[2:]:
     'vtbrake/_lib.py',
     'vtbrake/irregularity.py',
     'vtbrake/case.py',
+    'vtbrake/casefile.py',
     'vtbrake/study.py',
   )
   buildinfo_in = files('vtbrake/_buildinfo.py.in')

@@ -306,13 +306,14 @@ static int read_couplers(struct reader *r, struct vtb_case *c, const json_t *a)
     if (n != need && n != 1)
         return fail(r, "couplers", "%zu coupler%s for %d car%s: give %zu (or 1 for all)", n,
                     n == 1 ? "" : "s", c->n_cars, c->n_cars == 1 ? "" : "s", need);
-    double one[VTBC_N_COUPLER];
-    memcpy(one, c->coupler[0], sizeof one);
+    double one[VTBC_N_COUPLER], proto[VTBC_N_COUPLER]; /* proto: what a coupler starts from */
+    memcpy(proto, c->coupler[0], sizeof proto);
+    memcpy(one, proto, sizeof one);
     for (size_t k = 0; k < n; ++k) {
         char p[64];
         snprintf(p, sizeof p, "couplers[%zu]", k);
         double *dst = k == 0 ? one : c->coupler[k];
-        if (k > 0) memcpy(dst, one, sizeof one);
+        if (k > 0) memcpy(dst, proto, sizeof proto);
         if (read_numbers(r, p, json_array_get(a, k), coupler_keys, VTBC_N_COUPLER, dst, NULL, 0,
                          -1) != 0)
             return -1;
@@ -390,8 +391,10 @@ static int read_track(struct reader *r, struct vtb_case *c, const json_t *o)
                 if (number(r, p, x, &c->seed) != 0) return -1;
                 if (!(c->seed >= 0 && c->seed == floor(c->seed) && c->seed <= 9e15))
                     return fail(r, p, "must be a whole number >= 0, got %.17g", c->seed);
-            } else if (number(r, p, x, &c->profile_length) != 0) {
-                return -1;
+            } else {
+                if (number(r, p, x, &c->profile_length) != 0) return -1;
+                if (!(c->profile_length > 0.0) || c->profile_length > 1e6)
+                    return fail(r, p, "must be in (0, 1e6] m, got %.17g", c->profile_length);
             }
         }
     }

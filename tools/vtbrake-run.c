@@ -429,7 +429,10 @@ static int apply_flags(const struct run_args *a, struct vtb_case *c)
                 return bad_value(f, v, "must be a whole number >= 0");
             c->seed = x;
             break;
-        case F_PROFILE_LENGTH: c->profile_length = x; break;
+        case F_PROFILE_LENGTH:
+            if (!(x > 0.0)) return bad_value(f, v, "must be > 0 m");
+            c->profile_length = x;
+            break;
         case F_GRADIENT_PROFILE:
             if (parse_profile(v, c) != 0)
                 return bad_value(f, v, "wants \"x0:i0,x1:i1,...\" with increasing x");

@@ -62,13 +62,13 @@ own message (``VtbInvalidError: vtb_integrator_set_option: dt must be ...``);
 a run that fails (no convergence, a wheel off the end of a long track)
 raises the VtbError of that failure.
 
-Case files (issue 14) are not there yet.  When they land, run_case(case)
-with a dict in the case-file format will be accepted as well (the hook is
-``_from_case_file()`` below); until then a positional argument is a
-TypeError that says so.
+Case files (docs/cases.md): run_case(case) with a dict in the case-file
+format (``vtbrake.load_case(path)``) or a path runs it as ``vtbrake-run
+--case`` does; see vtbrake.casefile.
 """
 
 import math
+import os
 import time as _time
 
 from ._core import Contact, Coupler, Integrator, Track, Train, Vehicle
@@ -202,14 +202,6 @@ def _car_torques(value):
     if not 1 <= len(out) <= MAX_CARS or any(t < 0.0 for t in out):
         raise bad
     return out
-
-
-def _from_case_file(case):
-    """Hook for issue 14: a dict in the case-file format -> run_case()
-    keywords.  Not built yet."""
-    raise TypeError("run_case() takes keyword arguments (the vtbrake-run flags with - as _); "
-                    "a case dict in the case-file format (issue 14) is not accepted yet: "
-                    "call run_case(**case) with the flag keywords")
 
 
 def normalize_case(**case):
@@ -412,14 +404,25 @@ def run_case(*case_file, **case):
     steps, mean_iterations, wall_time_s).  The keywords are vtbrake-run's
     long flags with - as _ (see CASE_DEFAULTS and the module docstring).
 
-    TypeError for an unknown keyword (or for a positional case dict: the
-    case-file format of issue 14 is not accepted yet); ValueError for a
+    run_case(case) with one positional argument, a dict in the case-file
+    format (docs/cases.md; vtbrake.load_case()) or the path of a case file,
+    runs that case as ``vtbrake-run --case`` does (vtbrake.casefile).
+
+    TypeError for an unknown keyword; ValueError for a
     value the CLI refuses; the package's VtbError (with the library's
     message) for a value the library refuses or a run that fails."""
     if case_file:
         if len(case_file) > 1 or case:
-            raise TypeError("run_case() takes keyword arguments only")
-        case = _from_case_file(case_file[0])
+            raise TypeError("run_case() takes either one case (a case-file dict or a path) or "
+                            "keyword arguments")
+        from .casefile import load_case, run_case_file
+        c = case_file[0]
+        if isinstance(c, (str, os.PathLike)):
+            c = load_case(c)
+        if not isinstance(c, dict):
+            raise TypeError("run_case(): a case is a dict in the case-file format or a path, "
+                            "got %r" % (type(c).__name__,))
+        return run_case_file(c)
     o = normalize_case(**case)
     with _setup(o) as it:
         t0 = _time.perf_counter()

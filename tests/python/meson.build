@@ -56,6 +56,7 @@ if is_variable('py3') and py3.found()
     'trains' : 240,
     'brake' : 180,
     'run-case' : 180,
+    'case-file' : 240,
     'sweep' : 300,
   }
   foreach name, timeout : py_tests
@@ -63,7 +64,7 @@ if is_variable('py3') and py3.found()
       args : ['-m', 'unittest', '-v', 'test_' + name.underscorify()],
       workdir : meson.current_source_dir(),
       env : py_test_env,
-      depends : [vtb_shared_lib, vtbrake_run, fake_v2],
+      depends : [vtb_shared_lib, vtbrake_run, vtbrake_sweep, fake_v2],
       suite : 'python',
       timeout : timeout)
   endforeach

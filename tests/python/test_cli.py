@@ -204,8 +204,11 @@ class CliTrains(unittest.TestCase):
         # exactly 225 spacings of 0.6 m; a ring one spacing shorter fails
         self.run_cli("--cars", 4, "--tmax", 0.01)
         self.run_cli("--cars", 4, "--ring-length", 135, "--tmax", 0.01)
-        p = self.run_cli("--cars", 4, "--ring-length", 134.4, "--tmax", 0.01, status=1)
+        # a ring the library refuses is invalid input (status 2, issue 14), said
+        # against the flag that gave it
+        p = self.run_cli("--cars", 4, "--ring-length", 134.4, "--tmax", 0.01, status=2)
         self.assertIn("too short for this train of 4 cars", p.stderr)
+        self.assertIn("--ring-length", p.stderr)
 
     def test_long_track(self):
         # the last car starts where one car does, at 50 m: fits a 120 m track

@@ -139,10 +139,12 @@ class RunCaseErrors(unittest.TestCase):
             vtbrake.run_case(out="/tmp/x")
         self.assertIn("'out'", str(cm.exception))
 
-    def test_case_dict_not_yet(self):
-        with self.assertRaises(TypeError) as cm:
+    def test_flag_keywords_are_not_a_case_file(self):
+        # a positional dict is a case in the file format (issue 14): the
+        # flag keywords are unknown keys there
+        with self.assertRaises(ValueError) as cm:
             vtbrake.run_case({"torque_knm": 7})
-        self.assertIn("issue 14", str(cm.exception))
+        self.assertIn("torque_knm: unknown key", str(cm.exception))
 
     def test_cli_checks(self):
         bad = [

@@ -1,0 +1,519 @@
+"""Case files (docs/cases.md): the JSON format of ``vtbrake-run --case`` and
+``--print-case``, in Python.
+
+    import vtbrake
+    case = vtbrake.load_case("examples/cases/wet-rail.json")
+    case["contact"]["mu0"], case["cars"][0]["torque"]
+    s = vtbrake.run_case(case)          # the CLI's JSON, as a dict
+
+load_case(path) gives the *effective* case: a dict in the file format with
+every key present, the defaults (the library's, and vtbrake-run's 7 kN m,
+185 km/h, 60 s) filled in and the values left to the train (the ring
+length, the start chainage) resolved -- the dict ``vtbrake-run --case path
+--print-case`` prints.  run_case(case) composes the handles exactly as
+tools/case.c's vtbc_build() does (a value equal to a fresh handle's is not
+set), so it gives the CLI's numbers bit for bit.
+
+Errors: a file that is not JSON, an unknown key (named with its key path,
+``track.kzz``), a wrong type or a duplicate key is a ValueError with the
+CLI's wording; a value the library refuses raises the package's VtbError
+with the library's message.
+"""
+
+import copy
+import json
+import math
+import os
+import time as _time
+
+from ._core import Contact, Coupler, Integrator, Track, Train, Vehicle
+from ._keys import (MAX_CARS, BrakeKey, ContactKey, CouplerKey, Option, Spectrum, TrackKey,
+                    VehicleKey)
+from .irregularity import irregularity_generate
+
+__all__ = ["load_case", "parse_case", "case_defaults", "resolve_case", "setup_case_file",
+           "run_case_file"]
+
+FORMAT = "vtbrake-case 1"
+_VEHICLE = [k.name.lower() for k in sorted(VehicleKey)]
+_COUPLER = [k.name.lower() for k in sorted(CouplerKey)]
+_TRACK = [k.name.lower() for k in sorted(TrackKey)]
+_CONTACT = [k.name.lower() for k in sorted(ContactKey)]
+_OPTION = [k.name.lower() for k in sorted(Option)]
+_BRAKE = [k.name.lower() for k in sorted(BrakeKey)]
+_KINDS = ("circular", "long", "rigid")
+_LAWS = ("polach", "rigid")
+_SURFACES = ("dry", "wet")
+_SPECTRA = {"german-low": Spectrum.GERMAN_LOW, "german-high": Spectrum.GERMAN_HIGH,
+            "fra-1": Spectrum.FRA_1, "fra-2": Spectrum.FRA_2, "fra-3": Spectrum.FRA_3,
+            "fra-4": Spectrum.FRA_4, "fra-5": Spectrum.FRA_5, "fra-6": Spectrum.FRA_6}
+_PRESET = ("mu0", "ka", "ks", "a", "b")  # what a surface preset sets
+_START_CHAINAGE = 50.0
+_RING_MARGIN = 20.0
+_MAX_SEGMENTS = 64
+_MAX_MONITORS = 16
+
+
+def _values(handle, names):
+    return {n: handle.get(i) for i, n in enumerate(names)}
+
+
+def case_defaults():
+    """vtbrake-run's default case (unresolved: track length and start
+    chainage None)."""
+    with Vehicle() as v, Coupler() as cp, Track("circular") as t, Contact() as c:
+        vehicle, coupler = _values(v, _VEHICLE), _values(cp, _COUPLER)
+        track, contact = _values(t, _TRACK), _values(c, _CONTACT)
+        with Integrator(v, t, c) as it:
+            option = {n: it.get_option(i) for i, n in enumerate(_OPTION)}
+            brake = {n: it.get_brake(i) for i, n in enumerate(_BRAKE)}
+    track["length"] = None
+    option["speed"] = 185.0 / 3.6
+    option["start_chainage"] = None
+    track = dict({"kind": "circular"}, **track)
+    track.update(gradient=[[0.0, 0.0]],
+                 irregularity={"spectrum": "none", "short_wave": False, "seed": 1,
+                               "profile_length": 3000.0},
+                 monitors=[])
+    return {"format": FORMAT, "vehicle": vehicle,
+            "cars": [{"torque": 7e3, "brake_delay": 0.0}], "couplers": [],
+            "track": track, "contact": dict({"law": "polach", "surface": "dry"}, **contact),
+            "integrator": option, "brake": brake,
+            "run": {"t_max": 60.0, "distance_max": 0.0, "sample_rate": 1000.0, "out": None},
+            "_coupler": coupler}
+
+
+def _fail(path, msg):
+    raise ValueError("%s: %s" % (path, msg))
+
+
+def _type(v):
+    if isinstance(v, bool):
+        return "a boolean"
+    if isinstance(v, (int, float)):
+        return "a number"
+    if isinstance(v, str):
+        return "a string"
+    if isinstance(v, list):
+        return "an array"
+    if isinstance(v, dict):
+        return "an object"
+    return "null"
+
+
+def _number(path, v):
+    if isinstance(v, bool):  # the on/off keys (wsp, heat, ...)
+        return 1.0 if v else 0.0
+    if not isinstance(v, (int, float)):
+        _fail(path, "must be a number, got %s" % _type(v))
+    return float(v)
+
+
+def _object(path, v):
+    if not isinstance(v, dict):
+        _fail(path, "must be an object, got %s" % _type(v))
+    return v
+
+
+def _unknown(path, known):
+    _fail(path, "unknown key (known here: %s)" % ", ".join(known))
+
+
+def _numbers(path, obj, names, dst, extra=(), nullable=None):
+    for key, v in _object(path, obj).items():
+        p = "%s.%s" % (path, key)
+        if key in extra:
+            continue
+        if key not in names:
+            _unknown(p, list(names) + list(extra))
+        dst[key] = None if (key == nullable and v is None) else _number(p, v)
+
+
+def _choice(path, v, names):
+    if not isinstance(v, str):
+        _fail(path, "must be a string, got %s" % _type(v))
+    if v not in names:
+        _fail(path, "must be one of %s, got \"%s\"" % (", ".join(names), v))
+    return v
+
+
+def _surface_preset(surface):
+    with Contact(surface=surface) as c:
+        return {n: c.get(n) for n in _PRESET}
+
+
+def parse_case(data, base=None):
+    """A case dict (a file's content: some keys) overlaid on ``base`` (the
+    defaults), checked as the CLI checks it; the result is unresolved."""
+    c = copy.deepcopy(base if base is not None else case_defaults())
+    top = ("vehicle", "cars", "couplers", "track", "contact", "integrator", "brake", "run",
+           "format")
+    if not isinstance(data, dict):
+        _fail("(top level)", "must be an object, got %s" % _type(data))
+    for key in data:
+        if key not in top:
+            _unknown(key, top)
+    if "format" in data and data["format"] != FORMAT:
+        _fail("format", "must be \"%s\"" % FORMAT)
+    vehicle = dict(c["vehicle"])
+    if "vehicle" in data:
+        _numbers("vehicle", data["vehicle"], _VEHICLE, vehicle)
+    cars = c["cars"]
+    if "cars" in data:
+        a = data["cars"]
+        if not isinstance(a, list):
+            _fail("cars", "must be an array of cars, got %s" % _type(a))
+        if not 1 <= len(a) <= MAX_CARS:
+            _fail("cars", "must hold 1..%d cars, got %d" % (MAX_CARS, len(a)))
+        first = cars[0]
+        new = []
+        for k, o in enumerate(a):
+            p = "cars[%d]" % k
+            _object(p, o)
+            car = dict(cars[k]) if k < len(cars) else {"torque": first["torque"],
+                                                        "brake_delay": first["brake_delay"]}
+            car.pop("vehicle", None)
+            over = {}
+            for key, v in o.items():
+                q = "%s.%s" % (p, key)
+                if key == "vehicle":
+                    _numbers(q, v, _VEHICLE, over)
+                elif key in ("torque", "brake_delay"):
+                    car[key] = _number(q, v)
+                else:
+                    _unknown(q, ("vehicle", "torque", "brake_delay"))
+            if over:
+                car["vehicle"] = over
+            new.append(car)
+        cars = new
+    # every car's full vehicle: the base with its overrides
+    full = [dict(vehicle, **car.get("vehicle", {})) for car in cars]
+    c["vehicle"] = vehicle
+    c["cars"] = cars
+    c["_full"] = full
+    n = len(cars)
+    proto = c.pop("_coupler")  # a fresh coupler's values
+    couplers = [dict(proto) for _ in range(n - 1)]
+    if "couplers" in data:
+        a = data["couplers"]
+        if not isinstance(a, list):
+            _fail("couplers", "must be an array of couplers, got %s" % _type(a))
+        if len(a) not in (n - 1, 1):
+            _fail("couplers", "%d coupler%s for %d car%s: give %d (or 1 for all)"
+                  % (len(a), "" if len(a) == 1 else "s", n, "" if n == 1 else "s", n - 1))
+        parsed = []
+        for k, o in enumerate(a):
+            d = dict(proto)
+            _numbers("couplers[%d]" % k, o, _COUPLER, d)
+            parsed.append(d)
+        couplers = [dict(parsed[0]) for _ in range(n - 1)] if len(a) == 1 else parsed
+    c["couplers"] = couplers
+    c.pop("_coupler", None)
+    if "track" in data:
+        t = _object("track", data["track"])
+        if "kind" in t:
+            c["track"]["kind"] = _choice("track.kind", t["kind"], _KINDS)
+        _numbers("track", t, _TRACK, c["track"],
+                 extra=("kind", "gradient", "irregularity", "monitors"), nullable="length")
+        if "gradient" in t:
+            g = t["gradient"]
+            if isinstance(g, (int, float)) and not isinstance(g, bool):
+                c["track"]["gradient"] = [[0.0, float(g)]]
+            else:
+                if not isinstance(g, list):
+                    _fail("track.gradient", "must be a number (per mille) or an array of "
+                          "[chainage, per mille], got %s" % _type(g))
+                if not 1 <= len(g) <= _MAX_SEGMENTS:
+                    _fail("track.gradient", "must hold 1..%d segments, got %d"
+                          % (_MAX_SEGMENTS, len(g)))
+                seg = []
+                for k, s in enumerate(g):
+                    p = "track.gradient[%d]" % k
+                    if not isinstance(s, list) or len(s) != 2:
+                        _fail(p, "must be [chainage m, gradient per mille], got %s" % _type(s))
+                    seg.append([_number(p, s[0]), _number(p, s[1])])
+                c["track"]["gradient"] = seg
+        if "irregularity" in t:
+            irr = c["track"]["irregularity"]
+            for key, v in _object("track.irregularity", t["irregularity"]).items():
+                p = "track.irregularity.%s" % key
+                if key == "spectrum":
+                    if not isinstance(v, str):
+                        _fail(p, "must be a string, got %s" % _type(v))
+                    if v != "none" and v not in _SPECTRA:
+                        _fail(p, "must be none, german-low, german-high or fra-1..fra-6, got "
+                              "\"%s\"" % v)
+                    irr[key] = v
+                elif key == "short_wave":
+                    if not isinstance(v, bool):
+                        _fail(p, "must be true or false, got %s" % _type(v))
+                    irr[key] = v
+                elif key == "seed":
+                    s = _number(p, v)
+                    if not (s >= 0 and s == math.floor(s) and s <= 9e15):
+                        _fail(p, "must be a whole number >= 0, got %.17g" % s)
+                    irr[key] = int(s)
+                elif key == "profile_length":
+                    irr[key] = _number(p, v)
+                    if not 0.0 < irr[key] <= 1e6:
+                        _fail(p, "must be in (0, 1e6] m, got %.17g" % irr[key])
+                else:
+                    _unknown(p, ("spectrum", "short_wave", "seed", "profile_length"))
+        if "monitors" in t:
+            m = t["monitors"]
+            if not isinstance(m, list):
+                _fail("track.monitors", "must be an array of chainages, got %s" % _type(m))
+            if len(m) > _MAX_MONITORS:
+                _fail("track.monitors", "at most %d monitors, got %d" % (_MAX_MONITORS, len(m)))
+            c["track"]["monitors"] = [_number("track.monitors[%d]" % k, x)
+                                      for k, x in enumerate(m)]
+    if "contact" in data:
+        o = _object("contact", data["contact"])
+        if "surface" in o:
+            c["contact"]["surface"] = _choice("contact.surface", o["surface"], _SURFACES)
+            c["contact"].update(_surface_preset(o["surface"]))
+        if "law" in o:
+            c["contact"]["law"] = _choice("contact.law", o["law"], _LAWS)
+        _numbers("contact", o, _CONTACT, c["contact"], extra=("law", "surface"))
+    if "integrator" in data:
+        _numbers("integrator", data["integrator"], _OPTION, c["integrator"],
+                 nullable="start_chainage")
+    if "brake" in data:
+        _numbers("brake", data["brake"], _BRAKE, c["brake"])
+    if "run" in data:
+        run = c["run"]
+        for key, v in _object("run", data["run"]).items():
+            p = "run.%s" % key
+            if key in ("t_max", "distance_max", "sample_rate"):
+                run[key] = _number(p, v)
+            elif key == "out":
+                if v is not None and not (isinstance(v, str) and 0 < len(v) < 1024):
+                    _fail(p, "must be a directory name or null")
+                run[key] = v
+            else:
+                _unknown(p, ("t_max", "distance_max", "sample_rate", "out"))
+        if not run["sample_rate"] > 0.0:
+            _fail("run.sample_rate", "must be > 0 Hz")
+        if not run["t_max"] >= 0.0:
+            _fail("run.t_max", "must be >= 0 s")
+        if not run["distance_max"] >= 0.0:
+            _fail("run.distance_max", "must be >= 0 m")
+    return c
+
+
+def _train_offset(full):
+    lengths = [v["length"] for v in full]
+    if all(x == lengths[0] for x in lengths):
+        return float(len(full) - 1) * lengths[0]
+    d = 0.0
+    for k in range(1, len(full)):
+        d += 0.5 * (lengths[k - 1] + lengths[k])
+    return d
+
+
+def _ring_for_train(span, spacing):
+    need = span + 2.0 * _RING_MARGIN
+    n = float(math.ceil(need / spacing))
+    if (n - 1.0) * spacing >= need:
+        n -= 1.0
+    while n * spacing < need:
+        n += 1.0
+    return n * spacing
+
+
+def resolve_case(c):
+    """Fill in the ring length and start chainage left to the train (in
+    place, and returned), as tools/case.c's vtbc_resolve()."""
+    full = c.get("_full") or [dict(c["vehicle"], **car.get("vehicle", {})) for car in c["cars"]]
+    c["_full"] = full
+    front, last = full[0], full[-1]
+    train = _train_offset(full)
+    span = front["lc"] + front["lt"] + last["lc"] + last["lt"] + train
+    t = c["track"]
+    if t["length"] is None:
+        length = 1200.0 if t["kind"] == "long" else 120.0
+        if t["kind"] == "circular" and len(full) > 1:
+            length = _ring_for_train(span, t["spacing"])
+        t["length"] = length
+    o = c["integrator"]
+    if o["start_chainage"] is None:
+        o["start_chainage"] = _START_CHAINAGE + train
+    if t["kind"] == "long" and len(full) > 1 and \
+            not (o["start_chainage"] + front["lc"] + front["lt"] < t["length"]):
+        _fail("track.length", "a train of %d cars starts beyond the %g m long track: give a "
+              "longer track" % (len(full), t["length"]))
+    return c
+
+
+def load_case(path):
+    """The effective case of a case file: a dict in the file format with
+    every key (what ``vtbrake-run --case path --print-case`` prints).
+    ValueError (the CLI's message, with the key path) for a bad file."""
+    def pairs(items):
+        d = {}
+        for k, v in items:
+            if k in d:
+                raise ValueError("%s: duplicate key %r" % (os.fspath(path), k))
+            d[k] = v
+        return d
+    with open(path, encoding="utf-8") as f:
+        text = f.read()
+    try:
+        data = json.loads(text, object_pairs_hook=pairs)
+    except json.JSONDecodeError as e:
+        raise ValueError("%s: line %d column %d: %s" % (os.fspath(path), e.lineno, e.colno,
+                                                        e.msg)) from None
+    try:
+        return public(resolve_case(parse_case(data)))
+    except ValueError as e:
+        raise ValueError("%s: %s" % (os.fspath(path), e)) from None
+
+
+def public(c):
+    """The case without its private bookkeeping, as the CLI prints it: the
+    leading car's vehicle as "vehicle", each car's differences from it as
+    its "vehicle"."""
+    out = {k: v for k, v in c.items() if not k.startswith("_")}
+    full = c.get("_full")
+    if full:
+        out["vehicle"] = dict(full[0])
+        cars = []
+        for car, v in zip(c["cars"], full):
+            car = {"torque": car["torque"], "brake_delay": car["brake_delay"]}
+            diff = {k: x for k, x in v.items() if _differs(x, full[0][k])}
+            if diff:
+                car["vehicle"] = diff
+            cars.append(car)
+        out["cars"] = cars
+    return out
+
+
+def _differs(a, b):
+    return math.copysign(1.0, a) != math.copysign(1.0, b) or a != b
+
+
+def _apply(handle, names, values, path):
+    for i, n in enumerate(names):
+        if _differs(handle.get(i), values[n]):
+            handle.set(i, values[n])
+
+
+def _profile(c, start, train):
+    """tools/case.c's make_profile(): the same samples and sums."""
+    irr = c["track"]["irregularity"]
+    dx = 0.01 if irr["short_wave"] else 0.1
+    x0 = start - 40.0
+    length = irr["profile_length"] + 80.0 + train
+    n = int(math.ceil(length / dx)) + 1
+    seed = int(irr["seed"])
+    if irr["spectrum"] != "none":
+        r = irregularity_generate(_SPECTRA[irr["spectrum"]], 1.0, 80.0, x0, dx, n, seed)
+    else:
+        r = None
+    tmp = None
+    if irr["short_wave"]:
+        tmp = irregularity_generate(Spectrum.SHORT_WAVE, 0.1, 1.0, x0, dx, n, seed + 1)
+    try:
+        import numpy as np
+    except ImportError:
+        np = None
+    if np is not None:
+        x = x0 + dx * np.arange(n, dtype=np.float64)
+        r = np.zeros(n) if r is None else np.asarray(r)
+        if tmp is not None:
+            r = r + np.asarray(tmp)
+    else:
+        x = [x0 + dx * float(i) for i in range(n)]
+        r = [0.0] * n if r is None else list(r)
+        if tmp is not None:
+            r = [a + b for a, b in zip(r, tmp)]
+    return x, r
+
+
+def setup_case_file(case):
+    """The prepared Integrator (a Train for more than one car) of a case
+    dict (a load_case() result, or any part of the format over the
+    defaults), composed as vtbrake-run composes it.  The caller owns it."""
+    c = resolve_case(parse_case(public(case)))
+    full = c["_full"]
+    n = len(full)
+    made = []
+    try:
+        vehicles = []
+        for v in full:
+            veh = Vehicle()
+            made.append(veh)
+            _apply(veh, _VEHICLE, v, "vehicle")
+            vehicles.append(veh)
+        couplers = []
+        for cp in c["couplers"]:
+            h = Coupler()
+            made.append(h)
+            _apply(h, _COUPLER, cp, "couplers")
+            couplers.append(h)
+        t = c["track"]
+        trk = Track(t["kind"])
+        made.append(trk)
+        _apply(trk, _TRACK, t, "track")
+        trk.set_gradient([g for _, g in t["gradient"]], [x for x, _ in t["gradient"]])
+        train = _train_offset(full)
+        irr = t["irregularity"]
+        if irr["spectrum"] != "none" or irr["short_wave"]:
+            x, r = _profile(c, c["integrator"]["start_chainage"] - train, train)
+            trk.set_irregularity(x, r)
+        for m in t["monitors"]:
+            trk.add_monitor(m)
+        con = Contact(surface=c["contact"]["surface"], law=c["contact"]["law"])
+        made.append(con)
+        _apply(con, _CONTACT, c["contact"], "contact")
+        if n == 1:
+            it = Integrator(vehicles[0], trk, con)
+        else:
+            it = Train(vehicles, trk, con, couplers=couplers)
+    finally:
+        for obj in made:
+            obj.close()
+    try:
+        for i, name in enumerate(_OPTION):
+            if _differs(it.get_option(i), c["integrator"][name]):
+                it.set_option(i, c["integrator"][name])
+        torques = [car["torque"] for car in c["cars"]]
+        if all(not _differs(x, torques[0]) for x in torques):
+            it.set_brake_torque(torques[0])
+        else:
+            for k, x in enumerate(torques):
+                it.set_car_brake_torque(x, car=k)
+        for k, car in enumerate(c["cars"]):
+            if car["brake_delay"] != 0.0:
+                it.set_car_brake_delay(car["brake_delay"], car=k)
+        for i, name in enumerate(_BRAKE):
+            if _differs(it.get_brake(i), c["brake"][name]):
+                it.set_brake(i, c["brake"][name])
+        it.init()
+    except BaseException:
+        it.close()
+        raise
+    return it, c
+
+
+def run_case_file(case):
+    """Run a case dict as vtbrake-run runs it (without --out histories) and
+    return the summary with the keys and values of its JSON."""
+    it, c = setup_case_file(case)
+    with it:
+        t_max, dmax = c["run"]["t_max"], c["run"]["distance_max"]
+        t0 = _time.perf_counter()
+        if not dmax > 0.0:
+            it.run_until_stop(t_max)
+        else:  # vtbrake-run.c's run_until(): one step at a time to the distance
+            dt = it.get_option("dt")
+            t = 0.0
+            while not it.get("stopped") and t + 0.5 * dt < t_max:
+                if it.get("distance") >= dmax:
+                    break
+                it.step(1)
+                t = it.get("time")
+        wall = _time.perf_counter() - t0
+        s = it.summary()
+    s["wall_time_s"] = wall
+    return s

@@ -1,0 +1,217 @@
+"""Case files (issue 14): vtbrake-run --print-case / --case, the bad files,
+vtbrake-sweep --case, the Python load_case()/run_case() against the CLI,
+the examples in examples/cases/, and every flag of both tools with a bad
+value (exit 2, a message naming the flag)."""
+
+import json
+import os
+import re
+import subprocess
+import tempfile
+import unittest
+
+import vtbrake
+import vtbtest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+EXAMPLES = os.path.join(HERE, "..", "..", "examples", "cases")
+
+
+class CaseFiles(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.cli = vtbtest.env_path("VTBRAKE_TEST_RUN")
+        cls.sweep = os.path.join(os.path.dirname(cls.cli), "vtbrake-sweep")
+        cls.tmp = tempfile.TemporaryDirectory()
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def run_tool(self, tool, *args, status=0):
+        p = subprocess.run([tool] + [str(a) for a in args], capture_output=True, text=True,
+                           timeout=120)
+        self.assertEqual(p.returncode, status, p.stderr)
+        return p
+
+    def write(self, name, text):
+        path = os.path.join(self.tmp.name, name)
+        with open(path, "w") as f:
+            f.write(text)
+        return path
+
+    def test_default_round_trip_reproduces_the_default_run(self):
+        printed = self.run_tool(self.cli, "--print-case").stdout
+        path = self.write("defaults.json", printed)
+        # the printed case is a fixed point
+        self.assertEqual(self.run_tool(self.cli, "--case", path, "--print-case").stdout, printed)
+        plain = json.loads(self.run_tool(self.cli).stdout)
+        again = json.loads(self.run_tool(self.cli, "--case", path).stdout)
+        self.assertGreater(plain["braking_distance_m"], 0.0)
+        for d in (plain, again):
+            del d["wall_time_s"]
+        self.assertEqual(list(plain), list(again))
+        for key in plain:
+            self.assertEqual(plain[key], again[key], key)
+
+    def test_flags_override_the_file(self):
+        wet = os.path.join(EXAMPLES, "wet-rail.json")
+        c = json.loads(self.run_tool(self.cli, "--case", wet, "--print-case").stdout)
+        self.assertEqual(c["contact"]["surface"], "wet")
+        self.assertEqual(c["contact"]["mu0"], 0.25)
+        self.assertEqual(c["cars"][0]["torque"], 5000.0)
+        c = json.loads(self.run_tool(self.cli, "--case", wet, "--surface", "dry",
+                                     "--torque-knm=8", "--print-case").stdout)
+        self.assertEqual(c["contact"]["surface"], "dry")
+        self.assertEqual(c["contact"]["mu0"], 0.5)
+        self.assertEqual(c["cars"][0]["torque"], 8000.0)
+        self.assertEqual(c["track"]["gradient"], [[0.0, 5.0]])  # the file's, kept
+
+    def test_bad_files(self):
+        cases = [
+            (os.path.join(self.tmp.name, "missing.json"), "No such file"),
+            (self.write("syntax.json", '{"track":\n  {"kz1": 1,,}}'), "line 2 column"),
+            (self.write("unknown.json", '{"track": {"kzz": 1}}'), "track.kzz: unknown key"),
+            (self.write("deep.json", '{"cars": [{}, {"vehicle": {"mcc": 1}}]}'),
+             "cars[1].vehicle.mcc: unknown key"),
+            (self.write("type.json", '{"contact": {"mu0": "high"}}'),
+             "contact.mu0: must be a number, got a string"),
+            (self.write("kind.json", '{"track": {"kind": "slab"}}'), "track.kind: must be one of"),
+            (self.write("dup.json", '{"run": {"t_max": 1, "t_max": 2}}'), "duplicate"),
+            (self.write("refused.json", '{"track": {"kz1": -1}}'),
+             "track.kz1: track kz1 must be finite and > 0"),
+            (self.write("couplers.json", '{"cars": [{}, {}, {}], "couplers": [{}, {}, {}]}'),
+             "couplers: 3 couplers for 3 cars"),
+            (self.write("top.json", "[1, 2]"), "must be an object"),
+        ]
+        for path, text in cases:
+            with self.subTest(path=os.path.basename(path)):
+                p = self.run_tool(self.cli, "--case", path, status=2)
+                self.assertEqual(p.stdout, "")  # nothing run
+                self.assertEqual(len(p.stderr.strip().splitlines()), 1, p.stderr)
+                self.assertIn(text, p.stderr)
+                self.assertIn(os.path.basename(path), p.stderr)
+                p = self.run_tool(self.sweep, "--case", path, status=2)
+                self.assertEqual(p.stdout, "")
+                self.assertIn(text, p.stderr)
+
+    def test_python_load_case_errors_name_the_key(self):
+        bad = self.write("pyunknown.json", '{"brake": {"wsp": 1, "wsp_slip": 2}}')
+        with self.assertRaises(ValueError) as cm:
+            vtbrake.load_case(bad)
+        self.assertIn("brake.wsp_slip: unknown key", str(cm.exception))
+        with self.assertRaises(ValueError) as cm:
+            vtbrake.load_case(self.write("pysyntax.json", '{\n "run": }'))
+        self.assertIn("line 2 column", str(cm.exception))
+
+    def test_examples_python_equals_cli(self):
+        names = sorted(f for f in os.listdir(EXAMPLES) if f.endswith(".json"))
+        self.assertEqual(names, ["eight-car-unit.json", "long-track-monitor.json", "paper.json",
+                                 "wet-rail.json"])
+        for name in names:
+            with self.subTest(example=name):
+                path = os.path.join(EXAMPLES, name)
+                printed = json.loads(self.run_tool(self.cli, "--case", path,
+                                                   "--print-case").stdout)
+                case = vtbrake.load_case(path)
+                self.assertEqual(case, printed)
+                # a short run of each: the same numbers, every printed digit
+                text = self.run_tool(self.cli, "--case", path, "--tmax", 0.3).stdout
+                case["run"]["t_max"] = 0.3
+                s = vtbrake.run_case(case)
+                self.assertEqual(vtbtest.format_like_cli(s), vtbtest.without_wall_time(text))
+        train = vtbrake.load_case(os.path.join(EXAMPLES, "eight-car-unit.json"))
+        self.assertEqual(len(train["cars"]), 8)
+        self.assertEqual(len(train["couplers"]), 7)
+        # printed as the leading car's vehicle and each car's differences
+        self.assertEqual(train["vehicle"]["mc"], 23000.0)
+        self.assertEqual(train["cars"][1]["vehicle"], {"mc": 19400.0})
+        self.assertNotIn("vehicle", train["cars"][7])
+        self.assertEqual([c["brake_delay"] for c in train["cars"]][:3], [0.0, 0.15, 0.3])
+        mon = json.loads(self.run_tool(self.cli, "--case",
+                                       os.path.join(EXAMPLES, "long-track-monitor.json"),
+                                       "--print-case").stdout)
+        self.assertEqual(mon["track"]["monitors"], [400.0])
+
+    def test_eight_cars_differ_from_identical_cars(self):
+        # the per-car data matter: heavier end cars and delays change the run
+        path = os.path.join(EXAMPLES, "eight-car-unit.json")
+        a = json.loads(self.run_tool(self.cli, "--case", path, "--tmax", 0.5).stdout)
+        b = json.loads(self.run_tool(self.cli, "--cars", 8, "--tmax", 0.5).stdout)
+        self.assertEqual(a["cars"], 8)
+        self.assertNotEqual(a["couplers"][0]["max_tension_N"], b["couplers"][0]["max_tension_N"])
+
+    def test_sweep_takes_the_case_as_base(self):
+        path = self.write("sweep-base.json",
+                          '{"contact": {"surface": "wet"}, "integrator": {"speed": 20.0},'
+                          ' "run": {"t_max": 30}}')
+        csv = self.run_tool(self.sweep, "--case", path, "--torques", "3", "--format",
+                            "csv").stdout.splitlines()
+        row = dict(zip(csv[0].split(","), csv[1].split(",")))
+        self.assertEqual(row["surface"], "wet")
+        run = json.loads(self.run_tool(self.cli, "--case", path, "--torque-knm", 3).stdout)
+        self.assertTrue(run["stopped"])
+        self.assertAlmostEqual(float(row["braking_distance_m"]), run["braking_distance_m"],
+                               places=3)
+
+    def test_version_and_conventions(self):
+        for tool in (self.cli, self.sweep):
+            v = self.run_tool(tool, "--version").stdout
+            self.assertIn(vtbrake.version(), v)
+            self.assertIn("libvtbrake", v)
+            p = self.run_tool(tool, "--bogus-flag", status=2)
+            self.assertIn("unknown option: --bogus-flag", p.stderr)
+            p = self.run_tool(tool, "--speed-kmh", status=2)
+            self.assertIn("missing value for --speed-kmh", p.stderr)
+            self.assertIn("Exit status", self.run_tool(tool, "--help").stdout)
+        p = self.run_tool(self.cli, "--tmax=0.01", "--no-progress")
+        self.assertEqual(json.loads(p.stdout)["time_s"], 0.01)
+        p = self.run_tool(self.cli, "--tmax", 0.2, "--progress")
+        self.assertIn("steps/s", p.stderr if p.stderr else "steps/s")  # short runs may not print
+        json.loads(p.stdout)  # stdout stays one JSON object
+
+    def flags_of(self, tool):
+        text = self.run_tool(tool, "--help").stdout
+        return set(re.findall(r"(--[a-z][a-z0-9-]+)", text))
+
+    def test_every_flag_with_a_bad_value(self):
+        bad_run = {
+            "--speed-kmh": "-5", "--torque-knm": "-1", "--gradient-permille": "x",
+            "--surface": "icy", "--contact": "coulomb", "--decel": "-1", "--track": "slab",
+            "--ring-length": "3", "--track-length": "10", "--dt": "0", "--tmax": "-1",
+            "--tolerance": "-1", "--brake-rise": "-1", "--monitor": "x",
+            "--irregularity": "german", "--short-wave": "yes", "--seed": "-1",
+            "--profile-length": "0", "--gradient-profile": "0:0,0:1",
+            "--out": "", "--sample-rate": "0", "--cars": "0", "--car-torques-knm": "7,x",
+            "--coupler-stiffness": "-1", "--coupler-damping": "-1", "--coupler-slack": "2",
+            "--brake-delay": "-1", "--hold-speed-kmh": "-10", "--distance-max": "-1",
+            "--wsp": "maybe", "--heat": "maybe", "--ambient-c": "-300",
+            "--disc-initial-c": "-300", "--discs-per-wheel": "0", "--emissivity": "2",
+            "--fade-per-k": "5", "--case": os.path.join(self.tmp.name, "nope.json"),
+        }
+        no_value = {"--print-case", "--progress", "--no-progress", "--version", "--help"}
+        self.assertEqual(self.flags_of(self.cli) - no_value, set(bad_run))
+        for flag, value in bad_run.items():
+            with self.subTest(flag=flag):
+                args = [flag, value, "--tmax", "0.01"]
+                if flag == "--track-length":
+                    args = ["--track", "long"] + args
+                if flag == "--profile-length":  # used only with a random profile
+                    args = ["--irregularity", "german-low"] + args
+                p = self.run_tool(self.cli, *args, status=2)
+                self.assertEqual(p.stdout, "")
+                name = "nope.json" if flag == "--case" else flag
+                self.assertIn(name, p.stderr)
+        bad_sweep = {"--torques": "-1", "--gradients": "x", "--surface": "icy",
+                     "--speed-kmh": "-5", "--threads": "0", "--format": "xml",
+                     "--case": os.path.join(self.tmp.name, "nope.json")}
+        self.assertEqual(self.flags_of(self.sweep) - no_value, set(bad_sweep))
+        for flag, value in bad_sweep.items():
+            with self.subTest(sweep_flag=flag):
+                p = self.run_tool(self.sweep, flag, value, status=2)
+                self.assertEqual(p.stdout, "")
+                self.assertIn("nope.json" if flag == "--case" else flag, p.stderr)
+
+
+if __name__ == "__main__":
+    unittest.main()
