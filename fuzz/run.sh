@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
-# fuzz/run.sh - build the libFuzzer harness with clang (ASan + UBSan) and
-# fuzz the public API for a bounded time.
+# fuzz/run.sh - build the libFuzzer harnesses with clang (ASan + UBSan) and
+# fuzz the public API and the tools' case-file parser for a bounded time.
 #
 #   fuzz/run.sh [SECONDS] [--strict] [-- extra libFuzzer flags]
 #
-# SECONDS (default 120) is the total fuzzing time (-max_total_time).  The
+# SECONDS (default 120) is the total fuzzing time: three quarters for the
+# API harness (fuzz_vtbrake, corpus fuzz/corpus/), a quarter (at least 10 s)
+# for the case-file parser (fuzz_case, tools/case.c with jansson, corpus
+# fuzz/corpus-case/ copied to build-fuzz/corpus-case/).  The
 # run starts from a copy of the committed corpus fuzz/corpus/ in
 # build-fuzz/corpus/ (new inputs land there, the committed corpus is never
 # written), with -jobs/-workers set to the number of cores (at most 2 by
@@ -72,6 +75,31 @@ san=(-fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -fno-omit-fra
 echo "building $out/fuzz_vtbrake ($CLANG, ASan+UBSan, $([ "$strict" -eq 0 ] && echo tolerating open bugs || echo strict); fixed: ${fixed:-none})"
 "$CLANG" -std=c11 -g -O1 "${san[@]}" "${defs[@]}" -Iinclude -Ilib "${cflags[@]}" \
     fuzz/fuzz_vtbrake.c lib/*.c -o "$out/fuzz_vtbrake" -lcholmod -lm
+
+echo "building $out/fuzz_case (the case-file parser, tools/case.c)"
+"$CLANG" -std=c11 -g -O1 "${san[@]}" -Iinclude -Ilib -Itools "${cflags[@]}" \
+    fuzz/fuzz_case.c tools/case.c lib/*.c -o "$out/fuzz_case" -ljansson -lcholmod -lm
+case_seconds=$((seconds / 4 < 10 ? 10 : seconds / 4))
+if [ "$case_seconds" -ge "$seconds" ]; then case_seconds=$((seconds / 2 > 0 ? seconds / 2 : 1)); fi
+seconds=$((seconds - case_seconds))
+mkdir -p "$out/corpus-case"
+cp -n fuzz/corpus-case/* "$out/corpus-case/" 2>/dev/null || true
+echo "fuzzing the case parser for ${case_seconds} s"
+set +e
+ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1 \
+UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    "$out/fuzz_case" -max_total_time="$case_seconds" -timeout=20 -rss_limit_mb=2048 \
+    -max_len=4096 -print_final_stats=1 -artifact_prefix="$out/artifacts/case-" \
+    "$out/corpus-case" > "$out/fuzz-case.log" 2>&1
+case_rc=$?
+set -e
+grep -E "FUZZ FINDING|ERROR|SUMMARY|Test unit written|stat::number_of_executed_units" "$out/fuzz-case.log" |
+    tail -n 10 || true
+if [ "$case_rc" -ne 0 ]; then
+    echo "fuzz: the case parser FAILED (exit $case_rc); artifacts in $out/artifacts/" >&2
+    ls -l "$out/artifacts" >&2 || true
+    exit 1
+fi
 
 cp -n fuzz/corpus/* "$out/corpus/" 2>/dev/null || true
 cores=$(nproc 2>/dev/null || echo 1)

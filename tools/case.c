@@ -50,6 +50,9 @@ static void say(char *err, size_t n, const char *fmt, ...)
     va_start(ap, fmt);
     vsnprintf(err, n, fmt, ap);
     va_end(ap);
+    /* one line: a key may hold any character (fuzz/corpus-case/key-newline.json) */
+    for (char *p = err; *p != '\0'; ++p)
+        if ((unsigned char)*p < 0x20) *p = '?';
 }
 
 const char *vtbc_spectrum_name(int spectrum)

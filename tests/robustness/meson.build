@@ -89,3 +89,11 @@ foreach id : ['nonfinite-accepted', 'support-motion-overflow', 'polach-nan', 'he
   test('bug_' + id + '_fuzz', fuzz_replay_strict, args : [fuzz_root / 'regressions' / id],
     suite : ['robustness', 'known-bugs'], should_fail : id not in fixed_bugs, timeout : 120)
 endforeach
+
+# The case-file parser's harness (fuzz/fuzz_case.c, tools/case.c) replayed
+# on its corpus, fuzz/corpus-case/.
+fuzz_case_replay = executable('fuzz_case_replay',
+  files('../../fuzz/fuzz_case.c', '../../fuzz/replay_main.c'),
+  dependencies : [vtb_case_dep])
+test('fuzz_case_replay', fuzz_case_replay, args : [fuzz_root / 'corpus-case'],
+  suite : ['robustness', 'fuzz', 'valgrind'], timeout : 120)
