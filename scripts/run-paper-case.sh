@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
-# run-paper-case.sh - build vtbrake-run and run the paper's braking case:
-# 185 km/h, 7 kN m of brake torque per wheel, level track, dry rail.
+# run-paper-case.sh - build vtbrake-run and run the paper's braking case,
+# the case file examples/cases/paper.json: 185 km/h, 7 kN m of brake torque
+# per wheel, level track, dry rail.
 #
 #   scripts/run-paper-case.sh [vtbrake-run options...]
 #
-# Extra options are passed on and, coming last, override the case's, e.g.
+# Extra options are passed on and override the case file's values, e.g.
 # `scripts/run-paper-case.sh --surface wet --out out/wet`.
 set -euo pipefail
 
@@ -17,5 +18,4 @@ builddir=${VTB_BUILDDIR:-build}
 vtb_ensure_deps >&2
 vtb_setup_build "$builddir" -Dwerror=true >&2
 meson compile -C "$builddir" vtbrake-run >&2
-exec "$builddir/tools/vtbrake-run" --speed-kmh 185 --torque-knm 7 \
-    --gradient-permille 0 --surface dry "$@"
+exec "$builddir/tools/vtbrake-run" --case examples/cases/paper.json "$@"

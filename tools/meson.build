@@ -28,7 +28,11 @@ endif
 # json_error_t gives the line and column of a syntax error, it can reject
 # duplicate keys, and its API has been stable for a decade (Debian:
 # libjansson-dev).  The tools only: libvtbrake depends on CHOLMOD and libm.
-jansson_dep = dependency('jansson')
+jansson_dep = dependency('jansson', required : false)
+if not jansson_dep.found()
+  error('jansson not found: install libjansson-dev (the tools read case files with it; ' +
+        'scripts/common.sh installs it)')
+endif
 tools_args = ['-DVTBRAKE_TOOLS_VERSION="' + meson.project_version() + '"']
 vtb_case_lib = static_library('vtbcase', 'case.c',
   dependencies : [vtbrake_dep, jansson_dep, m_dep])
@@ -48,3 +52,6 @@ vtbrake_sweep = executable('vtbrake-sweep', 'vtbrake-sweep.c',
   install : true)
 
 summary({'tools RUNPATH' : tools_rpath}, section : 'Installation')
+
+# The manual pages, written by hand (roff): share/man/man1.
+install_man('vtbrake-run.1', 'vtbrake-sweep.1')

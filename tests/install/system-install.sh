@@ -8,7 +8,9 @@
 #   1. `meson install -C BUILDDIR` into /usr/local, no DESTDIR;
 #   2. from an empty temporary directory, in a clean environment
 #      (env -i PATH=/usr/local/bin:/usr/bin:/bin, nothing else):
-#        vtbrake-run --tmax 0.1 and a small vtbrake-sweep run;
+#        vtbrake-run --tmax 0.1 and a small vtbrake-sweep run; a case file
+#        printed by vtbrake-run --print-case and run with --case; the man
+#        pages in share/man/man1;
 #        tests/install/consumer.c (C99) and consumer.cpp (C++11) compiled
 #        with `pkg-config --cflags --libs vtbrake` alone and run;
 #        the README's example (examples/minimal.c) built with the README's
@@ -185,6 +187,28 @@ if in_clean vtbrake-sweep --speed-kmh 20 --torques 7 --gradients 0 --format csv 
 else
     show
     fail "vtbrake-sweep" "vtbrake-sweep --speed-kmh 20 --torques 7 --gradients 0"
+fi
+
+# A case file printed and read back by the installed tool (jansson at run time).
+# shellcheck disable=SC2016 # expanded by the inner shell
+if in_clean sh -c 'vtbrake-run --print-case > case.json && vtbrake-run --case case.json --tmax 0.1' &&
+    grep -q '"braking_distance_m"' "$work/out"; then
+    ok "vtbrake-run --case"
+else
+    show
+    fail "vtbrake-run --case" "vtbrake-run --print-case > case.json; vtbrake-run --case case.json"
+fi
+
+# The manual pages, installed into share/man/man1 and readable by man(1)
+# where it is installed.
+man1=/usr/local/share/man/man1
+if [ -f "$man1/vtbrake-run.1" ] && [ -f "$man1/vtbrake-sweep.1" ] &&
+    { ! command -v man >/dev/null 2>&1 || { in_clean man -l "$man1/vtbrake-run.1" &&
+        grep -q "EXIT STATUS" "$work/out"; }; }; then
+    ok "man pages"
+else
+    show
+    fail "man pages" "$man1/vtbrake-run.1 and vtbrake-sweep.1 installed and read by man -l"
 fi
 
 # consumer NAME COMPILER SOURCE: copy SOURCE into the empty directory, build

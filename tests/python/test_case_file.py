@@ -166,9 +166,42 @@ class CaseFiles(unittest.TestCase):
             self.assertIn("Exit status", self.run_tool(tool, "--help").stdout)
         p = self.run_tool(self.cli, "--tmax=0.01", "--no-progress")
         self.assertEqual(json.loads(p.stdout)["time_s"], 0.01)
-        p = self.run_tool(self.cli, "--tmax", 0.2, "--progress")
-        self.assertIn("steps/s", p.stderr if p.stderr else "steps/s")  # short runs may not print
-        json.loads(p.stdout)  # stdout stays one JSON object
+
+    def test_progress_on_stderr_only(self):
+        # 12 s simulated take about a second, several times the 0.25 s
+        # between two progress lines
+        p = self.run_tool(self.cli, "--tmax", 12, "--progress")
+        self.assertRegex(p.stderr, r"t [0-9.]+ s  v [0-9.]+ km/h  [0-9.]+ m  [0-9]+ steps/s  ETA")
+        self.assertEqual(json.loads(p.stdout)["time_s"], 12.0)  # stdout: one JSON object
+        self.assertEqual(self.run_tool(self.cli, "--tmax", 3).stderr, "")  # not a terminal
+        self.assertEqual(self.run_tool(self.cli, "--tmax", 3, "--progress",
+                                       "--no-progress").stderr, "")
+        p = self.run_tool(self.sweep, "--speed-kmh", 30, "--torques", "9,11", "--progress")
+        self.assertIn("2/2 cases done", p.stderr)
+        self.assertTrue(p.stdout.startswith("| T (kN m)"))
+
+    def test_readme_quick_start_shows_the_paper_case_file(self):
+        with open(os.path.join(HERE, "..", "..", "README.md")) as f:
+            readme = f.read()
+        block = re.search(r"```json\n(.*?)```", readme, re.S).group(1)
+        with open(os.path.join(EXAMPLES, "paper.json")) as f:
+            self.assertEqual(block, f.read())
+        # the file is the case run-paper-case.sh ran with flags before
+        flags = self.run_tool(self.cli, "--speed-kmh", 185, "--torque-knm", 7,
+                              "--gradient-permille", 0, "--surface", "dry",
+                              "--print-case").stdout
+        paper = self.run_tool(self.cli, "--case", os.path.join(EXAMPLES, "paper.json"),
+                              "--print-case").stdout
+        self.assertEqual(paper, flags)
+
+    def test_man_pages_document_every_flag(self):
+        for tool, page in ((self.cli, "vtbrake-run.1"), (self.sweep, "vtbrake-sweep.1")):
+            with open(os.path.join(HERE, "..", "..", "tools", page)) as f:
+                roff = f.read().replace("\\-", "-")
+            with self.subTest(page=page):
+                self.assertIn(".SH EXIT STATUS", roff)
+                for flag in self.flags_of(tool):
+                    self.assertIn(flag, roff)
 
     def flags_of(self, tool):
         text = self.run_tool(tool, "--help").stdout
