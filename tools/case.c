@@ -480,10 +480,12 @@ int vtbc_from_json(struct vtb_case *c, const char *text, size_t length, char *er
                                       "contact", "integrator", "brake", "run", "format"};
     const char *key;
     json_t *v;
-    json_object_foreach(root, key, v) if (key_index(key, top, 9) < 0)
+    json_object_foreach(root, key, v)
     {
-        rc = unknown(&r, key, top, 9);
-        goto done;
+        if (key_index(key, top, 9) < 0) {
+            rc = unknown(&r, key, top, 9);
+            goto done;
+        }
     }
     if ((v = json_object_get(root, "format")) != NULL &&
         (!json_is_string(v) || strcmp(json_string_value(v), "vtbrake-case 1") != 0)) {
@@ -566,7 +568,8 @@ static double train_offset(const struct vtb_case *c)
     if (same) return (double)(c->n_cars - 1) * c->car[0].vehicle[VTB_VEHICLE_LENGTH];
     double d = 0.0;
     for (int k = 1; k < c->n_cars; ++k)
-        d += 0.5 * (c->car[k - 1].vehicle[VTB_VEHICLE_LENGTH] + c->car[k].vehicle[VTB_VEHICLE_LENGTH]);
+        d += 0.5 * (c->car[k - 1].vehicle[VTB_VEHICLE_LENGTH] +
+                    c->car[k].vehicle[VTB_VEHICLE_LENGTH]);
     return d;
 }
 
@@ -657,9 +660,10 @@ char *vtbc_to_json(const struct vtb_case *c)
         json_array_append_new(grad, json_pack("[f, f]", c->segment_x[k], c->segment_permille[k]));
     json_object_set_new(track, "gradient", grad);
     json_object_set_new(track, "irregularity",
-                        json_pack("{s:s, s:b, s:I, s:f}", "spectrum", vtbc_spectrum_name(c->spectrum),
-                                  "short_wave", c->short_wave, "seed", (json_int_t)c->seed,
-                                  "profile_length", c->profile_length));
+                        json_pack("{s:s, s:b, s:I, s:f}", "spectrum",
+                                  vtbc_spectrum_name(c->spectrum), "short_wave", c->short_wave,
+                                  "seed", (json_int_t)c->seed, "profile_length",
+                                  c->profile_length));
     json_t *mon = json_array();
     for (int k = 0; k < c->n_monitors; ++k) json_array_append_new(mon, json_real(c->monitor[k]));
     json_object_set_new(track, "monitors", mon);

@@ -321,7 +321,9 @@ static int parse_args(int argc, char **argv, struct run_args *a)
         case '?':
             if (optopt != 0)
                 fprintf(stderr, "vtbrake-run: unknown option: -%c (see --help)\n", optopt);
-            else fprintf(stderr, "vtbrake-run: unknown option: %s (see --help)\n", argv[optind - 1]);
+            else
+                fprintf(stderr, "vtbrake-run: unknown option: %s (see --help)\n",
+                        argv[optind - 1]);
             return 2;
         case ':':
             fprintf(stderr, "vtbrake-run: missing value for %s\n", argv[optind - 1]);
@@ -363,6 +365,13 @@ static const int numeric_flags[] = {
     F_RISE, F_MONITOR, F_SEED, F_PROFILE_LENGTH, F_SAMPLE_RATE, F_CARS, F_COUPLER_STIFFNESS,
     F_COUPLER_DAMPING, F_COUPLER_SLACK, F_BRAKE_DELAY, F_HOLD_SPEED, F_DISTANCE_MAX, F_AMBIENT,
     F_DISC_INITIAL, F_DISCS, F_EMISSIVITY, F_FADE};
+
+/* A heat key from its flag: the heat flags turn the heat model on. */
+static void set_heat(struct vtb_case *c, int key, double value)
+{
+    c->brake[key] = value;
+    c->brake[VTB_BRAKE_HEAT] = 1.0;
+}
 
 /* The second pass: the flags onto the case, in order; the ones that depend
  * on others (the number of cars, the track kind) after.  Returns 0 or 2. */
@@ -461,7 +470,8 @@ static int apply_flags(const struct run_args *a, struct vtb_case *c)
             break;
         case F_COUPLER_STIFFNESS:
             coupler[VTB_COUPLER_STIFFNESS] = coupler[VTB_COUPLER_STIFFNESS_COMPRESSION] = x;
-            have_coupler[VTB_COUPLER_STIFFNESS] = have_coupler[VTB_COUPLER_STIFFNESS_COMPRESSION] = 1;
+            have_coupler[VTB_COUPLER_STIFFNESS] = 1;
+            have_coupler[VTB_COUPLER_STIFFNESS_COMPRESSION] = 1;
             break;
         case F_COUPLER_DAMPING:
             coupler[VTB_COUPLER_DAMPING] = x;
@@ -489,11 +499,11 @@ static int apply_flags(const struct run_args *a, struct vtb_case *c)
             if (on_off(v, &on) != 0) return bad_value(f, v, "must be on or off");
             c->brake[VTB_BRAKE_HEAT] = on;
             break;
-        case F_AMBIENT: c->brake[VTB_BRAKE_HEAT_AMBIENT] = x + 273.15; c->brake[VTB_BRAKE_HEAT] = 1; break;
-        case F_DISC_INITIAL: c->brake[VTB_BRAKE_HEAT_INITIAL] = x + 273.15; c->brake[VTB_BRAKE_HEAT] = 1; break;
-        case F_DISCS: c->brake[VTB_BRAKE_HEAT_DISCS] = x; c->brake[VTB_BRAKE_HEAT] = 1; break;
-        case F_EMISSIVITY: c->brake[VTB_BRAKE_HEAT_EMISSIVITY] = x; c->brake[VTB_BRAKE_HEAT] = 1; break;
-        case F_FADE: c->brake[VTB_BRAKE_HEAT_FADE] = x; c->brake[VTB_BRAKE_HEAT] = 1; break;
+        case F_AMBIENT: set_heat(c, VTB_BRAKE_HEAT_AMBIENT, x + 273.15); break;
+        case F_DISC_INITIAL: set_heat(c, VTB_BRAKE_HEAT_INITIAL, x + 273.15); break;
+        case F_DISCS: set_heat(c, VTB_BRAKE_HEAT_DISCS, x); break;
+        case F_EMISSIVITY: set_heat(c, VTB_BRAKE_HEAT_EMISSIVITY, x); break;
+        case F_FADE: set_heat(c, VTB_BRAKE_HEAT_FADE, x); break;
         default: break;
         }
     }
@@ -530,7 +540,8 @@ static int apply_flags(const struct run_args *a, struct vtb_case *c)
             snprintf(msg, sizeof msg, "%s", vtb_coupler_errmsg(check));
             vtb_coupler_free(check);
             for (int i = a->n_flags - 1; i >= 0; --i)
-                if (a->flags[i].flag == flags[j]) return bad_value(flags[j], a->flags[i].value, msg);
+                if (a->flags[i].flag == flags[j])
+                    return bad_value(flags[j], a->flags[i].value, msg);
             return 2;
         }
     vtb_coupler_free(check);

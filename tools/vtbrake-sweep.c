@@ -168,7 +168,8 @@ static void report(struct sweep *sw)
     sw->last = now;
     double wall = seconds_since(&sw->start, &now);
     char eta[32] = "?";
-    if (sw->done > 0) snprintf(eta, sizeof eta, "%.0f s", wall * (sw->n_cases - sw->done) / sw->done);
+    if (sw->done > 0)
+        snprintf(eta, sizeof eta, "%.0f s", wall * (sw->n_cases - sw->done) / sw->done);
     fprintf(stderr, "\r%d/%d cases done, %.0f s, ETA %s   %s", sw->done, sw->n_cases, wall, eta,
             sw->done == sw->n_cases ? "\n" : "");
     fflush(stderr);
@@ -316,8 +317,11 @@ int main(int argc, char **argv)
         char *end;
         switch (c) {
         case '?':
-            if (optopt != 0) fprintf(stderr, "vtbrake-sweep: unknown option: -%c (see --help)\n", optopt);
-            else fprintf(stderr, "vtbrake-sweep: unknown option: %s (see --help)\n", argv[optind - 1]);
+            if (optopt != 0)
+                fprintf(stderr, "vtbrake-sweep: unknown option: -%c (see --help)\n", optopt);
+            else
+                fprintf(stderr, "vtbrake-sweep: unknown option: %s (see --help)\n",
+                        argv[optind - 1]);
             return 2;
         case ':':
             fprintf(stderr, "vtbrake-sweep: missing value for %s\n", argv[optind - 1]);
@@ -385,7 +389,8 @@ int main(int argc, char **argv)
     if (surface >= 0) vtbc_set_surface(&base, surface);
     if (!isnan(speed_kmh)) base.option[VTB_OPT_SPEED] = speed_kmh / 3.6;
     if (vtbc_resolve(&base, err, sizeof err) != 0) {
-        fprintf(stderr, "vtbrake-sweep: %s%s%s\n", case_file ? case_file : "", case_file ? ": " : "", err);
+        fprintf(stderr, "vtbrake-sweep: %s%s%s\n", case_file ? case_file : "",
+                case_file ? ": " : "", err);
         return 2;
     }
     if (n_torques == 0) torques[n_torques++] = base.car[0].torque / 1e3;

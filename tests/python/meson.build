@@ -21,6 +21,11 @@
 #                     flags equal to the binding
 #   python-run-case   vtbrake.run_case() against vtbrake-run, every printed
 #                     digit (an irregular track, a train, ...); its errors
+#   python-case-file  case files (issue 14): vtbrake-run --print-case/--case
+#                     round trip, bad files, flags over the file, sweep
+#                     --case, load_case()/run_case() = the CLI for every
+#                     examples/cases/ file, every flag of both tools with
+#                     a bad value, --progress, README block, man pages
 #   python-sweep      vtbrake.sweep(): serial = process pool = a 2-worker
 #                     Dask LocalCluster, bit for bit; failing cases in
 #                     place; dead workers' cases rerun; the cluster leaves

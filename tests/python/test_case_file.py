@@ -133,6 +133,24 @@ class CaseFiles(unittest.TestCase):
                                        "--print-case").stdout)
         self.assertEqual(mon["track"]["monitors"], [400.0])
 
+    def test_brake_keys_and_distance_python_equals_cli(self):
+        # the brake system's keys (speed holding, WSP, heat) and a distance
+        # limit, given in the file in the library's units
+        path = self.write("brake.json", json.dumps({
+            "contact": {"surface": "wet"},
+            "integrator": {"speed": 100 / 3.6},
+            "brake": {"hold_speed": 100 / 3.6, "wsp": True, "heat": 1,
+                      "heat_ambient": 283.15, "heat_fade": 1e-3},
+            "run": {"distance_max": 12.0}}))
+        text = self.run_tool(self.cli, "--case", path).stdout
+        cli = json.loads(text)
+        self.assertGreaterEqual(cli["distance_m"], 12.0)
+        self.assertLess(cli["distance_m"], 12.1)
+        self.assertIn("wheel_brakes", cli)
+        self.assertAlmostEqual(cli["wheel_brakes"][0]["disc_temperature_C"], 10.0, delta=1.0)
+        s = vtbrake.run_case(vtbrake.load_case(path))
+        self.assertEqual(vtbtest.format_like_cli(s), vtbtest.without_wall_time(text))
+
     def test_eight_cars_differ_from_identical_cars(self):
         # the per-car data matter: heavier end cars and delays change the run
         path = os.path.join(EXAMPLES, "eight-car-unit.json")

@@ -94,10 +94,38 @@ def format_like_cli(s):
                        % (c["car"], c["distance_m"], c["max_deceleration_ms2"],
                           "," if k < s["cars"] - 1 else ""))
         out.append("  ],")
+    out += _format_brake_like_cli(s)
     out.append('  "energy_residual_rel": %.3e,' % s["energy_residual_rel"])
     out.append('  "steps": %.0f,' % s["steps"])
     out.append('  "mean_iterations": %.4f,' % s["mean_iterations"])
     out.append("}")
+    return out
+
+
+def _format_brake_like_cli(s):
+    """The brake system's lines of print_brake_json() (only the parts that
+    are on: what the summary holds)."""
+    out = []
+    if "held_speed_kmh" in s:
+        out.append('  "held_speed_kmh": %.3f,' % s["held_speed_kmh"])
+        for key, fmt in (("held_speed_error_max_kmh", "%.4f"), ("hold_settled_s", "%.4f")):
+            v = s[key]
+            out.append('  "%s": %s,' % (key, "null" if v is None else fmt % v))
+    if "wheel_brakes" not in s:
+        return out
+    out.append('  "wheel_brakes": [')
+    n = len(s["wheel_brakes"])
+    for k, w in enumerate(s["wheel_brakes"]):
+        line = '    {"wheel": %d, "mean_torque_Nm": %.3f, "brake_energy_J": %.1f' % (
+            w["wheel"], w["mean_torque_Nm"], w["brake_energy_J"])
+        if "disc_temperature_max_C" in w:
+            line += ', "disc_temperature_max_C": %.3f, "disc_temperature_C": %.3f' % (
+                w["disc_temperature_max_C"], w["disc_temperature_C"])
+        if "wsp_dumps" in w:
+            line += ', "wsp_dumps": %d, "wsp_dump_time_s": %.4f' % (w["wsp_dumps"],
+                                                                  w["wsp_dump_time_s"])
+        out.append(line + "}" + ("," if k < n - 1 else ""))
+    out.append("  ],")
     return out
 
 
