@@ -119,6 +119,12 @@ int vtbc_defaults(struct vtb_case *c, char *err, size_t n_err)
         say(err, n_err, "cannot read the library's defaults: %s", vtb_strerror(s));
         return -1;
     }
+    /* every coupler a fresh one, every car the first (for a file's cars) */
+    for (int k = 1; k < VTB_MAX_CARS; ++k) {
+        memcpy(c->coupler[k], c->coupler[0], sizeof c->coupler[0]);
+        memcpy(c->car[k].vehicle, c->car[0].vehicle, sizeof c->car[0].vehicle);
+        c->car[k].torque = 7e3;
+    }
     /* vtbrake-run's own defaults */
     c->n_cars = 1;
     c->car[0].torque = 7e3;

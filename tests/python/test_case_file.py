@@ -151,6 +151,22 @@ class CaseFiles(unittest.TestCase):
         s = vtbrake.run_case(vtbrake.load_case(path))
         self.assertEqual(vtbtest.format_like_cli(s), vtbtest.without_wall_time(text))
 
+    def test_cars_without_couplers_take_the_default_couplers(self):
+        path = self.write("three.json", '{"cars": [{}, {"torque": 5000}, {}]}')
+        c = json.loads(self.run_tool(self.cli, "--case", path, "--print-case").stdout)
+        self.assertEqual(len(c["couplers"]), 2)
+        self.assertEqual(c["couplers"][1]["stiffness"], 5e6)
+        self.assertEqual([car["torque"] for car in c["cars"]], [7000.0, 5000.0, 7000.0])
+        # the shortest ring of whole 0.6 m spans holding the wheel span, 2 x 25 m
+        # + 20 m, plus 20 m each side: 110.4 m, as --cars 3 gives
+        self.assertGreaterEqual(c["track"]["length"], 110.0)
+        self.assertLess(c["track"]["length"], 110.6)
+        flags = json.loads(self.run_tool(self.cli, "--cars", 3, "--print-case").stdout)
+        self.assertEqual(c["track"]["length"], flags["track"]["length"])
+        self.assertEqual(c["integrator"]["start_chainage"], 100.0)
+        self.assertEqual(vtbrake.load_case(path), c)
+        self.run_tool(self.cli, "--case", path, "--tmax", 0.01)
+
     def test_eight_cars_differ_from_identical_cars(self):
         # the per-car data matter: heavier end cars and delays change the run
         path = os.path.join(EXAMPLES, "eight-car-unit.json")
