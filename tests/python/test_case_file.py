@@ -228,6 +228,24 @@ class CaseFiles(unittest.TestCase):
                               "--print-case").stdout
         self.assertEqual(paper, flags)
 
+    def test_docs_list_every_key(self):
+        with open(os.path.join(HERE, "..", "..", "docs", "cases.md")) as f:
+            doc = f.read()
+        c = json.loads(self.run_tool(self.cli, "--cars", 2, "--print-case").stdout)
+        paths = []
+        for group, value in c.items():
+            if group in ("cars", "couplers"):
+                paths += ["%s[k].%s" % (group, k) for k in value[0]]
+            elif isinstance(value, dict):
+                for k, v in value.items():
+                    if isinstance(v, dict):
+                        paths += ["%s.%s.%s" % (group, k, j) for j in v]
+                    else:
+                        paths.append("%s.%s" % (group, k))
+        self.assertGreater(len(paths), 100)
+        for path in paths:
+            self.assertIn("`%s`" % path, doc)
+
     def test_man_pages_document_every_flag(self):
         for tool, page in ((self.cli, "vtbrake-run.1"), (self.sweep, "vtbrake-sweep.1")):
             with open(os.path.join(HERE, "..", "..", "tools", page)) as f:
