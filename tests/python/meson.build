@@ -21,6 +21,11 @@
 #                     flags equal to the binding
 #   python-run-case   vtbrake.run_case() against vtbrake-run, every printed
 #                     digit (an irregular track, a train, ...); its errors
+#   python-case-file  case files (issue 14): vtbrake-run --print-case/--case
+#                     round trip, bad files, flags over the file, sweep
+#                     --case, load_case()/run_case() = the CLI for every
+#                     examples/cases/ file, every flag of both tools with
+#                     a bad value, --progress, README block, man pages
 #   python-sweep      vtbrake.sweep(): serial = process pool = a 2-worker
 #                     Dask LocalCluster, bit for bit; failing cases in
 #                     place; dead workers' cases rerun; the cluster leaves
@@ -56,6 +61,7 @@ if is_variable('py3') and py3.found()
     'trains' : 240,
     'brake' : 180,
     'run-case' : 180,
+    'case-file' : 240,
     'sweep' : 300,
   }
   foreach name, timeout : py_tests
@@ -63,7 +69,7 @@ if is_variable('py3') and py3.found()
       args : ['-m', 'unittest', '-v', 'test_' + name.underscorify()],
       workdir : meson.current_source_dir(),
       env : py_test_env,
-      depends : [vtb_shared_lib, vtbrake_run, fake_v2],
+      depends : [vtb_shared_lib, vtbrake_run, vtbrake_sweep, fake_v2],
       suite : 'python',
       timeout : timeout)
   endforeach
