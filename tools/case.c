@@ -27,7 +27,7 @@ static const char *const contact_keys[VTBC_N_CONTACT] = {
     "kh", "mu0", "ka", "ks", "a", "b", "semi_a", "semi_b", "c11", "g", "v_min", "rigid_decel"};
 static const char *const option_keys[VTBC_N_OPTION] = {
     "dt",    "beta",       "gamma",      "tolerance", "max_iterations",
-    "stop_speed", "speed", "brake_time", "brake_rise", "start_chainage"};
+    "stop_speed", "speed", "brake_time", "brake_rise", "start_chainage", "stand_time"};
 static const char *const brake_keys[VTBC_N_BRAKE] = {
     "hold_speed", "hold_kp", "hold_ki", "hold_feedforward", "hold_torque_max", "hold_end_time",
     "hold_end_distance", "hold_settle_band", "hold_settle_time", "wsp", "wsp_slip_abs",
