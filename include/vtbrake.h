@@ -661,9 +661,10 @@ VTB_API int vtb_integrator_reset(vtb_integrator *integrator);
  * Advance up to nsteps steps (nsteps >= 0).  Stepping ends early, with
  * VTB_OK, when the vehicle stops (VTB_Q_STOPPED becomes 1); a stopped
  * integrator does not advance further: step() on it returns VTB_OK and
- * takes no step (vtb_integrator_advance() says how many it took).  On a solver or convergence failure
- * the integrator enters a failed state: the state of the last completed
- * step stays readable, and further steps return VTB_E_STATE until reset.
+ * takes no step (vtb_integrator_advance() says how many it took).  On a
+ * solver or convergence failure the integrator enters a failed state: the
+ * state of the last completed step stays readable, and further steps
+ * return VTB_E_STATE until reset.
  */
 VTB_API int vtb_integrator_step(vtb_integrator *integrator, int64_t nsteps);
 /**
