@@ -57,7 +57,7 @@
 #define GREEN_WV 20
 #define GREEN_WX 40
 
-enum { OPT_COUNT = 10 };
+enum { OPT_COUNT = 11 };
 
 /* Newmark-beta constants of the incremental form (dt, beta, gamma). */
 struct vtbi_newmark {
@@ -163,6 +163,19 @@ struct vtbi_track_state {
     double *base_force, *base_force_old;
     int base_active, base_active_old;
     int base_dirty; /* base motion changed since the last full track solve */
+    /* DOFs lo..hi outside which base_force (and base_force_old) is zero,
+     * so that a host moving a few supports of a long track costs the step
+     * O(those supports), not O(track); empty: lo > hi */
+    int base_lo, base_hi, base_lo_old, base_hi_old;
+};
+
+/* Base motion of the supports given before init, z, zd, x, xd of each
+ * support: kept like an option (reset keeps it) until init puts the rail
+ * on it (integrator_supports.c). */
+struct vtbi_base_start {
+    double *zx; /* 4 per support, allocated at the first such call */
+    int n;      /* supports */
+    int active;
 };
 
 /* One car of the train: its vehicle, its state, its brakes and where it
@@ -207,6 +220,10 @@ struct vtbi_run {
     double x_brake, v_brake, t_brake_actual;
     double braking_distance, braking_time;
     int stopped;
+    /* VTB_OPT_STAND_TIME: the train stands (every wheel held) from
+     * stand_start until it counts as stopped */
+    int standing;
+    double stand_start;
 };
 
 /* Work done and dissipated since the start, J (docs/MODEL.md section 7). */
@@ -241,6 +258,7 @@ struct vtb_integrator {
     struct vtbi_car_step *car_steps; /* step scratch, one per car */
     struct vtbi_track_plan tp;
     struct vtbi_track_state ts;
+    struct vtbi_base_start bs;
     struct vtbi_run run;
     struct vtbi_energy en;
     struct vtbi_brake_params bp; /* brake control and heat (brake.h) */
@@ -339,6 +357,12 @@ VTB_HIDDEN void vtbi_coupler_pull(const vtb_integrator *it, int c, double *fx, d
 /* The train's brake application: distances count from here. */
 VTB_HIDDEN void vtbi_apply_train_brake(vtb_integrator *it, double v, double t);
 
+/* ---- supports (integrator_supports.c) ---- */
+/* The base motion given before init into the track's base-force vectors
+ * (after prepare_track), and its static part k b into a right-hand side. */
+VTB_HIDDEN void vtbi_apply_start_base_motion(vtb_integrator *it);
+VTB_HIDDEN void vtbi_add_start_base_statics(const vtb_integrator *it, double *rhs);
+
 /* ---- point responses (integrator_response.c) ---- */
 VTB_HIDDEN int vtbi_prepare_point_responses(vtb_integrator *it);
 /* Whether every wheel load, as carried and as wanted now, can be moved
@@ -366,6 +390,10 @@ struct wheel_eval {
     double F, dF_dz, dF_dx, dF_dphi;
     double creepage, slip, mu, r, r_slope;
 };
+
+/* cs->locked[k]: 0 rolling, 1 the brake holds the spin, WHEEL_HELD the
+ * train stands (VTB_OPT_STAND_TIME): spin and longitudinal motion held. */
+#define WHEEL_HELD 2
 
 /* What the phases of one step share for one car. */
 struct vtbi_car_step {

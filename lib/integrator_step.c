@@ -188,8 +188,9 @@ static int load_track(vtb_integrator *it, struct vtbi_step *st, int iter)
             const struct vtbi_car_step *cs = &it->car_steps[c];
             vtbi_add_wheel_loads(cs->pts, cs->rv.P_guess, cs->F_guess, it->ts.rhs);
         }
-        if (it->ts.base_active)
-            for (int i = 0; i < it->tp.fe.n_dof; ++i) it->ts.rhs[i] += it->ts.base_force[i];
+        if (it->ts.base_active) /* zero outside base_lo..base_hi */
+            for (int i = it->ts.base_lo; i <= it->ts.base_hi; ++i)
+                it->ts.rhs[i] += it->ts.base_force[i];
         if (vtb_spd_solve(it->tp.solver, it->ts.rhs, it->ts.u_new) != VTB_OK)
             return vtb_fail(it->err, VTB_E_SOLVER, "track solve failed at t = %g s", st->t1);
         it->ts.base_dirty = 0;
@@ -328,6 +329,10 @@ static int step_check(vtb_integrator *it, struct vtbi_step *st)
                 cs->qdd_new[DOF_PHI(k)] = 0.0;    /* a locked wheel does not accelerate */
                 cs->tau_new[k] = Rw * cs->e[k].F; /* the brake holds what the creep applies */
             }
+            if (cs->locked[k] == WHEEL_HELD) { /* standing: the wheel does not move */
+                cs->qd_new[DOF_XW(k)] = 0.0;
+                cs->qdd_new[DOF_XW(k)] = 0.0;
+            }
         }
         for (int i = 0; i < ND; ++i)
             if (!vtb_finite(cs->dq[i]) || !vtb_finite(cs->qd_new[i]) ||
@@ -375,11 +380,18 @@ static void step_commit_track(vtb_integrator *it)
     if (br != 0.0) damp += br * vtbi_csr_quadratic(&it->tp.fe, it->tp.fe.k, du, vb);
     it->en.track_damping += damp;
     if (it->ts.base_active || it->ts.base_active_old) {
+        /* both vectors are zero outside the union of their spans */
+        int lo = it->ts.base_lo < it->ts.base_lo_old ? it->ts.base_lo : it->ts.base_lo_old;
+        int hi = it->ts.base_hi > it->ts.base_hi_old ? it->ts.base_hi : it->ts.base_hi_old;
         double wb = 0.0;
-        for (int i = 0; i < n; ++i)
+        for (int i = lo; i <= hi; ++i)
             wb += du[i] * 0.5 * (it->ts.base_force_old[i] + it->ts.base_force[i]);
         it->en.base += wb;
-        memcpy(it->ts.base_force_old, it->ts.base_force, (size_t)n * sizeof(double));
+        if (lo <= hi)
+            memcpy(it->ts.base_force_old + lo, it->ts.base_force + lo,
+                   (size_t)(hi - lo + 1) * sizeof(double));
+        it->ts.base_lo_old = it->ts.base_lo;
+        it->ts.base_hi_old = it->ts.base_hi;
         it->ts.base_active_old = it->ts.base_active;
     }
     for (int c = 0; c < it->n_cars; ++c) {
@@ -411,7 +423,7 @@ static void step_commit_wheels(vtb_integrator *it, const struct vtbi_step *st)
             struct wheel_state *w = &car->vs.w[k];
             struct wheel_summary *ws = &car->vs.ws[k];
             const struct wheel_eval *e = &cs->e[k];
-            const int locked = cs->locked[k];
+            const int locked = cs->locked[k] != 0;
             if (locked && !w->locked && ws->lock_events++ == 0) ws->first_lock_time = st->t1;
             if (!locked && w->locked) ws->release_events++;
             car->vs.P_prev[k] = w->P;
@@ -492,11 +504,22 @@ static void step_detect_brake_and_stop(vtb_integrator *it)
     if (!run->braking && run->t >= it->opt[VTB_OPT_BRAKE_TIME])
         vtbi_apply_train_brake(it, lead->vs.qd[DOF_XC], run->t);
     if (!run->braking) return;
-    for (int c = 0; c < it->n_cars; ++c)
-        if (!(it->cars[c].vs.qd[DOF_XC] < it->opt[VTB_OPT_STOP_SPEED])) return;
-    run->stopped = 1;
-    run->braking_distance = lead->vs.q[DOF_XC] - run->x_brake;
-    run->braking_time = run->t - run->t_brake_actual;
+    const double stand_time = it->opt[VTB_OPT_STAND_TIME];
+    if (!run->standing) {
+        for (int c = 0; c < it->n_cars; ++c)
+            if (!(it->cars[c].vs.qd[DOF_XC] < it->opt[VTB_OPT_STOP_SPEED])) return;
+        run->braking_distance = lead->vs.q[DOF_XC] - run->x_brake;
+        run->braking_time = run->t - run->t_brake_actual;
+        if (stand_time > 0.0) { /* it stands from here on (VTB_OPT_STAND_TIME) */
+            run->standing = 1;
+            run->stand_start = run->t;
+            return;
+        }
+        run->stopped = 1;
+        return;
+    }
+    /* half a step of slack: t is a sum of steps */
+    if (run->t - run->stand_start >= stand_time - 0.5 * it->opt[VTB_OPT_DT]) run->stopped = 1;
 }
 
 /* One time step.  Errors of the phases that run before anything is

@@ -63,6 +63,7 @@ if is_variable('py3') and py3.found()
     'run-case' : 180,
     'case-file' : 240,
     'sweep' : 300,
+    'bridge' : 120,
   }
   foreach name, timeout : py_tests
     test('python-' + name, py3,
