@@ -10,6 +10,7 @@ bridge_tests = {
   'test_bridge_strong' : [['bridge'], 300],
   'test_bridge_base_motion' : [['bridge', 'valgrind'], 120],
   'test_bridge_energy' : [['bridge'], 300],
+  'test_bridge_girder' : [['bridge'], 300],
 }
 foreach name, spec : bridge_tests
   exe = executable(name, name + '.c', dependencies : [vtb_test_dep, vtbrake_dep, m_dep])
