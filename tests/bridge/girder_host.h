@@ -21,6 +21,7 @@
 #define VTB_GIRDER_HOST_H
 
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -143,7 +144,6 @@ struct gh_girder {
     double *N;      /* 4 shape functions each */
     double *fv, *fl, *fv_used, *fl_used; /* count each */
     double *z, *zd, *xb, *xbd;           /* base motion, count each */
-    double *all_fv, *all_fl;             /* n_support each (full reads) */
     long solves;
 };
 
@@ -288,7 +288,8 @@ static inline double gh_deflection_at(const struct gh_girder *g, const double *u
     return w;
 }
 
-/* Attach to a (possibly unprepared) integrator: Newmark constants from its
+/* Attach to an integrator, prepared or not (support_count and the
+ * chainages work before init since 1.2): Newmark constants from its
  * options, the deck's pads from the chainages of its supports. */
 static inline void gh_attach(struct gh_girder *g, vtb_integrator *it)
 {
@@ -316,10 +317,8 @@ static inline void gh_attach(struct gh_girder *g, vtb_integrator *it)
 
     MUST(vtb_integrator_support_count(it, &g->n_support));
     int ns = g->n_support;
-    g->all_fv = gh_zeros(ns);
-    g->all_fl = gh_zeros(ns);
     double *x = gh_zeros(ns);
-    MUST(vtb_integrator_get_supports(it, ns, x, NULL, NULL));
+    MUST(vtb_integrator_get_support_range(it, 0, ns, x, NULL, NULL));
     g->first = -1;
     g->count = 0;
     for (int s = 0; s < ns; ++s) {
@@ -353,7 +352,7 @@ static inline void gh_free(struct gh_girder *g)
     free(g->K), free(g->M), free(g->Keff), free(g->Kstat), free(g->fixed);
     free(g->q), free(g->qd), free(g->qdd), free(g->tq), free(g->tqd), free(g->tqdd);
     free(g->rhs), free(g->w1), free(g->w2);
-    free(g->all_fv), free(g->all_fl), free(g->chain), free(g->el), free(g->N);
+    free(g->chain), free(g->el), free(g->N);
     free(g->fv), free(g->fl), free(g->fv_used), free(g->fl_used);
     free(g->z), free(g->zd), free(g->xb), free(g->xbd);
 }
@@ -362,9 +361,7 @@ static inline void gh_free(struct gh_girder *g)
  * into g->fv, g->fl. */
 static inline void gh_read(struct gh_girder *g)
 {
-    MUST(vtb_integrator_get_supports(g->it, g->n_support, NULL, g->all_fv, g->all_fl));
-    memcpy(g->fv, g->all_fv + g->first, (size_t)g->count * sizeof(double));
-    memcpy(g->fl, g->all_fl + g->first, (size_t)g->count * sizeof(double));
+    MUST(vtb_integrator_get_support_range(g->it, g->first, g->count, NULL, g->fv, g->fl));
 }
 
 /* Nodal load vector of the deck pads' forces fv (positive down on the
@@ -400,10 +397,11 @@ static inline void gh_motion(struct gh_girder *g, const double *u, const double 
     }
 }
 
+/* The deck's pads only: any other structure's stay as they are. */
 static inline void gh_set_motion(struct gh_girder *g)
 {
-    MUST(vtb_integrator_set_support_motion(g->it, g->first, g->count, g->z, g->zd, g->xb,
-                                           g->xbd));
+    MUST(vtb_integrator_update_support_motion(g->it, g->first, g->count, g->z, g->zd, g->xb,
+                                              g->xbd));
 }
 
 /* Static deflection under the pads' forces fv: into u (n_dof). */
@@ -481,13 +479,39 @@ static inline int gh_strong_callback(vtb_integrator *it, int iteration, void *us
     return 1;
 }
 
-/* One coupled step (staggered; the predictor of the strong scheme). */
-static inline void gh_step(struct gh_girder *g)
+/* One coupled step (staggered; the predictor of the strong scheme).
+ * Returns the number of steps the integrator took: 0 once the vehicle has
+ * stopped, and then the deck does not advance either. */
+static inline int gh_step(struct gh_girder *g)
 {
+    int64_t taken = 0;
     gh_read(g);
     gh_solve_and_set(g);
-    MUST(vtb_integrator_step(g->it, 1));
-    gh_commit(g);
+    MUST(vtb_integrator_advance(g->it, 1, &taken));
+    if (taken == 1) gh_commit(g);
+    return (int)taken;
+}
+
+/* Start the deck in its static equilibrium under the pads' forces of the
+ * prepared integrator: q = K^-1 f, at rest.  Returns the largest change
+ * of the deck's deflection at a pad from the motion given before init
+ * (m).  The caller resets the integrator, gives the new motion
+ * (gh_set_start_motion) and inits again until the change is small: the
+ * pads' forces depend (a little) on the deck's deflection. */
+static inline double gh_static_start(struct gh_girder *g)
+{
+    double *z_old = gh_zeros(g->count);
+    memcpy(z_old, g->z, (size_t)g->count * sizeof(double));
+    gh_read(g);
+    gh_static(g, g->fv, g->q);
+    memset(g->qd, 0, (size_t)g->n_dof * sizeof(double));
+    memset(g->qdd, 0, (size_t)g->n_dof * sizeof(double));
+    g->X = g->Xd = g->Xdd = 0.0;
+    gh_motion(g, g->q, g->qd, 0.0, 0.0);
+    double change = 0.0;
+    for (int s = 0; s < g->count; ++s) change = fmax(change, fabs(g->z[s] - z_old[s]));
+    free(z_old);
+    return change;
 }
 
 /* Fixed bearing force on the deck's pier, N (positive: the deck pushes the

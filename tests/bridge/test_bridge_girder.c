@@ -1,7 +1,8 @@
 /*
  * A continuous three-span girder (24 + 32 + 24 m) as an independent host:
  * its own Euler-Bernoulli FE model and Newmark integration
- * (girder_host.h), coupled to the long track through the supports API.
+ * (girder_host.h), coupled to the long track through the supports API of
+ * 1.2 (range read, range update, resultant, advance, the deflected start).
  * docs/bridge.md section 9 gives the girder's data and their sources.
  *
  * (a) Static deflection under the pads' forces of a parked vehicle: the
@@ -11,20 +12,28 @@
  *     the two agree to rounding at the element nodes: asserted to 1e-9
  *     of the deflection (the matrix's condition number, ~1e8 for 80
  *     elements, times 1e-16).
- * (b) The pads' vertical forces, on the deck and off it, sum to the half
- *     vehicle's weight: the static wheel loads are statically determinate
- *     and the rail has no other vertical support but its two fixed end
- *     nodes, over 60 m away (asserted to 1e-9).  With the vehicle
+ * (b) The pads' vertical forces, on the deck and off it (resultants over
+ *     three ranges), sum to the half vehicle's weight: the static wheel
+ *     loads are statically determinate and the rail has no other vertical
+ *     support but its two fixed end nodes, over 60 m away (asserted to
+ *     1e-9); their moment is that of the wheel loads.  With the vehicle
  *     straddling the deck end, the deck's share is the load of the wheels
  *     on it, to within what the rail spreads across the end (the rail's
  *     vertical characteristic length is 0.83 m, the nearest wheel is 5 m
- *     from the end: asserted to 1e-3 of the weight).
+ *     from the end: asserted to 1e-3 of the weight).  Standing on the
+ *     deflected deck, the pads carry the weight at every step, to the
+ *     vehicle/track tolerance.
  * (c) The fixed bearing's share of the braking force, quasi-static (time
  *     averages over the deck's longitudinal oscillation), against the
  *     rail-restraint estimate of docs/bridge.md section 5:
  *     kb / (kb + sqrt(EA kx1 / l)).
  * (d) Strong against staggered coupling: the staggered host lags one step,
  *     so the difference must be small and shrink in proportion to dt.
+ * (e) The start under a parked vehicle: the deck started undeflected
+ *     (motion only after init, as in 1.1) overshoots to 1.6-2 times its
+ *     static deflection; started in static equilibrium (its deflection
+ *     given before init, the library's static equilibrium found on it), it
+ *     stays within 1 % of it.
  */
 #include "girder_host.h"
 #include "paper_case.h"
@@ -61,6 +70,38 @@ static struct case_spec girder_case(double speed, double start)
     c.speed = speed;
     c.start = start;
     return c;
+}
+
+/* The pads' vertical resultants of a prepared integrator: on the deck, on
+ * the whole track, and the whole track's moment about the deck's first end
+ * against that of the wheel loads; the wheel loads on the deck. */
+struct split {
+    double deck, total, moment, wheel_moment, P_on;
+    int n_on;
+};
+
+static struct split split_at(const struct gh_girder *g, vtb_integrator *it)
+{
+    struct split sp;
+    memset(&sp, 0, sizeof sp);
+    double before, after, m_before, m_deck, m_after;
+    int end = g->first + g->count;
+    MUST(vtb_integrator_get_support_resultant(it, 0, g->first, g->x0, &before, NULL, &m_before));
+    MUST(vtb_integrator_get_support_resultant(it, g->first, g->count, g->x0, &sp.deck, NULL,
+                                              &m_deck));
+    MUST(vtb_integrator_get_support_resultant(it, end, g->n_support - end, g->x0, &after, NULL,
+                                              &m_after));
+    sp.total = before + sp.deck + after;
+    sp.moment = m_before + m_deck + m_after;
+    for (int k = 0; k < VTB_NUM_WHEELS; ++k) {
+        double P = wheel(it, k, VTB_W_VERTICAL_FORCE), x = wheel(it, k, VTB_W_CHAINAGE);
+        sp.wheel_moment += P * (x - g->x0);
+        if (x > g->x0 && x < g->x0 + g->length) {
+            sp.P_on += P;
+            sp.n_on++;
+        }
+    }
+    return sp;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -120,44 +161,39 @@ static void test_statics(void)
           "(a) the pads spread each wheel load over a few metres only: deflection under the "
           "wheel loads within 1e-3 of that under the pad loads");
 
-    /* (b) the pads carry the weight */
+    /* (b) the pads carry the weight: resultants over the deck and the
+     * stretches before and after it */
     double M, Jw, Rw;
     vehicle_constants(&M, &Jw, &Rw);
-    MUST(vtb_integrator_get_supports(it, g.n_support, NULL, g.all_fv, NULL));
-    double sum_all = 0.0, sum_deck = 0.0, sum_P = 0.0;
-    for (int s = 0; s < g.n_support; ++s) sum_all += g.all_fv[s];
-    for (int s = 0; s < g.count; ++s) sum_deck += g.fv[s];
-    for (int k = 0; k < VTB_NUM_WHEELS; ++k) sum_P += P[k];
     double W = M * G_ACC;
-    check(fabs(sum_all - W) <= 1e-9 * W,
+    struct split sp = split_at(&g, it);
+    check(fabs(sp.total - W) <= 1e-9 * W,
           "(b) parked on the deck: pad forces %.3f N (deck %.3f N, off it %.3g N), weight of the "
           "half vehicle M g = %.3f N (difference %.2g of it)",
-          sum_all, sum_deck, sum_all - sum_deck, W, fabs(sum_all - W) / W);
+          sp.total, sp.deck, sp.total - sp.deck, W, fabs(sp.total - W) / W);
+    /* The rail's moment equilibrium puts the pads' centroid under that of
+     * the wheel loads.  The wheels' reported chainages include their static
+     * longitudinal displacement in the suspension (under a micrometre),
+     * while init places the loads at the nominal positions: 1e-5 m. */
+    check(fabs(sp.moment - sp.wheel_moment) <= 1e-5 * W,
+          "(b) their moment about the deck's first end %.4f kN m, that of the wheel loads "
+          "%.4f kN m: centroids %.2g m apart (want <= 1e-5 m)",
+          1e-3 * sp.moment, 1e-3 * sp.wheel_moment, fabs(sp.moment - sp.wheel_moment) / W);
     vtb_integrator_free(it);
 
     /* (b) straddling the deck's first end: front bogie on, rear off */
     c = girder_case(0.0, g.x0 + 1.0);
     it = make_case(&c);
-    MUST(vtb_integrator_get_supports(it, g.n_support, NULL, g.all_fv, NULL));
-    sum_all = sum_deck = 0.0;
-    for (int s = 0; s < g.n_support; ++s) sum_all += g.all_fv[s];
-    for (int s = 0; s < g.count; ++s) sum_deck += g.all_fv[g.first + s];
-    double P_on = 0.0;
-    int n_on = 0;
-    for (int k = 0; k < VTB_NUM_WHEELS; ++k)
-        if (wheel(it, k, VTB_W_CHAINAGE) > g.x0) {
-            P_on += wheel(it, k, VTB_W_VERTICAL_FORCE);
-            n_on++;
-        }
-    check(n_on == 2, "(b) straddling: two wheels on the deck (%d)", n_on);
-    check(fabs(sum_all - W) <= 1e-9 * W,
+    sp = split_at(&g, it);
+    check(sp.n_on == 2, "(b) straddling: two wheels on the deck (%d)", sp.n_on);
+    check(fabs(sp.total - W) <= 1e-9 * W,
           "(b) straddling the deck end: deck %.3f N + off the deck %.3f N = %.3f N against "
           "M g = %.3f N",
-          sum_deck, sum_all - sum_deck, sum_all, W);
-    check(fabs(sum_deck - P_on) <= 1e-3 * W,
+          sp.deck, sp.total - sp.deck, sp.total, W);
+    check(fabs(sp.deck - sp.P_on) <= 1e-3 * W,
           "(b) straddling: the deck carries the two front wheels' %.3f N within 1e-3 of the "
           "weight (%.3g)",
-          P_on, fabs(sum_deck - P_on) / W);
+          sp.P_on, fabs(sp.deck - sp.P_on) / W);
     vtb_integrator_free(it);
     free(u);
     free(xp);
@@ -187,8 +223,7 @@ static void test_bearing_share(void)
     double sumFb = 0.0, sumPred = 0.0, sumF = 0.0, Fdeck = 0.0, tavg = 0.0, stopped = 0.0;
     double dmin = INFINITY;
     long n = 0;
-    while (stopped == 0.0) {
-        gh_step(&g);
+    while (gh_step(&g) == 1) {
         MUST(vtb_integrator_get(it, VTB_Q_STOPPED, &stopped));
         double t = get(it, VTB_Q_TIME);
         if (t < t0 || stopped != 0.0) continue;
@@ -307,46 +342,110 @@ static void test_strong_staggered(void)
 
 /* The vehicle parked over midspan of the centre span, no braking: creeping
  * at 0.02 m/s (a stop speed of 1e-6 m/s keeps it from counting as
- * stopped), the deck starting at rest and undeflected under the full
- * load.  Peak and static midspan deflection (m, down) into *peak and
- * *stat. */
-static void run_parked_undeflected(double seconds, double *peak, double *stat)
+ * stopped).  deflected: the deck starts in static equilibrium under the
+ * vehicle, its deflection given as base motion before init (the coupled
+ * equilibrium by fixed-point iteration: init, the deck's static solve
+ * under the pads' forces, reset, the new deflection, init again);
+ * otherwise the deck starts at rest and undeflected under the full load,
+ * the old way.  The static midspan deflection (m, down) into *stat, the
+ * largest and smallest over the run into *peak and *low. */
+struct start_run {
+    double stat, peak, low;
+    int iterations;    /* fixed-point passes */
+    double change;     /* last pass's change of the deck deflection, m */
+    double stat_fixed; /* static deflection under the fixed-ground pad forces */
+    double imbalance;  /* max |sum of all pad forces - M g| / M g over the run */
+};
+
+static struct start_run run_parked(int deflected, double seconds, double tolerance)
 {
+    struct start_run r;
+    memset(&r, 0, sizeof r);
     struct gh_girder g;
     gh_defaults(&g);
     gh_build(&g);
     double mid2 = gh_bearing(&g, 1) + 0.5 * g.span[1];
     struct case_spec c = girder_case(0.02, g.x0 + mid2);
     c.torque = 0.0;
+    c.tolerance = tolerance;
     vtb_integrator *it = build_case(&c);
     MUST(vtb_integrator_set_option(it, VTB_OPT_STOP_SPEED, 1e-6));
+    gh_attach(&g, it); /* before init: the deck's pads from their chainages */
     MUST(vtb_integrator_init(it));
-    gh_attach(&g, it);
-    gh_read(&g);
-    double *u = gh_zeros(g.n_dof);
-    gh_static(&g, g.fv, u);
-    *stat = -gh_deflection_at(&g, u, mid2);
-    free(u);
-    double dt = g.dt;
-    *peak = 0.0;
-    for (long s = 0; s < lround(seconds / dt); ++s) {
-        gh_step(&g);
-        *peak = fmax(*peak, -gh_deflection_at(&g, g.q, mid2));
+    r.change = gh_static_start(&g); /* on fixed ground */
+    r.stat_fixed = r.stat = -gh_deflection_at(&g, g.q, mid2);
+    r.iterations = 1;
+    if (deflected) {
+        while (r.change > 1e-9 * r.stat && r.iterations < 10) {
+            MUST(vtb_integrator_reset(it));
+            gh_set_motion(&g);
+            MUST(vtb_integrator_init(it));
+            r.change = gh_static_start(&g);
+            r.iterations++;
+        }
+        r.stat = -gh_deflection_at(&g, g.q, mid2);
+    } else {
+        memset(g.q, 0, (size_t)g.n_dof * sizeof(double));
+    }
+    r.peak = -INFINITY;
+    r.low = INFINITY;
+    double M, Jw, Rw;
+    vehicle_constants(&M, &Jw, &Rw);
+    for (long s = 0; s < lround(seconds / g.dt); ++s) {
+        if (gh_step(&g) != 1) {
+            printf("FAIL the parked vehicle counted as stopped at step %ld\n", s);
+            exit(1);
+        }
+        double w = -gh_deflection_at(&g, g.q, mid2);
+        r.peak = fmax(r.peak, w);
+        r.low = fmin(r.low, w);
+        double fz;
+        MUST(vtb_integrator_get_support_resultant(it, 0, g.n_support, 0.0, &fz, NULL, NULL));
+        r.imbalance = fmax(r.imbalance, fabs(fz - M * G_ACC) / (M * G_ACC));
     }
     vtb_integrator_free(it);
     gh_free(&g);
+    return r;
 }
 
 static void test_start(void)
 {
-    double peak, stat;
-    run_parked_undeflected(0.5, &peak, &stat);
+    const double seconds = 0.5; /* three periods of the first mode */
+    struct start_run old = run_parked(0, seconds, 0.0), dfl = run_parked(1, seconds, 0.0);
     /* an undamped oscillator loaded suddenly peaks at twice its static
      * response; 2 % damping and the higher modes take some of it off */
-    check(peak > 1.6 * stat && peak < 2.0 * stat,
-          "(e) the old start (deck undeflected under a parked vehicle): peak midspan deflection "
-          "%.4f mm = %.3f x the static %.4f mm (want 1.6-2.0)",
-          1e3 * peak, peak / stat, 1e3 * stat);
+    check(old.peak > 1.6 * old.stat && old.peak < 2.0 * old.stat,
+          "(e) the old start (deck undeflected under a parked vehicle, motion after init): peak "
+          "midspan deflection %.4f mm = %.3f x the static %.4f mm (want 1.6-2.0)",
+          1e3 * old.peak, old.peak / old.stat, 1e3 * old.stat);
+    printf("  info: after the old start the deck's and the vehicle's oscillation make the pad "
+           "forces depart from M g by up to %.3g %%\n",
+           100.0 * old.imbalance);
+    printf("  deflected start: coupled static equilibrium after %d passes (last change %.2g mm); "
+           "midspan %.6f mm, %.6f mm under the fixed-ground pad forces\n",
+           dfl.iterations, 1e3 * dfl.change, 1e3 * dfl.stat, 1e3 * dfl.stat_fixed);
+    check(dfl.change <= 1e-9 * dfl.stat,
+          "(e) the deflected start's fixed point converged (%d passes)", dfl.iterations);
+    /* What is left is the vehicle/track iteration's: a step converges when
+     * no contact force changes by more than the tolerance, so the wheel
+     * loads may be off by up to 4 x 100 N = 1.7e-3 of M g at the default;
+     * suddenly applied, that moves the deck by up to twice as much. */
+    double dev = fmax(dfl.peak - dfl.stat, dfl.stat - dfl.low);
+    check(dev <= 0.01 * dfl.stat,
+          "(e) the deflected start (motion before init): midspan deflection %.4f .. %.4f mm "
+          "against the static %.4f mm, largest departure %.3g %% (want <= 1 %%)",
+          1e3 * dfl.low, 1e3 * dfl.peak, 1e3 * dfl.stat, 100.0 * dev / dfl.stat);
+    check(dfl.imbalance <= 1.7e-3,
+          "(b) deflected start: all pad forces against M g at every step, worst %.2g (want "
+          "<= 1.7e-3, the default tolerance's)",
+          dfl.imbalance);
+    /* at 1 N the same bounds are 1.7e-5 and 3.4e-5 */
+    struct start_run tight = run_parked(1, seconds, 1.0);
+    double dev1 = fmax(tight.peak - tight.stat, tight.stat - tight.low);
+    check(dev1 <= 3.4e-5 * tight.stat && tight.imbalance <= 1.7e-5,
+          "(e) the deflected start at a 1 N tolerance: largest departure %.2g of the static "
+          "deflection (want <= 3.4e-5), pad forces against M g %.2g (want <= 1.7e-5)",
+          dev1 / tight.stat, tight.imbalance);
 }
 
 int main(void)
