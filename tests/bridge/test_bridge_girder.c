@@ -2,7 +2,8 @@
  * A continuous three-span girder (24 + 32 + 24 m) as an independent host:
  * its own Euler-Bernoulli FE model and Newmark integration
  * (girder_host.h), coupled to the long track through the supports API of
- * 1.2 (range read, range update, resultant, advance, the deflected start).
+ * 1.2 (range read, range update, resultant, advance, the deflected start,
+ * the standstill).
  * docs/bridge.md section 9 gives the girder's data and their sources.
  *
  * (a) Static deflection under the pads' forces of a parked vehicle: the
@@ -340,15 +341,14 @@ static void test_strong_staggered(void)
 /* (e): the start                                                           */
 /* ---------------------------------------------------------------------- */
 
-/* The vehicle parked over midspan of the centre span, no braking: creeping
- * at 0.02 m/s (a stop speed of 1e-6 m/s keeps it from counting as
- * stopped).  deflected: the deck starts in static equilibrium under the
- * vehicle, its deflection given as base motion before init (the coupled
- * equilibrium by fixed-point iteration: init, the deck's static solve
- * under the pads' forces, reset, the new deflection, init again);
- * otherwise the deck starts at rest and undeflected under the full load,
- * the old way.  The static midspan deflection (m, down) into *stat, the
- * largest and smallest over the run into *peak and *low. */
+/* The vehicle parked over midspan of the centre span: speed 0, standing
+ * (VTB_OPT_STAND_TIME longer than the run, the wheels held).  deflected:
+ * the deck starts in static equilibrium under the vehicle, its deflection
+ * given as base motion before init (the coupled equilibrium by fixed-point
+ * iteration: init, the deck's static solve under the pads' forces, reset,
+ * the new deflection, init again); otherwise the deck starts at rest and
+ * undeflected under the full load, the old way.  The static midspan
+ * deflection (m, down), the largest and smallest over the run. */
 struct start_run {
     double stat, peak, low;
     int iterations;    /* fixed-point passes */
@@ -365,11 +365,10 @@ static struct start_run run_parked(int deflected, double seconds, double toleran
     gh_defaults(&g);
     gh_build(&g);
     double mid2 = gh_bearing(&g, 1) + 0.5 * g.span[1];
-    struct case_spec c = girder_case(0.02, g.x0 + mid2);
-    c.torque = 0.0;
+    struct case_spec c = girder_case(0.0, g.x0 + mid2);
     c.tolerance = tolerance;
     vtb_integrator *it = build_case(&c);
-    MUST(vtb_integrator_set_option(it, VTB_OPT_STOP_SPEED, 1e-6));
+    MUST(vtb_integrator_set_option(it, VTB_OPT_STAND_TIME, 2.0 * seconds));
     gh_attach(&g, it); /* before init: the deck's pads from their chainages */
     MUST(vtb_integrator_init(it));
     r.change = gh_static_start(&g); /* on fixed ground */
@@ -393,7 +392,7 @@ static struct start_run run_parked(int deflected, double seconds, double toleran
     vehicle_constants(&M, &Jw, &Rw);
     for (long s = 0; s < lround(seconds / g.dt); ++s) {
         if (gh_step(&g) != 1) {
-            printf("FAIL the parked vehicle counted as stopped at step %ld\n", s);
+            printf("FAIL the standing vehicle counted as stopped at step %ld\n", s);
             exit(1);
         }
         double w = -gh_deflection_at(&g, g.q, mid2);
