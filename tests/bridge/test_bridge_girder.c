@@ -280,6 +280,7 @@ struct history {
     double *w;  /* side-span midpoint deflection each step, m (down) */
     long steps;
     double peak;
+    double solves; /* host solves a step */
 };
 
 /* The vehicle runs onto the deck at 100 km/h, braking, for `seconds`. */
@@ -305,6 +306,7 @@ static struct history run_entry(int strong, double dt, double seconds)
         h.w[s] = -gh_deflection_at(&g, g.q, mid1);
         h.peak = fmax(h.peak, fabs(h.w[s]));
     }
+    h.solves = (double)g.solves / (double)h.steps;
     vtb_integrator_free(it);
     gh_free(&g);
     return h;
@@ -325,6 +327,10 @@ static void test_strong_staggered(void)
     double e1 = max_diff(&st1, &sg1), e2 = max_diff(&st2, &sg2);
     printf("(d) entering the deck at 100 km/h for %.2f s: peak side-span deflection %.4f mm\n",
            seconds, 1e3 * sg1.peak);
+    check(sg1.solves > 1.0 && st1.solves == 1.0,
+          "(d) the strong scheme re-solved the host inside the steps (%.3f solves a step, the "
+          "staggered %.3f)",
+          sg1.solves, st1.solves);
     check(e1 <= 1e-3 * sg1.peak,
           "(d) dt = %.1e s: staggered vs strong differ by at most %.3g mm = %.3g of the peak, "
           "want <= 1e-3",
