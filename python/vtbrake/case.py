@@ -277,20 +277,22 @@ def _ring_for_train(span, spacing):
     return n * spacing
 
 
-def _profile(o, start, train):
-    """(x, r) of vtbrake-run.c's make_profile(): the same samples, the same
-    generator calls, the same sums (numpy arrays, or lists without numpy)."""
-    dx = 0.01 if o["short_wave"] else 0.1
+def profile_samples(spectrum, short_wave, profile_length, seed, start, train):
+    """(x, r) of the tools' make_profile() (vtbrake-run.c, tools/case.c):
+    the same samples, the same generator calls, the same sums (numpy
+    arrays, or lists without numpy).  spectrum is a name of _SPECTRA or
+    None for no long-wave part."""
+    dx = 0.01 if short_wave else 0.1
     x0 = start - 40.0
-    length = o["profile_length"] + 80.0 + train
+    length = profile_length + 80.0 + train
     n = int(math.ceil(length / dx)) + 1
-    seed = o["seed"]
-    if o["irregularity"] is not None:
-        r = irregularity_generate(_SPECTRA[o["irregularity"]], 1.0, 80.0, x0, dx, n, seed)
+    seed = int(seed)
+    if spectrum is not None:
+        r = irregularity_generate(_SPECTRA[spectrum], 1.0, 80.0, x0, dx, n, seed)
     else:
         r = None
     tmp = None
-    if o["short_wave"]:
+    if short_wave:
         tmp = irregularity_generate(Spectrum.SHORT_WAVE, 0.1, 1.0, x0, dx, n, seed + 1)
     try:
         import numpy as np
@@ -298,17 +300,20 @@ def _profile(o, start, train):
         np = None
     if np is not None:
         x = x0 + dx * np.arange(n, dtype=np.float64)
-        if r is None:
-            r = np.zeros(n)
+        r = np.zeros(n) if r is None else np.asarray(r)
         if tmp is not None:
-            r = np.asarray(r) + np.asarray(tmp)
+            r = r + np.asarray(tmp)
     else:
         x = [x0 + dx * float(i) for i in range(n)]
-        if r is None:
-            r = [0.0] * n
+        r = [0.0] * n if r is None else list(r)
         if tmp is not None:
             r = [a + b for a, b in zip(r, tmp)]
     return x, r
+
+
+def _profile(o, start, train):
+    return profile_samples(o["irregularity"], o["short_wave"], o["profile_length"], o["seed"],
+                           start, train)
 
 
 def setup_case(**case):

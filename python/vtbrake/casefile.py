@@ -27,9 +27,9 @@ import os
 import time as _time
 
 from ._core import Contact, Coupler, Integrator, Track, Train, Vehicle
-from ._keys import (MAX_CARS, BrakeKey, ContactKey, CouplerKey, Option, Spectrum, TrackKey,
+from ._keys import (MAX_CARS, BrakeKey, ContactKey, CouplerKey, Option, TrackKey,
                     VehicleKey)
-from .irregularity import irregularity_generate
+from .case import _RING_MARGIN, _SPECTRA, _START_CHAINAGE, profile_samples
 
 __all__ = ["load_case", "parse_case", "case_defaults", "resolve_case", "setup_case_file",
            "run_case_file"]
@@ -44,12 +44,7 @@ _BRAKE = [k.name.lower() for k in sorted(BrakeKey)]
 _KINDS = ("circular", "long", "rigid")
 _LAWS = ("polach", "rigid")
 _SURFACES = ("dry", "wet")
-_SPECTRA = {"german-low": Spectrum.GERMAN_LOW, "german-high": Spectrum.GERMAN_HIGH,
-            "fra-1": Spectrum.FRA_1, "fra-2": Spectrum.FRA_2, "fra-3": Spectrum.FRA_3,
-            "fra-4": Spectrum.FRA_4, "fra-5": Spectrum.FRA_5, "fra-6": Spectrum.FRA_6}
 _PRESET = ("mu0", "ka", "ks", "a", "b")  # what a surface preset sets
-_START_CHAINAGE = 50.0
-_RING_MARGIN = 20.0
 _MAX_SEGMENTS = 64
 _MAX_MONITORS = 16
 
@@ -401,33 +396,9 @@ def _apply(handle, names, values, path):
 def _profile(c, start, train):
     """tools/case.c's make_profile(): the same samples and sums."""
     irr = c["track"]["irregularity"]
-    dx = 0.01 if irr["short_wave"] else 0.1
-    x0 = start - 40.0
-    length = irr["profile_length"] + 80.0 + train
-    n = int(math.ceil(length / dx)) + 1
-    seed = int(irr["seed"])
-    if irr["spectrum"] != "none":
-        r = irregularity_generate(_SPECTRA[irr["spectrum"]], 1.0, 80.0, x0, dx, n, seed)
-    else:
-        r = None
-    tmp = None
-    if irr["short_wave"]:
-        tmp = irregularity_generate(Spectrum.SHORT_WAVE, 0.1, 1.0, x0, dx, n, seed + 1)
-    try:
-        import numpy as np
-    except ImportError:
-        np = None
-    if np is not None:
-        x = x0 + dx * np.arange(n, dtype=np.float64)
-        r = np.zeros(n) if r is None else np.asarray(r)
-        if tmp is not None:
-            r = r + np.asarray(tmp)
-    else:
-        x = [x0 + dx * float(i) for i in range(n)]
-        r = [0.0] * n if r is None else list(r)
-        if tmp is not None:
-            r = [a + b for a, b in zip(r, tmp)]
-    return x, r
+    spectrum = None if irr["spectrum"] == "none" else irr["spectrum"]
+    return profile_samples(spectrum, irr["short_wave"], irr["profile_length"], irr["seed"],
+                           start, train)
 
 
 def setup_case_file(case):
