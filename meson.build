@@ -65,7 +65,14 @@ endif
 summary({'ldconfig after install' : run_ldconfig ? 'yes (as root, not under DESTDIR)' : 'no'},
         section : 'Installation')
 
-subdir('tools')
+# The tools read case files with jansson; -Dtools=false builds the library,
+# its examples and the Python package without them (and without jansson),
+# as a host that embeds the library may want.  The tests run the tools.
+if get_option('tools')
+  subdir('tools')
+elif get_option('tests')
+  error('-Dtests=true needs the tools: configure with -Dtools=true or -Dtests=false')
+endif
 subdir('examples')
 subdir('python')
 subdir('bench')
