@@ -1,6 +1,22 @@
 #include "dense.h"
 
 #include <math.h>
+#include <string.h>
+
+/* The vehicle's Newton factors and solves 12x12 systems a few times a
+ * step: a body inlined with n a constant, its loops unrolled, costs about
+ * half the generic loops (the same operations in the same order). */
+#if defined(__GNUC__)
+#define VTB_INLINE_BODY static inline __attribute__((always_inline))
+#else
+#define VTB_INLINE_BODY static inline
+#endif
+#if defined(__GNUC__) && !defined(__clang__)
+#define VTB_UNROLL _Pragma("GCC unroll 12")
+#else
+#define VTB_UNROLL
+#endif
+#define VTB_FIXED_N 12
 
 int vtb_chol_factor(int n, double *A)
 {
@@ -33,8 +49,34 @@ void vtb_chol_solve(int n, const double *L, double *b)
     }
 }
 
-int vtb_lu_factor(int n, double *A, int *piv)
+/* y -= f x over m entries, entry by entry (the same roundings as the
+ * scalar loop), two at a time where the compiler has vector types: the
+ * vehicle's 12x12 LU spends most of its time here. */
+#if defined(__GNUC__)
+typedef double vtb_pair __attribute__((vector_size(16), aligned(8)));
+VTB_INLINE_BODY void subtract_multiple(int m, double f, const double *x, double *y)
 {
+    int j = 0;
+    for (; j + 2 <= m; j += 2) {
+        vtb_pair xv, yv;
+        memcpy(&xv, x + j, sizeof xv);
+        memcpy(&yv, y + j, sizeof yv);
+        yv -= f * xv;
+        memcpy(y + j, &yv, sizeof yv);
+    }
+    if (j < m) y[j] -= f * x[j];
+}
+#else
+VTB_INLINE_BODY void subtract_multiple(int m, double f, const double *x, double *y)
+{
+    for (int j = 0; j < m; ++j) y[j] -= f * x[j];
+}
+#endif
+
+
+VTB_INLINE_BODY int lu_factor_body(int n, double *A, int *piv)
+{
+    VTB_UNROLL
     for (int k = 0; k < n; ++k) {
         int p = k;
         double best = fabs(A[k * n + k]);
@@ -59,15 +101,21 @@ int vtb_lu_factor(int n, double *A, int *piv)
             double f = A[i * n + k] * inv;
             A[i * n + k] = f;
             if (f == 0.0) continue;
-            for (int j = k + 1; j < n; ++j) A[i * n + j] -= f * A[k * n + j];
+            subtract_multiple(n - k - 1, f, &A[k * n + k + 1], &A[i * n + k + 1]);
         }
     }
     return 0;
 }
 
-void vtb_lu_solve(int n, const double *LU, const int *piv, double *b)
+int vtb_lu_factor(int n, double *A, int *piv)
+{
+    return n == VTB_FIXED_N ? lu_factor_body(VTB_FIXED_N, A, piv) : lu_factor_body(n, A, piv);
+}
+
+VTB_INLINE_BODY void lu_solve_body(int n, const double *LU, const int *piv, double *b)
 {
     /* The factor swapped whole rows (LAPACK style): permute b first. */
+    VTB_UNROLL
     for (int k = 0; k < n; ++k) {
         int p = piv[k];
         if (p != k) {
@@ -76,14 +124,22 @@ void vtb_lu_solve(int n, const double *LU, const int *piv, double *b)
             b[p] = t;
         }
     }
+    VTB_UNROLL
     for (int i = 1; i < n; ++i) {
         double s = b[i];
         for (int k = 0; k < i; ++k) s -= LU[i * n + k] * b[k];
         b[i] = s;
     }
+    VTB_UNROLL
     for (int i = n - 1; i >= 0; --i) {
         double s = b[i];
         for (int j = i + 1; j < n; ++j) s -= LU[i * n + j] * b[j];
         b[i] = s / LU[i * n + i];
     }
+}
+
+void vtb_lu_solve(int n, const double *LU, const int *piv, double *b)
+{
+    if (n == VTB_FIXED_N) lu_solve_body(VTB_FIXED_N, LU, piv, b);
+    else lu_solve_body(n, LU, piv, b);
 }
