@@ -135,11 +135,29 @@ static int wheel_constraint(const vtb_integrator *it, const struct vtbi_car *car
     return 0;
 }
 
+/* The prescribed wheel DOFs of one Newton solve and their targets: they
+ * depend only on the lock pattern and the step's start, so they are found
+ * once per solve, not in every residual, Jacobian and norm. */
+struct wheel_constraints {
+    int prescribed[NW];
+    double target[NW];
+};
+
+static void find_constraints(const vtb_integrator *it, const struct vtbi_car *car,
+                             const int *locked, double t1, struct wheel_constraints *wc)
+{
+    for (int a = 0; a < NW; ++a) {
+        wc->target[a] = 0.0;
+        wc->prescribed[a] = wheel_constraint(it, car, locked, t1, a, &wc->target[a]);
+    }
+}
+
 /* Wheel forces e at dq and the residual r = S dq - gw - f_w + R f_b of the
  * condensed wheel equations (constraint rows: dq - target). */
 static int wheel_residual(vtb_integrator *it, struct vtbi_car *car, const double *gw,
                           const struct rail_view *rv, const int *locked, const double *torque,
-                          double t1, const double *dq, struct wheel_eval *e, double *r)
+                          const struct wheel_constraints *wc, const double *dq,
+                          struct wheel_eval *e, double *r)
 {
     const double Rw = car->vp.veh[VTB_VEHICLE_RW];
     for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
@@ -159,19 +177,17 @@ static int wheel_residual(vtb_integrator *it, struct vtbi_car *car, const double
             double tau = locked[k] ? Rw * e[k].F : torque[k];
             for (int a = 0; a < NW; ++a) r[a] -= car->vp.R[a * NB + DOF_THT(BOGIE_OF_WHEEL(k))] * tau;
         }
-    for (int a = 0; a < NW; ++a) {
-        double target;
-        if (wheel_constraint(it, car, locked, t1, a, &target)) r[a] = dq[a] - target;
-    }
+    for (int a = 0; a < NW; ++a)
+        if (wc->prescribed[a]) r[a] = dq[a] - wc->target[a];
     return VTB_OK;
 }
 
 /* The Jacobian of wheel_residual at the point where e was evaluated:
  * J = S - df_w + R df_b.  The wheel forces touch only each wheel's own
  * 3x3 block. */
-static void wheel_jacobian(const vtb_integrator *it, const struct vtbi_car *car,
-                           const int *locked, double t1,
-                           const struct wheel_eval *e, double *J)
+static void wheel_jacobian(const struct vtbi_car *car, const int *locked,
+                           const struct wheel_constraints *wc, const struct wheel_eval *e,
+                           double *J)
 {
     const double Rw = car->vp.veh[VTB_VEHICLE_RW];
     memcpy(J, car->vp.S, NW * NW * sizeof(double));
@@ -194,23 +210,20 @@ static void wheel_jacobian(const vtb_integrator *it, const struct vtbi_car *car,
                 for (int c = 0; c < 3; ++c) J[a * NW + 3 * k + c] -= Rp * Rw * dF[c];
             }
         }
-    for (int a = 0; a < NW; ++a) {
-        double target;
-        if (wheel_constraint(it, car, locked, t1, a, &target))
+    for (int a = 0; a < NW; ++a)
+        if (wc->prescribed[a])
             for (int b = 0; b < NW; ++b) J[a * NW + b] = a == b ? 1.0 : 0.0;
-    }
 }
 
 /* Size of a residual in newtons: spin rows (N m) over Rw, constraint rows
  * (m) times their effective stiffness. */
-static double residual_norm(const vtb_integrator *it, const struct vtbi_car *car,
-                            const int *locked, double t1,
+static double residual_norm(const struct vtbi_car *car, const struct wheel_constraints *wc,
                             const double *r)
 {
-    double sum = 0.0, target;
+    double sum = 0.0;
     for (int a = 0; a < NW; ++a) {
         double v = r[a];
-        if (wheel_constraint(it, car, locked, t1, a, &target)) v *= car->vp.S[a * NW + a];
+        if (wc->prescribed[a]) v *= car->vp.S[a * NW + a];
         else if (a % 3 == 1) v /= car->vp.veh[VTB_VEHICLE_RW];
         sum += v * v;
     }
@@ -232,11 +245,13 @@ static int newton_wheels(vtb_integrator *it, struct vtbi_car *car, const double 
     double J[NW * NW], r[NW], delta[NW], trial[NW], r_trial[NW];
     struct wheel_eval e_trial[VTB_CAR_WHEELS];
     int piv[NW];
-    int s = wheel_residual(it, car, gw, rv, locked, torque, t1, dq, e, r);
+    struct wheel_constraints wc;
+    find_constraints(it, car, locked, t1, &wc);
+    int s = wheel_residual(it, car, gw, rv, locked, torque, &wc, dq, e, r);
     if (s != VTB_OK) return s;
-    double norm = residual_norm(it, car, locked, t1, r);
+    double norm = residual_norm(car, &wc, r);
     for (int iter = 0; iter < NEWTON_MAX; ++iter) {
-        wheel_jacobian(it, car, locked, t1, e, J);
+        wheel_jacobian(car, locked, &wc, e, J);
         memcpy(delta, r, sizeof delta);
         if (vtb_lu_factor(NW, J, piv) != 0)
             return vtb_fail(it->err, VTB_E_SOLVER, "vehicle Newton matrix is singular at t = %g s",
@@ -254,14 +269,14 @@ static int newton_wheels(vtb_integrator *it, struct vtbi_car *car, const double 
          * corrected point is accepted without a confirming iteration. */
         if (biggest <= NEWTON_ACCEPT) {
             for (int a = 0; a < NW; ++a) dq[a] -= delta[a];
-            return wheel_residual(it, car, gw, rv, locked, torque, t1, dq, e, r);
+            return wheel_residual(it, car, gw, rv, locked, torque, &wc, dq, e, r);
         }
         double lambda = 1.0, norm_trial = norm;
         for (int halving = 0; halving < NEWTON_HALVINGS; ++halving, lambda *= 0.5) {
             for (int a = 0; a < NW; ++a) trial[a] = dq[a] - lambda * delta[a];
-            s = wheel_residual(it, car, gw, rv, locked, torque, t1, trial, e_trial, r_trial);
+            s = wheel_residual(it, car, gw, rv, locked, torque, &wc, trial, e_trial, r_trial);
             if (s != VTB_OK) return s;
-            norm_trial = residual_norm(it, car, locked, t1, r_trial);
+            norm_trial = residual_norm(car, &wc, r_trial);
             if (norm_trial <= (1.0 - 1e-4 * lambda) * norm) break;
         }
         memcpy(dq, trial, sizeof trial);
