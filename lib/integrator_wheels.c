@@ -10,44 +10,62 @@
 #include "dense.h"
 #include "integrator_impl.h"
 
-/* Hertz against the rail seen through its compliance gz:
- * P = kH y^1.5 with y = D - gz P. */
-static void hertz_with_compliance(double kH, double gz, double D, double *P, double *dP_dD,
-                                  double *y_out)
+/* Hertz against the rail seen through its compliance gz, for the car's
+ * wheels at once: P = kH y^1.5 with y = D - gz P.  Each wheel runs its own
+ * Newton iteration with its own stopping test, exactly as one wheel alone
+ * would; they are advanced side by side because each iteration is a chain
+ * of a square root and a division, and four independent chains overlap
+ * where one waits. */
+static void hertz_with_compliance(double kH, const double *gz, const double *D, double *P,
+                                  double *dP_dD, double *y_out)
 {
-    if (!(D > 0.0)) {
-        *P = 0.0;
-        *dP_dD = 0.0;
-        *y_out = 0.0;
-        return;
-    }
-    double y = D;
-    if (gz > 0.0) {
+    double y[VTB_CAR_WHEELS];
+    int iterating[VTB_CAR_WHEELS], any = 0;
+    for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
+        y[k] = D[k];
         /* g(y) = y + gz kH y^1.5 - D is increasing and convex: Newton from
          * y = D decreases monotonically to the root. */
-        for (int i = 0; i < HERTZ_NEWTON_MAX; ++i) {
-            double sy = sqrt(y);
-            double g = y + gz * kH * y * sy - D;
-            double dg = 1.0 + 1.5 * gz * kH * sy;
+        iterating[k] = D[k] > 0.0 && gz[k] > 0.0;
+        any |= iterating[k];
+    }
+    for (int i = 0; i < HERTZ_NEWTON_MAX && any; ++i) {
+        any = 0;
+        for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
+            if (!iterating[k]) continue;
+            double sy = sqrt(y[k]);
+            double g = y[k] + gz[k] * kH * y[k] * sy - D[k];
+            double dg = 1.0 + 1.5 * gz[k] * kH * sy;
             double step = g / dg;
-            y -= step;
-            if (y <= 0.0) y = 1e-300;
-            if (fabs(step) <= 1e-15 * D) break;
+            y[k] -= step;
+            if (y[k] <= 0.0) y[k] = 1e-300;
+            if (fabs(step) <= 1e-15 * D[k]) iterating[k] = 0;
+            any |= iterating[k];
         }
     }
-    double sy = sqrt(y);
-    double kc = 1.5 * kH * sy;
-    *P = kH * y * sy;
-    *dP_dD = kc / (1.0 + gz * kc);
-    *y_out = y;
+    for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
+        if (!(D[k] > 0.0)) {
+            P[k] = 0.0;
+            dP_dD[k] = 0.0;
+            y_out[k] = 0.0;
+            continue;
+        }
+        double sy = sqrt(y[k]);
+        double kc = 1.5 * kH * sy;
+        P[k] = kH * y[k] * sy;
+        dP_dD[k] = kc / (1.0 + gz[k] * kc);
+        y_out[k] = y[k];
+    }
 }
 
-static int evaluate_wheel(vtb_integrator *it, struct vtbi_car *car, int k, const struct rail_view *rv,
-                          const double *dq, struct wheel_eval *e)
+/* Wheel k's Hertz compression D (before the rail yields under the actual
+ * load), the compliance gz that load sees and the rail top's slope along
+ * the track; e receives the irregularity under the wheel. */
+static int wheel_geometry(vtb_integrator *it, struct vtbi_car *car, int k, const struct rail_view *rv,
+                          const double *dq, struct wheel_eval *e, double *D, double *gz_load,
+                          double *slope_out)
 {
-    const double Rw = car->vp.veh[VTB_VEHICLE_RW];
-    const int iz = DOF_ZW(k) - NB, iphi = DOF_PHI(k) - NB, ix = DOF_XW(k) - NB;
-    const int gzi = DOF_ZW(k), gpi = DOF_PHI(k), gxi = DOF_XW(k);
+    const int iz = DOF_ZW(k) - NB, ix = DOF_XW(k) - NB;
+    const int gzi = DOF_ZW(k), gxi = DOF_XW(k);
     double z = car->vs.q[gzi] + dq[iz];
     double x = car->x0 + car->vp.wheel_offset[k] + car->vs.q[gxi] + dq[ix];
     double r, rs;
@@ -68,16 +86,27 @@ static int evaluate_wheel(vtb_integrator *it, struct vtbi_car *car, int k, const
     double gz = it->tp.has_track ? it->tp.gz : 0.0;
     double slope = rv->slope[k] - rv->dcz[k] * rv->P_guess[k];
     double zr = rv->z[k] + slope * (x - rv->x_at[k]);
-    double D = zr + gz * rv->P_guess[k] + r - z;
-    double dP_dD;
-    hertz_with_compliance(it->cp[VTB_CONTACT_KH], gz + rv->cz[k], D, &e->P, &dP_dD, &e->y);
+    *D = zr + gz * rv->P_guess[k] + r - z;
+    *gz_load = gz + rv->cz[k];
+    *slope_out = slope;
+    return VTB_OK;
+}
+
+/* Wheel k's forces and their derivatives, given its Hertz load e->P and
+ * dP/dD from hertz_with_compliance. */
+static void wheel_forces(const vtb_integrator *it, const struct vtbi_car *car, int k,
+                         const double *dq, double dP_dD, double slope, struct wheel_eval *e)
+{
+    const double Rw = car->vp.veh[VTB_VEHICLE_RW];
+    const int iphi = DOF_PHI(k) - NB, ix = DOF_XW(k) - NB;
+    const int gpi = DOF_PHI(k), gxi = DOF_XW(k);
     e->dP_dz = -dP_dD;
-    e->dP_dx = dP_dD * (slope + rs);
+    e->dP_dx = dP_dD * (slope + e->r_slope);
 
     e->F = e->dF_dz = e->dF_dx = e->dF_dphi = 0.0;
     e->creepage = e->slip = 0.0;
     e->mu = it->cp[VTB_CONTACT_MU0];
-    if (it->law != VTB_CONTACT_POLACH) return VTB_OK;
+    if (it->law != VTB_CONTACT_POLACH) return;
     double a1 = it->nm.a1;
     double v = vtbi_newmark_velocity(&it->nm, dq[ix], car->vs.qd[gxi], car->vs.qdd[gxi]);
     double om = vtbi_newmark_velocity(&it->nm, dq[iphi], car->vs.qd[gpi], car->vs.qdd[gpi]);
@@ -99,6 +128,24 @@ static int evaluate_wheel(vtb_integrator *it, struct vtbi_car *car, int k, const
     e->dF_dx = (dF_dslip + dF_dv) * a1 + dF_dP * e->dP_dx;
     e->dF_dphi = -dF_dslip * Rw * a1;
     e->dF_dz = dF_dP * e->dP_dz;
+}
+
+/* The car's wheels at dq: geometry, Hertz, creep. */
+static int evaluate_wheels(vtb_integrator *it, struct vtbi_car *car, const struct rail_view *rv,
+                           const double *dq, struct wheel_eval *e)
+{
+    double D[VTB_CAR_WHEELS], gz[VTB_CAR_WHEELS], slope[VTB_CAR_WHEELS];
+    double P[VTB_CAR_WHEELS], dP_dD[VTB_CAR_WHEELS], y[VTB_CAR_WHEELS];
+    for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
+        int s = wheel_geometry(it, car, k, rv, dq, &e[k], &D[k], &gz[k], &slope[k]);
+        if (s != VTB_OK) return s;
+    }
+    hertz_with_compliance(it->cp[VTB_CONTACT_KH], gz, D, P, dP_dD, y);
+    for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
+        e[k].P = P[k];
+        e[k].y = y[k];
+        wheel_forces(it, car, k, dq, dP_dD[k], slope[k], &e[k]);
+    }
     return VTB_OK;
 }
 
@@ -160,10 +207,8 @@ static int wheel_residual(vtb_integrator *it, struct vtbi_car *car, const double
                           struct wheel_eval *e, double *r)
 {
     const double Rw = car->vp.veh[VTB_VEHICLE_RW];
-    for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
-        int s = evaluate_wheel(it, car, k, rv, dq, &e[k]);
-        if (s != VTB_OK) return s;
-    }
+    int s = evaluate_wheels(it, car, rv, dq, e);
+    if (s != VTB_OK) return s;
     vtbi_matvec(NW, car->vp.S, dq, r);
     for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
         r[3 * k] -= gw[3 * k] + e[k].P;
