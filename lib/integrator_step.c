@@ -26,6 +26,7 @@
 #include <string.h>
 
 #include "integrator_impl.h"
+#include "pair.h"
 
 /* Enter the failed state, keeping the reason for later calls. */
 static int step_fail(vtb_integrator *it, int status)
@@ -47,13 +48,29 @@ static void track_history(vtb_integrator *it)
     const double *restrict u = it->ts.u, *restrict ud = it->ts.ud, *restrict udd = it->ts.udd;
     const double *restrict cs = fe->support_damping;
     double *restrict wm = it->ts.work1, *restrict wc = it->ts.work2, *restrict h = it->ts.rhs_hist;
-    for (int i = 0; i < n; ++i) {
+    int i0 = 0;
+#if VTB_HAVE_PAIR
+    for (; i0 + 2 <= n; i0 += 2) {
+        vtb_pair up = vtb_pair_load(u + i0), vp = vtb_pair_load(ud + i0),
+                 ap = vtb_pair_load(udd + i0);
+        vtb_pair c = a1 * up + a4 * vp + a5 * ap;
+        vtb_pair_store(wc + i0, c);
+        vtb_pair_store(wm + i0, a0 * up + a2 * vp + a3 * ap + ar * c);
+    }
+#endif
+    for (int i = i0; i < n; ++i) {
         wc[i] = a1 * u[i] + a4 * ud[i] + a5 * udd[i];
         wm[i] = a0 * u[i] + a2 * ud[i] + a3 * udd[i] + ar * wc[i];
     }
     wm[n] = wc[n] = 0.0;
     vtb_fe_element_product(fe, 'm', wm, h);
-    for (int i = 0; i < n; ++i) h[i] += cs[i] * wc[i];
+    i0 = 0;
+#if VTB_HAVE_PAIR
+    for (; i0 + 2 <= n; i0 += 2)
+        vtb_pair_store(h + i0, vtb_pair_load(h + i0) +
+                                   vtb_pair_load(cs + i0) * vtb_pair_load(wc + i0));
+#endif
+    for (int i = i0; i < n; ++i) h[i] += cs[i] * wc[i];
     if (br != 0.0) { /* stiffness-proportional rail damping */
         double *restrict tmp = it->ts.rhs;
         vtb_fe_element_product(fe, 'k', wc, tmp);
@@ -409,7 +426,23 @@ static void step_commit_track(vtb_integrator *it)
             ud[i] = v_new;
         }
     } else {
-        for (int i = 0; i < n; ++i) {
+        int i0 = 0;
+#if VTB_HAVE_PAIR
+        const double a0 = nm.a0, a1 = nm.a1, a2 = nm.a2, a3 = nm.a3, a4 = nm.a4, a5 = nm.a5;
+        for (; i0 + 2 <= n; i0 += 2) {
+            vtb_pair d = vtb_pair_load(un + i0) - vtb_pair_load(u + i0);
+            vtb_pair v = vtb_pair_load(ud + i0), a = vtb_pair_load(udd + i0);
+            vtb_pair v_new = a1 * d - a4 * v - a5 * a;
+            vtb_pair_store(udd + i0, a0 * d - a2 * v - a3 * a);
+            vtb_pair work = vtb_pair_load(cs + i0) * d * (0.5 * (v + v_new));
+            /* summed in the scalar loop's order */
+            damp += work[0];
+            damp += work[1];
+            vtb_pair_store(u + i0, vtb_pair_load(un + i0));
+            vtb_pair_store(ud + i0, v_new);
+        }
+#endif
+        for (int i = i0; i < n; ++i) {
             double d = un[i] - u[i];
             double v_new = vtbi_newmark_velocity(&nm, d, ud[i], udd[i]);
             udd[i] = vtbi_newmark_acceleration(&nm, d, ud[i], udd[i]);
