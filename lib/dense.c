@@ -35,18 +35,27 @@ int vtb_chol_factor(int n, double *A)
     return 0;
 }
 
-void vtb_chol_solve(int n, const double *L, double *b)
+VTB_INLINE_BODY void chol_solve_body(int n, const double *L, double *b)
 {
+    VTB_UNROLL
     for (int i = 0; i < n; ++i) {
         double s = b[i];
         for (int k = 0; k < i; ++k) s -= L[i * n + k] * b[k];
         b[i] = s / L[i * n + i];
     }
+    VTB_UNROLL
     for (int i = n - 1; i >= 0; --i) {
         double s = b[i];
         for (int k = i + 1; k < n; ++k) s -= L[k * n + i] * b[k];
         b[i] = s / L[i * n + i];
     }
+}
+
+/* n = 9: the vehicle's body DOFs, solved once per car and pass. */
+void vtb_chol_solve(int n, const double *L, double *b)
+{
+    if (n == 9) chol_solve_body(9, L, b);
+    else chol_solve_body(n, L, b);
 }
 
 /* y -= f x over m entries, entry by entry (the same roundings as the

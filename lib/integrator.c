@@ -247,13 +247,21 @@ void vtbi_grade_forces(const vtb_integrator *it, struct vtbi_car *car, double *f
                1000.0;
 }
 
-void vtbi_matvec(int n, const double *A, const double *x, double *y)
+static inline void matvec_body(int n, const double *A, const double *x, double *y)
 {
     for (int i = 0; i < n; ++i) {
         double s = 0.0;
         for (int j = 0; j < n; ++j) s += A[i * n + j] * x[j];
         y[i] = s;
     }
+}
+
+/* The wheels' residual multiplies by the 12x12 S in every Newton
+ * evaluation: with n a constant the loops unroll (same operations). */
+void vtbi_matvec(int n, const double *A, const double *x, double *y)
+{
+    if (n == NW) matvec_body(NW, A, x, y);
+    else matvec_body(n, A, x, y);
 }
 
 /* The vehicle's K and C are mostly zeros: products over the nonzeros. */
