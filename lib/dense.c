@@ -40,12 +40,14 @@ VTB_INLINE_BODY void chol_solve_body(int n, const double *L, double *b)
     VTB_UNROLL
     for (int i = 0; i < n; ++i) {
         double s = b[i];
+        VTB_UNROLL
         for (int k = 0; k < i; ++k) s -= L[i * n + k] * b[k];
         b[i] = s / L[i * n + i];
     }
     VTB_UNROLL
     for (int i = n - 1; i >= 0; --i) {
         double s = b[i];
+        VTB_UNROLL
         for (int k = i + 1; k < n; ++k) s -= L[k * n + i] * b[k];
         b[i] = s / L[i * n + i];
     }
@@ -66,6 +68,7 @@ typedef double vtb_pair __attribute__((vector_size(16), aligned(8)));
 VTB_INLINE_BODY void subtract_multiple(int m, double f, const double *x, double *y)
 {
     int j = 0;
+    VTB_UNROLL
     for (; j + 2 <= m; j += 2) {
         vtb_pair xv, yv;
         memcpy(&xv, x + j, sizeof xv);
@@ -89,6 +92,7 @@ VTB_INLINE_BODY int lu_factor_body(int n, double *A, int *piv)
     for (int k = 0; k < n; ++k) {
         int p = k;
         double best = fabs(A[k * n + k]);
+        VTB_UNROLL
         for (int i = k + 1; i < n; ++i) {
             double v = fabs(A[i * n + k]);
             if (v > best) {
@@ -106,6 +110,7 @@ VTB_INLINE_BODY int lu_factor_body(int n, double *A, int *piv)
             }
         }
         double inv = 1.0 / A[k * n + k];
+        VTB_UNROLL
         for (int i = k + 1; i < n; ++i) {
             double f = A[i * n + k] * inv;
             A[i * n + k] = f;
@@ -136,12 +141,14 @@ VTB_INLINE_BODY void lu_solve_body(int n, const double *LU, const int *piv, doub
     VTB_UNROLL
     for (int i = 1; i < n; ++i) {
         double s = b[i];
+        VTB_UNROLL
         for (int k = 0; k < i; ++k) s -= LU[i * n + k] * b[k];
         b[i] = s;
     }
     VTB_UNROLL
     for (int i = n - 1; i >= 0; --i) {
         double s = b[i];
+        VTB_UNROLL
         for (int j = i + 1; j < n; ++j) s -= LU[i * n + j] * b[j];
         b[i] = s / LU[i * n + i];
     }
