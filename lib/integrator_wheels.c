@@ -10,44 +10,62 @@
 #include "dense.h"
 #include "integrator_impl.h"
 
-/* Hertz against the rail seen through its compliance gz:
- * P = kH y^1.5 with y = D - gz P. */
-static void hertz_with_compliance(double kH, double gz, double D, double *P, double *dP_dD,
-                                  double *y_out)
+/* Hertz against the rail seen through its compliance gz, for the car's
+ * wheels at once: P = kH y^1.5 with y = D - gz P.  Each wheel runs its own
+ * Newton iteration with its own stopping test, exactly as one wheel alone
+ * would; they are advanced side by side because each iteration is a chain
+ * of a square root and a division, and four independent chains overlap
+ * where one waits. */
+static void hertz_with_compliance(double kH, const double *gz, const double *D, double *P,
+                                  double *dP_dD, double *y_out)
 {
-    if (!(D > 0.0)) {
-        *P = 0.0;
-        *dP_dD = 0.0;
-        *y_out = 0.0;
-        return;
-    }
-    double y = D;
-    if (gz > 0.0) {
+    double y[VTB_CAR_WHEELS];
+    int iterating[VTB_CAR_WHEELS], any = 0;
+    for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
+        y[k] = D[k];
         /* g(y) = y + gz kH y^1.5 - D is increasing and convex: Newton from
          * y = D decreases monotonically to the root. */
-        for (int i = 0; i < HERTZ_NEWTON_MAX; ++i) {
-            double sy = sqrt(y);
-            double g = y + gz * kH * y * sy - D;
-            double dg = 1.0 + 1.5 * gz * kH * sy;
+        iterating[k] = D[k] > 0.0 && gz[k] > 0.0;
+        any |= iterating[k];
+    }
+    for (int i = 0; i < HERTZ_NEWTON_MAX && any; ++i) {
+        any = 0;
+        for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
+            if (!iterating[k]) continue;
+            double sy = sqrt(y[k]);
+            double g = y[k] + gz[k] * kH * y[k] * sy - D[k];
+            double dg = 1.0 + 1.5 * gz[k] * kH * sy;
             double step = g / dg;
-            y -= step;
-            if (y <= 0.0) y = 1e-300;
-            if (fabs(step) <= 1e-15 * D) break;
+            y[k] -= step;
+            if (y[k] <= 0.0) y[k] = 1e-300;
+            if (fabs(step) <= 1e-15 * D[k]) iterating[k] = 0;
+            any |= iterating[k];
         }
     }
-    double sy = sqrt(y);
-    double kc = 1.5 * kH * sy;
-    *P = kH * y * sy;
-    *dP_dD = kc / (1.0 + gz * kc);
-    *y_out = y;
+    for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
+        if (!(D[k] > 0.0)) {
+            P[k] = 0.0;
+            dP_dD[k] = 0.0;
+            y_out[k] = 0.0;
+            continue;
+        }
+        double sy = sqrt(y[k]);
+        double kc = 1.5 * kH * sy;
+        P[k] = kH * y[k] * sy;
+        dP_dD[k] = kc / (1.0 + gz[k] * kc);
+        y_out[k] = y[k];
+    }
 }
 
-static int evaluate_wheel(vtb_integrator *it, struct vtbi_car *car, int k, const struct rail_view *rv,
-                          const double *dq, struct wheel_eval *e)
+/* Wheel k's Hertz compression D (before the rail yields under the actual
+ * load), the compliance gz that load sees and the rail top's slope along
+ * the track; e receives the irregularity under the wheel. */
+static int wheel_geometry(vtb_integrator *it, struct vtbi_car *car, int k, const struct rail_view *rv,
+                          const double *dq, struct wheel_eval *e, double *D, double *gz_load,
+                          double *slope_out)
 {
-    const double Rw = car->vp.veh[VTB_VEHICLE_RW];
-    const int iz = DOF_ZW(k) - NB, iphi = DOF_PHI(k) - NB, ix = DOF_XW(k) - NB;
-    const int gzi = DOF_ZW(k), gpi = DOF_PHI(k), gxi = DOF_XW(k);
+    const int iz = DOF_ZW(k) - NB, ix = DOF_XW(k) - NB;
+    const int gzi = DOF_ZW(k), gxi = DOF_XW(k);
     double z = car->vs.q[gzi] + dq[iz];
     double x = car->x0 + car->vp.wheel_offset[k] + car->vs.q[gxi] + dq[ix];
     double r, rs;
@@ -68,16 +86,27 @@ static int evaluate_wheel(vtb_integrator *it, struct vtbi_car *car, int k, const
     double gz = it->tp.has_track ? it->tp.gz : 0.0;
     double slope = rv->slope[k] - rv->dcz[k] * rv->P_guess[k];
     double zr = rv->z[k] + slope * (x - rv->x_at[k]);
-    double D = zr + gz * rv->P_guess[k] + r - z;
-    double dP_dD;
-    hertz_with_compliance(it->cp[VTB_CONTACT_KH], gz + rv->cz[k], D, &e->P, &dP_dD, &e->y);
+    *D = zr + gz * rv->P_guess[k] + r - z;
+    *gz_load = gz + rv->cz[k];
+    *slope_out = slope;
+    return VTB_OK;
+}
+
+/* Wheel k's forces and their derivatives, given its Hertz load e->P and
+ * dP/dD from hertz_with_compliance. */
+static void wheel_forces(const vtb_integrator *it, const struct vtbi_car *car, int k,
+                         const double *dq, double dP_dD, double slope, struct wheel_eval *e)
+{
+    const double Rw = car->vp.veh[VTB_VEHICLE_RW];
+    const int iphi = DOF_PHI(k) - NB, ix = DOF_XW(k) - NB;
+    const int gpi = DOF_PHI(k), gxi = DOF_XW(k);
     e->dP_dz = -dP_dD;
-    e->dP_dx = dP_dD * (slope + rs);
+    e->dP_dx = dP_dD * (slope + e->r_slope);
 
     e->F = e->dF_dz = e->dF_dx = e->dF_dphi = 0.0;
     e->creepage = e->slip = 0.0;
     e->mu = it->cp[VTB_CONTACT_MU0];
-    if (it->law != VTB_CONTACT_POLACH) return VTB_OK;
+    if (it->law != VTB_CONTACT_POLACH) return;
     double a1 = it->nm.a1;
     double v = vtbi_newmark_velocity(&it->nm, dq[ix], car->vs.qd[gxi], car->vs.qdd[gxi]);
     double om = vtbi_newmark_velocity(&it->nm, dq[iphi], car->vs.qd[gpi], car->vs.qdd[gpi]);
@@ -99,6 +128,24 @@ static int evaluate_wheel(vtb_integrator *it, struct vtbi_car *car, int k, const
     e->dF_dx = (dF_dslip + dF_dv) * a1 + dF_dP * e->dP_dx;
     e->dF_dphi = -dF_dslip * Rw * a1;
     e->dF_dz = dF_dP * e->dP_dz;
+}
+
+/* The car's wheels at dq: geometry, Hertz, creep. */
+static int evaluate_wheels(vtb_integrator *it, struct vtbi_car *car, const struct rail_view *rv,
+                           const double *dq, struct wheel_eval *e)
+{
+    double D[VTB_CAR_WHEELS], gz[VTB_CAR_WHEELS], slope[VTB_CAR_WHEELS];
+    double P[VTB_CAR_WHEELS], dP_dD[VTB_CAR_WHEELS], y[VTB_CAR_WHEELS];
+    for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
+        int s = wheel_geometry(it, car, k, rv, dq, &e[k], &D[k], &gz[k], &slope[k]);
+        if (s != VTB_OK) return s;
+    }
+    hertz_with_compliance(it->cp[VTB_CONTACT_KH], gz, D, P, dP_dD, y);
+    for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
+        e[k].P = P[k];
+        e[k].y = y[k];
+        wheel_forces(it, car, k, dq, dP_dD[k], slope[k], &e[k]);
+    }
     return VTB_OK;
 }
 
@@ -135,17 +182,33 @@ static int wheel_constraint(const vtb_integrator *it, const struct vtbi_car *car
     return 0;
 }
 
+/* The prescribed wheel DOFs of one Newton solve and their targets: they
+ * depend only on the lock pattern and the step's start, so they are found
+ * once per solve, not in every residual, Jacobian and norm. */
+struct wheel_constraints {
+    int prescribed[NW];
+    double target[NW];
+};
+
+static void find_constraints(const vtb_integrator *it, const struct vtbi_car *car,
+                             const int *locked, double t1, struct wheel_constraints *wc)
+{
+    for (int a = 0; a < NW; ++a) {
+        wc->target[a] = 0.0;
+        wc->prescribed[a] = wheel_constraint(it, car, locked, t1, a, &wc->target[a]);
+    }
+}
+
 /* Wheel forces e at dq and the residual r = S dq - gw - f_w + R f_b of the
  * condensed wheel equations (constraint rows: dq - target). */
 static int wheel_residual(vtb_integrator *it, struct vtbi_car *car, const double *gw,
                           const struct rail_view *rv, const int *locked, const double *torque,
-                          double t1, const double *dq, struct wheel_eval *e, double *r)
+                          const struct wheel_constraints *wc, const double *dq,
+                          struct wheel_eval *e, double *r)
 {
     const double Rw = car->vp.veh[VTB_VEHICLE_RW];
-    for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
-        int s = evaluate_wheel(it, car, k, rv, dq, &e[k]);
-        if (s != VTB_OK) return s;
-    }
+    int s = evaluate_wheels(it, car, rv, dq, e);
+    if (s != VTB_OK) return s;
     vtbi_matvec(NW, car->vp.S, dq, r);
     for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
         r[3 * k] -= gw[3 * k] + e[k].P;
@@ -159,19 +222,17 @@ static int wheel_residual(vtb_integrator *it, struct vtbi_car *car, const double
             double tau = locked[k] ? Rw * e[k].F : torque[k];
             for (int a = 0; a < NW; ++a) r[a] -= car->vp.R[a * NB + DOF_THT(BOGIE_OF_WHEEL(k))] * tau;
         }
-    for (int a = 0; a < NW; ++a) {
-        double target;
-        if (wheel_constraint(it, car, locked, t1, a, &target)) r[a] = dq[a] - target;
-    }
+    for (int a = 0; a < NW; ++a)
+        if (wc->prescribed[a]) r[a] = dq[a] - wc->target[a];
     return VTB_OK;
 }
 
 /* The Jacobian of wheel_residual at the point where e was evaluated:
  * J = S - df_w + R df_b.  The wheel forces touch only each wheel's own
  * 3x3 block. */
-static void wheel_jacobian(const vtb_integrator *it, const struct vtbi_car *car,
-                           const int *locked, double t1,
-                           const struct wheel_eval *e, double *J)
+static void wheel_jacobian(const struct vtbi_car *car, const int *locked,
+                           const struct wheel_constraints *wc, const struct wheel_eval *e,
+                           double *J)
 {
     const double Rw = car->vp.veh[VTB_VEHICLE_RW];
     memcpy(J, car->vp.S, NW * NW * sizeof(double));
@@ -194,23 +255,20 @@ static void wheel_jacobian(const vtb_integrator *it, const struct vtbi_car *car,
                 for (int c = 0; c < 3; ++c) J[a * NW + 3 * k + c] -= Rp * Rw * dF[c];
             }
         }
-    for (int a = 0; a < NW; ++a) {
-        double target;
-        if (wheel_constraint(it, car, locked, t1, a, &target))
+    for (int a = 0; a < NW; ++a)
+        if (wc->prescribed[a])
             for (int b = 0; b < NW; ++b) J[a * NW + b] = a == b ? 1.0 : 0.0;
-    }
 }
 
 /* Size of a residual in newtons: spin rows (N m) over Rw, constraint rows
  * (m) times their effective stiffness. */
-static double residual_norm(const vtb_integrator *it, const struct vtbi_car *car,
-                            const int *locked, double t1,
+static double residual_norm(const struct vtbi_car *car, const struct wheel_constraints *wc,
                             const double *r)
 {
-    double sum = 0.0, target;
+    double sum = 0.0;
     for (int a = 0; a < NW; ++a) {
         double v = r[a];
-        if (wheel_constraint(it, car, locked, t1, a, &target)) v *= car->vp.S[a * NW + a];
+        if (wc->prescribed[a]) v *= car->vp.S[a * NW + a];
         else if (a % 3 == 1) v /= car->vp.veh[VTB_VEHICLE_RW];
         sum += v * v;
     }
@@ -232,11 +290,13 @@ static int newton_wheels(vtb_integrator *it, struct vtbi_car *car, const double 
     double J[NW * NW], r[NW], delta[NW], trial[NW], r_trial[NW];
     struct wheel_eval e_trial[VTB_CAR_WHEELS];
     int piv[NW];
-    int s = wheel_residual(it, car, gw, rv, locked, torque, t1, dq, e, r);
+    struct wheel_constraints wc;
+    find_constraints(it, car, locked, t1, &wc);
+    int s = wheel_residual(it, car, gw, rv, locked, torque, &wc, dq, e, r);
     if (s != VTB_OK) return s;
-    double norm = residual_norm(it, car, locked, t1, r);
+    double norm = residual_norm(car, &wc, r);
     for (int iter = 0; iter < NEWTON_MAX; ++iter) {
-        wheel_jacobian(it, car, locked, t1, e, J);
+        wheel_jacobian(car, locked, &wc, e, J);
         memcpy(delta, r, sizeof delta);
         if (vtb_lu_factor(NW, J, piv) != 0)
             return vtb_fail(it->err, VTB_E_SOLVER, "vehicle Newton matrix is singular at t = %g s",
@@ -254,14 +314,14 @@ static int newton_wheels(vtb_integrator *it, struct vtbi_car *car, const double 
          * corrected point is accepted without a confirming iteration. */
         if (biggest <= NEWTON_ACCEPT) {
             for (int a = 0; a < NW; ++a) dq[a] -= delta[a];
-            return wheel_residual(it, car, gw, rv, locked, torque, t1, dq, e, r);
+            return wheel_residual(it, car, gw, rv, locked, torque, &wc, dq, e, r);
         }
         double lambda = 1.0, norm_trial = norm;
         for (int halving = 0; halving < NEWTON_HALVINGS; ++halving, lambda *= 0.5) {
             for (int a = 0; a < NW; ++a) trial[a] = dq[a] - lambda * delta[a];
-            s = wheel_residual(it, car, gw, rv, locked, torque, t1, trial, e_trial, r_trial);
+            s = wheel_residual(it, car, gw, rv, locked, torque, &wc, trial, e_trial, r_trial);
             if (s != VTB_OK) return s;
-            norm_trial = residual_norm(it, car, locked, t1, r_trial);
+            norm_trial = residual_norm(car, &wc, r_trial);
             if (norm_trial <= (1.0 - 1e-4 * lambda) * norm) break;
         }
         memcpy(dq, trial, sizeof trial);
