@@ -2,6 +2,7 @@
 #ifndef VTB_INTERNAL_H
 #define VTB_INTERNAL_H
 
+#include <math.h>
 #include <stdarg.h>
 #include <stddef.h>
 
@@ -22,8 +23,9 @@
 VTB_HIDDEN int vtb_fail(char *err, int status, const char *fmt, ...)
     VTB_PRINTF(3, 4);
 
-/* 1 if v is finite. */
-VTB_HIDDEN int vtb_finite(double v);
+/* 1 if v is finite.  Inline: the vehicles' Newton tests every correction
+ * with it, a dozen calls an iteration. */
+static inline int vtb_finite(double v) { return isfinite(v) ? 1 : 0; }
 
 /* Static message for a NULL handle passed to an *_errmsg() function. */
 #define VTB_NULL_HANDLE_MSG "the handle is NULL"

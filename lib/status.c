@@ -44,4 +44,3 @@ int vtb_fail(char *err, int status, const char *fmt, ...)
     return status;
 }
 
-int vtb_finite(double v) { return isfinite(v) ? 1 : 0; }
