@@ -29,7 +29,7 @@ import time as _time
 from ._core import Contact, Coupler, Integrator, Track, Train, Vehicle
 from ._keys import (MAX_CARS, BrakeKey, ContactKey, CouplerKey, Option, TrackKey,
                     VehicleKey)
-from .case import _RING_MARGIN, _SPECTRA, _START_CHAINAGE, profile_samples
+from .case import _SPECTRA, _START_CHAINAGE, _ring_for_train, profile_samples
 
 __all__ = ["load_case", "parse_case", "case_defaults", "resolve_case", "setup_case_file",
            "run_case_file"]
@@ -304,16 +304,6 @@ def _train_offset(full):
     for k in range(1, len(full)):
         d += 0.5 * (lengths[k - 1] + lengths[k])
     return d
-
-
-def _ring_for_train(span, spacing):
-    need = span + 2.0 * _RING_MARGIN
-    n = float(math.ceil(need / spacing))
-    if (n - 1.0) * spacing >= need:
-        n -= 1.0
-    while n * spacing < need:
-        n += 1.0
-    return n * spacing
 
 
 def resolve_case(c):
