@@ -286,16 +286,10 @@ static int write_motion(vtb_integrator *it, const struct support_layout *L, int 
     return VTB_OK;
 }
 
-int vtb_integrator_set_support_motion(vtb_integrator *it, int first, int n, const double *z,
-                                      const double *zd, const double *x, const double *xd)
+/* Every support fixed ground again: the base forces are zero outside their
+ * span, so only the span is cleared. */
+static void clear_motion(vtb_integrator *it)
 {
-    if (it == NULL) return VTB_E_NULL;
-    const double *const arr[4] = {z, zd, x, xd};
-    struct support_layout L;
-    int s = check_motion(it, &L, first, n, arr);
-    if (s != VTB_OK) return s;
-    /* replace all: every support not in the range is fixed ground (the
-     * base forces are zero outside their span) */
     if (it->prepared) {
         if (it->ts.base_lo <= it->ts.base_hi)
             memset(it->ts.base_force + it->ts.base_lo, 0,
@@ -308,23 +302,37 @@ int vtb_integrator_set_support_motion(vtb_integrator *it, int first, int n, cons
         if (it->bs.zx != NULL) memset(it->bs.zx, 0, 4 * (size_t)it->bs.n * sizeof(double));
         it->bs.active = 0;
     }
+}
+
+/* set_support_motion (replace_all: the supports outside the range become
+ * fixed ground) and update_support_motion (they keep their motion): the
+ * range is checked first, and nothing changes if the check fails. */
+static int write_checked_motion(vtb_integrator *it, int first, int n, const double *z,
+                                const double *zd, const double *x, const double *xd,
+                                int replace_all)
+{
+    if (it == NULL) return VTB_E_NULL;
+    const double *const arr[4] = {z, zd, x, xd};
+    struct support_layout L;
+    int s = check_motion(it, &L, first, n, arr);
+    if (s != VTB_OK) return s;
+    if (replace_all) clear_motion(it);
     s = write_motion(it, &L, first, n, arr);
     if (s != VTB_OK) return s;
     it->err[0] = '\0';
     return VTB_OK;
 }
 
+int vtb_integrator_set_support_motion(vtb_integrator *it, int first, int n, const double *z,
+                                      const double *zd, const double *x, const double *xd)
+{
+    return write_checked_motion(it, first, n, z, zd, x, xd, 1);
+}
+
 int vtb_integrator_update_support_motion(vtb_integrator *it, int first, int n, const double *z,
                                          const double *zd, const double *x, const double *xd)
 {
-    if (it == NULL) return VTB_E_NULL;
-    const double *const arr[4] = {z, zd, x, xd};
-    struct support_layout L;
-    int s = check_motion(it, &L, first, n, arr);
-    if (s == VTB_OK) s = write_motion(it, &L, first, n, arr);
-    if (s != VTB_OK) return s;
-    it->err[0] = '\0';
-    return VTB_OK;
+    return write_checked_motion(it, first, n, z, zd, x, xd, 0);
 }
 
 /* ---- the start's base motion (init) --------------------------------------- */
