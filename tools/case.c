@@ -6,6 +6,7 @@
 #include "case.h"
 
 #include <errno.h>
+#include <getopt.h>
 #include <jansson.h>
 #include <math.h>
 #include <stdarg.h>
@@ -915,4 +916,21 @@ int vtbc_build(const struct vtb_case *c, struct vtbc_handles *h, char *path, siz
         return input_status(s);
     }
     return 0;
+}
+
+int vtbc_option_error(const char *program, int c, char **argv)
+{
+    if (c == ':')
+        fprintf(stderr, "%s: missing value for %s\n", program, argv[optind - 1]);
+    else if (optopt != 0)
+        fprintf(stderr, "%s: unknown option: -%c (see --help)\n", program, optopt);
+    else
+        fprintf(stderr, "%s: unknown option: %s (see --help)\n", program, argv[optind - 1]);
+    return 2;
+}
+
+void vtbc_print_version(const char *program, const char *program_version)
+{
+    printf("%s %s, libvtbrake %s (built against %d.%d.%d)\n", program, program_version,
+           vtb_version_string(), VTB_VERSION_MAJOR, VTB_VERSION_MINOR, VTB_VERSION_PATCH);
 }

@@ -99,4 +99,11 @@ void vtbc_free_handles(struct vtbc_handles *h);
 const char *vtbc_spectrum_name(int spectrum);
 int vtbc_spectrum_parse(const char *name); /* -1 none, -2 unknown */
 
+/* The command-line conventions both tools share.  getopt_long's '?' (an
+ * unknown option) or ':' (a missing value) as one line on stderr: returns
+ * the exit status for bad input, 2. */
+int vtbc_option_error(const char *program, int c, char **argv);
+/* --version: the program's and the loaded library's version on stdout. */
+void vtbc_print_version(const char *program, const char *program_version);
+
 #endif

@@ -319,21 +319,9 @@ static int parse_args(int argc, char **argv, struct run_args *a)
     while ((c = getopt_long(argc, argv, ":", long_options, &index)) != -1) {
         switch (c) {
         case '?':
-            if (optopt != 0)
-                fprintf(stderr, "vtbrake-run: unknown option: -%c (see --help)\n", optopt);
-            else
-                fprintf(stderr, "vtbrake-run: unknown option: %s (see --help)\n",
-                        argv[optind - 1]);
-            return 2;
-        case ':':
-            fprintf(stderr, "vtbrake-run: missing value for %s\n", argv[optind - 1]);
-            return 2;
+        case ':': return vtbc_option_error("vtbrake-run", c, argv);
         case F_HELP: usage(stdout); return 0;
-        case F_VERSION:
-            printf("vtbrake-run %s, libvtbrake %s (built against %d.%d.%d)\n",
-                   VTBRAKE_TOOLS_VERSION, vtb_version_string(), VTB_VERSION_MAJOR,
-                   VTB_VERSION_MINOR, VTB_VERSION_PATCH);
-            return 0;
+        case F_VERSION: vtbc_print_version("vtbrake-run", VTBRAKE_TOOLS_VERSION); return 0;
         case F_CASE:
             if (a->case_file != NULL) {
                 fprintf(stderr, "vtbrake-run: --case given twice\n");

@@ -317,21 +317,9 @@ int main(int argc, char **argv)
         char *end;
         switch (c) {
         case '?':
-            if (optopt != 0)
-                fprintf(stderr, "vtbrake-sweep: unknown option: -%c (see --help)\n", optopt);
-            else
-                fprintf(stderr, "vtbrake-sweep: unknown option: %s (see --help)\n",
-                        argv[optind - 1]);
-            return 2;
-        case ':':
-            fprintf(stderr, "vtbrake-sweep: missing value for %s\n", argv[optind - 1]);
-            return 2;
+        case ':': return vtbc_option_error("vtbrake-sweep", c, argv);
         case F_HELP: usage(stdout); return 0;
-        case F_VERSION:
-            printf("vtbrake-sweep %s, libvtbrake %s (built against %d.%d.%d)\n",
-                   VTBRAKE_TOOLS_VERSION, vtb_version_string(), VTB_VERSION_MAJOR,
-                   VTB_VERSION_MINOR, VTB_VERSION_PATCH);
-            return 0;
+        case F_VERSION: vtbc_print_version("vtbrake-sweep", VTBRAKE_TOOLS_VERSION); return 0;
         case F_CASE: case_file = v; break;
         case F_TORQUES:
             if (parse_list(v, torques, &n_torques) != 0)
