@@ -166,3 +166,11 @@ int has_word(const char *msg, const char *w)
     }
     return 0;
 }
+
+double uniform_pm1(unsigned long long *state)
+{
+    *state ^= *state << 13;
+    *state ^= *state >> 7;
+    *state ^= *state << 17;
+    return (double)(*state >> 11) / 9007199254740992.0 * 2.0 - 1.0;
+}

@@ -95,6 +95,12 @@ _Noreturn void must_failed_(const char *call, int status, const char *file, int 
         if (s_ != VTB_OK) must_failed_(#call, s_, __FILE__, __LINE__); \
     } while (0)
 
+/* ---- random numbers --------------------------------------------------- */
+
+/* A reproducible number uniform in [-1, 1): xorshift64 on *state (which
+ * must not be zero), the same sequence on every machine. */
+double uniform_pm1(unsigned long long *state);
+
 /* ---- messages --------------------------------------------------------- */
 
 /* `w` occurs in msg delimited by non-word characters (case-sensitive). */

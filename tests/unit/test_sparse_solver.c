@@ -72,13 +72,6 @@ static double max_abs_diff(const double *a, const double *b, int n)
 }
 
 static unsigned long long rng_state = 88172645463325252ULL;
-static double urand(void) /* uniform in [-1, 1) */
-{
-    rng_state ^= rng_state << 13;
-    rng_state ^= rng_state >> 7;
-    rng_state ^= rng_state << 17;
-    return (double)(rng_state >> 11) / 9007199254740992.0 * 2.0 - 1.0;
-}
 
 static void test_spd(void)
 {
@@ -107,7 +100,7 @@ static void test_spd(void)
             case 0: xs[i] = 1.0; break; /* constant: A 1 = (4 - 3) 1 */
             case 1: xs[i] = sin(0.1 * i) + 0.01 * i; break;
             case 2: xs[i] = (i % 2 == 0) ? 1.0 : -1.0; break; /* highest mode */
-            case 3: xs[i] = urand(); break;
+            case 3: xs[i] = uniform_pm1(&rng_state); break;
             default: xs[i] = 1e6 * cos(2.0 * 3.14159265358979 * i / N); break;
             }
         }
@@ -242,7 +235,7 @@ static void test_lu_case(const char *label, const double *A0, int expect_pivot_a
     double A[DN * DN], xs[DN], b[DN];
     int piv[DN];
     memcpy(A, A0, sizeof A);
-    for (int i = 0; i < DN; ++i) xs[i] = 1.0 + 0.5 * urand();
+    for (int i = 0; i < DN; ++i) xs[i] = 1.0 + 0.5 * uniform_pm1(&rng_state);
     matvec_n(DN, A0, xs, b);
     int st = vtb_lu_factor(DN, A, piv);
     char name[128];
@@ -263,7 +256,7 @@ static void test_dense(void)
 
     /* nonsymmetric, well conditioned: random plus a dominant diagonal */
     for (int i = 0; i < DN; ++i)
-        for (int j = 0; j < DN; ++j) A[i * DN + j] = urand() + (i == j ? 8.0 : 0.0);
+        for (int j = 0; j < DN; ++j) A[i * DN + j] = uniform_pm1(&rng_state) + (i == j ? 8.0 : 0.0);
     test_lu_case("LU random 12x12", A, 0);
 
     /* pivoting required: rotate the rows so the big entries sit on the
@@ -286,7 +279,7 @@ static void test_dense(void)
             for (int k = 0; k < DN; ++k) s += A[i * DN + k] * A[j * DN + k];
             S[i * DN + j] = s;
         }
-    for (int i = 0; i < DN; ++i) xs[i] = urand();
+    for (int i = 0; i < DN; ++i) xs[i] = uniform_pm1(&rng_state);
     matvec_n(DN, S, xs, b);
     memcpy(B, S, sizeof B);
     CHECK_INT("vtb_chol_factor(A A' + I) status", vtb_chol_factor(DN, B), 0);

@@ -18,13 +18,6 @@
 #include "vtbrake.h"
 
 static unsigned long long rng_state = 88172645463325252ULL;
-static double urand(void) /* uniform in [-1, 1) */
-{
-    rng_state ^= rng_state << 13;
-    rng_state ^= rng_state >> 7;
-    rng_state ^= rng_state << 17;
-    return (double)(rng_state >> 11) / 9007199254740992.0 * 2.0 - 1.0;
-}
 
 /* The effective matrix K + a0 M + a1 (Cs) of the default step (dt 2e-4,
  * beta 1/4, gamma 1/2), as triplets of the CSR pattern. */
@@ -115,7 +108,8 @@ static void compare(const char *what, const struct system *sy, const int *perm,
            *x = malloc((size_t)n * sizeof(double));
     double worst_diff = 0.0, worst_res = 0.0, worst_res_ref = 0.0;
     for (int trial = 0; trial < 4; ++trial) {
-        for (int i = 0; i < n; ++i) b[i] = trial == 0 ? (i == n / 2 ? 1e5 : 0.0) : urand();
+        for (int i = 0; i < n; ++i)
+            b[i] = trial == 0 ? (i == n / 2 ? 1e5 : 0.0) : uniform_pm1(&rng_state);
         vtb_spd_solve(ref, b, x_ref);
         st = vtb_spd_solve(ord, b, x);
         CHECK_INT_Q("ordered solve status", st, VTB_OK);
@@ -195,7 +189,7 @@ static void products(const char *what, int kind, double length, double per_span)
     const int n = fe->n_dof;
     double *w = calloc((size_t)n + 1, sizeof(double)), *got = calloc((size_t)n + 1, sizeof(double)),
            *want = calloc((size_t)n + 1, sizeof(double));
-    for (int i = 0; i < n; ++i) w[i] = urand();
+    for (int i = 0; i < n; ++i) w[i] = uniform_pm1(&rng_state);
     for (int which = 0; which < 2; ++which) {
         const double *A = which == 0 ? fe->me : fe->ke;
         memset(want, 0, ((size_t)n + 1) * sizeof(double));
