@@ -1,7 +1,8 @@
 #include "dense.h"
 
 #include <math.h>
-#include <string.h>
+
+#include "pair.h"
 
 /* The vehicle's Newton factors and solves 12x12 systems a few times a
  * step: a body inlined with n a constant, its loops unrolled, costs about
@@ -63,19 +64,13 @@ void vtb_chol_solve(int n, const double *L, double *b)
 /* y -= f x over m entries, entry by entry (the same roundings as the
  * scalar loop), two at a time where the compiler has vector types: the
  * vehicle's 12x12 LU spends most of its time here. */
-#if defined(__GNUC__)
-typedef double vtb_pair __attribute__((vector_size(16), aligned(8)));
+#if VTB_HAVE_PAIR
 VTB_INLINE_BODY void subtract_multiple(int m, double f, const double *x, double *y)
 {
     int j = 0;
     VTB_UNROLL
-    for (; j + 2 <= m; j += 2) {
-        vtb_pair xv, yv;
-        memcpy(&xv, x + j, sizeof xv);
-        memcpy(&yv, y + j, sizeof yv);
-        yv -= f * xv;
-        memcpy(y + j, &yv, sizeof yv);
-    }
+    for (; j + 2 <= m; j += 2)
+        vtb_pair_store(y + j, vtb_pair_load(y + j) - f * vtb_pair_load(x + j));
     if (j < m) y[j] -= f * x[j];
 }
 #else
