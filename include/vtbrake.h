@@ -53,7 +53,7 @@ extern "C" {
 /* ------------------------------------------------------------------------ */
 
 #define VTB_VERSION_MAJOR 1
-#define VTB_VERSION_MINOR 2
+#define VTB_VERSION_MINOR 3
 #define VTB_VERSION_PATCH 0
 /** MAJOR*10000 + MINOR*100 + PATCH, e.g. 10000 for 1.0.0. */
 #define VTB_VERSION_NUMBER \
@@ -214,7 +214,21 @@ enum vtb_track_key {
      *  deflection under a wheel is exact anywhere in a span; 0: the rail
      *  under a wheel is the shape-function interpolation of the nodes
      *  alone (libvtbrake 1.0).  Since 1.1. */
-    VTB_TRACK_ELEMENT_BENDING = 13
+    VTB_TRACK_ELEMENT_BENDING = 13,
+    /** Rail thermal expansion coefficient alpha, 1/K (1.2e-5, finite,
+     *  >= 0).  Since 1.3. */
+    VTB_TRACK_ALPHA = 14,
+    /** Uniform rail temperature change dT, K (0, finite, |dT| <= 200):
+     *  the rail's axial force is N = EA (du/dx - alpha dT), tension
+     *  positive (docs/MODEL.md section 11).  A zone may set another dT
+     *  (vtb_track_add_temperature_zone).  Since 1.3. */
+    VTB_TRACK_RAIL_TEMPERATURE_CHANGE = 15,
+    /** The long track's ends, axially: 0 (default) fixed, as in 1.2 (the
+     *  end nodes are held in every DOF: the rail continues, restrained,
+     *  beyond the ends); 1 free (the rail ends there: a rail break or an
+     *  expansion device; the end nodes stay held vertically).  Ignored by
+     *  the ring and the rigid track.  Since 1.3. */
+    VTB_TRACK_FREE_ENDS = 16
 };
 
 /** Create a track of the given kind (enum vtb_track_kind) with default
@@ -255,6 +269,58 @@ VTB_API int vtb_track_set_irregularity(vtb_track *track, size_t n,
 VTB_API int vtb_track_add_monitor(vtb_track *track, double x, int *index);
 /** Number of monitor points into *n. */
 VTB_API int vtb_track_monitor_count(const vtb_track *track, int *n);
+
+/**
+ * The track's longitudinal resistance (docs/MODEL.md section 11,
+ * docs/track-bridge.md).  Since 1.3.
+ *
+ * VTB_RESISTANCE_LINEAR: each support joins the rail to its base by
+ * VTB_TRACK_KX1 with no limit (1.2's law, the default).
+ * VTB_RESISTANCE_BILINEAR: elastic-perfectly plastic with memory: a
+ * support of spacing l carries f = k_e (u - u_p), |f| <= f_max, of the
+ * relative displacement u = x_rail - x_base, with f_max = k l / 2 (k per
+ * metre of track, both rails: the one-rail model takes half) and
+ * k_e = f_max / u0; the plastic slip u_p moves only while |f| = f_max.
+ * k is `unloaded`, or `loaded` while the support is loaded (under the
+ * train, or under a rail load with qz > 0: vtb_integrator_add_rail_load).
+ * The damping VTB_TRACK_CX1 acts on the relative velocity as before.
+ */
+enum vtb_resistance_law {
+    VTB_RESISTANCE_LINEAR = 0,  /**< VTB_TRACK_KX1 per support, no limit (default) */
+    VTB_RESISTANCE_BILINEAR = 1 /**< elastic-perfectly plastic, MODEL.md section 11 */
+};
+/**
+ * The law of the whole track (zones may override it).  u0 m (finite,
+ * > 0, <= 0.1); unloaded, loaded N/m per metre of track, both rails
+ * (finite, > 0, loaded >= unloaded).  LINEAR ignores the three numbers
+ * (they are kept and read back).  Default LINEAR, 2e-3, 2e4, 6e4.
+ * VTB_E_INVALID for a bad law or value.
+ */
+VTB_API int vtb_track_set_resistance(vtb_track *track, int law, double u0, double unloaded,
+                                     double loaded);
+/** The track's law as set; any output may be NULL. */
+VTB_API int vtb_track_get_resistance(const vtb_track *track, int *law, double *u0,
+                                     double *unloaded, double *loaded);
+/**
+ * A resistance zone: the supports at chainages x_begin <= x < x_end
+ * (finite, x_begin < x_end; on the ring the support's chainage is its
+ * position 0 <= x < 2L) carry this law (arguments as
+ * vtb_track_set_resistance) instead of the track's; a later zone wins
+ * where zones overlap.  Its index (0, 1, ...) into *index if not NULL.
+ */
+VTB_API int vtb_track_add_zone(vtb_track *track, double x_begin, double x_end, int law,
+                               double u0, double unloaded, double loaded, int *index);
+/**
+ * A temperature zone: the rail elements whose middle lies in
+ * x_begin <= x < x_end have the rail temperature change dT (K, finite,
+ * |dT| <= 200) instead of the track's VTB_TRACK_RAIL_TEMPERATURE_CHANGE;
+ * a later zone wins where zones overlap.
+ */
+VTB_API int vtb_track_add_temperature_zone(vtb_track *track, double x_begin, double x_end,
+                                           double dT, int *index);
+/** Numbers of resistance and of temperature zones; either may be NULL. */
+VTB_API int vtb_track_zone_count(const vtb_track *track, int *n_resistance,
+                                 int *n_temperature);
 VTB_API const char *vtb_track_errmsg(const vtb_track *track);
 
 /* ------------------------------------------------------------------------ */
@@ -479,7 +545,13 @@ enum vtb_quantity {
      *  couplers' springs are part of ELASTIC.  The residual counts it like
      *  SUSPENSION_DAMPING.  Since 1.1. */
     VTB_Q_ENERGY_COUPLER_DAMPING = 26,
-    VTB_Q_CARS = 27 /**< number of cars (since 1.1) */
+    VTB_Q_CARS = 27, /**< number of cars (since 1.1) */
+    /** Work dissipated by the supports' plastic slip, J: the sum of
+     *  f_max |du_p| over the slips, plus the elastic energy a support
+     *  gives up when it changes between loaded and unloaded (its force
+     *  kept, or falling to the unloaded limit).  The residual counts it
+     *  like TRACK_DAMPING.  0 with the linear law.  Since 1.3. */
+    VTB_Q_ENERGY_PLASTIC_WORK = 28
 };
 
 /* In a train, the VTB_Q_ quantities that name "the car body" (CHAINAGE,
@@ -575,7 +647,8 @@ VTB_API int vtb_integrator_create(const vtb_vehicle *vehicle,
                                   const vtb_contact *contact,
                                   vtb_integrator **out);
 /**
- * Create the integrator of a train: n cars (1..VTB_MAX_CARS), front to
+ * Create the integrator of a train: n cars (1..VTB_MAX_CARS, or 0 for a
+ * track without a vehicle since 1.3, see vtb_integrator_add_rail_load), front to
  * rear, cars[0] leading, joined by n - 1 couplers (couplers[k] between
  * cars[k] and cars[k + 1]; couplers may be NULL for the defaults of
  * vtb_coupler_create()).  Car k + 1's body centre starts
@@ -877,6 +950,100 @@ typedef int (*vtb_iteration_callback)(vtb_integrator *integrator, int iteration,
 /** Install (or with NULL remove) the iteration callback. */
 VTB_API int vtb_integrator_set_iteration_callback(vtb_integrator *integrator,
                                                   vtb_iteration_callback callback, void *user);
+
+/* ------------------------------------------------------------------------ */
+/* Track-bridge interaction (since 1.3; docs/track-bridge.md)               */
+/* ------------------------------------------------------------------------ */
+
+/*
+ * Zero cars: vtb_integrator_create_train(0, NULL, NULL, track, contact,
+ * &it) makes a track-only integrator (circular or long track; contact may
+ * be NULL).  Its init finds the track's static equilibrium (loads,
+ * temperature, base motion); car, wheel and coupler queries give
+ * VTB_E_RANGE; it never stops: vtb_integrator_run_until_stop runs to
+ * VTB_OPT_T_MAX.
+ */
+
+/**
+ * Add a distributed rail load over the chainages [x_begin, x_end]
+ * (finite, x_begin < x_end; on the ring taken mod 2L, at most one ring
+ * long): qx N/m forward (+x), qz N/m down, per metre of track (both
+ * rails: the one-rail model takes half), finite.  moving != 0: the range
+ * moves with the leading car body (x_begin, x_end are chainages at init,
+ * shifted by the body's displacement since init; VTB_E_STATE with zero
+ * cars).  ramp s (finite, >= 0): the load rises linearly from 0 at t = 0
+ * to full at t = ramp (0: full at once).  A load with qz > 0 marks the
+ * supports under it as loaded while its ramped value is not zero.  The
+ * load enters the rail as lumped nodal forces: each element takes the
+ * load on its covered length, half to each end node.  Before init or
+ * between steps (not inside a callback).  Its index into *index if not
+ * NULL.  On a long track the part beyond the ends is dropped.
+ */
+VTB_API int vtb_integrator_add_rail_load(vtb_integrator *integrator, double x_begin,
+                                         double x_end, double qx, double qz, int moving,
+                                         double ramp, int *index);
+/** Replace load `index` (arguments as vtb_integrator_add_rail_load). */
+VTB_API int vtb_integrator_set_rail_load(vtb_integrator *integrator, int index, double x_begin,
+                                         double x_end, double qx, double qz, int moving,
+                                         double ramp);
+/** Remove every rail load. */
+VTB_API int vtb_integrator_clear_rail_loads(vtb_integrator *integrator);
+/** Number of rail loads into *n. */
+VTB_API int vtb_integrator_rail_load_count(const vtb_integrator *integrator, int *n);
+
+/**
+ * Static equilibrium of the track now: the rail under its supports' laws
+ * (the plastic state carried on from the present one, so that successive
+ * calls are the codes' staged analysis), the rail loads at full value
+ * (ramps ignored), the temperature, the host's base motion (the
+ * displacements; velocities ignored) and the wheels' present contact
+ * forces held fixed.  The rail's velocities and accelerations are set to
+ * zero; the time is unchanged; the envelope takes the new state.  After
+ * init, between steps.  VTB_E_CONVERGENCE with a message if the plastic
+ * iteration does not converge (the state is then the last iterate's and
+ * the integrator fails: reset it).
+ */
+VTB_API int vtb_integrator_solve_static(vtb_integrator *integrator);
+
+/**
+ * Rail nodes: the finite-element mesh's nodes (the long track's two end
+ * nodes included), node j at chainage j * (spacing / elements per span).
+ * After init.
+ */
+VTB_API int vtb_integrator_rail_node_count(const vtb_integrator *integrator, int *n);
+/**
+ * Nodes first .. first+n-1 (O(n); the ring's range wraps, the long
+ * track's past its end is VTB_E_RANGE): chainage x (m), the rail's axial
+ * force N = EA (du/dx - alpha dT) (N, tension positive; at a node the
+ * mean of its two elements, at the long track's end the end element's)
+ * and stress N / A (Pa).  Any output may be NULL.  After init; inside the
+ * iteration callback the current iterate's.
+ */
+VTB_API int vtb_integrator_get_rail_range(const vtb_integrator *integrator, int first, int n,
+                                          double *x, double *N, double *stress);
+/**
+ * Supports first .. first+n-1 (the indexing and range rules of
+ * vtb_integrator_get_support_range): the relative displacement
+ * u_rel = x_rail - x_base (m), the plastic slip u_p (m, 0 with the linear
+ * law) and the loaded flag (0/1, see vtb_resistance_law).  Any output
+ * may be NULL.  After init.
+ */
+VTB_API int vtb_integrator_get_support_slip_range(const vtb_integrator *integrator, int first,
+                                                  int n, double *u_rel, double *u_plastic,
+                                                  int *loaded);
+/**
+ * The running envelope since init (or the last reset_envelope, or
+ * solve_static's reset of nothing: it takes the static state in), updated
+ * after every step: largest and smallest stress per node (Pa).  Range
+ * rules of vtb_integrator_get_rail_range; either output may be NULL.
+ */
+VTB_API int vtb_integrator_get_rail_envelope(const vtb_integrator *integrator, int first, int n,
+                                             double *stress_max, double *stress_min);
+/** Largest |u_rel| per support since init or the last reset (m). */
+VTB_API int vtb_integrator_get_support_envelope(const vtb_integrator *integrator, int first,
+                                                int n, double *u_rel_max);
+/** Restart the envelope from the present state.  After init. */
+VTB_API int vtb_integrator_reset_envelope(vtb_integrator *integrator);
 
 /* ------------------------------------------------------------------------ */
 /* Random track irregularity */

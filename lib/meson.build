@@ -19,6 +19,8 @@ lib_sources = files(
   'brake_control.c',
   'brake_heat.c',
   'irregularity.c',
+  'track_resistance.c',
+  'rail_stubs.c',
 )
 
 version_script = meson.current_source_dir() / 'vtbrake.map'

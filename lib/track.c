@@ -6,7 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-enum value_rule { RULE_POSITIVE, RULE_NONNEGATIVE, RULE_PER_SPAN, RULE_FLAG };
+enum value_rule { RULE_POSITIVE, RULE_NONNEGATIVE, RULE_PER_SPAN, RULE_FLAG, RULE_TEMPERATURE };
 
 static const struct {
     const char *name;
@@ -27,6 +27,9 @@ static const struct {
     [VTB_TRACK_LENGTH] = {"length", 120.0, RULE_POSITIVE},
     [VTB_TRACK_ELEMENTS_PER_SPAN] = {"elements per span", 1.0, RULE_PER_SPAN},
     [VTB_TRACK_ELEMENT_BENDING] = {"element bending", 1.0, RULE_FLAG},
+    [VTB_TRACK_ALPHA] = {"alpha", 1.2e-5, RULE_NONNEGATIVE},
+    [VTB_TRACK_RAIL_TEMPERATURE_CHANGE] = {"rail temperature change", 0.0, RULE_TEMPERATURE},
+    [VTB_TRACK_FREE_ENDS] = {"free ends", 0.0, RULE_FLAG},
 };
 
 int vtb_track_create(int kind, vtb_track **out)
@@ -45,6 +48,7 @@ int vtb_track_create(int kind, vtb_track **out)
     }
     t->err = t->err_buf;
     t->kind = kind;
+    vtb_track_zones_default(&t->zones);
     for (int k = 0; k < VTB_TRACK_NKEYS; ++k) t->p[k] = track_keys[k].value;
     if (kind == VTB_TRACK_LONG) t->p[VTB_TRACK_LENGTH] = 1200.0; /* 2000 spacings */
     gx[0] = 0.0;
@@ -64,6 +68,7 @@ void vtb_track_free(vtb_track *t)
     free(t->irregularity_x);
     free(t->irregularity_r);
     free(t->monitor_x);
+    vtb_track_zones_free(&t->zones);
     free(t);
 }
 
@@ -87,7 +92,8 @@ vtb_track *vtb_track_clone(const vtb_track *t)
     c->irregularity_r = copy_array(t->irregularity_r, t->n_irregularity);
     c->monitor_x = copy_array(t->monitor_x, (size_t)t->n_monitor);
     c->cap_monitor = t->n_monitor;
-    if (c->gradient_x == NULL || c->gradient_permille == NULL ||
+    int zones_failed = vtb_track_zones_copy(&c->zones, &t->zones);
+    if (zones_failed ||c->gradient_x == NULL || c->gradient_permille == NULL ||
         (t->n_irregularity > 0 && (c->irregularity_x == NULL || c->irregularity_r == NULL)) ||
         (t->n_monitor > 0 && c->monitor_x == NULL)) {
         vtb_track_free(c);
@@ -121,6 +127,9 @@ int vtb_track_set(vtb_track *t, int key, double value)
         !(value >= 1.0 && value <= VTB_TRACK_MAX_ELEMENTS_PER_SPAN && value == floor(value)))
         return vtb_fail(t->err, VTB_E_INVALID, "track %s must be a whole number in [1, %d], got %g",
                         name, VTB_TRACK_MAX_ELEMENTS_PER_SPAN, value);
+    if (track_keys[key].rule == RULE_TEMPERATURE && (!vtb_finite(value) || fabs(value) > 200.0))
+        return vtb_fail(t->err, VTB_E_INVALID,
+                        "track %s must be finite, |dT| <= 200 K, got %g", name, value);
     if (track_keys[key].rule == RULE_FLAG && !(value == 0.0 || value == 1.0))
         return vtb_fail(t->err, VTB_E_INVALID, "track %s must be 0 or 1, got %g", name, value);
     t->p[key] = value;

@@ -5,8 +5,9 @@
 #include <stddef.h>
 
 #include "internal.h"
+#include "track_resistance.h"
 
-#define VTB_TRACK_NKEYS 14
+#define VTB_TRACK_NKEYS 17
 #define VTB_TRACK_MAX_ELEMENTS_PER_SPAN 32
 
 struct vtb_track {
@@ -21,6 +22,8 @@ struct vtb_track {
     int n_monitor;
     int cap_monitor;
     double *monitor_x;
+    /* resistance laws and temperature zones (track_resistance.c) */
+    struct vtb_track_zones zones;
     /* err points at err_buf: getters of a const handle report through it */
     char *err;
     char err_buf[VTB_ERRMSG_SIZE];

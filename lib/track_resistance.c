@@ -1,0 +1,189 @@
+/*
+ * The track's longitudinal resistance laws and temperature zones
+ * (docs/MODEL.md section 11): the track-side API.
+ */
+#include "track_resistance.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#include "track.h"
+
+void vtb_track_zones_default(struct vtb_track_zones *z)
+{
+    memset(z, 0, sizeof *z);
+    z->law.law = VTB_RESISTANCE_LINEAR;
+    z->law.u0 = 2e-3;
+    z->law.unloaded = 2e4;
+    z->law.loaded = 6e4;
+}
+
+int vtb_track_zones_copy(struct vtb_track_zones *dst, const struct vtb_track_zones *src)
+{
+    *dst = *src;
+    dst->res = NULL;
+    dst->temp = NULL;
+    dst->cap_res = dst->cap_temp = 0;
+    if (src->n_res > 0) {
+        dst->res = malloc((size_t)src->n_res * sizeof *dst->res);
+        if (dst->res == NULL) goto nomem;
+        memcpy(dst->res, src->res, (size_t)src->n_res * sizeof *dst->res);
+        dst->cap_res = src->n_res;
+    }
+    if (src->n_temp > 0) {
+        dst->temp = malloc((size_t)src->n_temp * sizeof *dst->temp);
+        if (dst->temp == NULL) goto nomem;
+        memcpy(dst->temp, src->temp, (size_t)src->n_temp * sizeof *dst->temp);
+        dst->cap_temp = src->n_temp;
+    }
+    return 0;
+nomem:
+    free(dst->res);
+    dst->res = NULL;
+    dst->n_res = dst->n_temp = 0;
+    return -1;
+}
+
+void vtb_track_zones_free(struct vtb_track_zones *z)
+{
+    free(z->res);
+    free(z->temp);
+    z->res = NULL;
+    z->temp = NULL;
+    z->n_res = z->n_temp = z->cap_res = z->cap_temp = 0;
+}
+
+const struct vtb_resistance *vtb_track_law_at(const struct vtb_track_zones *z, double x)
+{
+    for (int k = z->n_res - 1; k >= 0; --k)
+        if (x >= z->res[k].x_begin && x < z->res[k].x_end) return &z->res[k].r;
+    return &z->law;
+}
+
+double vtb_track_dT_at(const struct vtb_track_zones *z, double dT_track, double x)
+{
+    for (int k = z->n_temp - 1; k >= 0; --k)
+        if (x >= z->temp[k].x_begin && x < z->temp[k].x_end) return z->temp[k].dT;
+    return dT_track;
+}
+
+int vtb_track_zones_in_use(const struct vtb_track_zones *z, double dT_track)
+{
+    if (dT_track != 0.0 || z->law.law != VTB_RESISTANCE_LINEAR) return 1;
+    for (int k = 0; k < z->n_res; ++k)
+        if (z->res[k].r.law != VTB_RESISTANCE_LINEAR) return 1;
+    for (int k = 0; k < z->n_temp; ++k)
+        if (z->temp[k].dT != 0.0) return 1;
+    return 0;
+}
+
+/* ---- the public calls ----------------------------------------------------- */
+
+static int check_law(vtb_track *t, int law, double u0, double unloaded, double loaded)
+{
+    if (law != VTB_RESISTANCE_LINEAR && law != VTB_RESISTANCE_BILINEAR)
+        return vtb_fail(t->err, VTB_E_INVALID,
+                        "resistance law must be VTB_RESISTANCE_LINEAR (0) or "
+                        "VTB_RESISTANCE_BILINEAR (1), got %d",
+                        law);
+    if (!vtb_finite(u0) || !(u0 > 0.0) || u0 > 0.1)
+        return vtb_fail(t->err, VTB_E_INVALID, "resistance u0 must be in (0, 0.1] m, got %g", u0);
+    if (!vtb_finite(unloaded) || !(unloaded > 0.0))
+        return vtb_fail(t->err, VTB_E_INVALID,
+                        "unloaded resistance must be finite and > 0 N/m, got %g", unloaded);
+    if (!vtb_finite(loaded) || !(loaded >= unloaded))
+        return vtb_fail(t->err, VTB_E_INVALID,
+                        "loaded resistance must be finite and >= the unloaded %g N/m, got %g",
+                        unloaded, loaded);
+    return VTB_OK;
+}
+
+static int check_range(vtb_track *t, double x_begin, double x_end)
+{
+    if (!vtb_finite(x_begin) || !vtb_finite(x_end) || !(x_begin < x_end))
+        return vtb_fail(t->err, VTB_E_INVALID,
+                        "zone range [%g, %g) m must be finite with x_begin < x_end", x_begin,
+                        x_end);
+    return VTB_OK;
+}
+
+int vtb_track_set_resistance(vtb_track *t, int law, double u0, double unloaded, double loaded)
+{
+    if (t == NULL) return VTB_E_NULL;
+    int s = check_law(t, law, u0, unloaded, loaded);
+    if (s != VTB_OK) return s;
+    t->zones.law = (struct vtb_resistance){law, u0, unloaded, loaded};
+    t->err[0] = '\0';
+    return VTB_OK;
+}
+
+int vtb_track_get_resistance(const vtb_track *t, int *law, double *u0, double *unloaded,
+                             double *loaded)
+{
+    if (t == NULL) return VTB_E_NULL;
+    if (law != NULL) *law = t->zones.law.law;
+    if (u0 != NULL) *u0 = t->zones.law.u0;
+    if (unloaded != NULL) *unloaded = t->zones.law.unloaded;
+    if (loaded != NULL) *loaded = t->zones.law.loaded;
+    return VTB_OK;
+}
+
+/* Room for one more element of an array of `size`-byte elements. */
+static int grow(void **arr, int n, int *cap, size_t size)
+{
+    if (n < *cap) return 0;
+    int nc = *cap > 0 ? 2 * *cap : 4;
+    void *p = realloc(*arr, (size_t)nc * size);
+    if (p == NULL) return -1;
+    *arr = p;
+    *cap = nc;
+    return 0;
+}
+
+int vtb_track_add_zone(vtb_track *t, double x_begin, double x_end, int law, double u0,
+                       double unloaded, double loaded, int *index)
+{
+    if (t == NULL) return VTB_E_NULL;
+    int s = check_range(t, x_begin, x_end);
+    if (s == VTB_OK) s = check_law(t, law, u0, unloaded, loaded);
+    if (s != VTB_OK) return s;
+    struct vtb_track_zones *z = &t->zones;
+    void *arr = z->res;
+    if (grow(&arr, z->n_res, &z->cap_res, sizeof *z->res) != 0)
+        return vtb_fail(t->err, VTB_E_NOMEM, "resistance zone: out of memory");
+    z->res = arr;
+    z->res[z->n_res] = (struct vtb_resistance_zone){x_begin, x_end, {law, u0, unloaded, loaded}};
+    if (index != NULL) *index = z->n_res;
+    z->n_res++;
+    t->err[0] = '\0';
+    return VTB_OK;
+}
+
+int vtb_track_add_temperature_zone(vtb_track *t, double x_begin, double x_end, double dT,
+                                   int *index)
+{
+    if (t == NULL) return VTB_E_NULL;
+    int s = check_range(t, x_begin, x_end);
+    if (s != VTB_OK) return s;
+    if (!vtb_finite(dT) || fabs(dT) > 200.0)
+        return vtb_fail(t->err, VTB_E_INVALID,
+                        "zone rail temperature change must be finite, |dT| <= 200 K, got %g", dT);
+    struct vtb_track_zones *z = &t->zones;
+    void *arr = z->temp;
+    if (grow(&arr, z->n_temp, &z->cap_temp, sizeof *z->temp) != 0)
+        return vtb_fail(t->err, VTB_E_NOMEM, "temperature zone: out of memory");
+    z->temp = arr;
+    z->temp[z->n_temp] = (struct vtb_temperature_zone){x_begin, x_end, dT};
+    if (index != NULL) *index = z->n_temp;
+    z->n_temp++;
+    t->err[0] = '\0';
+    return VTB_OK;
+}
+
+int vtb_track_zone_count(const vtb_track *t, int *n_resistance, int *n_temperature)
+{
+    if (t == NULL) return VTB_E_NULL;
+    if (n_resistance != NULL) *n_resistance = t->zones.n_res;
+    if (n_temperature != NULL) *n_temperature = t->zones.n_temp;
+    return VTB_OK;
+}
