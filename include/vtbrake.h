@@ -551,7 +551,11 @@ enum vtb_quantity {
      *  gives up when it changes between loaded and unloaded (its force
      *  kept, or falling to the unloaded limit).  The residual counts it
      *  like TRACK_DAMPING.  0 with the linear law.  Since 1.3. */
-    VTB_Q_ENERGY_PLASTIC_WORK = 28
+    VTB_Q_ENERGY_PLASTIC_WORK = 28,
+    /** Work done on the rail by the distributed rail loads
+     *  (vtb_integrator_add_rail_load), J; an input to the account like
+     *  BASE_WORK.  Since 1.3. */
+    VTB_Q_ENERGY_RAIL_LOAD_WORK = 29
 };
 
 /* In a train, the VTB_Q_ quantities that name "the car body" (CHAINAGE,
