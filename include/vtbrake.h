@@ -978,8 +978,9 @@ VTB_API int vtb_integrator_set_iteration_callback(vtb_integrator *integrator,
  * cars).  ramp s (finite, >= 0): the load rises linearly from 0 at t = 0
  * to full at t = ramp (0: full at once).  A load with qz > 0 marks the
  * supports under it as loaded while its ramped value is not zero.  The
- * load enters the rail as lumped nodal forces: each element takes the
- * load on its covered length, half to each end node.  Before init or
+ * load enters the rail as nodal forces by the linear shape functions over
+ * each element's covered part (consistent for the axial bar; vertically
+ * the same weights, without nodal moments).  Before init or
  * between steps (not inside a callback).  Its index into *index if not
  * NULL.  On a long track the part beyond the ends is dropped.
  */

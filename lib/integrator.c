@@ -14,6 +14,7 @@ void vtbi_release_prepared(vtb_integrator *it)
 {
     vtb_spd_free(it->tp.solver);
     it->tp.solver = NULL;
+    vtbi_rail_release(it);
     vtb_fe_free(&it->tp.fe);
     double **bufs[] = {&it->ts.u,          &it->ts.ud,       &it->ts.udd,       &it->ts.rhs_hist,
                        &it->ts.rhs,        &it->ts.u_new,    &it->ts.work1,     &it->ts.work2,
@@ -68,8 +69,10 @@ int vtb_integrator_create_train(int n, const vtb_vehicle *const *cars,
 {
     if (out == NULL) return VTB_E_NULL;
     *out = NULL;
-    if (n < 1 || n > VTB_MAX_CARS) return VTB_E_RANGE;
-    if (cars == NULL || track == NULL || contact == NULL) return VTB_E_NULL;
+    if (n < 0 || n > VTB_MAX_CARS) return VTB_E_RANGE;
+    /* zero cars (since 1.3): a track without a vehicle, contact optional */
+    if ((n > 0 && (cars == NULL || contact == NULL)) || track == NULL) return VTB_E_NULL;
+    if (n == 0 && track->kind == VTB_TRACK_RIGID) return VTB_E_INVALID;
     for (int c = 0; c < n; ++c)
         if (cars[c] == NULL) return VTB_E_NULL;
     if (couplers != NULL)
@@ -78,9 +81,10 @@ int vtb_integrator_create_train(int n, const vtb_vehicle *const *cars,
     vtb_integrator *it = calloc(1, sizeof *it);
     if (it == NULL) return VTB_E_NOMEM;
     it->n_cars = n;
-    it->n_couplers = n - 1;
-    it->cars = calloc((size_t)n, sizeof *it->cars);
-    it->car_steps = calloc((size_t)n, sizeof *it->car_steps);
+    it->n_couplers = n > 0 ? n - 1 : 0;
+    /* zero cars keep one zeroed car: reads of the leading car stay defined */
+    it->cars = calloc((size_t)(n > 0 ? n : 1), sizeof *it->cars);
+    it->car_steps = calloc((size_t)(n > 0 ? n : 1), sizeof *it->car_steps);
     it->couplers = n > 1 ? calloc((size_t)(n - 1), sizeof *it->couplers) : NULL;
     it->tp.track = vtb_track_clone(track);
     if (it->cars == NULL || it->car_steps == NULL || (n > 1 && it->couplers == NULL) ||
@@ -107,8 +111,19 @@ int vtb_integrator_create_train(int n, const vtb_vehicle *const *cars,
     }
     vtb_coupler_free(defaults);
     lay_out_train(it);
-    it->law = contact->law;
-    memcpy(it->cp, contact->p, sizeof it->cp);
+    if (contact != NULL) {
+        it->law = contact->law;
+        memcpy(it->cp, contact->p, sizeof it->cp);
+    } else {
+        vtb_contact *dc = NULL;
+        if (vtb_contact_create(&dc) != VTB_OK) {
+            vtb_integrator_free(it);
+            return VTB_E_NOMEM;
+        }
+        it->law = dc->law;
+        memcpy(it->cp, dc->p, sizeof it->cp);
+        vtb_contact_free(dc);
+    }
     it->err = it->err_buf;
     vtbi_default_options(it->opt);
     vtbi_brake_defaults(&it->bp);
@@ -134,6 +149,7 @@ void vtb_integrator_free(vtb_integrator *it)
     free(it->cars);
     free(it->car_steps);
     free(it->couplers);
+    free(it->loads);
     free(it);
 }
 

@@ -56,6 +56,8 @@ double vtbi_elastic_energy(const vtb_integrator *it)
     }
     if (it->tp.has_track)
         e += 0.5 * vtbi_csr_quadratic(&it->tp.fe, it->tp.fe.k, it->ts.u, it->ts.u);
+    /* section 11: the supports' true springs, the thermal strain */
+    if (it->tp.has_track && it->rl.active) e += vtbi_rail_elastic_correction(it);
     /* the loaded elements' own bending and stretching under the wheels,
      * 1/2 cz P^2 + 1/2 cx F^2 (vtb_rail_point) */
     if (it->tp.has_track && it->tp.fe.element_bending)
@@ -85,7 +87,8 @@ double vtbi_energy_residual(const vtb_integrator *it)
     const struct vtbi_energy *en = &it->en;
     double r = vtbi_kinetic_energy(it) + vtbi_potential_energy(it) + vtbi_elastic_energy(it) -
                en->initial_total + en->brake + en->suspension_damping + en->track_damping +
-               en->creep - en->creep_on_rail - en->profile - en->base;
+               en->creep - en->creep_on_rail - en->profile - en->base + en->plastic -
+               en->rail_load;
     if (it->n_couplers > 0) r += vtbi_coupler_dissipation(it);
     return r;
 }

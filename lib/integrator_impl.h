@@ -28,6 +28,7 @@
 #include "contact.h"
 #include "coupler.h"
 #include "internal.h"
+#include "rail_law.h"
 #include "sparse_solver.h"
 #include "track.h"
 #include "vehicle.h"
@@ -229,6 +230,7 @@ struct vtbi_run {
 /* Work done and dissipated since the start, J (docs/MODEL.md section 7). */
 struct vtbi_energy {
     double brake, suspension_damping, track_damping, creep, creep_on_rail, profile, base;
+    double plastic, rail_load; /* section 11: supports' plastic work, rail loads' work */
     double initial_total;   /* kinetic + potential + elastic at the start */
     double initial_kinetic;
 };
@@ -262,6 +264,11 @@ struct vtb_integrator {
     struct vtbi_run run;
     struct vtbi_energy en;
     struct vtbi_brake_params bp; /* brake control and heat (brake.h) */
+    /* section 11 (rail_law.h): the rail loads (kept like options), and
+     * the laws' state of a prepared run */
+    struct vtbi_rail_load *loads;
+    int n_loads, cap_loads;
+    struct vtbi_rail rl;
 };
 
 /* ---- small shared helpers ---------------------------------------------- */
@@ -368,9 +375,19 @@ VTB_HIDDEN int vtbi_prepare_point_responses(vtb_integrator *it);
 /* Whether every wheel load, as carried and as wanted now, can be moved
  * by the stored point responses. */
 VTB_HIDDEN int vtbi_point_loads_local(const vtb_integrator *it);
+/* Whether a unit axial load at node `node` can be added by its stored
+ * response, and adding value times it to u. */
+VTB_HIDDEN int vtbi_axial_load_local(const vtb_integrator *it, int node);
+VTB_HIDDEN void vtbi_add_axial_load(vtb_integrator *it, int node, double value, double *u);
 /* Move a car's wheel loads from what u_new carries to the iterate's. */
 VTB_HIDDEN void vtbi_update_track_incrementally(vtb_integrator *it,
                                                 const struct vtbi_car_step *cs);
+
+/* ---- rail loads (rail_loads.c) ---- */
+/* The ranges [lo, hi] (positions on the track) that rail loads with
+ * qz > 0 mark as loaded at time t; at most cap; returns the count. */
+VTB_HIDDEN int vtbi_loaded_ranges(const vtb_integrator *it, double t, double *lo, double *hi,
+                                  int cap);
 
 /* ---- the wheel solve (integrator_wheels.c) ---- */
 

@@ -39,8 +39,8 @@ static int check_composition(vtb_integrator *it)
                                 "span %g m: the cars of the train would overlap",
                                 c, p[VTB_VEHICLE_LENGTH], span);
         }
-    double span = wheel_span(it);
-    if (t->kind == VTB_TRACK_CIRCULAR) {
+    double span = it->n_cars > 0 ? wheel_span(it) : 0.0;
+    if (t->kind == VTB_TRACK_CIRCULAR && it->n_cars > 0) {
         double need = span + 2.0 * RING_INFLUENCE_LENGTH;
         if (t->p[VTB_TRACK_LENGTH] < need) {
             if (it->n_cars == 1)
@@ -189,6 +189,8 @@ static int prepare_track(vtb_integrator *it)
     int s2 = vtbi_prepare_point_responses(it);
     memset(it->ts.rhs, 0, n * sizeof(double));
     memset(it->ts.u_new, 0, n * sizeof(double));
+    /* section 11's state: laws, temperature, loads (rail_law.c) */
+    if (s2 == VTB_OK) s2 = vtbi_rail_prepare(it);
     return s2;
 }
 
@@ -251,8 +253,8 @@ static int static_equilibrium(vtb_integrator *it)
             }
         }
         if (it->tp.has_track && pass == 0) {
-            vtb_spd *stat = NULL;
-            int s = vtbi_factor_track(it, 0, &stat);
+            /* K alone, kept for vtb_integrator_solve_static */
+            int s = vtbi_factor_track(it, 0, &it->rl.static_solver);
             if (s != VTB_OK) return s;
             memset(it->ts.rhs, 0, (size_t)it->tp.fe.n_dof * sizeof(double));
             for (int c = 0; c < it->n_cars; ++c) {
@@ -267,9 +269,15 @@ static int static_equilibrium(vtb_integrator *it)
             }
             /* the rail on the bases as the host gave them before init */
             vtbi_add_start_base_statics(it, it->ts.rhs);
-            s = vtb_spd_solve(stat, it->ts.rhs, it->ts.u);
-            vtb_spd_free(stat);
+            /* its temperature and the rail loads at t = 0 (section 11) */
+            vtbi_rail_add_thermal(it, it->ts.rhs);
+            vtbi_rail_loads_at(it, 0.0, 0);
+            vtbi_rail_add_loads(it, it->ts.rhs);
+            s = vtb_spd_solve(it->rl.static_solver, it->ts.rhs, it->ts.u);
             if (s != VTB_OK) return vtb_fail(it->err, VTB_E_SOLVER, "static track solve failed");
+            /* the axial DOFs under the supports' true laws */
+            if (it->rl.n_law > 0) s = vtbi_rail_static_axial(it, it->ts.rhs, it->ts.u, NULL);
+            if (s != VTB_OK) return s;
         }
         /* the rail under each wheel, with the loaded element's own bending
          * (vtb_rail_point; zero when off) */
@@ -471,6 +479,13 @@ int vtb_integrator_init(vtb_integrator *it)
     if (it->tp.has_track) {
         memset(it->ts.ud, 0, (size_t)it->tp.fe.n_dof * sizeof(double));
         memset(it->ts.udd, 0, (size_t)it->tp.fe.n_dof * sizeof(double));
+        /* section 11: the loads' and bases' start, the envelope */
+        struct vtbi_rail *rl = &it->rl;
+        memcpy(rl->rl_f_old, rl->rl_f, (size_t)it->tp.fe.n_dof * sizeof(double));
+        rl->rl_lo_old = rl->rl_lo;
+        rl->rl_hi_old = rl->rl_hi;
+        memcpy(rl->base_x_old, rl->base_x, (size_t)it->tp.n_support * sizeof(double));
+        vtbi_rail_envelope_start(it);
     }
     /* extreme parameter sets (a 1e-300 kg mass) can overflow right here */
     for (int c = 0; c < it->n_cars; ++c) {
@@ -499,7 +514,7 @@ int vtb_integrator_init(vtb_integrator *it)
         /* it stands from the start once the brakes apply (at t = 0, or
          * when step_detect_brake_and_stop sees them apply) */
         it->run.standing = it->run.braking;
-    } else if (v0 <= it->opt[VTB_OPT_STOP_SPEED]) {
+    } else if (v0 <= it->opt[VTB_OPT_STOP_SPEED] && it->n_cars > 0) {
         it->run.stopped = 1; /* nothing to stop: the run is over before it starts */
         double t_brake = it->run.t_brake_actual;
         vtbi_apply_train_brake(it, v0, t_brake);

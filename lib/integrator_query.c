@@ -31,6 +31,13 @@ int vtb_integrator_get(const vtb_integrator *it, int key, double *value)
     int s = vtbi_check_prepared(it);
     if (s != VTB_OK) return s;
     const struct vtbi_car *lead = &it->cars[0];
+    /* a track without a vehicle has no car body to report */
+    if (it->n_cars == 0 &&
+        (key == VTB_Q_CHAINAGE || key == VTB_Q_SPEED || key == VTB_Q_DECELERATION ||
+         key == VTB_Q_DISTANCE || key == VTB_Q_BRAKING_DISTANCE || key == VTB_Q_BRAKING_TIME ||
+         key == VTB_Q_MEAN_DECELERATION || key == VTB_Q_GRADIENT || key == VTB_Q_SPEED_AT_BRAKE))
+        return vtb_fail(it->err, VTB_E_RANGE,
+                        "quantity %d is a car body's: this integrator has no cars", key);
     double v;
     switch (key) {
     case VTB_Q_TIME: v = it->run.t; break;
@@ -71,6 +78,8 @@ int vtb_integrator_get(const vtb_integrator *it, int key, double *value)
     case VTB_Q_SPEED_AT_BRAKE: v = it->run.braking ? it->run.v_brake : 0.0; break;
     case VTB_Q_ENERGY_COUPLER_DAMPING: v = vtbi_coupler_dissipation(it); break;
     case VTB_Q_CARS: v = it->n_cars; break;
+    case VTB_Q_ENERGY_PLASTIC_WORK: v = it->en.plastic; break;
+    case VTB_Q_ENERGY_RAIL_LOAD_WORK: v = it->en.rail_load; break;
     default:
         return vtb_fail(it->err, VTB_E_KEY, "unknown integrator quantity %d", key);
     }
@@ -187,6 +196,8 @@ int vtb_integrator_get_state(const vtb_integrator *it, double *q, double *qd, do
     if (it == NULL) return VTB_E_NULL;
     int s = vtbi_check_prepared(it);
     if (s != VTB_OK) return s;
+    if (it->n_cars == 0)
+        return vtb_fail(it->err, VTB_E_RANGE, "this integrator has no cars, so no vehicle state");
     return copy_car_state(it, &it->cars[0], q, qd, qdd);
 }
 

@@ -192,3 +192,27 @@ void vtbi_update_track_incrementally(vtb_integrator *it, const struct vtbi_car_s
         }
     }
 }
+
+int vtbi_axial_load_local(const vtb_integrator *it, int node)
+{
+    if (!it->tp.green_ok) return 0;
+    if (it->tp.fe.periodic) return 1;
+    return node - it->tp.green_wx >= 1 && node + it->tp.green_wx <= it->tp.fe.n_nodes - 2;
+}
+
+/* u += value times the stored response to a unit axial load at node
+ * (vtbi_axial_load_local must hold): the axial part of add_element_loads. */
+void vtbi_add_axial_load(vtb_integrator *it, int node, double value, double *u)
+{
+    const struct vtb_fe *fe = &it->tp.fe;
+    const int nn = fe->n_nodes, n = fe->n_dof, wx = it->tp.green_wx, lx = 2 * wx + 1;
+    const double *gx = it->tp.green_x + (size_t)(node % fe->per_span) * lx;
+    int j = node - wx;
+    if (j < 0) j += nn;
+    int r = fe->node_dof[3 * j] + 2;
+    for (int o = 0; o < lx; ++o) {
+        u[r] += value * gx[o];
+        r += 3;
+        if (r >= n) r -= n;
+    }
+}

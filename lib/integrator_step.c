@@ -149,6 +149,8 @@ static int step_begin(vtb_integrator *it, struct vtbi_step *st)
         vehicle_history(it, car, grade);
     }
     if (it->tp.has_track) track_history(it);
+    /* section 11: loaded supports, their switch, the rail loads at t1 */
+    if (it->tp.has_track && it->rl.active) vtbi_rail_begin(it, st->t1);
     /* the built-in speed holding, slide protection and fade, after the
      * host's callback (brake_control.c) */
     vtbi_brake_begin(it, st);
@@ -177,6 +179,52 @@ static int step_begin(vtb_integrator *it, struct vtbi_step *st)
 
 /* ---- phase 2: couple vehicles, couplers and track ----------------------- */
 
+/* The track's right-hand side: the history, the wheel loads (as the
+ * iterate wants them, or as u_new carries them: `carried`), the base
+ * motion and section 11's forces (temperature, rail loads, the laws'
+ * corrections). */
+static void track_rhs(vtb_integrator *it, int carried)
+{
+    memcpy(it->ts.rhs, it->ts.rhs_hist, (size_t)it->tp.fe.n_dof * sizeof(double));
+    for (int c = 0; c < it->n_cars; ++c) {
+        const struct vtbi_car_step *cs = &it->car_steps[c];
+        if (carried)
+            vtbi_add_wheel_loads(cs->pts_loaded, cs->P_loaded, cs->F_loaded, it->ts.rhs);
+        else
+            vtbi_add_wheel_loads(cs->pts, cs->rv.P_guess, cs->F_guess, it->ts.rhs);
+    }
+    if (it->ts.base_active) /* zero outside base_lo..base_hi */
+        for (int i = it->ts.base_lo; i <= it->ts.base_hi; ++i)
+            it->ts.rhs[i] += it->ts.base_force[i];
+    if (it->rl.active) {
+        vtbi_rail_add_thermal(it, it->ts.rhs);
+        vtbi_rail_add_loads(it, it->ts.rhs);
+        vtbi_rail_add_corrections(it, it->ts.rhs);
+    }
+}
+
+/* The supports' laws on the iterate u_new (rail_law.h): sweeps of the
+ * correction forces by the stored axial responses, a full solve where
+ * those do not apply, until no correction changes. */
+static int settle_track_laws(vtb_integrator *it, const struct vtbi_step *st)
+{
+    for (int pass = 1;; ++pass) {
+        int r = vtbi_rail_sweep(it);
+        if (r == 0) return VTB_OK;
+        if (pass >= VTBI_LAW_MAX_PASSES)
+            return step_fail(it, vtb_fail(it->err, VTB_E_CONVERGENCE,
+                                          "the supports' plastic iteration did not converge to "
+                                          "%g m in %d passes at t = %g s",
+                                          VTBI_LAW_TOLERANCE, VTBI_LAW_MAX_PASSES, st->t1));
+        if (r == 2) {
+            track_rhs(it, 1);
+            if (vtb_spd_solve(it->tp.solver, it->ts.rhs, it->ts.u_new) != VTB_OK)
+                return step_fail(it, vtb_fail(it->err, VTB_E_SOLVER,
+                                              "track solve failed at t = %g s", st->t1));
+        }
+    }
+}
+
 /* Load the rail with the iterate's contact forces and read the rail under
  * the wheels: a full solve on the first pass (and after a base-motion
  * change), else the change of load by stored point responses. */
@@ -200,14 +248,7 @@ static int load_track(vtb_integrator *it, struct vtbi_step *st, int iter)
                                 VTB_CAR_WHEELS * c + k, cs->rv.x_at[k], it->tp.fe.length);
     }
     if (iter == 1 || it->ts.base_dirty || !vtbi_point_loads_local(it)) {
-        memcpy(it->ts.rhs, it->ts.rhs_hist, (size_t)it->tp.fe.n_dof * sizeof(double));
-        for (int c = 0; c < it->n_cars; ++c) {
-            const struct vtbi_car_step *cs = &it->car_steps[c];
-            vtbi_add_wheel_loads(cs->pts, cs->rv.P_guess, cs->F_guess, it->ts.rhs);
-        }
-        if (it->ts.base_active) /* zero outside base_lo..base_hi */
-            for (int i = it->ts.base_lo; i <= it->ts.base_hi; ++i)
-                it->ts.rhs[i] += it->ts.base_force[i];
+        track_rhs(it, 0);
         if (vtb_spd_solve(it->tp.solver, it->ts.rhs, it->ts.u_new) != VTB_OK)
             return vtb_fail(it->err, VTB_E_SOLVER, "track solve failed at t = %g s", st->t1);
         it->ts.base_dirty = 0;
@@ -222,6 +263,16 @@ static int load_track(vtb_integrator *it, struct vtbi_step *st, int iter)
             cs->P_loaded[k] = cs->rv.P_guess[k];
             cs->F_loaded[k] = cs->F_guess[k];
         }
+    }
+    /* a host iterating with the track sees the laws settled every pass
+     * (the vehicle does not see the rail's axial motion: without a host
+     * iteration the laws settle once, after the vehicle's iteration) */
+    if (it->rl.n_law > 0 && it->iteration_callback != NULL) {
+        int s = settle_track_laws(it, st);
+        if (s != VTB_OK) return s;
+    }
+    for (int c = 0; c < it->n_cars; ++c) {
+        struct vtbi_car_step *cs = &it->car_steps[c];
         for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
             cs->rv.z[k] = vtbi_dot6(cs->pts[k].dof, cs->pts[k].nz, it->ts.u_new);
             cs->rv.slope[k] = vtbi_dot6(cs->pts[k].dof, cs->pts[k].dnz, it->ts.u_new);
@@ -321,6 +372,7 @@ static int step_couple(vtb_integrator *it, struct vtbi_step *st)
                                       "iterations at t = %g s",
                                       st->tol, st->max_iter, st->t1));
     st->iter = iter > st->max_iter ? st->max_iter : iter;
+    if (it->rl.n_law > 0 && it->iteration_callback == NULL) return settle_track_laws(it, st);
     return VTB_OK;
 }
 
@@ -389,6 +441,8 @@ static double dot6_increment(const int dof[6], const double n[6], const double *
 static void step_commit_track(vtb_integrator *it)
 {
     if (!it->tp.has_track) return;
+    /* section 11's works and memory, before u moves on */
+    if (it->rl.active) vtbi_rail_commit(it);
     const int n = it->tp.fe.n_dof;
     const struct vtbi_newmark nm = it->nm;
     double *restrict u = it->ts.u, *restrict ud = it->ts.ud, *restrict udd = it->ts.udd;
@@ -561,6 +615,7 @@ static void step_detect_brake_and_stop(vtb_integrator *it)
 {
     struct vtbi_run *run = &it->run;
     const struct vtbi_car *lead = &it->cars[0];
+    if (it->n_cars == 0) return; /* a track without a vehicle never stops */
     if (!run->braking && run->t >= it->opt[VTB_OPT_BRAKE_TIME])
         vtbi_apply_train_brake(it, lead->vs.qd[DOF_XC], run->t);
     if (!run->braking) return;
@@ -595,6 +650,7 @@ int vtbi_step_once(vtb_integrator *it)
     vtbi_accumulate_vehicle_energy(it, &st);
     vtbi_brake_commit(it, &st); /* brake records and heat (brake_heat.c) */
     step_commit_track(it);
+    vtbi_rail_envelope_update(it);
     step_commit_wheels(it, &st);
     step_commit_vehicles(it, &st);
     step_detect_brake_and_stop(it);

@@ -64,6 +64,7 @@ static int check_range(const vtb_integrator *it, const struct support_layout *L,
  * init, where the options put it). */
 static double train_middle(const vtb_integrator *it)
 {
+    if (it->n_cars == 0) return 0.5 * it->tp.track->p[VTB_TRACK_LENGTH]; /* 0..2L on the ring */
     const struct vtbi_car *lead = &it->cars[0], *last = &it->cars[it->n_cars - 1];
     if (it->prepared)
         return 0.5 * (vtbi_body_chainage(lead, DOF_XC) + vtbi_body_chainage(last, DOF_XC));
@@ -102,7 +103,9 @@ static int support_force(const vtb_integrator *it, int j, double *fv, double *fl
      * motion set for the next step does not apply yet) */
     const double *bf = it->in_iteration ? it->ts.base_force : it->ts.base_force_old;
     double fz = p[VTB_TRACK_KZ1] * u[rz] + p[VTB_TRACK_CZ1] * vz - bf[rz];
-    double fx = p[VTB_TRACK_KX1] * u[rx] + p[VTB_TRACK_CX1] * vx - bf[rx];
+    /* the factor's axial spring, less the law's correction (rail_law.h) */
+    double fx = it->rl.k_fac * u[rx] + p[VTB_TRACK_CX1] * vx - bf[rx] -
+                vtbi_rail_support_correction(it, j);
     if (!vtb_finite(fz) || !vtb_finite(fx))
         return vtb_fail(it->err, VTB_E_NUMERIC, "support %d force is not finite", j);
     *fv = -fz;
@@ -271,13 +274,16 @@ static int write_motion(vtb_integrator *it, const struct support_layout *L, int 
     const double *p = it->tp.track->p;
     const double *z = arr[0], *zd = arr[1], *x = arr[2], *xd = arr[3];
     for (int j = 0; j < n; ++j) {
-        int node = it->tp.support_node[(first + j) % it->tp.n_support];
+        int sj = (first + j) % it->tp.n_support;
+        int node = it->tp.support_node[sj];
         int rz = it->tp.fe.node_dof[3 * node], rx = it->tp.fe.node_dof[3 * node + 2];
         widen_base_span(it, rz, rx);
         double bz = z ? z[j] : 0.0, bzd = zd ? zd[j] : 0.0, bx = x ? x[j] : 0.0,
                bxd = xd ? xd[j] : 0.0;
         it->ts.base_force[rz] = p[VTB_TRACK_KZ1] * bz + p[VTB_TRACK_CZ1] * bzd;
-        it->ts.base_force[rx] = p[VTB_TRACK_KX1] * bx + p[VTB_TRACK_CX1] * bxd;
+        it->ts.base_force[rx] = it->rl.k_fac * bx + p[VTB_TRACK_CX1] * bxd;
+        it->rl.base_x[sj] = bx; /* the laws' relative displacement, statics */
+        it->rl.base_z[sj] = bz;
     }
     if (n > 0) {
         it->ts.base_active = 1;
@@ -291,9 +297,11 @@ static int write_motion(vtb_integrator *it, const struct support_layout *L, int 
 static void clear_motion(vtb_integrator *it)
 {
     if (it->prepared) {
-        if (it->ts.base_lo <= it->ts.base_hi)
+        if (it->ts.base_lo <= it->ts.base_hi) {
             memset(it->ts.base_force + it->ts.base_lo, 0,
                    (size_t)(it->ts.base_hi - it->ts.base_lo + 1) * sizeof(double));
+            vtbi_rail_clear_base(it, it->ts.base_lo, it->ts.base_hi);
+        }
         it->ts.base_lo = INT_MAX;
         it->ts.base_hi = -1;
         it->ts.base_active = 0;
@@ -348,7 +356,9 @@ void vtbi_apply_start_base_motion(vtb_integrator *it)
         int node = it->tp.support_node[j];
         int rz = it->tp.fe.node_dof[3 * node], rx = it->tp.fe.node_dof[3 * node + 2];
         it->ts.base_force[rz] = p[VTB_TRACK_KZ1] * b[0] + p[VTB_TRACK_CZ1] * b[1];
-        it->ts.base_force[rx] = p[VTB_TRACK_KX1] * b[2] + p[VTB_TRACK_CX1] * b[3];
+        it->ts.base_force[rx] = it->rl.k_fac * b[2] + p[VTB_TRACK_CX1] * b[3];
+        it->rl.base_z[j] = b[0];
+        it->rl.base_x[j] = b[2];
         widen_base_span(it, rz, rx);
     }
     it->ts.base_lo_old = it->ts.base_lo;
@@ -368,6 +378,6 @@ void vtbi_add_start_base_statics(const vtb_integrator *it, double *rhs)
         int node = it->tp.support_node[j];
         int rz = it->tp.fe.node_dof[3 * node], rx = it->tp.fe.node_dof[3 * node + 2];
         rhs[rz] += p[VTB_TRACK_KZ1] * b[0];
-        rhs[rx] += p[VTB_TRACK_KX1] * b[2];
+        rhs[rx] += it->rl.k_fac * b[2];
     }
 }

@@ -20,7 +20,9 @@ lib_sources = files(
   'brake_heat.c',
   'irregularity.c',
   'track_resistance.c',
-  'rail_stubs.c',
+  'rail_law.c',
+  'rail_loads.c',
+  'rail_response.c',
 )
 
 version_script = meson.current_source_dir() / 'vtbrake.map'

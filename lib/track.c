@@ -321,6 +321,7 @@ void vtb_fe_free(struct vtb_fe *fe)
     free(fe->k);
     free(fe->m);
     free(fe->support_damping);
+    free(fe->support_k);
     free(fe->element_dof);
     memset(fe, 0, sizeof *fe);
 }
@@ -389,12 +390,14 @@ int vtb_fe_build(const vtb_track *t, struct vtb_fe *fe, char *err)
     fe->element_bending = t->p[VTB_TRACK_ELEMENT_BENDING] != 0.0;
     fe->EI = t->p[VTB_TRACK_E] * t->p[VTB_TRACK_I];
     fe->EA = t->p[VTB_TRACK_E] * t->p[VTB_TRACK_A];
+    fe->free_ends = !fe->periodic && t->p[VTB_TRACK_FREE_ENDS] != 0.0;
     fe->node_dof = malloc(3 * (size_t)fe->n_nodes * sizeof(int));
     if (fe->node_dof == NULL) goto nomem;
     int nd = 0;
     for (int i = 0; i < fe->n_nodes; ++i) {
         int fixed = !fe->periodic && (i == 0 || i == fe->n_nodes - 1);
-        for (int d = 0; d < 3; ++d) fe->node_dof[3 * i + d] = fixed ? -1 : nd++;
+        for (int d = 0; d < 3; ++d)
+            fe->node_dof[3 * i + d] = fixed && !(d == 2 && fe->free_ends) ? -1 : nd++;
     }
     fe->n_dof = nd;
 
@@ -407,8 +410,9 @@ int vtb_fe_build(const vtb_track *t, struct vtb_fe *fe, char *err)
     fe->k = calloc((size_t)nd * width, sizeof(double));
     fe->m = calloc((size_t)nd * width, sizeof(double));
     fe->support_damping = calloc((size_t)nd, sizeof(double));
+    fe->support_k = calloc((size_t)nd, sizeof(double));
     if (fe->row_ptr == NULL || fe->col == NULL || fe->k == NULL || fe->m == NULL ||
-        fe->support_damping == NULL)
+        fe->support_damping == NULL || fe->support_k == NULL)
         goto nomem;
     /* Every row gets exactly its candidate columns (free ones), sorted. */
     int pos = 0;
@@ -486,14 +490,19 @@ int vtb_fe_build(const vtb_track *t, struct vtb_fe *fe, char *err)
         S[13] = A[5 * 6 + 5] + A[2 * 6 + 2];
         S[14] = A[2 * 6 + 5];
     }
-    /* Discrete supports on the span ends: springs into K, dashpots aside. */
+    /* Discrete supports on the span ends: springs into K, dashpots aside;
+     * every support's axial spring the factor's (rail_law.h); a free end
+     * node is no support. */
+    const double kx = vtb_track_factor_kx(t);
     for (int i = 0; i < fe->n_nodes; i += per_span) {
         int rz = fe->node_dof[3 * i], rx = fe->node_dof[3 * i + 2];
+        if (rz < 0) continue;
         for (int s = 0; s < 2; ++s) {
             int r = s == 0 ? rz : rx;
-            if (r < 0) continue;
+            double k = s == 0 ? t->p[VTB_TRACK_KZ1] : kx;
             for (int q = fe->row_ptr[r]; q < fe->row_ptr[r + 1]; ++q)
-                if (fe->col[q] == r) fe->k[q] += s == 0 ? t->p[VTB_TRACK_KZ1] : t->p[VTB_TRACK_KX1];
+                if (fe->col[q] == r) fe->k[q] += k;
+            fe->support_k[r] = k;
             fe->support_damping[r] = s == 0 ? t->p[VTB_TRACK_CZ1] : t->p[VTB_TRACK_CX1];
         }
     }
@@ -536,6 +545,16 @@ void vtb_fe_element_product(const struct vtb_fe *fe, char which, const double *r
 {
     const double *S = which == 'm' ? fe->ms : fe->ks;
     static const double fixed[3] = {0.0, 0.0, 0.0};
+    if (fe->free_ends) { /* not 3 free DOFs a node: by the assembled CSR rows */
+        const double *A = which == 'm' ? fe->m : fe->k;
+        for (int r = 0; r < fe->n_dof; ++r) {
+            double s = which == 'm' ? 0.0 : -fe->support_k[r] * w[r];
+            for (int q = fe->row_ptr[r]; q < fe->row_ptr[r + 1]; ++q) s += A[q] * w[fe->col[q]];
+            out[r] = s;
+        }
+        out[fe->n_dof] = 0.0;
+        return;
+    }
     const int nf = fe->n_dof / 3; /* free nodes, numbered 3 DOFs after 3 */
     out[fe->n_dof] = 0.0;
     if (nf == 1) {

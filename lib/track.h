@@ -58,6 +58,10 @@ struct vtb_fe {
     int element_bending;
     double EI, EA;
     int n_dof;     /* free DOFs */
+    /* the long track's ends free axially (VTB_TRACK_FREE_ENDS): the free
+     * DOFs are then not 3 a node, and the element products go by CSR */
+    int free_ends;
+    double *support_k; /* the supports' stiffness per free DOF (in k) */
     int *node_dof; /* 3 per node: global free index or -1 (fixed) */
     /* Stiffness and consistent mass on one pattern, CSR, both triangles. */
     int *row_ptr;

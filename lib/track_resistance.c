@@ -53,6 +53,13 @@ void vtb_track_zones_free(struct vtb_track_zones *z)
     z->n_res = z->n_temp = z->cap_res = z->cap_temp = 0;
 }
 
+double vtb_track_factor_kx(const vtb_track *t)
+{
+    const struct vtb_resistance *r = &t->zones.law;
+    if (r->law == VTB_RESISTANCE_LINEAR) return t->p[VTB_TRACK_KX1];
+    return 0.5 * r->unloaded * t->p[VTB_TRACK_SPACING] / r->u0;
+}
+
 const struct vtb_resistance *vtb_track_law_at(const struct vtb_track_zones *z, double x)
 {
     for (int k = z->n_res - 1; k >= 0; --k)

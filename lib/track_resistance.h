@@ -40,6 +40,10 @@ VTB_HIDDEN void vtb_track_zones_default(struct vtb_track_zones *z);
 VTB_HIDDEN int vtb_track_zones_copy(struct vtb_track_zones *dst, const struct vtb_track_zones *src);
 VTB_HIDDEN void vtb_track_zones_free(struct vtb_track_zones *z);
 
+/* The axial stiffness of every support in the factored track matrix:
+ * VTB_TRACK_KX1 for a linear track, the unloaded elastic stiffness
+ * f_max / u0 of a bilinear one (see rail_law.h). */
+VTB_HIDDEN double vtb_track_factor_kx(const vtb_track *t);
 /* The law of the support at chainage x (position on the ring). */
 VTB_HIDDEN const struct vtb_resistance *vtb_track_law_at(const struct vtb_track_zones *z,
                                                         double x);

@@ -22,6 +22,7 @@ subdir('irregularity')
 subdir('studies')
 # Embedding in a bridge model: support forces and base motion.
 subdir('bridge')
+subdir('track_bridge')
 # The Python binding (ctypes).
 subdir('python')
 # Robustness: hostile input, threads, long runs.

@@ -17,7 +17,7 @@ KEY_API(vehicle, "vehicle", vtb_vehicle, vtb_vehicle_set, vtb_vehicle_get, vtb_v
 KEY_API(coupler, "coupler", vtb_coupler, vtb_coupler_set, vtb_coupler_get, vtb_coupler_errmsg,
         VTB_COUPLER_HEIGHT + 1)
 KEY_API(track, "track", vtb_track, vtb_track_set, vtb_track_get, vtb_track_errmsg,
-        VTB_TRACK_ELEMENT_BENDING + 1)
+        VTB_TRACK_FREE_ENDS + 1)
 KEY_API(contact, "contact", vtb_contact, vtb_contact_set, vtb_contact_get, vtb_contact_errmsg,
         VTB_CONTACT_RIGID_DECEL + 1)
 KEY_API(option, "integrator option", vtb_integrator, vtb_integrator_set_option,

@@ -162,6 +162,9 @@ static const struct keyspec track_keys[] = {
     {VTB_TRACK_LENGTH, "length", NB(0.0, -120.0), 150.0},
     {VTB_TRACK_ELEMENTS_PER_SPAN, "elements per span", NB(0.0, 1.5, 33.0, -1.0), 4.0},
     {VTB_TRACK_ELEMENT_BENDING, "element bending", NB(0.5, 2.0, -1.0), 0.0},
+    {VTB_TRACK_ALPHA, "alpha", NB(-1e-5), 1e-5},
+    {VTB_TRACK_RAIL_TEMPERATURE_CHANGE, "rail temperature change", NB(201.0, -201.0), -20.0},
+    {VTB_TRACK_FREE_ENDS, "free ends", NB(0.5, 2.0, -1.0), 1.0},
 };
 
 static const struct keyspec contact_keys[] = {

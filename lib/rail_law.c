@@ -1,0 +1,546 @@
+/*
+ * The supports' longitudinal resistance laws in a run (docs/MODEL.md
+ * section 11, rail_law.h for the method): each support's memory, the
+ * loaded/unloaded switch, the law iteration of a step, its commit and
+ * energy, the rail temperature's forces, and the static axial
+ * equilibrium under the true laws.
+ */
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "integrator_impl.h"
+
+/* ---- preparing ------------------------------------------------------------ */
+
+static void *zalloc(size_t n, size_t size) { return calloc(n > 0 ? n : 1, size); }
+
+/* The support index of a node, or -1. */
+static int support_of_node(const vtb_integrator *it, int node)
+{
+    const struct vtb_fe *fe = &it->tp.fe;
+    if (node % fe->per_span != 0) return -1;
+    int j = node / fe->per_span - (fe->periodic ? 0 : 1);
+    if (j < 0 || j >= it->tp.n_support || it->tp.support_node[j] != node) return -1;
+    return j;
+}
+
+int vtbi_support_of_dof(const vtb_integrator *it, int r)
+{
+    return support_of_node(it, it->tp.dof_node[r]);
+}
+
+void vtbi_rail_support_span(const vtb_integrator *it, int lo, int hi, int *j0, int *j1)
+{
+    *j0 = vtbi_support_of_dof(it, lo);
+    *j1 = vtbi_support_of_dof(it, hi);
+    if (*j0 < 0 || *j1 < 0 || *j0 > *j1) { /* not expected: all of them */
+        *j0 = 0;
+        *j1 = it->tp.n_support - 1;
+    }
+}
+
+void vtbi_rail_clear_base(vtb_integrator *it, int lo, int hi)
+{
+    int j0, j1;
+    vtbi_rail_support_span(it, lo, hi, &j0, &j1);
+    size_t bytes = (size_t)(j1 - j0 + 1) * sizeof(double);
+    memset(it->rl.base_x + j0, 0, bytes);
+    memset(it->rl.base_z + j0, 0, bytes);
+}
+
+/* The thermal forces EA alpha dT at the element ends as a sparse list. */
+static int prepare_thermal(vtb_integrator *it)
+{
+    struct vtbi_rail *rl = &it->rl;
+    const struct vtb_fe *fe = &it->tp.fe;
+    const vtb_track *t = it->tp.track;
+    const double alpha = t->p[VTB_TRACK_ALPHA], dT0 = t->p[VTB_TRACK_RAIL_TEMPERATURE_CHANGE];
+    rl->dT = zalloc((size_t)fe->n_elements, sizeof(double));
+    double *f = zalloc((size_t)fe->n_dof + 1, sizeof(double));
+    if (rl->dT == NULL || f == NULL) {
+        free(f);
+        return vtb_fail(it->err, VTB_E_NOMEM, "rail temperature: out of memory");
+    }
+    rl->uniform_dT = 1;
+    rl->th_energy = 0.0;
+    for (int e = 0; e < fe->n_elements; ++e) {
+        double dT = vtb_track_dT_at(&t->zones, dT0, (e + 0.5) * fe->l);
+        rl->dT[e] = dT;
+        if (dT != rl->dT[0]) rl->uniform_dT = 0;
+        double F = fe->EA * alpha * dT;
+        rl->th_energy += 0.5 * F * alpha * dT * fe->l;
+        int a = fe->node_dof[3 * e + 2], b = fe->node_dof[3 * ((e + 1) % fe->n_nodes) + 2];
+        if (a >= 0) f[a] -= F;
+        if (b >= 0) f[b] += F;
+    }
+    int n = 0;
+    for (int r = 0; r < fe->n_dof; ++r) n += f[r] != 0.0;
+    rl->th_dof = zalloc((size_t)n, sizeof(int));
+    rl->th_f = zalloc((size_t)n, sizeof(double));
+    if (rl->th_dof == NULL || rl->th_f == NULL) {
+        free(f);
+        return vtb_fail(it->err, VTB_E_NOMEM, "rail temperature: out of memory");
+    }
+    rl->n_th = 0;
+    for (int r = 0; r < fe->n_dof; ++r)
+        if (f[r] != 0.0) {
+            rl->th_dof[rl->n_th] = r;
+            rl->th_f[rl->n_th++] = f[r];
+        }
+    free(f);
+    return VTB_OK;
+}
+
+/* The axial DOFs in node order, for the static Newton. */
+static int prepare_axial(vtb_integrator *it)
+{
+    struct vtbi_rail *rl = &it->rl;
+    const struct vtb_fe *fe = &it->tp.fe;
+    rl->ax_dof = zalloc((size_t)fe->n_nodes, sizeof(int));
+    if (rl->ax_dof == NULL) return vtb_fail(it->err, VTB_E_NOMEM, "track: out of memory");
+    rl->n_ax = 0;
+    for (int i = 0; i < fe->n_nodes; ++i)
+        if (fe->node_dof[3 * i + 2] >= 0) rl->ax_dof[rl->n_ax++] = fe->node_dof[3 * i + 2];
+    rl->ax_cyclic = fe->periodic;
+    rl->ax_work = zalloc(12 * (size_t)rl->n_ax, sizeof(double));
+    if (rl->ax_work == NULL) return vtb_fail(it->err, VTB_E_NOMEM, "track: out of memory");
+    return VTB_OK;
+}
+
+int vtbi_rail_prepare(vtb_integrator *it)
+{
+    struct vtbi_rail *rl = &it->rl;
+    const vtb_track *t = it->tp.track;
+    const struct vtb_fe *fe = &it->tp.fe;
+    const int ns = it->tp.n_support;
+    rl->k_fac = vtb_track_factor_kx(t);
+    rl->EA = fe->EA;
+    rl->A = t->p[VTB_TRACK_A];
+    rl->support_x = zalloc((size_t)ns, sizeof(double));
+    rl->base_x = zalloc((size_t)ns, sizeof(double));
+    rl->base_z = zalloc((size_t)ns, sizeof(double));
+    rl->base_x_old = zalloc((size_t)ns, sizeof(double));
+    rl->law_of_support = zalloc((size_t)ns, sizeof(int));
+    if (rl->support_x == NULL || rl->base_x == NULL || rl->base_z == NULL ||
+        rl->base_x_old == NULL || rl->law_of_support == NULL)
+        return vtb_fail(it->err, VTB_E_NOMEM, "track: out of memory");
+    /* which supports carry a law other than the factor's */
+    int n_law = 0;
+    for (int j = 0; j < ns; ++j) {
+        rl->support_x[j] = it->tp.support_node[j] * fe->l;
+        const struct vtb_resistance *r = vtb_track_law_at(&t->zones, rl->support_x[j]);
+        int differs = r->law == VTB_RESISTANCE_BILINEAR || t->p[VTB_TRACK_KX1] != rl->k_fac;
+        rl->law_of_support[j] = differs ? n_law++ : -1;
+    }
+    rl->n_law = n_law;
+    size_t nl = (size_t)n_law;
+    rl->law_support = zalloc(nl, sizeof(int));
+    rl->law_dof = zalloc(nl, sizeof(int));
+    rl->law_local = zalloc(nl, sizeof(int));
+    double **arrs[] = {&rl->ke_u, &rl->ke_l, &rl->fm_u, &rl->fm_l, &rl->up,
+                       &rl->f,    &rl->g,    &rl->g_old, &rl->b_old};
+    for (size_t a = 0; a < sizeof arrs / sizeof arrs[0]; ++a) {
+        *arrs[a] = zalloc(nl, sizeof(double));
+        if (*arrs[a] == NULL) return vtb_fail(it->err, VTB_E_NOMEM, "track: out of memory");
+    }
+    rl->loaded = zalloc(nl, 1);
+    if (rl->law_support == NULL || rl->law_dof == NULL || rl->law_local == NULL ||
+        rl->loaded == NULL)
+        return vtb_fail(it->err, VTB_E_NOMEM, "track: out of memory");
+    rl->any_loaded_law = 0;
+    const double spacing = t->p[VTB_TRACK_SPACING];
+    for (int j = 0; j < ns; ++j) {
+        int l = rl->law_of_support[j];
+        if (l < 0) continue;
+        const struct vtb_resistance *r = vtb_track_law_at(&t->zones, rl->support_x[j]);
+        int node = it->tp.support_node[j];
+        rl->law_support[l] = j;
+        rl->law_dof[l] = fe->node_dof[3 * node + 2];
+        rl->law_local[l] = vtbi_axial_load_local(it, node);
+        if (r->law == VTB_RESISTANCE_BILINEAR) {
+            rl->fm_u[l] = 0.5 * r->unloaded * spacing;
+            rl->fm_l[l] = 0.5 * r->loaded * spacing;
+            rl->ke_u[l] = rl->fm_u[l] / r->u0;
+            rl->ke_l[l] = rl->fm_l[l] / r->u0;
+            if (r->loaded != r->unloaded) rl->any_loaded_law = 1;
+        } else {
+            rl->ke_u[l] = rl->ke_l[l] = t->p[VTB_TRACK_KX1];
+            rl->fm_u[l] = rl->fm_l[l] = DBL_MAX;
+        }
+    }
+    int s = prepare_thermal(it);
+    if (s == VTB_OK) s = prepare_axial(it);
+    if (s != VTB_OK) return s;
+    rl->rl_f = zalloc((size_t)fe->n_dof + 1, sizeof(double));
+    rl->rl_f_old = zalloc((size_t)fe->n_dof + 1, sizeof(double));
+    rl->smax = zalloc((size_t)fe->n_nodes, sizeof(double));
+    rl->smin = zalloc((size_t)fe->n_nodes, sizeof(double));
+    rl->urel_max = zalloc((size_t)ns, sizeof(double));
+    if (rl->rl_f == NULL || rl->rl_f_old == NULL || rl->smax == NULL || rl->smin == NULL ||
+        rl->urel_max == NULL)
+        return vtb_fail(it->err, VTB_E_NOMEM, "track: out of memory");
+    rl->rl_lo = rl->rl_lo_old = fe->n_dof;
+    rl->rl_hi = rl->rl_hi_old = -1;
+    rl->active = n_law > 0 || rl->n_th > 0 || t->p[VTB_TRACK_RAIL_TEMPERATURE_CHANGE] != 0.0 ||
+                 vtb_track_zones_in_use(&t->zones, t->p[VTB_TRACK_RAIL_TEMPERATURE_CHANGE]) ||
+                 it->n_loads > 0 || it->n_cars == 0 || t->p[VTB_TRACK_FREE_ENDS] != 0.0;
+    rl->envelope_on = rl->active;
+    rl->sweep_all = 1;
+    return VTB_OK;
+}
+
+void vtbi_rail_release(vtb_integrator *it)
+{
+    struct vtbi_rail *rl = &it->rl;
+    void *ptrs[] = {rl->support_x, rl->base_x,  rl->base_z, rl->base_x_old, rl->law_of_support,
+                    rl->law_support, rl->law_dof, rl->law_local, rl->ke_u,    rl->ke_l,
+                    rl->fm_u,      rl->fm_l,    rl->up,     rl->f,          rl->g,
+                    rl->g_old,     rl->b_old,   rl->loaded, rl->dT,         rl->th_dof,
+                    rl->th_f,      rl->rl_f,    rl->rl_f_old, rl->smax,     rl->smin,
+                    rl->urel_max,  rl->ax_dof,  rl->ax_work};
+    for (size_t a = 0; a < sizeof ptrs / sizeof ptrs[0]; ++a) free(ptrs[a]);
+    vtb_spd_free(rl->static_solver);
+    memset(rl, 0, sizeof *rl);
+}
+
+/* ---- right-hand sides --------------------------------------------------- */
+
+void vtbi_rail_add_thermal(const vtb_integrator *it, double *rhs)
+{
+    const struct vtbi_rail *rl = &it->rl;
+    for (int k = 0; k < rl->n_th; ++k) rhs[rl->th_dof[k]] += rl->th_f[k];
+}
+
+void vtbi_rail_add_loads(const vtb_integrator *it, double *rhs)
+{
+    const struct vtbi_rail *rl = &it->rl;
+    for (int r = rl->rl_lo; r <= rl->rl_hi; ++r) rhs[r] += rl->rl_f[r];
+}
+
+void vtbi_rail_add_corrections(const vtb_integrator *it, double *rhs)
+{
+    const struct vtbi_rail *rl = &it->rl;
+    for (int l = 0; l < rl->n_law; ++l) rhs[rl->law_dof[l]] += rl->g[l];
+}
+
+/* ---- the law -------------------------------------------------------------- */
+
+static inline double clip(double f, double fm)
+{
+    return f > fm ? fm : (f < -fm ? -fm : f);
+}
+
+/* Stiffness and limit of law support l as it is now. */
+static inline void law_now(const struct vtbi_rail *rl, int l, double *k, double *fm)
+{
+    *k = rl->loaded[l] ? rl->ke_l[l] : rl->ke_u[l];
+    *fm = rl->loaded[l] ? rl->fm_l[l] : rl->fm_u[l];
+}
+
+/* Whether position s lies in [a, b] (on the ring, in an image of it). */
+static int in_range(const struct vtb_fe *fe, double s, double a, double b)
+{
+    if (!fe->periodic) return s >= a && s <= b;
+    if (b - a >= fe->length) return 1;
+    double d = fmod(s - a, fe->length);
+    if (d < 0.0) d += fe->length;
+    return d <= b - a;
+}
+
+void vtbi_rail_begin(vtb_integrator *it, double t1)
+{
+    struct vtbi_rail *rl = &it->rl;
+    const struct vtb_fe *fe = &it->tp.fe;
+    if (it->n_loads > 0) vtbi_rail_loads_at(it, t1, 0);
+    if (rl->n_law == 0) return;
+    /* the train's span, rearmost to foremost wheel */
+    double front = -DBL_MAX, rear = DBL_MAX;
+    for (int c = 0; c < it->n_cars; ++c) {
+        const struct vtbi_car *car = &it->cars[c];
+        for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
+            double x = car->x0 + car->vp.wheel_offset[k] + car->vs.q[DOF_XW(k)];
+            front = fmax(front, x);
+            rear = fmin(rear, x);
+        }
+    }
+    double lo[1 + 64], hi[1 + 64];
+    int n_ranges = vtbi_loaded_ranges(it, t1, lo, hi, 64);
+    if (it->n_cars > 0) {
+        lo[n_ranges] = rear;
+        hi[n_ranges++] = front;
+    }
+    const double *u = it->ts.u;
+    for (int l = 0; l < rl->n_law; ++l) {
+        double s = rl->support_x[rl->law_support[l]];
+        int now = 0;
+        for (int q = 0; q < n_ranges && !now; ++q) now = in_range(fe, s, lo[q], hi[q]);
+        if (now == rl->loaded[l]) continue;
+        /* the switch: the force stays, or falls to the new limit */
+        double k_old, fm_old, k_new, fm_new;
+        law_now(rl, l, &k_old, &fm_old);
+        rl->loaded[l] = (unsigned char)now;
+        law_now(rl, l, &k_new, &fm_new);
+        double f = rl->f[l];
+        double e_before = 0.5 * f * f / k_old;
+        f = clip(f, fm_new);
+        double urel = u[rl->law_dof[l]] - rl->b_old[l];
+        rl->up[l] = urel - f / k_new;
+        rl->f[l] = f;
+        it->en.plastic += e_before - 0.5 * f * f / k_new;
+        rl->g_old[l] = rl->k_fac * urel - f;
+        rl->g[l] = rl->g_old[l];
+    }
+}
+
+int vtbi_rail_sweep(vtb_integrator *it)
+{
+    struct vtbi_rail *rl = &it->rl;
+    double *un = it->ts.u_new;
+    const double tol = rl->k_fac * VTBI_LAW_TOLERANCE, kf = rl->k_fac;
+    int changed = 0, full = 0;
+    for (int l = 0; l < rl->n_law; ++l) {
+        const int r = rl->law_dof[l];
+        double k, fm;
+        law_now(rl, l, &k, &fm);
+        double urel = un[r] - rl->base_x[rl->law_support[l]];
+        double gn = kf * urel - clip(k * (urel - rl->up[l]), fm);
+        double dg = gn - rl->g[l];
+        if (fabs(dg) <= tol) continue;
+        rl->g[l] = gn;
+        if (rl->law_local[l]) {
+            vtbi_add_axial_load(it, it->tp.support_node[rl->law_support[l]], dg, un);
+            changed = 1;
+        } else {
+            full = 1;
+        }
+    }
+    return full ? 2 : changed;
+}
+
+void vtbi_rail_commit(vtb_integrator *it)
+{
+    struct vtbi_rail *rl = &it->rl;
+    const double *u = it->ts.u, *un = it->ts.u_new;
+    const double kf = rl->k_fac;
+    double wp = 0.0, wb = 0.0;
+    for (int l = 0; l < rl->n_law; ++l) {
+        const int r = rl->law_dof[l], j = rl->law_support[l];
+        double k, fm;
+        law_now(rl, l, &k, &fm);
+        double b = rl->base_x[j];
+        double urel = un[r] - b;
+        double f = clip(k * (urel - rl->up[l]), fm);
+        double up = urel - f / k;
+        double fbar = 0.5 * (rl->f[l] + f);
+        wp += fbar * (up - rl->up[l]);
+        wb += -(un[r] - u[r]) * kf * 0.5 * (rl->b_old[l] + b) - fbar * (b - rl->b_old[l]);
+        rl->f[l] = f;
+        rl->up[l] = up;
+        rl->b_old[l] = b;
+        rl->g_old[l] = rl->g[l];
+    }
+    it->en.plastic += wp;
+    it->en.base += wb;
+    if (it->n_loads > 0) {
+        int lo = rl->rl_lo < rl->rl_lo_old ? rl->rl_lo : rl->rl_lo_old;
+        int hi = rl->rl_hi > rl->rl_hi_old ? rl->rl_hi : rl->rl_hi_old;
+        double w = 0.0;
+        for (int i = lo; i <= hi; ++i) w += (un[i] - u[i]) * 0.5 * (rl->rl_f_old[i] + rl->rl_f[i]);
+        it->en.rail_load += w;
+        if (rl->rl_lo_old <= rl->rl_hi_old)
+            memset(rl->rl_f_old + rl->rl_lo_old, 0,
+                   (size_t)(rl->rl_hi_old - rl->rl_lo_old + 1) * sizeof(double));
+        if (rl->rl_lo <= rl->rl_hi)
+            memcpy(rl->rl_f_old + rl->rl_lo, rl->rl_f + rl->rl_lo,
+                   (size_t)(rl->rl_hi - rl->rl_lo + 1) * sizeof(double));
+        rl->rl_lo_old = rl->rl_lo;
+        rl->rl_hi_old = rl->rl_hi;
+    }
+    if (it->ts.base_active || it->ts.base_active_old) {
+        int lo = it->ts.base_lo < it->ts.base_lo_old ? it->ts.base_lo : it->ts.base_lo_old;
+        int hi = it->ts.base_hi > it->ts.base_hi_old ? it->ts.base_hi : it->ts.base_hi_old;
+        if (lo <= hi) {
+            int j0, j1;
+            vtbi_rail_support_span(it, lo, hi, &j0, &j1);
+            memcpy(rl->base_x_old + j0, rl->base_x + j0, (size_t)(j1 - j0 + 1) * sizeof(double));
+        }
+    }
+}
+
+double vtbi_rail_elastic_correction(const vtb_integrator *it)
+{
+    const struct vtbi_rail *rl = &it->rl;
+    const double *u = it->ts.u;
+    double e = 0.0;
+    for (int l = 0; l < rl->n_law; ++l) {
+        double k, fm;
+        law_now(rl, l, &k, &fm);
+        double ur = u[rl->law_dof[l]];
+        e += 0.5 * rl->f[l] * rl->f[l] / k - 0.5 * rl->k_fac * ur * ur;
+    }
+    double th = 0.0;
+    for (int q = 0; q < rl->n_th; ++q) th += rl->th_f[q] * u[rl->th_dof[q]];
+    return e - th + rl->th_energy;
+}
+
+double vtbi_rail_support_correction(const vtb_integrator *it, int j)
+{
+    const struct vtbi_rail *rl = &it->rl;
+    if (rl->law_of_support == NULL) return 0.0;
+    int l = rl->law_of_support[j];
+    if (l < 0) return 0.0;
+    return it->in_iteration ? rl->g[l] : rl->g_old[l];
+}
+
+/* ---- statics: the axial equilibrium under the true laws ------------------ */
+
+/* The tridiagonal (cyclic on the ring) system of the axial DOFs: d the
+ * diagonal, o[i] the coupling of i and i+1 (o[n-1] of n-1 and 0 on the
+ * ring); solves in place into x (b the right-hand side); w scratch 3n. */
+static void tridiag_solve(int n, int cyclic, const double *d, const double *o, const double *b,
+                          double *x, double *w)
+{
+    double *cp = w, *dp = w + n, *z = w + 2 * n; /* cyclic: 4 n more */
+    if (!cyclic) {
+        double m = d[0];
+        cp[0] = o[0] / m;
+        x[0] = b[0] / m;
+        for (int i = 1; i < n; ++i) {
+            m = d[i] - o[i - 1] * cp[i - 1];
+            cp[i] = i < n - 1 ? o[i] / m : 0.0;
+            x[i] = (b[i] - o[i - 1] * x[i - 1]) / m;
+        }
+        for (int i = n - 2; i >= 0; --i) x[i] -= cp[i] * x[i + 1];
+        return;
+    }
+    /* Sherman-Morrison: the corner o[n-1] as a rank-one update */
+    const double alpha = o[n - 1], gamma = -d[0];
+    for (int i = 0; i < n; ++i) dp[i] = d[i];
+    dp[0] -= gamma;
+    dp[n - 1] -= alpha * alpha / gamma;
+    tridiag_solve(n, 0, dp, o, b, x, w + 3 * n);
+    for (int i = 0; i < n; ++i) z[i] = 0.0;
+    z[0] = gamma;
+    z[n - 1] = alpha;
+    tridiag_solve(n, 0, dp, o, z, z, w + 3 * n);
+    double fact = (x[0] + alpha * x[n - 1] / gamma) / (1.0 + z[0] + alpha * z[n - 1] / gamma);
+    for (int i = 0; i < n; ++i) x[i] -= fact * z[i];
+}
+
+/* The elastic-plastic potential of a law support and its derivative. */
+static double law_potential(double k, double fm, double d)
+{
+    double f = k * d;
+    if (fabs(f) <= fm) return 0.5 * f * d;
+    return fm * fabs(d) - 0.5 * fm * fm / k;
+}
+
+int vtbi_rail_static_axial(vtb_integrator *it, const double *rhs, double *u, double *work)
+{
+    struct vtbi_rail *rl = &it->rl;
+    const struct vtb_fe *fe = &it->tp.fe;
+    const int n = rl->n_ax, nn = fe->n_nodes;
+    if (n == 0) return VTB_OK;
+    double *x = rl->ax_work, *F = x + n, *d = F + n, *o = d + n, *dx = o + n, *R = dx + n,
+           *di = R + n, *w = di + n; /* w: 3 n */
+    const double ke = rl->EA / fe->l, kf = rl->k_fac;
+    /* axial entry i is node i + first_node (the long track's fixed end
+     * node 0 has none) */
+    const int first_node = fe->node_dof[2] >= 0 ? 0 : 1;
+    for (int i = 0; i < n; ++i) {
+        x[i] = u[rl->ax_dof[i]];
+        F[i] = rhs[rl->ax_dof[i]];
+        di[i] = 0.0;
+        o[i] = 0.0;
+    }
+    /* the rail's own axial stiffness: each element on its free ends */
+    for (int e = 0; e < fe->n_elements; ++e) {
+        int a = e, b = (e + 1) % nn;
+        int ia = fe->node_dof[3 * a + 2] >= 0 ? a - first_node : -1;
+        int ib = fe->node_dof[3 * b + 2] >= 0 ? b - first_node : -1;
+        if (ia >= 0) di[ia] += ke;
+        if (ib >= 0) di[ib] += ke;
+        if (ia >= 0 && ib >= 0) o[ia] = -ke; /* ib == ia + 1, or the ring's corner */
+    }
+    double energy_prev = 0.0;
+    int iter, evaluations = 0;
+    for (iter = 0; iter < VTBI_STATIC_MAX_ITERATIONS; ++iter) {
+        /* residual, tangent and energy at x */
+        double energy = 0.0;
+        for (int i = 0; i < n; ++i) {
+            double left = i > 0 ? o[i - 1] * x[i - 1] : (fe->periodic ? o[n - 1] * x[n - 1] : 0.0);
+            double right = i < n - 1 ? o[i] * x[i + 1] : (fe->periodic ? o[n - 1] * x[0] : 0.0);
+            double Ki = di[i] * x[i] + left + right;
+            double Ri = Ki, kt = 0.0, es = 0.0;
+            int j = support_of_node(it, i + first_node);
+            if (j >= 0) {
+                int l = rl->law_of_support[j];
+                if (l < 0) {
+                    Ri += kf * x[i];
+                    kt = kf;
+                    es = 0.5 * kf * x[i] * x[i];
+                } else {
+                    double k, fm, b = rl->base_x[j];
+                    law_now(rl, l, &k, &fm);
+                    double dd = x[i] - b - rl->up[l];
+                    Ri += kf * b + clip(k * dd, fm);
+                    kt = fabs(k * dd) < fm ? k : 1e-9 * k;
+                    es = law_potential(k, fm, dd) + kf * b * x[i];
+                }
+            }
+            R[i] = Ri - F[i];
+            d[i] = di[i] + kt;
+            energy += 0.5 * Ki * x[i] + es - F[i] * x[i];
+        }
+        ++evaluations;
+        if (iter > 0 && energy > energy_prev + 1e-12 * fabs(energy_prev)) {
+            /* the full step went uphill: go back half of it and look again */
+            double left_step = 0.0;
+            for (int i = 0; i < n; ++i) {
+                dx[i] *= 0.5;
+                x[i] -= dx[i];
+                left_step = fmax(left_step, fabs(dx[i]));
+            }
+            if (left_step < VTBI_STATIC_TOLERANCE) break;
+            continue;
+        }
+        energy_prev = energy;
+        for (int i = 0; i < n; ++i) R[i] = -R[i];
+        tridiag_solve(n, rl->ax_cyclic, d, o, R, dx, w);
+        double step = 0.0;
+        for (int i = 0; i < n; ++i) {
+            x[i] += dx[i];
+            step = fmax(step, fabs(dx[i]));
+        }
+        if (!vtb_finite(step))
+            return vtb_fail(it->err, VTB_E_NUMERIC, "static axial solve: not finite");
+        if (step < VTBI_STATIC_TOLERANCE) break;
+    }
+    (void)evaluations;
+    if (iter >= VTBI_STATIC_MAX_ITERATIONS)
+        return vtb_fail(it->err, VTB_E_CONVERGENCE,
+                        "static solve: the supports' plastic iteration did not converge to %g m "
+                        "in %d Newton iterations",
+                        VTBI_STATIC_TOLERANCE, VTBI_STATIC_MAX_ITERATIONS);
+    it->rl.static_iterations = iter + 1;
+    for (int i = 0; i < n; ++i) u[rl->ax_dof[i]] = x[i];
+    /* the law state takes the equilibrium in */
+    double wp = 0.0;
+    for (int l = 0; l < rl->n_law; ++l) {
+        const int r = rl->law_dof[l], j = rl->law_support[l];
+        double k, fm;
+        law_now(rl, l, &k, &fm);
+        double urel = u[r] - rl->base_x[j];
+        double f = clip(k * (urel - rl->up[l]), fm);
+        double up = urel - f / k;
+        if (fm < DBL_MAX) wp += fm * fabs(up - rl->up[l]);
+        rl->f[l] = f;
+        rl->up[l] = up;
+        rl->b_old[l] = rl->base_x[j];
+        rl->g[l] = rl->g_old[l] = kf * urel - f;
+    }
+    if (work != NULL) *work = wp;
+    return VTB_OK;
+}

@@ -1,0 +1,140 @@
+/*
+ * Private to the integrator: the track-bridge interaction state of a
+ * prepared run (docs/MODEL.md section 11, docs/track-bridge.md): each
+ * support's resistance law and its memory, the rail temperature, the
+ * distributed rail loads, the rail responses and their envelope, and the
+ * static solve.
+ *
+ * The solve.  The factored track matrix keeps one axial support stiffness
+ * k_fac for every support (VTB_TRACK_KX1 for the linear track, the
+ * unloaded elastic stiffness k_e of the track's law for a bilinear one),
+ * so the track stays periodic and the stored point responses stay valid.
+ * A support whose true law differs (it slips, it is loaded, it lies in a
+ * zone of another law) adds the correction force
+ *     g = k_fac (u - b) - f(u - b)
+ * to the right-hand side on its axial DOF, f its law's elastic force with
+ * the plastic slip of the start of the step (return mapping: elastic
+ * trial, clipped to +-f_max).  g is iterated on the axial DOFs alone (they
+ * do not couple with bending) by the stored axial point responses, a
+ * fixed point whose contraction is about |k - k_fac| g_x (g_x the axial
+ * point compliance, ~1.6e-10 m/N at dt 2e-4: ~1e-2), until no support's g
+ * changes by more than k_fac * VTBI_LAW_TOLERANCE.
+ */
+#ifndef VTB_RAIL_LAW_H
+#define VTB_RAIL_LAW_H
+
+#include "internal.h"
+#include "sparse_solver.h"
+
+/* m: the law iteration ends when no support's correction force changes
+ * by more than k_fac times this, i.e. its plastic slip by about this. */
+#define VTBI_LAW_TOLERANCE 1e-9
+/* passes of the law iteration in a step before VTB_E_CONVERGENCE */
+#define VTBI_LAW_MAX_PASSES 60
+/* m: the static axial Newton ends when its correction is below this */
+#define VTBI_STATIC_TOLERANCE 1e-11
+#define VTBI_STATIC_MAX_ITERATIONS 400
+
+struct vtbi_rail_load {
+    double x0, x1, qx, qz, ramp;
+    int moving;
+};
+
+struct vtbi_rail {
+    int active;      /* anything of section 11 in use: the envelope runs */
+    int envelope_on; /* the envelope is kept (active, or the host reset it) */
+    double k_fac;    /* the factor's axial stiffness of every support */
+    double EA, A;
+    /* the law supports: those whose law is not the linear k_fac */
+    int n_law;
+    int *law_of_support; /* n_support: index into the law arrays, or -1 */
+    int *law_support;    /* n_law: support index */
+    int *law_dof;        /* axial free DOF */
+    int *law_local;      /* 1: the stored axial response applies there */
+    double *ke_u, *ke_l, *fm_u, *fm_l; /* elastic stiffness and limit, unloaded and loaded */
+    double *up, *f;                    /* committed plastic slip and elastic force */
+    double *g, *g_old;                 /* correction forces u_new and u carry */
+    double *b_old;                     /* base x the committed state used */
+    unsigned char *loaded;             /* loaded now (this step's) */
+    int any_loaded_law;                /* some law has loaded != unloaded */
+    /* support positions on the track (n_support) */
+    double *support_x;
+    /* base displacements of every support: the iterate's and the
+     * committed state's */
+    double *base_x, *base_z, *base_x_old;
+    /* temperature: dT per element, the equivalent nodal forces
+     * EA alpha dT (constant, a sparse list) and the constant of the
+     * thermal strain energy */
+    double *dT;
+    int n_th;
+    int *th_dof;
+    double *th_f;
+    double th_energy;
+    int uniform_dT; /* every element has the same dT */
+    /* rail loads' nodal forces per free DOF now and at the last step,
+     * zero outside lo..hi */
+    double *rl_f, *rl_f_old;
+    int rl_lo, rl_hi, rl_lo_old, rl_hi_old;
+    /* the sweep's range of law supports to check (all after a full solve) */
+    int sweep_all;
+    /* envelope */
+    double *smax, *smin, *urel_max;
+    /* statics: K factored lazily, the axial Newton's scratch */
+    vtb_spd *static_solver;
+    int n_ax;     /* axial free DOFs in node order */
+    int *ax_dof;  /* n_ax */
+    int ax_cyclic;
+    double *ax_work; /* 12 n_ax */
+    int static_iterations; /* Newton iterations of the last static solve */
+};
+
+typedef struct vtb_integrator vtb_integrator;
+struct vtbi_step;
+
+/* init: build the state after the track is prepared (the support nodes
+ * known, before the static equilibrium); free it with the rest */
+VTB_HIDDEN int vtbi_rail_prepare(vtb_integrator *it);
+VTB_HIDDEN void vtbi_rail_release(vtb_integrator *it);
+/* Init's start of the envelope (the static state). */
+VTB_HIDDEN void vtbi_rail_envelope_start(vtb_integrator *it);
+
+/* Static right-hand side additions of section 11: temperature and the
+ * rail loads at time t (ramped; ramp_off: full value). */
+VTB_HIDDEN void vtbi_rail_add_thermal(const vtb_integrator *it, double *rhs);
+VTB_HIDDEN void vtbi_rail_loads_at(vtb_integrator *it, double t, int ramp_off);
+VTB_HIDDEN void vtbi_rail_add_loads(const vtb_integrator *it, double *rhs);
+VTB_HIDDEN void vtbi_rail_add_corrections(const vtb_integrator *it, double *rhs);
+
+/* Statics on the track's K: u holds K^-1 rhs on entry; the axial DOFs
+ * are replaced by the equilibrium under the supports' true laws (rhs's
+ * axial part the loads), and the law state takes it in (plastic work
+ * f_max |du_p| into *work if not NULL). */
+VTB_HIDDEN int vtbi_rail_static_axial(vtb_integrator *it, const double *rhs, double *u,
+                                      double *work);
+
+/* The step: loaded flags and transitions, rail loads at t1 (begin); the
+ * law iteration on u_new (sweep: 0 settled, 1 changed locally, 2 a full
+ * solve is wanted); commit (energy, memory); envelope. */
+VTB_HIDDEN void vtbi_rail_begin(vtb_integrator *it, double t1);
+VTB_HIDDEN int vtbi_rail_sweep(vtb_integrator *it);
+VTB_HIDDEN void vtbi_rail_commit(vtb_integrator *it);
+VTB_HIDDEN void vtbi_rail_envelope_update(vtb_integrator *it);
+
+/* Energy: the correction of the elastic energy (law supports' springs,
+ * thermal strain) to add to 1/2 u' K u. */
+VTB_HIDDEN double vtbi_rail_elastic_correction(const vtb_integrator *it);
+
+/* The longitudinal force support j (law index l) carries of the state
+ * read: k_fac u + c v - bf - g. */
+VTB_HIDDEN double vtbi_rail_support_correction(const vtb_integrator *it, int j);
+
+/* Zero the supports' base displacements over the free DOFs lo..hi (the
+ * base-force span), and the supports lo..hi of a DOF span (both ends
+ * support DOFs) into *j0, *j1. */
+VTB_HIDDEN void vtbi_rail_clear_base(vtb_integrator *it, int lo, int hi);
+VTB_HIDDEN void vtbi_rail_support_span(const vtb_integrator *it, int lo, int hi, int *j0, int *j1);
+
+/* The support index of free DOF r's node, or -1. */
+VTB_HIDDEN int vtbi_support_of_dof(const vtb_integrator *it, int r);
+
+#endif

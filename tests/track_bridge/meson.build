@@ -1,0 +1,11 @@
+# tests/track_bridge: the track's longitudinal resistance, rail stress,
+# temperature and the codes' load models (issue 24, docs/track-bridge.md,
+# MODEL.md section 11).  Public API only; each program prints what it
+# measured against the closed form and exits non-zero on a failed check.
+tbi_tests = {
+  'test_tbi_pull' : [['track_bridge'], 120],
+}
+foreach name, spec : tbi_tests
+  exe = executable(name, name + '.c', dependencies : [vtb_test_dep, vtbrake_dep, m_dep])
+  test(name, exe, suite : spec[0], timeout : spec[1])
+endforeach
