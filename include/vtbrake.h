@@ -30,6 +30,38 @@
  * - Vehicle wheels are numbered 0..3 from front to rear (the paper's wheels
  *   1..4).  VTB_ALL_WHEELS (-1) addresses all four where documented.
  */
+/*
+ * Contents
+ * --------
+ * Each object comes with its lifecycle (create, free, errmsg), its keys,
+ * and for the integrator its stepping, queries and embedding calls.
+ *
+ *   Version                      VTB_VERSION_*, vtb_version_number/string
+ *   Status codes                 enum vtb_status, vtb_strerror
+ *   Vehicle                      vtb_vehicle_*
+ *   Coupler                      vtb_coupler_* (the link between two cars)
+ *   Track                        vtb_track_*
+ *   Random track irregularity    vtb_spectrum_*, vtb_irregularity_generate
+ *   Contact                      vtb_contact_*, vtb_hertz_coefficient
+ *   Integrator                   vtb_integrator_*:
+ *     lifecycle                  create, create_train, free, init, reset,
+ *                                errmsg
+ *     options                    enum vtb_option, set/get_option,
+ *                                option_bounds
+ *     brake torque               set_brake_torque, set_car_brake_torque,
+ *                                set_car_brake_delay
+ *     brake control, brake heat  enum vtb_brake_key, set/get_brake,
+ *                                brake_bounds
+ *     step callback              vtb_step_callback, set_callback
+ *     stepping                   step, advance, run_until_stop
+ *     queries                    get, get_state, get_wheel, get_wheel_brake,
+ *                                get_monitor, get_car, get_car_state,
+ *                                get_car_brake, get_coupler and the counts
+ *     embedding (bridge hosts)   supports' forces and base motion,
+ *                                vtb_iteration_callback
+ *
+ * What changed in which release is in the file NEWS of the source tree.
+ */
 #ifndef VTBRAKE_H
 #define VTBRAKE_H
 
@@ -49,7 +81,7 @@ extern "C" {
 #endif
 
 /* ------------------------------------------------------------------------ */
-/* Version                                                                   */
+/* Version                                                                  */
 /* ------------------------------------------------------------------------ */
 
 #define VTB_VERSION_MAJOR 1
@@ -65,7 +97,7 @@ VTB_API int vtb_version_number(void);
 VTB_API const char *vtb_version_string(void);
 
 /* ------------------------------------------------------------------------ */
-/* Status codes                                                              */
+/* Status codes                                                             */
 /* ------------------------------------------------------------------------ */
 
 enum vtb_status {
@@ -92,7 +124,7 @@ VTB_API const char *vtb_strerror(int status);
 #define VTB_NUM_DOF 21
 
 /* ------------------------------------------------------------------------ */
-/* Vehicle                                                                   */
+/* Vehicle                                                                  */
 /* ------------------------------------------------------------------------ */
 
 /**
@@ -137,7 +169,7 @@ enum vtb_vehicle_key {
     VTB_VEHICLE_BRAKE_REACTION = 20,
     /** Length over couplers, m (25.0, a high-speed intermediate car such as
      *  the CRH380A's; its end cars are 26.5 m).  Sets where the next car
-     *  of a train sits; must exceed the wheel span 2 (lc + lt).  Since 1.1. */
+     *  of a train sits; must exceed the wheel span 2 (lc + lt). */
     VTB_VEHICLE_LENGTH = 21
 };
 
@@ -170,170 +202,7 @@ VTB_API int vtb_vehicle_matrices(const vtb_vehicle *vehicle, double *M,
 VTB_API const char *vtb_vehicle_errmsg(const vtb_vehicle *vehicle);
 
 /* ------------------------------------------------------------------------ */
-/* Track                                                                     */
-/* ------------------------------------------------------------------------ */
-
-/** Rail, supports, line profile and monitor points. */
-typedef struct vtb_track vtb_track;
-
-enum vtb_track_kind {
-    /** A periodic ring of rail the vehicle runs round ("circular track"). */
-    VTB_TRACK_CIRCULAR = 0,
-    /** An ordinary track with fixed ends, from chainage 0 to its length. */
-    VTB_TRACK_LONG = 1,
-    /** Rigid ground: rail displacement identically zero. */
-    VTB_TRACK_RIGID = 2
-};
-
-enum vtb_track_key {
-    VTB_TRACK_E = 0,       /**< rail Young's modulus, Pa (2.06e11) */
-    VTB_TRACK_I = 1,       /**< rail second moment of area, m^4 (3.217e-5) */
-    VTB_TRACK_A = 2,       /**< rail cross-section area, m^2 (7.745e-3) */
-    VTB_TRACK_M1 = 3,      /**< rail mass per length, kg/m (60.64) */
-    VTB_TRACK_SPACING = 4, /**< support spacing (a span), m (0.6) */
-    VTB_TRACK_KZ1 = 5,     /**< vertical support stiffness, N/m (3.43e7) */
-    VTB_TRACK_CZ1 = 6,     /**< vertical support damping, N s/m (3.0e4) */
-    VTB_TRACK_KX1 = 7,     /**< longitudinal support stiffness, N/m (7.5e7) */
-    VTB_TRACK_CX1 = 8,     /**< longitudinal support damping, N s/m (6.0e4) */
-    VTB_TRACK_AR = 9,      /**< Rayleigh mass coefficient of the rail, 1/s (0) */
-    VTB_TRACK_BR = 10,     /**< Rayleigh stiffness coefficient, s (0) */
-    /** Ring length 2L (circular, default 120 m) or track length (long,
-     *  default 1200 m), m.  A whole number of support spacings. */
-    VTB_TRACK_LENGTH = 11,
-    /** Euler elements per support span, a whole number 1..32 (1).  The
-     *  supports stay on the span ends (every n-th node): the support
-     *  queries and the bridge API count supports, not nodes.  Costs about
-     *  n times the track's share of a step.  For mesh-convergence studies
-     *  and work at and above the sleeper-passing frequency
-     *  (docs/rail-mesh.md).  Since 1.1. */
-    VTB_TRACK_ELEMENTS_PER_SPAN = 12,
-    /** 1 (default): the rail under each wheel adds the bending of the
-     *  loaded element with its end DOFs held, P a^3 b^3 / (3 E I l^3)
-     *  vertically and F a b / (E A l) axially (a, b the wheel's distances
-     *  to the element ends, l the element length), so the static
-     *  deflection under a wheel is exact anywhere in a span; 0: the rail
-     *  under a wheel is the shape-function interpolation of the nodes
-     *  alone (libvtbrake 1.0).  Since 1.1. */
-    VTB_TRACK_ELEMENT_BENDING = 13
-};
-
-/** Create a track of the given kind (enum vtb_track_kind) with default
- *  rail and support data, a flat line and a smooth rail. */
-VTB_API int vtb_track_create(int kind, vtb_track **out);
-VTB_API void vtb_track_free(vtb_track *track);
-/** Kind of the track (enum vtb_track_kind) into *kind. */
-VTB_API int vtb_track_kind(const vtb_track *track, int *kind);
-/** Set a parameter (all finite; E, I, A, M1, SPACING, KZ1, KX1, LENGTH
- *  > 0; dampings and Rayleigh coefficients >= 0; ELEMENTS_PER_SPAN a whole
- *  number 1..32; ELEMENT_BENDING 0 or 1). */
-VTB_API int vtb_track_set(vtb_track *track, int key, double value);
-VTB_API int vtb_track_get(const vtb_track *track, int key, double *value);
-/**
- * Piecewise-constant gradient profile: gradient permille[j] (positive
- * downhill) applies from chainage x_start[j] to x_start[j+1]; permille[0]
- * also applies before x_start[0], permille[n-1] beyond x_start[n-1].
- * x_start must be strictly increasing; |permille| <= 1000.  n >= 1.
- * The profile is copied.  Default: one segment of 0.
- */
-VTB_API int vtb_track_set_gradient(vtb_track *track, size_t n,
-                                   const double *x_start,
-                                   const double *permille);
-/**
- * Vertical rail irregularity r(x) (m, positive raises the rail top) from
- * host samples at strictly increasing chainages x[0..n-1], interpolated
- * linearly.  n >= 2.  A wheel beyond the sampled range stops the run with
- * VTB_E_RANGE.  n == 0 (x, r may be NULL) restores the smooth rail.
- * The samples are copied.
- */
-VTB_API int vtb_track_set_irregularity(vtb_track *track, size_t n,
-                                       const double *x, const double *r);
-/**
- * Add a monitor point at chainage x (m) where rail responses are recorded.
- * On the circular track the point is fixed on the ring at x mod 2L.  Its
- * index (0, 1, ...) is stored in *index if index is not NULL.
- */
-VTB_API int vtb_track_add_monitor(vtb_track *track, double x, int *index);
-/** Number of monitor points into *n. */
-VTB_API int vtb_track_monitor_count(const vtb_track *track, int *n);
-VTB_API const char *vtb_track_errmsg(const vtb_track *track);
-
-/* ------------------------------------------------------------------------ */
-/* Contact                                                                   */
-/* ------------------------------------------------------------------------ */
-
-/** Wheel-rail contact: Hertz vertical law plus a longitudinal law. */
-typedef struct vtb_contact vtb_contact;
-
-enum vtb_contact_law {
-    /** Polach creep law: creep, large creep, lock and slide. */
-    VTB_CONTACT_POLACH = 0,
-    /** Rigid longitudinal contact: the wheels' longitudinal motion is
-     *  prescribed (uniform deceleration), spin is not modelled, and the
-     *  creep force follows from each wheel's longitudinal equilibrium. */
-    VTB_CONTACT_RIGID = 1
-};
-
-enum vtb_surface {
-    VTB_SURFACE_DRY = 0, /**< kA 1.00, kS 0.40, A 0.40, B 0.60, mu0 0.50 */
-    VTB_SURFACE_WET = 1  /**< kA 0.30, kS 0.10, A 0.40, B 0.20, mu0 0.25 */
-};
-
-enum vtb_contact_key {
-    /** Hertz coefficient kH, N/m^1.5: P = kH dz^1.5.  Default from
-     *  vtb_hertz_coefficient(2.06e11, 0.3, 0.46, 0.30), about 1.13e11. */
-    VTB_CONTACT_KH = 0,
-    VTB_CONTACT_MU0 = 1,   /**< maximum friction coefficient mu0 */
-    VTB_CONTACT_KA = 2,    /**< Polach reduction factor kA (adhesion area) */
-    VTB_CONTACT_KS = 3,    /**< Polach reduction factor kS (slip area) */
-    VTB_CONTACT_A = 4,     /**< ratio of limit friction to mu0 (Polach A) */
-    VTB_CONTACT_B = 5,     /**< friction decay with slip velocity, s/m */
-    VTB_CONTACT_SEMI_A = 6, /**< contact ellipse semi-axis a, m (6e-3) */
-    VTB_CONTACT_SEMI_B = 7, /**< contact ellipse semi-axis b, m (6e-3) */
-    VTB_CONTACT_C11 = 8,   /**< Kalker coefficient c11 (4.12) */
-    VTB_CONTACT_G = 9,     /**< shear modulus, Pa (2.06e11 / 2.6) */
-    /** Creepage regularisation speed, m/s (0.1): creepage = slip /
-     *  max(v, V_MIN), so the law stays finite at standstill. */
-    VTB_CONTACT_V_MIN = 10,
-    /** Deceleration prescribed by the rigid law, m/s^2 (2.55). */
-    VTB_CONTACT_RIGID_DECEL = 11
-};
-
-/** Create a contact: Polach law, dry preset, default kH. */
-VTB_API int vtb_contact_create(vtb_contact **out);
-VTB_API void vtb_contact_free(vtb_contact *contact);
-/** Choose the longitudinal law (enum vtb_contact_law). */
-VTB_API int vtb_contact_set_law(vtb_contact *contact, int law);
-VTB_API int vtb_contact_law(const vtb_contact *contact, int *law);
-/** Load the Polach constants kA, kS, A, B, mu0 of a surface preset (enum
- *  vtb_surface); other constants are left as they are. */
-VTB_API int vtb_contact_set_surface(vtb_contact *contact, int surface);
-/** Set a constant (all finite; KH, SEMI_A, SEMI_B, C11, G, V_MIN > 0;
- *  MU0, KA, KS, RIGID_DECEL >= 0; 0 <= A <= 1; B >= 0). */
-VTB_API int vtb_contact_set(vtb_contact *contact, int key, double value);
-VTB_API int vtb_contact_get(const vtb_contact *contact, int key,
-                            double *value);
-/**
- * Evaluate the Polach law of this contact: the longitudinal creep force
- * magnitude *force (N, >= 0) for wheel load P (N, in [0, 1e12]), creepage (>= 0,
- * slip velocity over speed) and slip velocity (m/s, >= 0), which sets the
- * friction coefficient mu = mu0 ((1 - A) exp(-B w) + A).  *mu, if not NULL,
- * receives that coefficient.  Pure: the contact is not changed, except that
- * a failure sets its message (a success leaves the message as it was).
- */
-VTB_API int vtb_contact_polach_force(const vtb_contact *contact, double P,
-                                     double creepage, double slip_velocity,
-                                     double *force, double *mu);
-VTB_API const char *vtb_contact_errmsg(const vtb_contact *contact);
-
-/** Hertz coefficient kH = sqrt(2/3) E/(1-nu^2) (Rw Rr)^(1/4), N/m^1.5, for
- *  Young's modulus E, Poisson's ratio nu, wheel radius Rw and rail head
- *  radius Rr; NaN for arguments outside E > 0, 0 <= nu < 1, Rw, Rr > 0,
- *  and when the result overflows. */
-VTB_API double vtb_hertz_coefficient(double E, double nu, double Rw,
-                                     double Rr);
-
-/* ------------------------------------------------------------------------ */
-/* Coupler (since 1.1)                                                       */
+/* Coupler                                                                  */
 /* ------------------------------------------------------------------------ */
 
 /**
@@ -386,500 +255,95 @@ VTB_API int vtb_coupler_get(const vtb_coupler *coupler, int key, double *value);
 VTB_API const char *vtb_coupler_errmsg(const vtb_coupler *coupler);
 
 /* ------------------------------------------------------------------------ */
-/* Integrator                                                                */
+/* Track                                                                    */
 /* ------------------------------------------------------------------------ */
 
-/** The coupled vehicle-track system and its Newmark-beta integrator. */
-typedef struct vtb_integrator vtb_integrator;
+/** Rail, supports, line profile and monitor points. */
+typedef struct vtb_track vtb_track;
 
-enum vtb_option {
-    VTB_OPT_DT = 0,        /**< time step, s (2e-4) */
-    VTB_OPT_BETA = 1,      /**< Newmark beta (0.25) */
-    VTB_OPT_GAMMA = 2,     /**< Newmark gamma (0.5) */
-    /** Vehicle/track iteration tolerance, N (100): a step has converged
-     *  when no contact force (vertical or creep) changed by more. */
-    VTB_OPT_TOLERANCE = 3,
-    VTB_OPT_MAX_ITERATIONS = 4, /**< vehicle/track iterations a step (50) */
-    VTB_OPT_STOP_SPEED = 5,     /**< car body speed that ends a stop, m/s (0.01) */
-    VTB_OPT_SPEED = 6,          /**< initial speed v0, m/s (51.39, 185 km/h) */
-    VTB_OPT_BRAKE_TIME = 7,     /**< time of brake application, s (0) */
-    /** Brake rise time, s (0): torque (or rigid deceleration) grows
-     *  linearly from 0 at BRAKE_TIME to its target at BRAKE_TIME + RISE. */
-    VTB_OPT_BRAKE_RISE = 8,
-    /** Initial chainage of the car body centre, m (50). */
-    VTB_OPT_START_CHAINAGE = 9,
-    /** Standstill, s, [0, 1e9] (0).  0: the run counts as stopped as soon
-     *  as every car body is below VTB_OPT_STOP_SPEED once the brakes are
-     *  applied, and a run starting at or below it is stopped at init and
-     *  takes no step (libvtbrake 1.1).  > 0: at that moment the train
-     *  starts to STAND, and the run counts as stopped (VTB_Q_STOPPED)
-     *  only after it has stood for this long.  While it stands, every
-     *  wheel is held: its spin and longitudinal motion are at rest (a
-     *  parking or holding brake, whatever the brake torque), and the
-     *  longitudinal contact force is the reaction that the wheel's
-     *  equilibrium needs (on a grade, the car's share of m g sin(theta)),
-     *  not the Polach law's, whose creepage slip / max(v, V_MIN) would
-     *  otherwise let a held vehicle creep downhill.  A wheel whose
-     *  reaction exceeds mu0 P slides: it is released to the Polach law
-     *  for that step (VTB_W_LOCKED stays 1).  Everything else keeps being
-     *  integrated, the vertical vehicle/track dynamics and the car bodies'
-     *  motion on their suspension, so a host can settle a deck under a
-     *  parked vehicle.  Speed 0 (or below the stop speed) at init stands
-     *  from the first step when the brakes apply at t = 0.  The braking
-     *  distance and time are those of the moment standing began.  Not
-     *  with VTB_VEHICLE_BRAKE_REACTION = 1 (init refuses it: the holding
-     *  torque's reaction on the bogie is not modelled).  Since 1.2. */
-    VTB_OPT_STAND_TIME = 10
+enum vtb_track_kind {
+    /** A periodic ring of rail the vehicle runs round ("circular track"). */
+    VTB_TRACK_CIRCULAR = 0,
+    /** An ordinary track with fixed ends, from chainage 0 to its length. */
+    VTB_TRACK_LONG = 1,
+    /** Rigid ground: rail displacement identically zero. */
+    VTB_TRACK_RIGID = 2
 };
 
-enum vtb_quantity {
-    VTB_Q_TIME = 0,         /**< simulated time, s */
-    VTB_Q_STEPS = 1,        /**< steps taken */
-    VTB_Q_ITERATIONS = 2,   /**< vehicle/track iterations of the last step */
-    VTB_Q_CHAINAGE = 3,     /**< car body chainage, m */
-    VTB_Q_SPEED = 4,        /**< car body speed, m/s */
-    VTB_Q_DECELERATION = 5, /**< car body deceleration (-acceleration), m/s^2 */
-    VTB_Q_DISTANCE = 6,     /**< car body travel since brake application, m */
-    VTB_Q_STOPPED = 7,      /**< 1 once the vehicle has stopped, else 0 */
-    VTB_Q_BRAKING_DISTANCE = 8, /**< car body travel from brake application to the stop, m */
-    VTB_Q_BRAKING_TIME = 9,     /**< time from brake application to the stop, s */
-    /** (speed at brake application - stop speed) / braking time, m/s^2 */
-    VTB_Q_MEAN_DECELERATION = 10,
-    VTB_Q_MEAN_ITERATIONS = 11, /**< mean iterations per step */
-    VTB_Q_GRADIENT = 12,        /**< gradient under the car body, per mille */
-    /* Energy account, J, since the start.  All of it closes:
-     * KINETIC + POTENTIAL + ELASTIC - (initial values)
-     *   + BRAKE_WORK + SUSPENSION_DAMPING + TRACK_DAMPING + CREEP_DISSIPATION
-     *   - CREEP_WORK_ON_RAIL - PROFILE_WORK = RESIDUAL (ideally 0). */
-    VTB_Q_ENERGY_KINETIC = 13,   /**< vehicle (with spin) and rail kinetic */
-    VTB_Q_ENERGY_POTENTIAL = 14, /**< gravity, vertical and along the grade */
-    VTB_Q_ENERGY_ELASTIC = 15,   /**< suspension, track and Hertz springs */
-    VTB_Q_ENERGY_BRAKE_WORK = 16, /**< energy taken by the brakes */
-    VTB_Q_ENERGY_SUSPENSION_DAMPING = 17,
-    VTB_Q_ENERGY_TRACK_DAMPING = 18, /**< supports and Rayleigh damping */
-    /** Integral of creep force times slip velocity, all wheels. */
-    VTB_Q_ENERGY_CREEP_DISSIPATION = 19,
-    /** Work of the creep forces on the moving rail (the model's slip is
-     *  measured against fixed ground, so this is not part of the
-     *  dissipation). */
-    VTB_Q_ENERGY_CREEP_WORK_ON_RAIL = 20,
-    /** Work of the vertical contact forces through the wheels running over
-     *  the slope of the rail profile (irregularity plus deflected rail), an
-     *  exchange the 2-D vertical contact does not route into the
-     *  longitudinal motion. */
-    VTB_Q_ENERGY_PROFILE_WORK = 21,
-    VTB_Q_ENERGY_RESIDUAL = 22,   /**< the balance above; should be ~0 */
-    VTB_Q_ENERGY_INITIAL_KINETIC = 23, /**< kinetic energy at the start */
-    VTB_Q_SPEED_AT_BRAKE = 24,   /**< car body speed at brake application */
-    /** Work done on the rail by prescribed support-base motion
-     *  (vtb_integrator_set_support_motion), J; an input to the account:
-     *  the residual subtracts it like CREEP_WORK_ON_RAIL. */
-    VTB_Q_ENERGY_BASE_WORK = 25,
-    /** Energy dissipated by the couplers' dampers, J (0 for one car); the
-     *  couplers' springs are part of ELASTIC.  The residual counts it like
-     *  SUSPENSION_DAMPING.  Since 1.1. */
-    VTB_Q_ENERGY_COUPLER_DAMPING = 26,
-    VTB_Q_CARS = 27 /**< number of cars (since 1.1) */
+enum vtb_track_key {
+    VTB_TRACK_E = 0,       /**< rail Young's modulus, Pa (2.06e11) */
+    VTB_TRACK_I = 1,       /**< rail second moment of area, m^4 (3.217e-5) */
+    VTB_TRACK_A = 2,       /**< rail cross-section area, m^2 (7.745e-3) */
+    VTB_TRACK_M1 = 3,      /**< rail mass per length, kg/m (60.64) */
+    VTB_TRACK_SPACING = 4, /**< support spacing (a span), m (0.6) */
+    VTB_TRACK_KZ1 = 5,     /**< vertical support stiffness, N/m (3.43e7) */
+    VTB_TRACK_CZ1 = 6,     /**< vertical support damping, N s/m (3.0e4) */
+    VTB_TRACK_KX1 = 7,     /**< longitudinal support stiffness, N/m (7.5e7) */
+    VTB_TRACK_CX1 = 8,     /**< longitudinal support damping, N s/m (6.0e4) */
+    VTB_TRACK_AR = 9,      /**< Rayleigh mass coefficient of the rail, 1/s (0) */
+    VTB_TRACK_BR = 10,     /**< Rayleigh stiffness coefficient, s (0) */
+    /** Ring length 2L (circular, default 120 m) or track length (long,
+     *  default 1200 m), m.  A whole number of support spacings. */
+    VTB_TRACK_LENGTH = 11,
+    /** Euler elements per support span, a whole number 1..32 (1).  The
+     *  supports stay on the span ends (every n-th node): the support
+     *  queries and the bridge API count supports, not nodes.  Costs about
+     *  n times the track's share of a step.  For mesh-convergence studies
+     *  and work at and above the sleeper-passing frequency
+     *  (docs/rail-mesh.md). */
+    VTB_TRACK_ELEMENTS_PER_SPAN = 12,
+    /** 1 (default): the rail under each wheel adds the bending of the
+     *  loaded element with its end DOFs held, P a^3 b^3 / (3 E I l^3)
+     *  vertically and F a b / (E A l) axially (a, b the wheel's distances
+     *  to the element ends, l the element length), so the static
+     *  deflection under a wheel is exact anywhere in a span; 0: the rail
+     *  under a wheel is the shape-function interpolation of the nodes
+     *  alone (libvtbrake 1.0). */
+    VTB_TRACK_ELEMENT_BENDING = 13
 };
 
-/* In a train, the VTB_Q_ quantities that name "the car body" (CHAINAGE,
- * SPEED, DECELERATION, DISTANCE, BRAKING_DISTANCE, ..., GRADIENT) are the
- * leading car's; STOPPED is 1 once every car body is below the stop speed;
- * the energies are the whole train's. */
-
-/** Per-car quantities (vtb_integrator_get_car; since 1.1). */
-enum vtb_car_quantity {
-    VTB_C_CHAINAGE = 0,     /**< car body chainage, m */
-    VTB_C_SPEED = 1,        /**< car body speed, m/s */
-    VTB_C_DECELERATION = 2, /**< car body deceleration, m/s^2 */
-    VTB_C_PITCH = 3,        /**< car body pitch, rad, nose-up positive */
-    VTB_C_BOUNCE = 4,       /**< car body vertical displacement, m */
-    VTB_C_DISTANCE = 5,     /**< car body travel since the train's brake application, m */
-    VTB_C_BRAKE_DELAY = 6,  /**< the car's brake delay, s */
-    VTB_C_FIRST_WHEEL = 7,  /**< train-wide index of the car's first wheel */
-    VTB_C_MAX_DECELERATION = 8, /**< largest car body deceleration so far, m/s^2 */
-    VTB_C_OFFSET = 9        /**< body centre's chainage minus the leading car's at the start, m (<= 0) */
-};
-
-/** Per-coupler quantities (vtb_integrator_get_coupler; since 1.1).
- *  Coupler k joins car k and car k + 1 (0-based, front to rear). */
-enum vtb_coupler_quantity {
-    VTB_CP_FORCE = 0,           /**< force, N, positive in tension */
-    VTB_CP_ELONGATION = 1,      /**< elongation d, m, positive in tension */
-    VTB_CP_ELONGATION_RATE = 2, /**< dd/dt, m/s */
-    VTB_CP_SPRING_FORCE = 3,    /**< the spring's part of FORCE, N */
-    VTB_CP_DAMPER_FORCE = 4,    /**< the damper's part of FORCE, N */
-    VTB_CP_MAX_TENSION = 5,     /**< largest force so far, N (>= 0) */
-    VTB_CP_MAX_COMPRESSION = 6, /**< largest compressive force so far, N (>= 0) */
-    VTB_CP_MAX_ELONGATION = 7,  /**< largest elongation so far, m */
-    VTB_CP_MIN_ELONGATION = 8,  /**< smallest elongation so far, m */
-    VTB_CP_ELASTIC_ENERGY = 9,  /**< 1/2 k g(d)^2, J */
-    VTB_CP_DISSIPATED_ENERGY = 10 /**< damper work since the start, J */
-};
-
-enum vtb_wheel_quantity {
-    VTB_W_VERTICAL_FORCE = 0,  /**< P, N, compressive >= 0 */
-    VTB_W_CREEP_FORCE = 1,     /**< F, N, positive when it brakes the wheel */
-    VTB_W_CREEPAGE = 2,        /**< slip / max(v, V_MIN) */
-    VTB_W_SLIP_VELOCITY = 3,   /**< v - Rw omega, m/s */
-    VTB_W_SPIN_RATE = 4,       /**< omega, rad/s */
-    VTB_W_LOCKED = 5,          /**< 1 while the brake holds the wheel locked */
-    VTB_W_TORQUE = 6,          /**< brake torque acting now, N m */
-    VTB_W_CHAINAGE = 7,        /**< contact point chainage, m */
-    VTB_W_SPEED = 8,           /**< wheel centre speed v, m/s */
-    VTB_W_FRICTION = 9,        /**< Polach friction coefficient mu now */
-    VTB_W_LOCKED_TIME = 10,    /**< total time locked, s */
-    VTB_W_LOCK_EVENTS = 11,    /**< number of times it locked */
-    VTB_W_RELEASE_EVENTS = 12, /**< number of times a lock was released */
-    VTB_W_MAX_CREEPAGE = 13,
-    VTB_W_MAX_VERTICAL_FORCE = 14,     /**< N */
-    VTB_W_MAX_CREEP_FORCE = 15,        /**< max |F|, N */
-    VTB_W_FRICTIONAL_WORK = 16,        /**< integral of F * slip, J */
-    VTB_W_TARGET_TORQUE = 17,          /**< commanded target torque, N m */
-    VTB_W_RAIL_VERTICAL = 18,  /**< rail displacement under the wheel, m */
-    VTB_W_RAIL_LONGITUDINAL = 19, /**< rail axial displacement there, m */
-    VTB_W_IRREGULARITY = 20,   /**< irregularity under the wheel, m */
-    VTB_W_FIRST_LOCK_TIME = 21 /**< time of the first lock, s; -1 if none */
-};
-
-enum vtb_monitor_quantity {
-    VTB_M_VERTICAL_DISPLACEMENT = 0,     /**< rail z, m */
-    VTB_M_LONGITUDINAL_DISPLACEMENT = 1, /**< rail x, m */
-    VTB_M_VERTICAL_VELOCITY = 2,         /**< m/s */
-    VTB_M_LONGITUDINAL_VELOCITY = 3,     /**< m/s */
-    VTB_M_VERTICAL_ACCELERATION = 4,     /**< m/s^2 */
-    VTB_M_LONGITUDINAL_ACCELERATION = 5, /**< m/s^2 */
-    VTB_M_CHAINAGE = 6 /**< track position of the point (ring coordinate on
-                            the circular track), m */
-};
-
+/** Create a track of the given kind (enum vtb_track_kind) with default
+ *  rail and support data, a flat line and a smooth rail. */
+VTB_API int vtb_track_create(int kind, vtb_track **out);
+VTB_API void vtb_track_free(vtb_track *track);
+/** Kind of the track (enum vtb_track_kind) into *kind. */
+VTB_API int vtb_track_kind(const vtb_track *track, int *kind);
+/** Set a parameter (all finite; E, I, A, M1, SPACING, KZ1, KX1, LENGTH
+ *  > 0; dampings and Rayleigh coefficients >= 0; ELEMENTS_PER_SPAN a whole
+ *  number 1..32; ELEMENT_BENDING 0 or 1). */
+VTB_API int vtb_track_set(vtb_track *track, int key, double value);
+VTB_API int vtb_track_get(const vtb_track *track, int key, double *value);
 /**
- * Called before every step.  The host may read the integrator and set brake
- * torques (vtb_integrator_set_brake_torque) from it, e.g. to run wheel slide
- * protection; stepping from inside the callback is refused.  A non-zero
- * return stops the step with VTB_E_CALLBACK, the state left at the last
- * completed step.  It runs before the built-in speed holding and wheel
- * slide protection of the step (see "Brake control", since 1.1).
+ * Piecewise-constant gradient profile: gradient permille[j] (positive
+ * downhill) applies from chainage x_start[j] to x_start[j+1]; permille[0]
+ * also applies before x_start[0], permille[n-1] beyond x_start[n-1].
+ * x_start must be strictly increasing; |permille| <= 1000.  n >= 1.
+ * The profile is copied.  Default: one segment of 0.
  */
-typedef int (*vtb_step_callback)(vtb_integrator *integrator, void *user);
-
+VTB_API int vtb_track_set_gradient(vtb_track *track, size_t n,
+                                   const double *x_start,
+                                   const double *permille);
 /**
- * Create an integrator from a vehicle, a track and a contact.  All three
- * are copied; they stay the caller's.  Options take their defaults; the
- * system is prepared (matrices assembled and factored, static equilibrium
- * found) by vtb_integrator_init() or implicitly by the first step.
- * Returns VTB_OK, VTB_E_NULL or VTB_E_NOMEM.
+ * Vertical rail irregularity r(x) (m, positive raises the rail top) from
+ * host samples at strictly increasing chainages x[0..n-1], interpolated
+ * linearly.  n >= 2.  A wheel beyond the sampled range stops the run with
+ * VTB_E_RANGE.  n == 0 (x, r may be NULL) restores the smooth rail.
+ * The samples are copied.
  */
-VTB_API int vtb_integrator_create(const vtb_vehicle *vehicle,
-                                  const vtb_track *track,
-                                  const vtb_contact *contact,
-                                  vtb_integrator **out);
+VTB_API int vtb_track_set_irregularity(vtb_track *track, size_t n,
+                                       const double *x, const double *r);
 /**
- * Create the integrator of a train: n cars (1..VTB_MAX_CARS), front to
- * rear, cars[0] leading, joined by n - 1 couplers (couplers[k] between
- * cars[k] and cars[k + 1]; couplers may be NULL for the defaults of
- * vtb_coupler_create()).  Car k + 1's body centre starts
- * (L_k + L_(k+1)) / 2 behind car k's, L the cars' VTB_VEHICLE_LENGTH;
- * VTB_OPT_START_CHAINAGE places the leading car.  Every wheel of the train
- * loads the one track; wheels are numbered through the train, 4 a car,
- * front to rear.  Everything is copied.  A train of one is exactly
- * vtb_integrator_create().  Returns VTB_OK, VTB_E_NULL, VTB_E_RANGE (n)
- * or VTB_E_NOMEM.  Since 1.1.
+ * Add a monitor point at chainage x (m) where rail responses are recorded.
+ * On the circular track the point is fixed on the ring at x mod 2L.  Its
+ * index (0, 1, ...) is stored in *index if index is not NULL.
  */
-VTB_API int vtb_integrator_create_train(int n, const vtb_vehicle *const *cars,
-                                        const vtb_coupler *const *couplers,
-                                        const vtb_track *track,
-                                        const vtb_contact *contact,
-                                        vtb_integrator **out);
-/** Largest number of cars in a train. */
-#define VTB_MAX_CARS 64
-VTB_API void vtb_integrator_free(vtb_integrator *integrator);
-/** Set an option (enum vtb_option).  Only TOLERANCE, MAX_ITERATIONS and
- *  STOP_SPEED can change during a run; the others can only be set before
- *  the system is prepared (VTB_E_STATE afterwards; vtb_integrator_reset()
- *  returns there). */
-VTB_API int vtb_integrator_set_option(vtb_integrator *integrator, int key,
-                                      double value);
-VTB_API int vtb_integrator_get_option(const vtb_integrator *integrator,
-                                      int key, double *value);
-/**
- * The values vtb_integrator_set_option() accepts for option key: every
- * finite value in [*min, *max] (both bounds accepted; an option with no
- * upper limit reports DBL_MAX), whole numbers only for
- * VTB_OPT_MAX_ITERATIONS.  Either pointer may be NULL.  Whether the value
- * can also be set during a run is said at vtb_integrator_set_option().
- * Since 1.1.
- */
-VTB_API int vtb_integrator_option_bounds(const vtb_integrator *integrator,
-                                         int key, double *min, double *max);
-/**
- * Target brake torque, N m (>= 0), of one wheel (0..3; in a train
- * 0..4n-1, numbered through the train) or of all (VTB_ALL_WHEELS).  Takes
- * effect from the next step, subject to the brake time and rise time (see
- * VTB_OPT_BRAKE_RISE).  Default 0.  Ignored by the rigid contact law,
- * which prescribes the deceleration instead.
- */
-VTB_API int vtb_integrator_set_brake_torque(vtb_integrator *integrator,
-                                            int wheel, double torque);
-/** Target brake torque, N m, of each wheel of car `car` (0..n-1, or
- *  VTB_ALL_CARS).  As vtb_integrator_set_brake_torque().  Since 1.1. */
-VTB_API int vtb_integrator_set_car_brake_torque(vtb_integrator *integrator,
-                                                int car, double torque);
-/** Car index meaning "every car of the train". */
-#define VTB_ALL_CARS (-1)
-/**
- * Brake delay of car `car` (or VTB_ALL_CARS), s in [0, 1e4]: its brakes
- * apply at VTB_OPT_BRAKE_TIME + delay (and rise over VTB_OPT_BRAKE_RISE
- * from there), e.g. k times a propagation delay for car k.  Default 0.
- * Only before the run is prepared (VTB_E_STATE afterwards).  The train's
- * brake application, from which distances count, stays VTB_OPT_BRAKE_TIME.
- * Since 1.1.
- */
-VTB_API int vtb_integrator_set_car_brake_delay(vtb_integrator *integrator,
-                                               int car, double delay);
-/** Install (or with NULL remove) the per-step callback. */
-VTB_API int vtb_integrator_set_callback(vtb_integrator *integrator,
-                                        vtb_step_callback callback,
-                                        void *user);
-/**
- * Validate the composition and prepare the run: check every option against
- * the components (a ring too short for the vehicle, a start position off
- * the track, a profile that misses the wheels), assemble and factor the
- * effective matrices, find the static equilibrium.  Called implicitly by
- * the first step; calling it again is a no-op.
- */
-VTB_API int vtb_integrator_init(vtb_integrator *integrator);
-/** Return to the unprepared initial state, keeping options, torques and
- *  the callbacks; clears a failed state.  Base motion of the supports:
- *  what was given BEFORE init (the deflected start, see
- *  vtb_integrator_set_support_motion) is kept like an option and enters
- *  the next init's static equilibrium again; what was given during the
- *  run is dropped (since 1.2; before, every base motion was dropped,
- *  there being none before init). */
-VTB_API int vtb_integrator_reset(vtb_integrator *integrator);
-/**
- * Advance up to nsteps steps (nsteps >= 0).  Stepping ends early, with
- * VTB_OK, when the vehicle stops (VTB_Q_STOPPED becomes 1); a stopped
- * integrator does not advance further: step() on it returns VTB_OK and
- * takes no step (vtb_integrator_advance() says how many it took).  On a
- * solver or convergence failure the integrator enters a failed state: the
- * state of the last completed step stays readable, and further steps
- * return VTB_E_STATE until reset.
- */
-VTB_API int vtb_integrator_step(vtb_integrator *integrator, int64_t nsteps);
-/**
- * As vtb_integrator_step(), and *taken (if taken is not NULL) receives the
- * number of steps actually completed by this call: less than nsteps when
- * the vehicle stopped (VTB_OK) or a step failed (the error status); 0 on
- * an integrator that had already stopped, with VTB_OK.  So a host that
- * advances its own structure in step with the integrator can test
- * *taken == nsteps instead of VTB_Q_STOPPED.  Since 1.2.
- */
-VTB_API int vtb_integrator_advance(vtb_integrator *integrator, int64_t nsteps,
-                                   int64_t *taken);
-/** Step until the vehicle stops or the simulated time reaches t_max (s).
- *  VTB_OK either way; VTB_Q_STOPPED tells which. */
-VTB_API int vtb_integrator_run_until_stop(vtb_integrator *integrator,
-                                          double t_max);
-/** A scalar quantity (enum vtb_quantity) into *value.  The getters of the
- *  integrator never return a non-finite value: should one arise (only an
- *  extreme parameter set can overflow a derived quantity) they return
- *  VTB_E_NUMERIC instead. */
-VTB_API int vtb_integrator_get(const vtb_integrator *integrator, int key,
-                               double *value);
-/** A per-wheel quantity (enum vtb_wheel_quantity) of wheel 0..3 (in a
- *  train 0..4n-1, numbered through the train front to rear). */
-VTB_API int vtb_integrator_get_wheel(const vtb_integrator *integrator,
-                                     int wheel, int key, double *value);
-/** A rail response (enum vtb_monitor_quantity) at monitor point index. */
-VTB_API int vtb_integrator_get_monitor(const vtb_integrator *integrator,
-                                       int index, int key, double *value);
-/** Number of monitor points the integrator copied from its track. */
-VTB_API int vtb_integrator_monitor_count(const vtb_integrator *integrator, int *n);
-/** Number of cars of the train into *n (1 for vtb_integrator_create()).
- *  Since 1.1. */
-VTB_API int vtb_integrator_car_count(const vtb_integrator *integrator, int *n);
-/** A per-car quantity (enum vtb_car_quantity) of car `car` (0-based).
- *  Since 1.1. */
-VTB_API int vtb_integrator_get_car(const vtb_integrator *integrator, int car,
-                                   int key, double *value);
-/** A per-coupler quantity (enum vtb_coupler_quantity) of coupler
- *  `coupler` (0..n-2); VTB_E_RANGE for a train of one.  Since 1.1. */
-VTB_API int vtb_integrator_get_coupler(const vtb_integrator *integrator,
-                                       int coupler, int key, double *value);
-/** The 21 DOFs of car `car` as vtb_integrator_get_state() gives them for
- *  the leading car.  Since 1.1. */
-VTB_API int vtb_integrator_get_car_state(const vtb_integrator *integrator,
-                                         int car, double *q, double *qd,
-                                         double *qdd);
-/** Copy the 21 vehicle displacements, velocities and accelerations (DOF
- *  order of vtb_vehicle; in a train, the leading car's); any pointer may
- *  be NULL to skip it.  Vertical displacements are measured from the
- *  unloaded touching position, longitudinal ones from the car's start. */
-VTB_API int vtb_integrator_get_state(const vtb_integrator *integrator,
-                                     double *q, double *qd, double *qdd);
-VTB_API const char *vtb_integrator_errmsg(const vtb_integrator *integrator);
+VTB_API int vtb_track_add_monitor(vtb_track *track, double x, int *index);
+/** Number of monitor points into *n. */
+VTB_API int vtb_track_monitor_count(const vtb_track *track, int *n);
+VTB_API const char *vtb_track_errmsg(const vtb_track *track);
 
 /* ------------------------------------------------------------------------ */
-/* Embedding in a structural model (bridge hosts)                            */
-/* ------------------------------------------------------------------------ */
-
-/*
- * Every rail node with a discrete support (a rail pad to the ground or to a
- * host structure) is a "support", numbered 0..n-1 along the track.  A host
- * that models the structure itself reads the forces the supports transmit
- * and may prescribe the motion of the support bases.  Order of calls:
- *
- *   create, options (SPEED, START_CHAINAGE, ...)
- *   vtb_integrator_support_count()               works before init
- *   vtb_integrator_get_support_range(chainage)   before init: chainages only
- *   vtb_integrator_update_support_motion()       optional: the deflected
- *                                                start (kept by init)
- *   vtb_integrator_init()                        static equilibrium on
- *                                                those bases
- *   each step:  vtb_integrator_get_support_range()     forces out
- *               (host advances its structure with them)
- *               vtb_integrator_update_support_motion() base motion in
- *               vtb_integrator_advance(it, 1, &taken)
- *
- * That staggered exchange lags the structure by one step.  For strong
- * coupling, an iteration callback (vtb_integrator_set_iteration_callback)
- * runs inside every vehicle/track iteration of a step: it reads the
- * supports' forces of the current iterate, solves the structure, sets the
- * base motion and asks for another iteration until its own test passes.
- * Base motion enters the track's right-hand side only; nothing is
- * refactored.  None of these calls prepares the integrator (since 1.2;
- * before, vtb_integrator_set_support_motion() ran init itself).
- *
- * The model is a half vehicle on ONE rail: its wheel loads are those of
- * half the vehicle, and the supports are that rail's pads.  Pair it with
- * the share of the structure that carries that rail (half of a deck whose
- * two rails load it alike, e.g. half its mass, stiffness and bearing
- * stiffness; docs/bridge.md section 5).
- *
- * Which supports belong to a structure: the library attaches none; the
- * host gives ranges by index.  The rule of docs/bridge.md: a structure
- * over chainages [x_begin, x_end] takes the supports with
- * x_begin <= x_s <= x_end (a pad right over a bearing rides on the deck's
- * end); where two structures meet at one chainage, the pad there belongs
- * to the structure behind it (lower chainage), and the one ahead takes
- * x_begin < x_s <= x_end.  Ranges given by update calls may overlap: the
- * last call wins for a support.
- */
-
-/** Number of supports into *n (0 on the rigid track).  Works before init
- *  (since 1.2; before, VTB_E_STATE): the count follows from the track,
- *  n = length / spacing on the ring, length / spacing - 1 on the long
- *  track (its two end nodes are fixed); VTB_E_INVALID if the track's
- *  length is not a whole number of spacings (as init would say). */
-VTB_API int vtb_integrator_support_count(const vtb_integrator *integrator, int *n);
-/**
- * Copy out, for all n supports (n must equal vtb_integrator_support_count),
- * their chainage (m), the vertical force they transmit to what is below
- * (N, positive pushing down on the base: -(kz1 (z_rail - z_base) +
- * cz1 (dz_rail - dz_base))) and the longitudinal force (N, positive pushing
- * the base forward: kx1 (x_rail - x_base) + cx1 (dx_rail - dx_base)).  Any
- * array may be NULL.  On the circular track a support's chainage is the
- * absolute chainage of its ring node within half a ring of the middle of
- * the train (the car body for one car), so the ring's supports follow the
- * vehicle along the line.  Inside an iteration callback the forces are
- * those of the current iterate; otherwise those of the last completed
- * step, with the base motion that step used (a motion already set for the
- * next step does not count yet).  Copies every support: a host that needs
- * a few should use vtb_integrator_get_support_range().
- */
-VTB_API int vtb_integrator_get_supports(const vtb_integrator *integrator, int n,
-                                        double *chainage, double *force_vertical,
-                                        double *force_longitudinal);
-/**
- * As vtb_integrator_get_supports() for supports first .. first+n-1 only:
- * entry j of each array is support first + j.  Same meanings, signs and
- * state (inside the iteration callback, the current iterate); any array
- * may be NULL.  On the circular track the range wraps round the ring's end
- * (support (first + j) mod count), as for the motion calls; on the long
- * track a range past the end is VTB_E_RANGE.  0 <= first < count and
- * 0 <= n <= count; n == 0 reads nothing (VTB_OK).  Costs O(n), not
- * O(count): cheap enough for every strong-coupling iteration.  Before
- * init only the chainages can be read (the start's, for finding a
- * structure's supports); a force array then gives VTB_E_STATE.
- * VTB_E_STATE on the rigid track (no supports).  Since 1.2.
- */
-VTB_API int vtb_integrator_get_support_range(const vtb_integrator *integrator, int first,
-                                             int n, double *chainage,
-                                             double *force_vertical,
-                                             double *force_longitudinal);
-/**
- * Resultant of the forces supports first .. first+n-1 transmit to what is
- * below (range rules of vtb_integrator_get_support_range(); state as
- * there): *force_vertical = sum fv_s (N, positive down on the base),
- * *force_longitudinal = sum fl_s (N, positive forward), and *moment =
- * sum fv_s (x_s - x_ref) (N m), the moment of the vertical forces about
- * the point at chainage x_ref (m) on the level of the pad bases: positive
- * when it turns the structure nose-down (the loads ahead of x_ref, in the
- * direction of travel, press down more), the opposite sense to the
- * vehicle's pitch.  The model is 2-D with the pads at rail-foot level, so
- * the longitudinal forces act on the level of the reference point and
- * have no lever arm in *moment: a host whose reference axis (a deck's
- * neutral axis) lies e below the pad bases adds e * *force_longitudinal
- * (same sense: a forward push above the axis turns it nose-down).  Any
- * output may be NULL.  Since 1.2.
- */
-VTB_API int vtb_integrator_get_support_resultant(const vtb_integrator *integrator, int first,
-                                                 int n, double x_ref,
-                                                 double *force_vertical,
-                                                 double *force_longitudinal,
-                                                 double *moment);
-/**
- * Prescribe the base motion of supports first .. first+n-1 (wrapping round
- * the ring on the circular track): vertical displacement z and velocity zd,
- * longitudinal displacement x and velocity xd (m, m/s; any array NULL means
- * zeros).  The values are those at the end of the next step.  Each call
- * replaces the whole base motion: every other support is fixed ground
- * (vtb_integrator_update_support_motion() changes a range only).  n == 0
- * fixes them all.  Values must be finite, |z|, |x| <= 1 m and
- * |zd|, |xd| <= 100 m/s.
- *
- * Before init (since 1.2): the motion is kept and init's static
- * equilibrium is found on it (the rail and the wheel loads sit on the
- * deflected bases: the displacements enter the static track solve as
- * kz1 z, kx1 x; the velocities act from the first step, the rail starting
- * at rest).  So a host that starts its structure in static equilibrium
- * under the vehicle gives that deflection here before init and sees no
- * transient.  This call no longer runs init (in 1.1 it did, after which
- * SPEED or START_CHAINAGE were refused).  vtb_integrator_reset() keeps a
- * motion given before init and drops one given during the run.
- * Inside the iteration callback it sets the motion of the current
- * iterate.  VTB_E_STATE on the rigid track.
- */
-VTB_API int vtb_integrator_set_support_motion(vtb_integrator *integrator, int first, int n,
-                                              const double *z, const double *zd,
-                                              const double *x, const double *xd);
-/**
- * As vtb_integrator_set_support_motion() for supports first .. first+n-1,
- * leaving every other support's base motion as it was (several structures
- * under one track: one call per structure).  Range rules of
- * vtb_integrator_get_support_range(); n == 0 changes nothing.  Before init
- * it sets the start's motion, as set_support_motion does.  Costs O(n).
- * Since 1.2.
- */
-VTB_API int vtb_integrator_update_support_motion(vtb_integrator *integrator, int first,
-                                                 int n, const double *z, const double *zd,
-                                                 const double *x, const double *xd);
-/**
- * Called after each vehicle/track iteration of a step with its number
- * (1, 2, ...).  Return 0 when the host is satisfied, 1 to ask for another
- * iteration (after changing the base motion), negative to abort the step
- * (VTB_E_CALLBACK, state left at the last completed step).  The step ends
- * when the contact forces have converged and the callback returned 0, or
- * fails with VTB_E_CONVERGENCE after VTB_OPT_MAX_ITERATIONS.
- */
-typedef int (*vtb_iteration_callback)(vtb_integrator *integrator, int iteration, void *user);
-/** Install (or with NULL remove) the iteration callback. */
-VTB_API int vtb_integrator_set_iteration_callback(vtb_integrator *integrator,
-                                                  vtb_iteration_callback callback, void *user);
-
-/* ------------------------------------------------------------------------ */
-/* Random track irregularity */
+/* Random track irregularity                                                */
 /* ------------------------------------------------------------------------ */
 
 /**
@@ -975,8 +439,225 @@ VTB_API int vtb_irregularity_generate(int spectrum, double wavelength_min,
                                       double *r);
 
 /* ------------------------------------------------------------------------ */
-/* Brake control and brake heat (since 1.1)                                  */
+/* Contact                                                                  */
 /* ------------------------------------------------------------------------ */
+
+/** Wheel-rail contact: Hertz vertical law plus a longitudinal law. */
+typedef struct vtb_contact vtb_contact;
+
+enum vtb_contact_law {
+    /** Polach creep law: creep, large creep, lock and slide. */
+    VTB_CONTACT_POLACH = 0,
+    /** Rigid longitudinal contact: the wheels' longitudinal motion is
+     *  prescribed (uniform deceleration), spin is not modelled, and the
+     *  creep force follows from each wheel's longitudinal equilibrium. */
+    VTB_CONTACT_RIGID = 1
+};
+
+enum vtb_surface {
+    VTB_SURFACE_DRY = 0, /**< kA 1.00, kS 0.40, A 0.40, B 0.60, mu0 0.50 */
+    VTB_SURFACE_WET = 1  /**< kA 0.30, kS 0.10, A 0.40, B 0.20, mu0 0.25 */
+};
+
+enum vtb_contact_key {
+    /** Hertz coefficient kH, N/m^1.5: P = kH dz^1.5.  Default from
+     *  vtb_hertz_coefficient(2.06e11, 0.3, 0.46, 0.30), about 1.13e11. */
+    VTB_CONTACT_KH = 0,
+    VTB_CONTACT_MU0 = 1,   /**< maximum friction coefficient mu0 */
+    VTB_CONTACT_KA = 2,    /**< Polach reduction factor kA (adhesion area) */
+    VTB_CONTACT_KS = 3,    /**< Polach reduction factor kS (slip area) */
+    VTB_CONTACT_A = 4,     /**< ratio of limit friction to mu0 (Polach A) */
+    VTB_CONTACT_B = 5,     /**< friction decay with slip velocity, s/m */
+    VTB_CONTACT_SEMI_A = 6, /**< contact ellipse semi-axis a, m (6e-3) */
+    VTB_CONTACT_SEMI_B = 7, /**< contact ellipse semi-axis b, m (6e-3) */
+    VTB_CONTACT_C11 = 8,   /**< Kalker coefficient c11 (4.12) */
+    VTB_CONTACT_G = 9,     /**< shear modulus, Pa (2.06e11 / 2.6) */
+    /** Creepage regularisation speed, m/s (0.1): creepage = slip /
+     *  max(v, V_MIN), so the law stays finite at standstill. */
+    VTB_CONTACT_V_MIN = 10,
+    /** Deceleration prescribed by the rigid law, m/s^2 (2.55). */
+    VTB_CONTACT_RIGID_DECEL = 11
+};
+
+/** Create a contact: Polach law, dry preset, default kH. */
+VTB_API int vtb_contact_create(vtb_contact **out);
+VTB_API void vtb_contact_free(vtb_contact *contact);
+/** Choose the longitudinal law (enum vtb_contact_law). */
+VTB_API int vtb_contact_set_law(vtb_contact *contact, int law);
+VTB_API int vtb_contact_law(const vtb_contact *contact, int *law);
+/** Load the Polach constants kA, kS, A, B, mu0 of a surface preset (enum
+ *  vtb_surface); other constants are left as they are. */
+VTB_API int vtb_contact_set_surface(vtb_contact *contact, int surface);
+/** Set a constant (all finite; KH, SEMI_A, SEMI_B, C11, G, V_MIN > 0;
+ *  MU0, KA, KS, RIGID_DECEL >= 0; 0 <= A <= 1; B >= 0). */
+VTB_API int vtb_contact_set(vtb_contact *contact, int key, double value);
+VTB_API int vtb_contact_get(const vtb_contact *contact, int key,
+                            double *value);
+/**
+ * Evaluate the Polach law of this contact: the longitudinal creep force
+ * magnitude *force (N, >= 0) for wheel load P (N, in [0, 1e12]), creepage (>= 0,
+ * slip velocity over speed) and slip velocity (m/s, >= 0), which sets the
+ * friction coefficient mu = mu0 ((1 - A) exp(-B w) + A).  *mu, if not NULL,
+ * receives that coefficient.  Pure: the contact is not changed, except that
+ * a failure sets its message (a success leaves the message as it was).
+ */
+VTB_API int vtb_contact_polach_force(const vtb_contact *contact, double P,
+                                     double creepage, double slip_velocity,
+                                     double *force, double *mu);
+VTB_API const char *vtb_contact_errmsg(const vtb_contact *contact);
+
+/** Hertz coefficient kH = sqrt(2/3) E/(1-nu^2) (Rw Rr)^(1/4), N/m^1.5, for
+ *  Young's modulus E, Poisson's ratio nu, wheel radius Rw and rail head
+ *  radius Rr; NaN for arguments outside E > 0, 0 <= nu < 1, Rw, Rr > 0,
+ *  and when the result overflows. */
+VTB_API double vtb_hertz_coefficient(double E, double nu, double Rw,
+                                     double Rr);
+
+/* ------------------------------------------------------------------------ */
+/* Integrator                                                               */
+/* ------------------------------------------------------------------------ */
+
+/** The coupled vehicle-track system and its Newmark-beta integrator. */
+typedef struct vtb_integrator vtb_integrator;
+
+/* Integrator lifecycle --------------------------------------------------- */
+
+/**
+ * Create an integrator from a vehicle, a track and a contact.  All three
+ * are copied; they stay the caller's.  Options take their defaults; the
+ * system is prepared (matrices assembled and factored, static equilibrium
+ * found) by vtb_integrator_init() or implicitly by the first step.
+ * Returns VTB_OK, VTB_E_NULL or VTB_E_NOMEM.
+ */
+VTB_API int vtb_integrator_create(const vtb_vehicle *vehicle,
+                                  const vtb_track *track,
+                                  const vtb_contact *contact,
+                                  vtb_integrator **out);
+/**
+ * Create the integrator of a train: n cars (1..VTB_MAX_CARS), front to
+ * rear, cars[0] leading, joined by n - 1 couplers (couplers[k] between
+ * cars[k] and cars[k + 1]; couplers may be NULL for the defaults of
+ * vtb_coupler_create()).  Car k + 1's body centre starts
+ * (L_k + L_(k+1)) / 2 behind car k's, L the cars' VTB_VEHICLE_LENGTH;
+ * VTB_OPT_START_CHAINAGE places the leading car.  Every wheel of the train
+ * loads the one track; wheels are numbered through the train, 4 a car,
+ * front to rear.  Everything is copied.  A train of one is exactly
+ * vtb_integrator_create().  Returns VTB_OK, VTB_E_NULL, VTB_E_RANGE (n)
+ * or VTB_E_NOMEM.
+ */
+VTB_API int vtb_integrator_create_train(int n, const vtb_vehicle *const *cars,
+                                        const vtb_coupler *const *couplers,
+                                        const vtb_track *track,
+                                        const vtb_contact *contact,
+                                        vtb_integrator **out);
+/** Largest number of cars in a train. */
+#define VTB_MAX_CARS 64
+VTB_API void vtb_integrator_free(vtb_integrator *integrator);
+/**
+ * Validate the composition and prepare the run: check every option against
+ * the components (a ring too short for the vehicle, a start position off
+ * the track, a profile that misses the wheels), assemble and factor the
+ * effective matrices, find the static equilibrium.  Called implicitly by
+ * the first step; calling it again is a no-op.
+ */
+VTB_API int vtb_integrator_init(vtb_integrator *integrator);
+/** Return to the unprepared initial state, keeping options, torques and
+ *  the callbacks; clears a failed state.  Base motion of the supports:
+ *  what was given BEFORE init (the deflected start, see
+ *  vtb_integrator_set_support_motion) is kept like an option and enters
+ *  the next init's static equilibrium again; what was given during the
+ *  run is dropped. */
+VTB_API int vtb_integrator_reset(vtb_integrator *integrator);
+VTB_API const char *vtb_integrator_errmsg(const vtb_integrator *integrator);
+
+/* Integrator options ----------------------------------------------------- */
+
+enum vtb_option {
+    VTB_OPT_DT = 0,        /**< time step, s (2e-4) */
+    VTB_OPT_BETA = 1,      /**< Newmark beta (0.25) */
+    VTB_OPT_GAMMA = 2,     /**< Newmark gamma (0.5) */
+    /** Vehicle/track iteration tolerance, N (100): a step has converged
+     *  when no contact force (vertical or creep) changed by more. */
+    VTB_OPT_TOLERANCE = 3,
+    VTB_OPT_MAX_ITERATIONS = 4, /**< vehicle/track iterations a step (50) */
+    VTB_OPT_STOP_SPEED = 5,     /**< car body speed that ends a stop, m/s (0.01) */
+    VTB_OPT_SPEED = 6,          /**< initial speed v0, m/s (51.39, 185 km/h) */
+    VTB_OPT_BRAKE_TIME = 7,     /**< time of brake application, s (0) */
+    /** Brake rise time, s (0): torque (or rigid deceleration) grows
+     *  linearly from 0 at BRAKE_TIME to its target at BRAKE_TIME + RISE. */
+    VTB_OPT_BRAKE_RISE = 8,
+    /** Initial chainage of the car body centre, m (50). */
+    VTB_OPT_START_CHAINAGE = 9,
+    /** Standstill, s, [0, 1e9] (0).  0: the run counts as stopped as soon
+     *  as every car body is below VTB_OPT_STOP_SPEED once the brakes are
+     *  applied, and a run starting at or below it is stopped at init and
+     *  takes no step (libvtbrake 1.1).  > 0: at that moment the train
+     *  starts to STAND, and the run counts as stopped (VTB_Q_STOPPED)
+     *  only after it has stood for this long.  While it stands, every
+     *  wheel is held: its spin and longitudinal motion are at rest (a
+     *  parking or holding brake, whatever the brake torque), and the
+     *  longitudinal contact force is the reaction that the wheel's
+     *  equilibrium needs (on a grade, the car's share of m g sin(theta)),
+     *  not the Polach law's, whose creepage slip / max(v, V_MIN) would
+     *  otherwise let a held vehicle creep downhill.  A wheel whose
+     *  reaction exceeds mu0 P slides: it is released to the Polach law
+     *  for that step (VTB_W_LOCKED stays 1).  Everything else keeps being
+     *  integrated, the vertical vehicle/track dynamics and the car bodies'
+     *  motion on their suspension, so a host can settle a deck under a
+     *  parked vehicle.  Speed 0 (or below the stop speed) at init stands
+     *  from the first step when the brakes apply at t = 0.  The braking
+     *  distance and time are those of the moment standing began.  Not
+     *  with VTB_VEHICLE_BRAKE_REACTION = 1 (init refuses it: the holding
+     *  torque's reaction on the bogie is not modelled). */
+    VTB_OPT_STAND_TIME = 10
+};
+
+/** Set an option (enum vtb_option).  Only TOLERANCE, MAX_ITERATIONS and
+ *  STOP_SPEED can change during a run; the others can only be set before
+ *  the system is prepared (VTB_E_STATE afterwards; vtb_integrator_reset()
+ *  returns there). */
+VTB_API int vtb_integrator_set_option(vtb_integrator *integrator, int key,
+                                      double value);
+VTB_API int vtb_integrator_get_option(const vtb_integrator *integrator,
+                                      int key, double *value);
+/**
+ * The values vtb_integrator_set_option() accepts for option key: every
+ * finite value in [*min, *max] (both bounds accepted; an option with no
+ * upper limit reports DBL_MAX), whole numbers only for
+ * VTB_OPT_MAX_ITERATIONS.  Either pointer may be NULL.  Whether the value
+ * can also be set during a run is said at vtb_integrator_set_option().
+ */
+VTB_API int vtb_integrator_option_bounds(const vtb_integrator *integrator,
+                                         int key, double *min, double *max);
+
+/* Brake torque ----------------------------------------------------------- */
+
+/**
+ * Target brake torque, N m (>= 0), of one wheel (0..3; in a train
+ * 0..4n-1, numbered through the train) or of all (VTB_ALL_WHEELS).  Takes
+ * effect from the next step, subject to the brake time and rise time (see
+ * VTB_OPT_BRAKE_RISE).  Default 0.  Ignored by the rigid contact law,
+ * which prescribes the deceleration instead.
+ */
+VTB_API int vtb_integrator_set_brake_torque(vtb_integrator *integrator,
+                                            int wheel, double torque);
+/** Target brake torque, N m, of each wheel of car `car` (0..n-1, or
+ *  VTB_ALL_CARS).  As vtb_integrator_set_brake_torque(). */
+VTB_API int vtb_integrator_set_car_brake_torque(vtb_integrator *integrator,
+                                                int car, double torque);
+/** Car index meaning "every car of the train". */
+#define VTB_ALL_CARS (-1)
+/**
+ * Brake delay of car `car` (or VTB_ALL_CARS), s in [0, 1e4]: its brakes
+ * apply at VTB_OPT_BRAKE_TIME + delay (and rise over VTB_OPT_BRAKE_RISE
+ * from there), e.g. k times a propagation delay for car k.  Default 0.
+ * Only before the run is prepared (VTB_E_STATE afterwards).  The train's
+ * brake application, from which distances count, stays VTB_OPT_BRAKE_TIME.
+ */
+VTB_API int vtb_integrator_set_car_brake_delay(vtb_integrator *integrator,
+                                               int car, double delay);
+
+/* Brake control and brake heat ------------------------------------------- */
 
 /*
  * Three optional parts of the brake system, each off by default (with all
@@ -1180,6 +861,165 @@ enum vtb_brake_key {
     VTB_BRAKE_HEAT_FADE_MIN = 37
 };
 
+/** Set a brake-system parameter (enum vtb_brake_key): VTB_E_KEY for an
+ *  unknown key, VTB_E_INVALID for a value out of its range (the message
+ *  says which), VTB_E_STATE for a VTB_BRAKE_HEAT_ key once the run is
+ *  prepared. */
+VTB_API int vtb_integrator_set_brake(vtb_integrator *integrator, int key, double value);
+/** Read a brake-system parameter into *value. */
+VTB_API int vtb_integrator_get_brake(const vtb_integrator *integrator, int key,
+                                     double *value);
+/** The values vtb_integrator_set_brake() accepts for key: every finite
+ *  value in [*min, *max] (both accepted; no upper limit reports DBL_MAX),
+ *  whole numbers only for the on/off keys (0 or 1) and
+ *  VTB_BRAKE_HEAT_DISCS.  Either pointer may be NULL. */
+VTB_API int vtb_integrator_brake_bounds(const vtb_integrator *integrator, int key,
+                                        double *min, double *max);
+
+/* Step callback ---------------------------------------------------------- */
+
+/**
+ * Called before every step.  The host may read the integrator and set brake
+ * torques (vtb_integrator_set_brake_torque) from it, e.g. to run wheel slide
+ * protection; stepping from inside the callback is refused.  A non-zero
+ * return stops the step with VTB_E_CALLBACK, the state left at the last
+ * completed step.  It runs before the built-in speed holding and wheel
+ * slide protection of the step (see "Brake control").
+ */
+typedef int (*vtb_step_callback)(vtb_integrator *integrator, void *user);
+
+/** Install (or with NULL remove) the per-step callback. */
+VTB_API int vtb_integrator_set_callback(vtb_integrator *integrator,
+                                        vtb_step_callback callback,
+                                        void *user);
+
+/* Stepping --------------------------------------------------------------- */
+
+/**
+ * Advance up to nsteps steps (nsteps >= 0).  Stepping ends early, with
+ * VTB_OK, when the vehicle stops (VTB_Q_STOPPED becomes 1); a stopped
+ * integrator does not advance further: step() on it returns VTB_OK and
+ * takes no step (vtb_integrator_advance() says how many it took).  On a
+ * solver or convergence failure the integrator enters a failed state: the
+ * state of the last completed step stays readable, and further steps
+ * return VTB_E_STATE until reset.
+ */
+VTB_API int vtb_integrator_step(vtb_integrator *integrator, int64_t nsteps);
+/**
+ * As vtb_integrator_step(), and *taken (if taken is not NULL) receives the
+ * number of steps actually completed by this call: less than nsteps when
+ * the vehicle stopped (VTB_OK) or a step failed (the error status); 0 on
+ * an integrator that had already stopped, with VTB_OK.  So a host that
+ * advances its own structure in step with the integrator can test
+ * *taken == nsteps instead of VTB_Q_STOPPED.
+ */
+VTB_API int vtb_integrator_advance(vtb_integrator *integrator, int64_t nsteps,
+                                   int64_t *taken);
+/** Step until the vehicle stops or the simulated time reaches t_max (s).
+ *  VTB_OK either way; VTB_Q_STOPPED tells which. */
+VTB_API int vtb_integrator_run_until_stop(vtb_integrator *integrator,
+                                          double t_max);
+
+/* Queries ---------------------------------------------------------------- */
+
+enum vtb_quantity {
+    VTB_Q_TIME = 0,         /**< simulated time, s */
+    VTB_Q_STEPS = 1,        /**< steps taken */
+    VTB_Q_ITERATIONS = 2,   /**< vehicle/track iterations of the last step */
+    VTB_Q_CHAINAGE = 3,     /**< car body chainage, m */
+    VTB_Q_SPEED = 4,        /**< car body speed, m/s */
+    VTB_Q_DECELERATION = 5, /**< car body deceleration (-acceleration), m/s^2 */
+    VTB_Q_DISTANCE = 6,     /**< car body travel since brake application, m */
+    VTB_Q_STOPPED = 7,      /**< 1 once the vehicle has stopped, else 0 */
+    VTB_Q_BRAKING_DISTANCE = 8, /**< car body travel from brake application to the stop, m */
+    VTB_Q_BRAKING_TIME = 9,     /**< time from brake application to the stop, s */
+    /** (speed at brake application - stop speed) / braking time, m/s^2 */
+    VTB_Q_MEAN_DECELERATION = 10,
+    VTB_Q_MEAN_ITERATIONS = 11, /**< mean iterations per step */
+    VTB_Q_GRADIENT = 12,        /**< gradient under the car body, per mille */
+    /* Energy account, J, since the start.  All of it closes:
+     * KINETIC + POTENTIAL + ELASTIC - (initial values)
+     *   + BRAKE_WORK + SUSPENSION_DAMPING + TRACK_DAMPING + CREEP_DISSIPATION
+     *   - CREEP_WORK_ON_RAIL - PROFILE_WORK = RESIDUAL (ideally 0). */
+    VTB_Q_ENERGY_KINETIC = 13,   /**< vehicle (with spin) and rail kinetic */
+    VTB_Q_ENERGY_POTENTIAL = 14, /**< gravity, vertical and along the grade */
+    VTB_Q_ENERGY_ELASTIC = 15,   /**< suspension, track and Hertz springs */
+    VTB_Q_ENERGY_BRAKE_WORK = 16, /**< energy taken by the brakes */
+    VTB_Q_ENERGY_SUSPENSION_DAMPING = 17,
+    VTB_Q_ENERGY_TRACK_DAMPING = 18, /**< supports and Rayleigh damping */
+    /** Integral of creep force times slip velocity, all wheels. */
+    VTB_Q_ENERGY_CREEP_DISSIPATION = 19,
+    /** Work of the creep forces on the moving rail (the model's slip is
+     *  measured against fixed ground, so this is not part of the
+     *  dissipation). */
+    VTB_Q_ENERGY_CREEP_WORK_ON_RAIL = 20,
+    /** Work of the vertical contact forces through the wheels running over
+     *  the slope of the rail profile (irregularity plus deflected rail), an
+     *  exchange the 2-D vertical contact does not route into the
+     *  longitudinal motion. */
+    VTB_Q_ENERGY_PROFILE_WORK = 21,
+    VTB_Q_ENERGY_RESIDUAL = 22,   /**< the balance above; should be ~0 */
+    VTB_Q_ENERGY_INITIAL_KINETIC = 23, /**< kinetic energy at the start */
+    VTB_Q_SPEED_AT_BRAKE = 24,   /**< car body speed at brake application */
+    /** Work done on the rail by prescribed support-base motion
+     *  (vtb_integrator_set_support_motion), J; an input to the account:
+     *  the residual subtracts it like CREEP_WORK_ON_RAIL. */
+    VTB_Q_ENERGY_BASE_WORK = 25,
+    /** Energy dissipated by the couplers' dampers, J (0 for one car); the
+     *  couplers' springs are part of ELASTIC.  The residual counts it like
+     *  SUSPENSION_DAMPING. */
+    VTB_Q_ENERGY_COUPLER_DAMPING = 26,
+    VTB_Q_CARS = 27 /**< number of cars */
+};
+
+/* In a train, the VTB_Q_ quantities that name "the car body" (CHAINAGE,
+ * SPEED, DECELERATION, DISTANCE, BRAKING_DISTANCE, ..., GRADIENT) are the
+ * leading car's; STOPPED is 1 once every car body is below the stop speed;
+ * the energies are the whole train's. */
+
+/** A scalar quantity (enum vtb_quantity) into *value.  The getters of the
+ *  integrator never return a non-finite value: should one arise (only an
+ *  extreme parameter set can overflow a derived quantity) they return
+ *  VTB_E_NUMERIC instead. */
+VTB_API int vtb_integrator_get(const vtb_integrator *integrator, int key,
+                               double *value);
+/** Copy the 21 vehicle displacements, velocities and accelerations (DOF
+ *  order of vtb_vehicle; in a train, the leading car's); any pointer may
+ *  be NULL to skip it.  Vertical displacements are measured from the
+ *  unloaded touching position, longitudinal ones from the car's start. */
+VTB_API int vtb_integrator_get_state(const vtb_integrator *integrator,
+                                     double *q, double *qd, double *qdd);
+
+enum vtb_wheel_quantity {
+    VTB_W_VERTICAL_FORCE = 0,  /**< P, N, compressive >= 0 */
+    VTB_W_CREEP_FORCE = 1,     /**< F, N, positive when it brakes the wheel */
+    VTB_W_CREEPAGE = 2,        /**< slip / max(v, V_MIN) */
+    VTB_W_SLIP_VELOCITY = 3,   /**< v - Rw omega, m/s */
+    VTB_W_SPIN_RATE = 4,       /**< omega, rad/s */
+    VTB_W_LOCKED = 5,          /**< 1 while the brake holds the wheel locked */
+    VTB_W_TORQUE = 6,          /**< brake torque acting now, N m */
+    VTB_W_CHAINAGE = 7,        /**< contact point chainage, m */
+    VTB_W_SPEED = 8,           /**< wheel centre speed v, m/s */
+    VTB_W_FRICTION = 9,        /**< Polach friction coefficient mu now */
+    VTB_W_LOCKED_TIME = 10,    /**< total time locked, s */
+    VTB_W_LOCK_EVENTS = 11,    /**< number of times it locked */
+    VTB_W_RELEASE_EVENTS = 12, /**< number of times a lock was released */
+    VTB_W_MAX_CREEPAGE = 13,
+    VTB_W_MAX_VERTICAL_FORCE = 14,     /**< N */
+    VTB_W_MAX_CREEP_FORCE = 15,        /**< max |F|, N */
+    VTB_W_FRICTIONAL_WORK = 16,        /**< integral of F * slip, J */
+    VTB_W_TARGET_TORQUE = 17,          /**< commanded target torque, N m */
+    VTB_W_RAIL_VERTICAL = 18,  /**< rail displacement under the wheel, m */
+    VTB_W_RAIL_LONGITUDINAL = 19, /**< rail axial displacement there, m */
+    VTB_W_IRREGULARITY = 20,   /**< irregularity under the wheel, m */
+    VTB_W_FIRST_LOCK_TIME = 21 /**< time of the first lock, s; -1 if none */
+};
+
+/** A per-wheel quantity (enum vtb_wheel_quantity) of wheel 0..3 (in a
+ *  train 0..4n-1, numbered through the train front to rear). */
+VTB_API int vtb_integrator_get_wheel(const vtb_integrator *integrator,
+                                     int wheel, int key, double *value);
+
 /** Per-wheel brake quantities (vtb_integrator_get_wheel_brake). */
 enum vtb_wheel_brake_quantity {
     /** Torque demanded of the wheel for the last step, before the WSP and
@@ -1209,6 +1049,53 @@ enum vtb_wheel_brake_quantity {
     VTB_WB_HEAT_CAPACITY = 16   /**< C of the wheel's discs, J/K */
 };
 
+/** A per-wheel brake quantity (enum vtb_wheel_brake_quantity) of wheel
+ *  0..4n-1; the heat quantities give VTB_E_STATE without the heat model. */
+VTB_API int vtb_integrator_get_wheel_brake(const vtb_integrator *integrator, int wheel,
+                                           int key, double *value);
+
+enum vtb_monitor_quantity {
+    VTB_M_VERTICAL_DISPLACEMENT = 0,     /**< rail z, m */
+    VTB_M_LONGITUDINAL_DISPLACEMENT = 1, /**< rail x, m */
+    VTB_M_VERTICAL_VELOCITY = 2,         /**< m/s */
+    VTB_M_LONGITUDINAL_VELOCITY = 3,     /**< m/s */
+    VTB_M_VERTICAL_ACCELERATION = 4,     /**< m/s^2 */
+    VTB_M_LONGITUDINAL_ACCELERATION = 5, /**< m/s^2 */
+    VTB_M_CHAINAGE = 6 /**< track position of the point (ring coordinate on
+                            the circular track), m */
+};
+
+/** Number of monitor points the integrator copied from its track. */
+VTB_API int vtb_integrator_monitor_count(const vtb_integrator *integrator, int *n);
+/** A rail response (enum vtb_monitor_quantity) at monitor point index. */
+VTB_API int vtb_integrator_get_monitor(const vtb_integrator *integrator,
+                                       int index, int key, double *value);
+
+/** Per-car quantities (vtb_integrator_get_car). */
+enum vtb_car_quantity {
+    VTB_C_CHAINAGE = 0,     /**< car body chainage, m */
+    VTB_C_SPEED = 1,        /**< car body speed, m/s */
+    VTB_C_DECELERATION = 2, /**< car body deceleration, m/s^2 */
+    VTB_C_PITCH = 3,        /**< car body pitch, rad, nose-up positive */
+    VTB_C_BOUNCE = 4,       /**< car body vertical displacement, m */
+    VTB_C_DISTANCE = 5,     /**< car body travel since the train's brake application, m */
+    VTB_C_BRAKE_DELAY = 6,  /**< the car's brake delay, s */
+    VTB_C_FIRST_WHEEL = 7,  /**< train-wide index of the car's first wheel */
+    VTB_C_MAX_DECELERATION = 8, /**< largest car body deceleration so far, m/s^2 */
+    VTB_C_OFFSET = 9        /**< body centre's chainage minus the leading car's at the start, m (<= 0) */
+};
+
+/** Number of cars of the train into *n (1 for vtb_integrator_create()). */
+VTB_API int vtb_integrator_car_count(const vtb_integrator *integrator, int *n);
+/** A per-car quantity (enum vtb_car_quantity) of car `car` (0-based). */
+VTB_API int vtb_integrator_get_car(const vtb_integrator *integrator, int car,
+                                   int key, double *value);
+/** The 21 DOFs of car `car` as vtb_integrator_get_state() gives them for
+ *  the leading car. */
+VTB_API int vtb_integrator_get_car_state(const vtb_integrator *integrator,
+                                         int car, double *q, double *qd,
+                                         double *qdd);
+
 /** Per-car quantities of the speed-holding controller
  *  (vtb_integrator_get_car_brake). */
 enum vtb_car_brake_quantity {
@@ -1223,29 +1110,184 @@ enum vtb_car_brake_quantity {
     VTB_CB_GRADE_FORCE = 8       /**< the car's along-track gravity force F_g, N */
 };
 
-/** Set a brake-system parameter (enum vtb_brake_key): VTB_E_KEY for an
- *  unknown key, VTB_E_INVALID for a value out of its range (the message
- *  says which), VTB_E_STATE for a VTB_BRAKE_HEAT_ key once the run is
- *  prepared.  Since 1.1. */
-VTB_API int vtb_integrator_set_brake(vtb_integrator *integrator, int key, double value);
-/** Read a brake-system parameter into *value.  Since 1.1. */
-VTB_API int vtb_integrator_get_brake(const vtb_integrator *integrator, int key,
-                                     double *value);
-/** The values vtb_integrator_set_brake() accepts for key: every finite
- *  value in [*min, *max] (both accepted; no upper limit reports DBL_MAX),
- *  whole numbers only for the on/off keys (0 or 1) and
- *  VTB_BRAKE_HEAT_DISCS.  Either pointer may be NULL.  Since 1.1. */
-VTB_API int vtb_integrator_brake_bounds(const vtb_integrator *integrator, int key,
-                                        double *min, double *max);
-/** A per-wheel brake quantity (enum vtb_wheel_brake_quantity) of wheel
- *  0..4n-1; the heat quantities give VTB_E_STATE without the heat model.
- *  Since 1.1. */
-VTB_API int vtb_integrator_get_wheel_brake(const vtb_integrator *integrator, int wheel,
-                                           int key, double *value);
 /** A per-car quantity of the speed-holding controller (enum
- *  vtb_car_brake_quantity) of car 0..n-1.  Since 1.1. */
+ *  vtb_car_brake_quantity) of car 0..n-1. */
 VTB_API int vtb_integrator_get_car_brake(const vtb_integrator *integrator, int car, int key,
                                          double *value);
+
+/** Per-coupler quantities (vtb_integrator_get_coupler).
+ *  Coupler k joins car k and car k + 1 (0-based, front to rear). */
+enum vtb_coupler_quantity {
+    VTB_CP_FORCE = 0,           /**< force, N, positive in tension */
+    VTB_CP_ELONGATION = 1,      /**< elongation d, m, positive in tension */
+    VTB_CP_ELONGATION_RATE = 2, /**< dd/dt, m/s */
+    VTB_CP_SPRING_FORCE = 3,    /**< the spring's part of FORCE, N */
+    VTB_CP_DAMPER_FORCE = 4,    /**< the damper's part of FORCE, N */
+    VTB_CP_MAX_TENSION = 5,     /**< largest force so far, N (>= 0) */
+    VTB_CP_MAX_COMPRESSION = 6, /**< largest compressive force so far, N (>= 0) */
+    VTB_CP_MAX_ELONGATION = 7,  /**< largest elongation so far, m */
+    VTB_CP_MIN_ELONGATION = 8,  /**< smallest elongation so far, m */
+    VTB_CP_ELASTIC_ENERGY = 9,  /**< 1/2 k g(d)^2, J */
+    VTB_CP_DISSIPATED_ENERGY = 10 /**< damper work since the start, J */
+};
+
+/** A per-coupler quantity (enum vtb_coupler_quantity) of coupler
+ *  `coupler` (0..n-2); VTB_E_RANGE for a train of one. */
+VTB_API int vtb_integrator_get_coupler(const vtb_integrator *integrator,
+                                       int coupler, int key, double *value);
+
+/* Embedding in a structural model (bridge hosts) ------------------------- */
+
+/*
+ * Every rail node with a discrete support (a rail pad to the ground or to a
+ * host structure) is a "support", numbered 0..n-1 along the track.  A host
+ * that models the structure itself reads the forces the supports transmit
+ * and may prescribe the motion of the support bases.  Order of calls:
+ *
+ *   create, options (SPEED, START_CHAINAGE, ...)
+ *   vtb_integrator_support_count()               works before init
+ *   vtb_integrator_get_support_range(chainage)   before init: chainages only
+ *   vtb_integrator_update_support_motion()       optional: the deflected
+ *                                                start (kept by init)
+ *   vtb_integrator_init()                        static equilibrium on
+ *                                                those bases
+ *   each step:  vtb_integrator_get_support_range()     forces out
+ *               (host advances its structure with them)
+ *               vtb_integrator_update_support_motion() base motion in
+ *               vtb_integrator_advance(it, 1, &taken)
+ *
+ * That staggered exchange lags the structure by one step.  For strong
+ * coupling, an iteration callback (vtb_integrator_set_iteration_callback)
+ * runs inside every vehicle/track iteration of a step: it reads the
+ * supports' forces of the current iterate, solves the structure, sets the
+ * base motion and asks for another iteration until its own test passes.
+ * Base motion enters the track's right-hand side only; nothing is
+ * refactored.  None of these calls prepares the integrator.
+ *
+ * The model is a half vehicle on ONE rail: its wheel loads are those of
+ * half the vehicle, and the supports are that rail's pads.  Pair it with
+ * the share of the structure that carries that rail (half of a deck whose
+ * two rails load it alike, e.g. half its mass, stiffness and bearing
+ * stiffness; docs/bridge.md section 5).
+ *
+ * Which supports belong to a structure: the library attaches none; the
+ * host gives ranges by index.  The rule of docs/bridge.md: a structure
+ * over chainages [x_begin, x_end] takes the supports with
+ * x_begin <= x_s <= x_end (a pad right over a bearing rides on the deck's
+ * end); where two structures meet at one chainage, the pad there belongs
+ * to the structure behind it (lower chainage), and the one ahead takes
+ * x_begin < x_s <= x_end.  Ranges given by update calls may overlap: the
+ * last call wins for a support.
+ */
+
+/** Number of supports into *n (0 on the rigid track).  Works before init:
+ *  the count follows from the track, n = length / spacing on the ring,
+ *  length / spacing - 1 on the long track (its two end nodes are fixed);
+ *  VTB_E_INVALID if the track's length is not a whole number of spacings
+ *  (as init would say). */
+VTB_API int vtb_integrator_support_count(const vtb_integrator *integrator, int *n);
+/**
+ * Copy out, for all n supports (n must equal vtb_integrator_support_count),
+ * their chainage (m), the vertical force they transmit to what is below
+ * (N, positive pushing down on the base: -(kz1 (z_rail - z_base) +
+ * cz1 (dz_rail - dz_base))) and the longitudinal force (N, positive pushing
+ * the base forward: kx1 (x_rail - x_base) + cx1 (dx_rail - dx_base)).  Any
+ * array may be NULL.  On the circular track a support's chainage is the
+ * absolute chainage of its ring node within half a ring of the middle of
+ * the train (the car body for one car), so the ring's supports follow the
+ * vehicle along the line.  Inside an iteration callback the forces are
+ * those of the current iterate; otherwise those of the last completed
+ * step, with the base motion that step used (a motion already set for the
+ * next step does not count yet).  Copies every support: a host that needs
+ * a few should use vtb_integrator_get_support_range().
+ */
+VTB_API int vtb_integrator_get_supports(const vtb_integrator *integrator, int n,
+                                        double *chainage, double *force_vertical,
+                                        double *force_longitudinal);
+/**
+ * As vtb_integrator_get_supports() for supports first .. first+n-1 only:
+ * entry j of each array is support first + j.  Same meanings, signs and
+ * state (inside the iteration callback, the current iterate); any array
+ * may be NULL.  On the circular track the range wraps round the ring's end
+ * (support (first + j) mod count), as for the motion calls; on the long
+ * track a range past the end is VTB_E_RANGE.  0 <= first < count and
+ * 0 <= n <= count; n == 0 reads nothing (VTB_OK).  Costs O(n), not
+ * O(count): cheap enough for every strong-coupling iteration.  Before
+ * init only the chainages can be read (the start's, for finding a
+ * structure's supports); a force array then gives VTB_E_STATE.
+ * VTB_E_STATE on the rigid track (no supports).
+ */
+VTB_API int vtb_integrator_get_support_range(const vtb_integrator *integrator, int first,
+                                             int n, double *chainage,
+                                             double *force_vertical,
+                                             double *force_longitudinal);
+/**
+ * Resultant of the forces supports first .. first+n-1 transmit to what is
+ * below (range rules of vtb_integrator_get_support_range(); state as
+ * there): *force_vertical = sum fv_s (N, positive down on the base),
+ * *force_longitudinal = sum fl_s (N, positive forward), and *moment =
+ * sum fv_s (x_s - x_ref) (N m), the moment of the vertical forces about
+ * the point at chainage x_ref (m) on the level of the pad bases: positive
+ * when it turns the structure nose-down (the loads ahead of x_ref, in the
+ * direction of travel, press down more), the opposite sense to the
+ * vehicle's pitch.  The model is 2-D with the pads at rail-foot level, so
+ * the longitudinal forces act on the level of the reference point and
+ * have no lever arm in *moment: a host whose reference axis (a deck's
+ * neutral axis) lies e below the pad bases adds e * *force_longitudinal
+ * (same sense: a forward push above the axis turns it nose-down).  Any
+ * output may be NULL.
+ */
+VTB_API int vtb_integrator_get_support_resultant(const vtb_integrator *integrator, int first,
+                                                 int n, double x_ref,
+                                                 double *force_vertical,
+                                                 double *force_longitudinal,
+                                                 double *moment);
+/**
+ * Prescribe the base motion of supports first .. first+n-1 (wrapping round
+ * the ring on the circular track): vertical displacement z and velocity zd,
+ * longitudinal displacement x and velocity xd (m, m/s; any array NULL means
+ * zeros).  The values are those at the end of the next step.  Each call
+ * replaces the whole base motion: every other support is fixed ground
+ * (vtb_integrator_update_support_motion() changes a range only).  n == 0
+ * fixes them all.  Values must be finite, |z|, |x| <= 1 m and
+ * |zd|, |xd| <= 100 m/s.
+ *
+ * Before init: the motion is kept and init's static
+ * equilibrium is found on it (the rail and the wheel loads sit on the
+ * deflected bases: the displacements enter the static track solve as
+ * kz1 z, kx1 x; the velocities act from the first step, the rail starting
+ * at rest).  So a host that starts its structure in static equilibrium
+ * under the vehicle gives that deflection here before init and sees no
+ * transient.  This call does not run init.  vtb_integrator_reset() keeps a
+ * motion given before init and drops one given during the run.
+ * Inside the iteration callback it sets the motion of the current
+ * iterate.  VTB_E_STATE on the rigid track.
+ */
+VTB_API int vtb_integrator_set_support_motion(vtb_integrator *integrator, int first, int n,
+                                              const double *z, const double *zd,
+                                              const double *x, const double *xd);
+/**
+ * As vtb_integrator_set_support_motion() for supports first .. first+n-1,
+ * leaving every other support's base motion as it was (several structures
+ * under one track: one call per structure).  Range rules of
+ * vtb_integrator_get_support_range(); n == 0 changes nothing.  Before init
+ * it sets the start's motion, as set_support_motion does.  Costs O(n).
+ */
+VTB_API int vtb_integrator_update_support_motion(vtb_integrator *integrator, int first,
+                                                 int n, const double *z, const double *zd,
+                                                 const double *x, const double *xd);
+/**
+ * Called after each vehicle/track iteration of a step with its number
+ * (1, 2, ...).  Return 0 when the host is satisfied, 1 to ask for another
+ * iteration (after changing the base motion), negative to abort the step
+ * (VTB_E_CALLBACK, state left at the last completed step).  The step ends
+ * when the contact forces have converged and the callback returned 0, or
+ * fails with VTB_E_CONVERGENCE after VTB_OPT_MAX_ITERATIONS.
+ */
+typedef int (*vtb_iteration_callback)(vtb_integrator *integrator, int iteration, void *user);
+/** Install (or with NULL remove) the iteration callback. */
+VTB_API int vtb_integrator_set_iteration_callback(vtb_integrator *integrator,
+                                                  vtb_iteration_callback callback, void *user);
 
 #ifdef __cplusplus
 }
