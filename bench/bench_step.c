@@ -169,6 +169,14 @@ static double ring_for_train(double span, double spacing)
 /* Time `repeat` runs of a train of n_cars default cars at 7 kN m (a whole
  * stop if steps is 0, else `steps` steps), keep the best, and print one
  * JSON line with the bare track solve of the same track.  Returns 0 or 1. */
+/* Track-bridge interaction (issue 24): the resistance law (0 linear,
+ * 1 ballasted 2 mm 20/60 kN/m, 2 ballastless 0.5 mm 40/60 kN/m), the long
+ * track's length (0: 720 m), and the codes' braking load moving with the
+ * train (20 kN/m forward and 80 kN/m down over the 300 m behind the
+ * leading car, ramped over 0.2 s). */
+static int g_resistance = 0, g_braking_load = 0;
+static double g_length = 0.0;
+
 static int bench_case(int kind, int n_cars, int64_t steps_wanted, int repeat, double elements,
                       double bending, int n_solves)
 {
@@ -184,7 +192,9 @@ static int bench_case(int kind, int n_cars, int64_t steps_wanted, int repeat, do
     vtb_vehicle_get(v, VTB_VEHICLE_LENGTH, &car_length);
     vtb_track_get(t, VTB_TRACK_SPACING, &spacing);
     const double train = (double)(n_cars - 1) * car_length;
-    if (kind == VTB_TRACK_LONG) vtb_track_set(t, VTB_TRACK_LENGTH, 720.0);
+    if (kind == VTB_TRACK_LONG) vtb_track_set(t, VTB_TRACK_LENGTH, g_length > 0.0 ? g_length : 720.0);
+    if (g_resistance == 1) vtb_track_set_resistance(t, VTB_RESISTANCE_BILINEAR, 2e-3, 2e4, 6e4);
+    if (g_resistance == 2) vtb_track_set_resistance(t, VTB_RESISTANCE_BILINEAR, 5e-4, 4e4, 6e4);
     else if (n_cars > 1)
         vtb_track_set(t, VTB_TRACK_LENGTH, ring_for_train(2.0 * (lc + lt) + train, spacing));
     if ((elements > 0.0 && vtb_track_set(t, VTB_TRACK_ELEMENTS_PER_SPAN, elements) != VTB_OK) ||
@@ -215,6 +225,11 @@ static int bench_case(int kind, int n_cars, int64_t steps_wanted, int repeat, do
             break;
         }
         if (n_cars > 1) vtb_integrator_set_option(it, VTB_OPT_START_CHAINAGE, 50.0 + train);
+        if (g_braking_load) {
+            double x0 = kind == VTB_TRACK_LONG ? 350.0 + train : 50.0 + train;
+            vtb_integrator_set_option(it, VTB_OPT_START_CHAINAGE, x0);
+            vtb_integrator_add_rail_load(it, x0 - 300.0, x0, 2e4, 8e4, 1, 0.2, NULL);
+        }
         vtb_integrator_set_brake_torque(it, VTB_ALL_WHEELS, 7000.0);
         if (vtb_integrator_init(it) != VTB_OK) {
             fprintf(stderr, "init: %s\n", vtb_integrator_errmsg(it));
@@ -280,7 +295,9 @@ static int bench_case(int kind, int n_cars, int64_t steps_wanted, int repeat, do
 static int usage(void)
 {
     fprintf(stderr, "usage: bench_step [--track circular|long] [--repeat N] [--cars N] "
-                    "[--steps N] [--elements N] [--bending 0|1] [--solves N] [--train-sweep]\n");
+                    "[--steps N] [--elements N] [--bending 0|1] [--solves N] [--train-sweep]\n"
+                    "       [--resistance linear|ballast|ballastless] [--length L] "
+                    "[--braking-load]\n");
     return 2;
 }
 
@@ -308,6 +325,15 @@ int main(int argc, char **argv)
         } else if (strcmp(argv[i], "--solves") == 0 && i + 1 < argc) {
             n_solves = atoi(argv[++i]);
             if (n_solves < 1) return usage();
+        } else if (strcmp(argv[i], "--resistance") == 0 && i + 1 < argc) {
+            ++i;
+            g_resistance = strcmp(argv[i], "ballast") == 0       ? 1
+                           : strcmp(argv[i], "ballastless") == 0 ? 2
+                                                                 : 0;
+        } else if (strcmp(argv[i], "--length") == 0 && i + 1 < argc) {
+            g_length = atof(argv[++i]);
+        } else if (strcmp(argv[i], "--braking-load") == 0) {
+            g_braking_load = 1;
         } else if (strcmp(argv[i], "--train-sweep") == 0) {
             sweep = 1;
         } else {

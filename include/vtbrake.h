@@ -1377,7 +1377,7 @@ VTB_API int vtb_integrator_set_iteration_callback(vtb_integrator *integrator,
  * be NULL).  Its init finds the track's static equilibrium (loads,
  * temperature, base motion); car, wheel and coupler queries give
  * VTB_E_RANGE; it never stops: vtb_integrator_run_until_stop runs to
- * VTB_OPT_T_MAX.
+ * its t_max.
  */
 
 /**

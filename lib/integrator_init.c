@@ -275,8 +275,12 @@ static int static_equilibrium(vtb_integrator *it)
             vtbi_rail_add_loads(it, it->ts.rhs);
             s = vtb_spd_solve(it->rl.static_solver, it->ts.rhs, it->ts.u);
             if (s != VTB_OK) return vtb_fail(it->err, VTB_E_SOLVER, "static track solve failed");
-            /* the axial DOFs under the supports' true laws */
-            if (it->rl.n_law > 0) s = vtbi_rail_static_axial(it, it->ts.rhs, it->ts.u, NULL);
+            /* the axial DOFs under the supports' true laws, those under the
+             * train and the vertical rail loads loaded */
+            if (it->rl.n_law > 0) {
+                vtbi_rail_begin(it, 0.0);
+                s = vtbi_rail_static_axial(it, it->ts.rhs, it->ts.u, NULL);
+            }
             if (s != VTB_OK) return s;
         }
         /* the rail under each wheel, with the loaded element's own bending

@@ -208,8 +208,10 @@ static void track_rhs(vtb_integrator *it, int carried)
  * those do not apply, until no correction changes. */
 static int settle_track_laws(vtb_integrator *it, const struct vtbi_step *st)
 {
+    int all = 1; /* the vehicle's pass or a full solve moved the whole rail */
     for (int pass = 1;; ++pass) {
-        int r = vtbi_rail_sweep(it);
+        int r = vtbi_rail_sweep(it, all);
+        all = 0;
         if (r == 0) return VTB_OK;
         if (pass >= VTBI_LAW_MAX_PASSES)
             return step_fail(it, vtb_fail(it->err, VTB_E_CONVERGENCE,
@@ -217,6 +219,7 @@ static int settle_track_laws(vtb_integrator *it, const struct vtbi_step *st)
                                           "%g m in %d passes at t = %g s",
                                           VTBI_LAW_TOLERANCE, VTBI_LAW_MAX_PASSES, st->t1));
         if (r == 2) {
+            all = 1;
             track_rhs(it, 1);
             if (vtb_spd_solve(it->tp.solver, it->ts.rhs, it->ts.u_new) != VTB_OK)
                 return step_fail(it, vtb_fail(it->err, VTB_E_SOLVER,

@@ -58,8 +58,10 @@ static int prepare_thermal(vtb_integrator *it)
     const vtb_track *t = it->tp.track;
     const double alpha = t->p[VTB_TRACK_ALPHA], dT0 = t->p[VTB_TRACK_RAIL_TEMPERATURE_CHANGE];
     rl->dT = zalloc((size_t)fe->n_elements, sizeof(double));
+    rl->th_el = zalloc((size_t)fe->n_elements, sizeof(double));
+    rl->Ne = zalloc((size_t)fe->n_elements, sizeof(double));
     double *f = zalloc((size_t)fe->n_dof + 1, sizeof(double));
-    if (rl->dT == NULL || f == NULL) {
+    if (rl->dT == NULL || rl->th_el == NULL || rl->Ne == NULL || f == NULL) {
         free(f);
         return vtb_fail(it->err, VTB_E_NOMEM, "rail temperature: out of memory");
     }
@@ -70,6 +72,7 @@ static int prepare_thermal(vtb_integrator *it)
         rl->dT[e] = dT;
         if (dT != rl->dT[0]) rl->uniform_dT = 0;
         double F = fe->EA * alpha * dT;
+        rl->th_el[e] = F;
         rl->th_energy += 0.5 * F * alpha * dT * fe->l;
         int a = fe->node_dof[3 * e + 2], b = fe->node_dof[3 * ((e + 1) % fe->n_nodes) + 2];
         if (a >= 0) f[a] -= F;
@@ -139,15 +142,16 @@ int vtbi_rail_prepare(vtb_integrator *it)
     rl->law_support = zalloc(nl, sizeof(int));
     rl->law_dof = zalloc(nl, sizeof(int));
     rl->law_local = zalloc(nl, sizeof(int));
-    double **arrs[] = {&rl->ke_u, &rl->ke_l, &rl->fm_u, &rl->fm_l, &rl->up,
-                       &rl->f,    &rl->g,    &rl->g_old, &rl->b_old};
+    double **arrs[] = {&rl->ke_u, &rl->ke_l, &rl->fm_u,  &rl->fm_l,  &rl->up, &rl->kc,
+                       &rl->fmc,  &rl->ikc,  &rl->g,     &rl->g_old, &rl->b_old};
     for (size_t a = 0; a < sizeof arrs / sizeof arrs[0]; ++a) {
         *arrs[a] = zalloc(nl, sizeof(double));
         if (*arrs[a] == NULL) return vtb_fail(it->err, VTB_E_NOMEM, "track: out of memory");
     }
     rl->loaded = zalloc(nl, 1);
+    rl->slip = zalloc(nl, 1);
     if (rl->law_support == NULL || rl->law_dof == NULL || rl->law_local == NULL ||
-        rl->loaded == NULL)
+        rl->loaded == NULL || rl->slip == NULL)
         return vtb_fail(it->err, VTB_E_NOMEM, "track: out of memory");
     rl->any_loaded_law = 0;
     const double spacing = t->p[VTB_TRACK_SPACING];
@@ -169,6 +173,9 @@ int vtbi_rail_prepare(vtb_integrator *it)
             rl->ke_u[l] = rl->ke_l[l] = t->p[VTB_TRACK_KX1];
             rl->fm_u[l] = rl->fm_l[l] = DBL_MAX;
         }
+        rl->kc[l] = rl->ke_u[l];
+        rl->fmc[l] = rl->fm_u[l];
+        rl->ikc[l] = 1.0 / rl->kc[l];
     }
     int s = prepare_thermal(it);
     if (s == VTB_OK) s = prepare_axial(it);
@@ -187,7 +194,6 @@ int vtbi_rail_prepare(vtb_integrator *it)
                  vtb_track_zones_in_use(&t->zones, t->p[VTB_TRACK_RAIL_TEMPERATURE_CHANGE]) ||
                  it->n_loads > 0 || it->n_cars == 0 || t->p[VTB_TRACK_FREE_ENDS] != 0.0;
     rl->envelope_on = rl->active;
-    rl->sweep_all = 1;
     return VTB_OK;
 }
 
@@ -195,8 +201,9 @@ void vtbi_rail_release(vtb_integrator *it)
 {
     struct vtbi_rail *rl = &it->rl;
     void *ptrs[] = {rl->support_x, rl->base_x,  rl->base_z, rl->base_x_old, rl->law_of_support,
-                    rl->law_support, rl->law_dof, rl->law_local, rl->ke_u,    rl->ke_l,
-                    rl->fm_u,      rl->fm_l,    rl->up,     rl->f,          rl->g,
+                    rl->law_support, rl->law_dof, rl->law_local, rl->ke_u,    rl->ke_l, rl->th_el, rl->Ne,
+                    rl->fm_u,      rl->fm_l,    rl->up,     rl->kc,         rl->g,
+                    rl->fmc,       rl->ikc,     rl->slip,
                     rl->g_old,     rl->b_old,   rl->loaded, rl->dT,         rl->th_dof,
                     rl->th_f,      rl->rl_f,    rl->rl_f_old, rl->smax,     rl->smin,
                     rl->urel_max,  rl->ax_dof,  rl->ax_work};
@@ -235,8 +242,17 @@ static inline double clip(double f, double fm)
 /* Stiffness and limit of law support l as it is now. */
 static inline void law_now(const struct vtbi_rail *rl, int l, double *k, double *fm)
 {
-    *k = rl->loaded[l] ? rl->ke_l[l] : rl->ke_u[l];
-    *fm = rl->loaded[l] ? rl->fm_l[l] : rl->fm_u[l];
+    *k = rl->kc[l];
+    *fm = rl->fmc[l];
+}
+
+/* The elastic force of law support l in the committed state: the plastic
+ * slip is kept so that this is the law's force (clip only guards
+ * round-off). */
+static inline double committed_force(const vtb_integrator *it, int l)
+{
+    const struct vtbi_rail *rl = &it->rl;
+    return clip(rl->kc[l] * (it->ts.u[rl->law_dof[l]] - rl->b_old[l] - rl->up[l]), rl->fmc[l]);
 }
 
 /* Whether position s lies in [a, b] (on the ring, in an image of it). */
@@ -249,73 +265,167 @@ static int in_range(const struct vtb_fe *fe, double s, double a, double b)
     return d <= b - a;
 }
 
-void vtbi_rail_begin(vtb_integrator *it, double t1)
+/* Law support l's loaded flag for the ranges, and the switch when it
+ * changes: the force stays, or falls to the new limit (the support
+ * slips); the elastic energy the switch releases counts as plastic work. */
+static void update_loaded(vtb_integrator *it, int l, int n_ranges, const double *lo,
+                          const double *hi)
 {
     struct vtbi_rail *rl = &it->rl;
     const struct vtb_fe *fe = &it->tp.fe;
-    if (it->n_loads > 0) vtbi_rail_loads_at(it, t1, 0);
-    if (rl->n_law == 0) return;
-    /* the train's span, rearmost to foremost wheel */
-    double front = -DBL_MAX, rear = DBL_MAX;
-    for (int c = 0; c < it->n_cars; ++c) {
-        const struct vtbi_car *car = &it->cars[c];
-        for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
-            double x = car->x0 + car->vp.wheel_offset[k] + car->vs.q[DOF_XW(k)];
-            front = fmax(front, x);
-            rear = fmin(rear, x);
-        }
-    }
-    double lo[1 + 64], hi[1 + 64];
-    int n_ranges = vtbi_loaded_ranges(it, t1, lo, hi, 64);
-    if (it->n_cars > 0) {
-        lo[n_ranges] = rear;
-        hi[n_ranges++] = front;
-    }
-    const double *u = it->ts.u;
-    for (int l = 0; l < rl->n_law; ++l) {
-        double s = rl->support_x[rl->law_support[l]];
-        int now = 0;
-        for (int q = 0; q < n_ranges && !now; ++q) now = in_range(fe, s, lo[q], hi[q]);
-        if (now == rl->loaded[l]) continue;
-        /* the switch: the force stays, or falls to the new limit */
-        double k_old, fm_old, k_new, fm_new;
-        law_now(rl, l, &k_old, &fm_old);
-        rl->loaded[l] = (unsigned char)now;
-        law_now(rl, l, &k_new, &fm_new);
-        double f = rl->f[l];
-        double e_before = 0.5 * f * f / k_old;
-        f = clip(f, fm_new);
-        double urel = u[rl->law_dof[l]] - rl->b_old[l];
-        rl->up[l] = urel - f / k_new;
-        rl->f[l] = f;
-        it->en.plastic += e_before - 0.5 * f * f / k_new;
-        rl->g_old[l] = rl->k_fac * urel - f;
-        rl->g[l] = rl->g_old[l];
-    }
+    double s = rl->support_x[rl->law_support[l]];
+    int now = 0;
+    for (int q = 0; q < n_ranges && !now; ++q) now = in_range(fe, s, lo[q], hi[q]);
+    if (now == rl->loaded[l]) return;
+    double f = committed_force(it, l);
+    double e_before = 0.5 * f * f * rl->ikc[l];
+    rl->loaded[l] = (unsigned char)now;
+    rl->kc[l] = now ? rl->ke_l[l] : rl->ke_u[l];
+    rl->fmc[l] = now ? rl->fm_l[l] : rl->fm_u[l];
+    rl->ikc[l] = 1.0 / rl->kc[l];
+    const double k_new = rl->kc[l];
+    f = clip(f, rl->fmc[l]);
+    double urel = it->ts.u[rl->law_dof[l]] - rl->b_old[l];
+    rl->up[l] = urel - f / k_new;
+    it->en.plastic += e_before - 0.5 * f * f / k_new;
+    rl->g_old[l] = rl->k_fac * urel - f;
+    rl->g[l] = rl->g_old[l];
 }
 
-int vtbi_rail_sweep(vtb_integrator *it)
+/* The supports whose position lies within [a, b] (a <= b, less than a
+ * ring long), as support indices j0..j1 (unwrapped on the ring). */
+static void supports_between(const vtb_integrator *it, double a, double b, int *j0, int *j1)
+{
+    const double sp = it->tp.track->p[VTB_TRACK_SPACING];
+    const int off = it->tp.fe.periodic ? 0 : 1; /* the long track's support j is at (j+1) sp */
+    *j0 = (int)floor(a / sp) - off - 1;
+    *j1 = (int)ceil(b / sp) - off + 1;
+}
+
+void vtbi_rail_begin(vtb_integrator *it, double t1)
+{
+    struct vtbi_rail *rl = &it->rl;
+    if (it->n_loads > 0) vtbi_rail_loads_at(it, t1, 0);
+    if (rl->n_law == 0 || !rl->any_loaded_law) return;
+    /* the loaded ranges: the rail loads with qz > 0, the train's span,
+     * rearmost to foremost wheel */
+    double lo[65], hi[65];
+    int n = vtbi_loaded_ranges(it, t1, lo, hi, 64);
+    if (it->n_cars > 0) {
+        double front = -DBL_MAX, rear = DBL_MAX;
+        for (int c = 0; c < it->n_cars; ++c) {
+            const struct vtbi_car *car = &it->cars[c];
+            for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
+                double x = car->x0 + car->vp.wheel_offset[k] + car->vs.q[DOF_XW(k)];
+                front = fmax(front, x);
+                rear = fmin(rear, x);
+            }
+        }
+        lo[n] = rear;
+        hi[n++] = front;
+    }
+    /* the flags change only between a range's old and new edges: there
+     * alone they are looked at again, unless the ranges jumped */
+    const int ns = it->tp.n_support;
+    const double sp = it->tp.track->p[VTB_TRACK_SPACING];
+    int incremental = rl->flags_valid && n == rl->n_ranges_prev;
+    for (int q = 0; q < n && incremental; ++q)
+        incremental = fabs(lo[q] - rl->range_lo_prev[q]) < 4.0 * sp &&
+                      fabs(hi[q] - rl->range_hi_prev[q]) < 4.0 * sp;
+    if (!incremental) {
+        for (int l = 0; l < rl->n_law; ++l) update_loaded(it, l, n, lo, hi);
+    } else {
+        for (int q = 0; q < n; ++q)
+            for (int e = 0; e < 2; ++e) {
+                double a = e == 0 ? lo[q] : hi[q], b = e == 0 ? rl->range_lo_prev[q]
+                                                              : rl->range_hi_prev[q];
+                if (a == b) continue;
+                if (it->tp.fe.periodic) { /* to the ring's positions */
+                    double L = it->tp.fe.length, m = fmin(a, b);
+                    double shift = L * floor(m / L);
+                    a -= shift;
+                    b -= shift;
+                }
+                int j0, j1;
+                supports_between(it, fmin(a, b), fmax(a, b), &j0, &j1);
+                for (int jj = j0; jj <= j1; ++jj) {
+                    int j = jj;
+                    if (it->tp.fe.periodic) j = ((jj % ns) + ns) % ns;
+                    else if (j < 0 || j >= ns) continue;
+                    int l = rl->law_of_support[j];
+                    if (l >= 0) update_loaded(it, l, n, lo, hi);
+                }
+            }
+    }
+    rl->n_ranges_prev = n;
+    for (int q = 0; q < n; ++q) {
+        rl->range_lo_prev[q] = lo[q];
+        rl->range_hi_prev[q] = hi[q];
+    }
+    rl->flags_valid = 1;
+}
+
+/* One law support's check: its correction at u_new, and the change
+ * applied (1), left for a full solve (2), or none (0). */
+static inline int sweep_one(vtb_integrator *it, int l, double tol)
 {
     struct vtbi_rail *rl = &it->rl;
     double *un = it->ts.u_new;
-    const double tol = rl->k_fac * VTBI_LAW_TOLERANCE, kf = rl->k_fac;
-    int changed = 0, full = 0;
-    for (int l = 0; l < rl->n_law; ++l) {
-        const int r = rl->law_dof[l];
-        double k, fm;
-        law_now(rl, l, &k, &fm);
-        double urel = un[r] - rl->base_x[rl->law_support[l]];
-        double gn = kf * urel - clip(k * (urel - rl->up[l]), fm);
-        double dg = gn - rl->g[l];
-        if (fabs(dg) <= tol) continue;
-        rl->g[l] = gn;
-        if (rl->law_local[l]) {
-            vtbi_add_axial_load(it, it->tp.support_node[rl->law_support[l]], dg, un);
+    const double k = rl->kc[l], fm = rl->fmc[l];
+    double urel = un[rl->law_dof[l]] - rl->base_x[rl->law_support[l]];
+    double ft = k * (urel - rl->up[l]);
+    rl->slip[l] = fabs(ft) > fm;
+    double gn = rl->k_fac * urel - clip(ft, fm);
+    double dg = gn - rl->g[l];
+    if (fabs(dg) <= tol) return 0;
+    rl->g[l] = gn;
+    if (!rl->law_local[l]) return 2;
+    vtbi_add_axial_load(it, it->tp.support_node[rl->law_support[l]], dg, un);
+    return 1;
+}
+
+int vtbi_rail_sweep(vtb_integrator *it, int all)
+{
+    struct vtbi_rail *rl = &it->rl;
+    const double tol = rl->k_fac * VTBI_LAW_TOLERANCE;
+    const int ns = it->tp.n_support;
+    /* the supports a local change of the last sweep reached */
+    const int reach = it->tp.green_wx / it->tp.fe.per_span + 1;
+    int j0 = rl->sweep_lo - reach, j1 = rl->sweep_hi + reach;
+    if (!it->tp.fe.periodic) {
+        if (j0 < 0) j0 = 0;
+        if (j1 > ns - 1) j1 = ns - 1;
+    }
+    if (all || j1 - j0 + 1 >= ns) {
+        j0 = 0;
+        j1 = ns - 1;
+        all = 1;
+    }
+    int changed = 0, full = 0, lo = ns, hi = -1;
+    if (all && rl->n_law == ns) {
+        for (int l = 0; l < rl->n_law; ++l) {
+            int r = sweep_one(it, l, tol);
+            if (r == 0) continue;
+            full |= r == 2;
             changed = 1;
-        } else {
-            full = 1;
+            if (l < lo) lo = l;
+            hi = l;
+        }
+    } else {
+        for (int jj = j0; jj <= j1; ++jj) {
+            int j = jj < 0 ? jj + ns : (jj >= ns ? jj - ns : jj);
+            int l = rl->law_of_support[j];
+            if (l < 0) continue;
+            int r = sweep_one(it, l, tol);
+            if (r == 0) continue;
+            full |= r == 2;
+            changed = 1;
+            if (jj < lo) lo = jj;
+            if (jj > hi) hi = jj;
         }
     }
+    rl->sweep_lo = lo;
+    rl->sweep_hi = hi;
     return full ? 2 : changed;
 }
 
@@ -325,22 +435,37 @@ void vtbi_rail_commit(vtb_integrator *it)
     const double *u = it->ts.u, *un = it->ts.u_new;
     const double kf = rl->k_fac;
     double wp = 0.0, wb = 0.0;
-    for (int l = 0; l < rl->n_law; ++l) {
-        const int r = rl->law_dof[l], j = rl->law_support[l];
-        double k, fm;
-        law_now(rl, l, &k, &fm);
-        double b = rl->base_x[j];
-        double urel = un[r] - b;
-        double f = clip(k * (urel - rl->up[l]), fm);
-        double up = urel - f / k;
-        double fbar = 0.5 * (rl->f[l] + f);
-        wp += fbar * (up - rl->up[l]);
-        wb += -(un[r] - u[r]) * kf * 0.5 * (rl->b_old[l] + b) - fbar * (b - rl->b_old[l]);
-        rl->f[l] = f;
-        rl->up[l] = up;
-        rl->b_old[l] = b;
-        rl->g_old[l] = rl->g[l];
+    if (it->ts.base_active || it->ts.base_active_old) {
+        /* moving bases: every law support's base work */
+        for (int l = 0; l < rl->n_law; ++l) {
+            const int r = rl->law_dof[l], j = rl->law_support[l];
+            const double k = rl->kc[l], fm = rl->fmc[l];
+            double f_old = committed_force(it, l);
+            double b = rl->base_x[j];
+            double urel = un[r] - b;
+            double f = clip(k * (urel - rl->up[l]), fm);
+            double up = urel - f * rl->ikc[l];
+            double fbar = 0.5 * (f_old + f);
+            wp += fbar * (up - rl->up[l]);
+            wb += -(un[r] - u[r]) * kf * 0.5 * (rl->b_old[l] + b) - fbar * (b - rl->b_old[l]);
+            rl->up[l] = up;
+            rl->b_old[l] = b;
+        }
+    } else {
+        /* fixed bases: only the slipping supports' slip moves */
+        for (int l = 0; l < rl->n_law; ++l) {
+            if (!rl->slip[l]) continue;
+            const int r = rl->law_dof[l];
+            const double k = rl->kc[l], fm = rl->fmc[l];
+            double f_old = committed_force(it, l);
+            double urel = un[r] - rl->b_old[l];
+            double f = clip(k * (urel - rl->up[l]), fm);
+            double up = urel - f * rl->ikc[l];
+            wp += 0.5 * (f_old + f) * (up - rl->up[l]);
+            rl->up[l] = up;
+        }
     }
+    memcpy(rl->g_old, rl->g, (size_t)rl->n_law * sizeof(double));
     it->en.plastic += wp;
     it->en.base += wb;
     if (it->n_loads > 0) {
@@ -375,10 +500,8 @@ double vtbi_rail_elastic_correction(const vtb_integrator *it)
     const double *u = it->ts.u;
     double e = 0.0;
     for (int l = 0; l < rl->n_law; ++l) {
-        double k, fm;
-        law_now(rl, l, &k, &fm);
-        double ur = u[rl->law_dof[l]];
-        e += 0.5 * rl->f[l] * rl->f[l] / k - 0.5 * rl->k_fac * ur * ur;
+        double f = committed_force(it, l), ur = u[rl->law_dof[l]];
+        e += 0.5 * f * f * rl->ikc[l] - 0.5 * rl->k_fac * ur * ur;
     }
     double th = 0.0;
     for (int q = 0; q < rl->n_th; ++q) th += rl->th_f[q] * u[rl->th_dof[q]];
@@ -536,7 +659,6 @@ int vtbi_rail_static_axial(vtb_integrator *it, const double *rhs, double *u, dou
         double f = clip(k * (urel - rl->up[l]), fm);
         double up = urel - f / k;
         if (fm < DBL_MAX) wp += fm * fabs(up - rl->up[l]);
-        rl->f[l] = f;
         rl->up[l] = up;
         rl->b_old[l] = rl->base_x[j];
         rl->g[l] = rl->g_old[l] = kf * urel - f;

@@ -52,7 +52,9 @@ struct vtbi_rail {
     int *law_dof;        /* axial free DOF */
     int *law_local;      /* 1: the stored axial response applies there */
     double *ke_u, *ke_l, *fm_u, *fm_l; /* elastic stiffness and limit, unloaded and loaded */
-    double *up, *f;                    /* committed plastic slip and elastic force */
+    double *kc, *fmc, *ikc;            /* stiffness, limit, 1 / stiffness as loaded now */
+    double *up;                        /* committed plastic slip */
+    unsigned char *slip;               /* the iterate slips (the last sweep that saw it) */
     double *g, *g_old;                 /* correction forces u_new and u carry */
     double *b_old;                     /* base x the committed state used */
     unsigned char *loaded;             /* loaded now (this step's) */
@@ -66,6 +68,8 @@ struct vtbi_rail {
      * EA alpha dT (constant, a sparse list) and the constant of the
      * thermal strain energy */
     double *dT;
+    double *th_el; /* EA alpha dT per element */
+    double *Ne;    /* scratch: element forces */
     int n_th;
     int *th_dof;
     double *th_f;
@@ -75,8 +79,11 @@ struct vtbi_rail {
      * zero outside lo..hi */
     double *rl_f, *rl_f_old;
     int rl_lo, rl_hi, rl_lo_old, rl_hi_old;
-    /* the sweep's range of law supports to check (all after a full solve) */
-    int sweep_all;
+    /* the supports (indices, unwrapped on the ring) the last sweep changed */
+    int sweep_lo, sweep_hi;
+    /* the loaded ranges of the last step (flags kept by their edges) */
+    int n_ranges_prev, flags_valid;
+    double range_lo_prev[65], range_hi_prev[65];
     /* envelope */
     double *smax, *smin, *urel_max;
     /* statics: K factored lazily, the axial Newton's scratch */
@@ -114,9 +121,10 @@ VTB_HIDDEN int vtbi_rail_static_axial(vtb_integrator *it, const double *rhs, dou
 
 /* The step: loaded flags and transitions, rail loads at t1 (begin); the
  * law iteration on u_new (sweep: 0 settled, 1 changed locally, 2 a full
- * solve is wanted); commit (energy, memory); envelope. */
+ * solve is wanted; all: check every support, else those the last sweep's
+ * changes reached); commit (energy, memory); envelope. */
 VTB_HIDDEN void vtbi_rail_begin(vtb_integrator *it, double t1);
-VTB_HIDDEN int vtbi_rail_sweep(vtb_integrator *it);
+VTB_HIDDEN int vtbi_rail_sweep(vtb_integrator *it, int all);
 VTB_HIDDEN void vtbi_rail_commit(vtb_integrator *it);
 VTB_HIDDEN void vtbi_rail_envelope_update(vtb_integrator *it);
 

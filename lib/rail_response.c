@@ -131,30 +131,34 @@ static void envelope_take(vtb_integrator *it, int restart)
 {
     struct vtbi_rail *rl = &it->rl;
     const struct vtb_fe *fe = &it->tp.fe;
-    const double *u = it->ts.u;
-    const double alpha = it->tp.track->p[VTB_TRACK_ALPHA], ea = fe->EA, inv_l = 1.0 / fe->l,
-                 inv_a = 1.0 / rl->A;
+    const double *restrict u = it->ts.u; /* u[n_dof] is the fixed DOFs' 0 */
+    const int *restrict ed = fe->element_dof;
+    const double *restrict th = rl->th_el;
+    double *restrict Ne = rl->Ne, *restrict smax = rl->smax, *restrict smin = rl->smin;
+    const double c = fe->EA / fe->l, half_inv_a = 0.5 / rl->A;
     const int ne = fe->n_elements, nn = fe->n_nodes;
-    /* element forces, node by node from the left */
-    double prev = fe->periodic ? element_force(it, u, ne - 1) : 0.0;
+    if (fe->free_ends) {
+        for (int e = 0; e < ne; ++e) Ne[e] = c * (u[ed[6 * e + 5]] - u[ed[6 * e + 2]]) - th[e];
+    } else {
+        /* 3 free DOFs a node: node i's axial DOF is 3 (i - first) + 2, the
+         * long track's end nodes fixed */
+        const int first = fe->periodic ? 0 : 1, e0 = first, e1 = fe->periodic ? ne - 1 : ne - 2;
+        const double *restrict ux = u + 2 - 3 * first;
+        for (int e = e0; e < e1; ++e) Ne[e] = c * (ux[3 * e + 3] - ux[3 * e]) - th[e];
+        for (int e = 0; e < e0; ++e) Ne[e] = c * (u[ed[6 * e + 5]] - u[ed[6 * e + 2]]) - th[e];
+        for (int e = e1; e < ne; ++e) Ne[e] = c * (u[ed[6 * e + 5]] - u[ed[6 * e + 2]]) - th[e];
+    }
+    /* node i between elements i - 1 and i (the long track's ends: one) */
+    const double first_left = fe->periodic ? Ne[ne - 1] : Ne[0];
     for (int i = 0; i < nn; ++i) {
-        double right;
-        if (i < ne) {
-            int a = fe->node_dof[3 * i + 2], b = fe->node_dof[3 * ((i + 1) % nn) + 2];
-            double ua = a >= 0 ? u[a] : 0.0, ub = b >= 0 ? u[b] : 0.0;
-            right = ea * ((ub - ua) * inv_l - alpha * rl->dT[i]);
-        } else {
-            right = prev; /* the long track's last node: its one element */
-        }
-        double left = (!fe->periodic && i == 0) ? right : prev;
-        double sg = 0.5 * (left + right) * inv_a;
+        double left = i == 0 ? first_left : Ne[i - 1], right = i < ne ? Ne[i] : Ne[ne - 1];
+        double sg = (left + right) * half_inv_a;
         if (restart) {
-            rl->smax[i] = rl->smin[i] = sg;
+            smax[i] = smin[i] = sg;
         } else {
-            if (sg > rl->smax[i]) rl->smax[i] = sg;
-            if (sg < rl->smin[i]) rl->smin[i] = sg;
+            smax[i] = sg > smax[i] ? sg : smax[i];
+            smin[i] = sg < smin[i] ? sg : smin[i];
         }
-        prev = right;
     }
     for (int j = 0; j < it->tp.n_support; ++j) {
         int rx = fe->node_dof[3 * it->tp.support_node[j] + 2];
