@@ -385,9 +385,10 @@ VTB_HIDDEN void vtbi_update_track_incrementally(vtb_integrator *it,
 
 /* ---- rail loads (rail_loads.c) ---- */
 /* The ranges [lo, hi] (positions on the track) that rail loads with
- * qz > 0 mark as loaded at time t; at most cap; returns the count. */
-VTB_HIDDEN int vtbi_loaded_ranges(const vtb_integrator *it, double t, double *lo, double *hi,
-                                  int cap);
+ * qz > 0 mark as loaded at time t (ramp_off: at full value); at most
+ * cap; returns the count. */
+VTB_HIDDEN int vtbi_loaded_ranges(const vtb_integrator *it, double t, int ramp_off, double *lo,
+                                  double *hi, int cap);
 
 /* ---- the wheel solve (integrator_wheels.c) ---- */
 

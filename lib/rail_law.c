@@ -304,13 +304,18 @@ static void supports_between(const vtb_integrator *it, double a, double b, int *
 
 void vtbi_rail_begin(vtb_integrator *it, double t1)
 {
-    struct vtbi_rail *rl = &it->rl;
     if (it->n_loads > 0) vtbi_rail_loads_at(it, t1, 0);
+    vtbi_rail_update_loaded(it, t1, 0);
+}
+
+void vtbi_rail_update_loaded(vtb_integrator *it, double t1, int ramp_off)
+{
+    struct vtbi_rail *rl = &it->rl;
     if (rl->n_law == 0 || !rl->any_loaded_law) return;
     /* the loaded ranges: the rail loads with qz > 0, the train's span,
      * rearmost to foremost wheel */
     double lo[65], hi[65];
-    int n = vtbi_loaded_ranges(it, t1, lo, hi, 64);
+    int n = vtbi_loaded_ranges(it, t1, ramp_off, lo, hi, 64);
     if (it->n_cars > 0) {
         double front = -DBL_MAX, rear = DBL_MAX;
         for (int c = 0; c < it->n_cars; ++c) {

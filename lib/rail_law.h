@@ -124,6 +124,9 @@ VTB_HIDDEN int vtbi_rail_static_axial(vtb_integrator *it, const double *rhs, dou
  * solve is wanted; all: check every support, else those the last sweep's
  * changes reached); commit (energy, memory); envelope. */
 VTB_HIDDEN void vtbi_rail_begin(vtb_integrator *it, double t1);
+/* The loaded flags at time t1 (ramp_off: every rail load at full value)
+ * and the switch of the supports whose flag changes. */
+VTB_HIDDEN void vtbi_rail_update_loaded(vtb_integrator *it, double t1, int ramp_off);
 VTB_HIDDEN int vtbi_rail_sweep(vtb_integrator *it, int all);
 VTB_HIDDEN void vtbi_rail_commit(vtb_integrator *it);
 VTB_HIDDEN void vtbi_rail_envelope_update(vtb_integrator *it);

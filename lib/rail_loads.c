@@ -123,12 +123,13 @@ static void load_range(const vtb_integrator *it, const struct vtbi_rail_load *L,
     *b = L->x1 + shift;
 }
 
-int vtbi_loaded_ranges(const vtb_integrator *it, double t, double *lo, double *hi, int cap)
+int vtbi_loaded_ranges(const vtb_integrator *it, double t, int ramp_off, double *lo, double *hi,
+                       int cap)
 {
     int n = 0;
     for (int k = 0; k < it->n_loads && n < cap; ++k) {
         const struct vtbi_rail_load *L = &it->loads[k];
-        if (!(L->qz > 0.0) || ramp_factor(L, t, 0) <= 0.0) continue;
+        if (!(L->qz > 0.0) || ramp_factor(L, t, ramp_off) <= 0.0) continue;
         load_range(it, L, &lo[n], &hi[n]);
         n++;
     }

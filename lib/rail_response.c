@@ -257,6 +257,7 @@ int vtb_integrator_solve_static(vtb_integrator *it)
     }
     vtbi_rail_add_thermal(it, rhs);
     vtbi_rail_loads_at(it, it->run.t, 1); /* full value */
+    vtbi_rail_update_loaded(it, it->run.t, 1);
     vtbi_rail_add_loads(it, rhs);
     s = vtb_spd_solve(rl->static_solver, rhs, un);
     if (s != VTB_OK) return vtb_fail(it->err, VTB_E_SOLVER, "static track solve failed");
