@@ -6,6 +6,7 @@ tbi_tests = {
   'test_tbi_pull' : [['track_bridge'], 120],
   'test_tbi_break' : [['track_bridge'], 120],
   'test_tbi_ring_thermal' : [['track_bridge'], 120],
+  'test_tbi_statics' : [['track_bridge'], 120],
 }
 foreach name, spec : tbi_tests
   exe = executable(name, name + '.c', dependencies : [vtb_test_dep, vtbrake_dep, m_dep])
