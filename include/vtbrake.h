@@ -1413,7 +1413,9 @@ VTB_API int vtb_integrator_rail_load_count(const vtb_integrator *integrator, int
  * (the plastic state carried on from the present one, so that successive
  * calls are the codes' staged analysis), the rail loads at full value
  * (ramps ignored), the temperature, the host's base motion (the
- * displacements; velocities ignored) and the wheels' present contact
+ * displacements: the support forces read afterwards include the dampers'
+ * share of any base velocity given, so a static analysis gives none) and
+ * the wheels' present contact
  * forces held fixed.  The rail's velocities and accelerations are set to
  * zero; the time is unchanged; the envelope takes the new state.  After
  * init, between steps.  VTB_E_CONVERGENCE with a message if the plastic
