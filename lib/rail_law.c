@@ -150,8 +150,10 @@ int vtbi_rail_prepare(vtb_integrator *it)
     }
     rl->loaded = zalloc(nl, 1);
     rl->slip = zalloc(nl, 1);
+    rl->jump_law = zalloc(nl, sizeof(int));
+    rl->jump_df = zalloc(nl, sizeof(double));
     if (rl->law_support == NULL || rl->law_dof == NULL || rl->law_local == NULL ||
-        rl->loaded == NULL || rl->slip == NULL)
+        rl->loaded == NULL || rl->slip == NULL || rl->jump_law == NULL || rl->jump_df == NULL)
         return vtb_fail(it->err, VTB_E_NOMEM, "track: out of memory");
     rl->any_loaded_law = 0;
     const double spacing = t->p[VTB_TRACK_SPACING];
@@ -203,7 +205,7 @@ void vtbi_rail_release(vtb_integrator *it)
     void *ptrs[] = {rl->support_x, rl->base_x,  rl->base_z, rl->base_x_old, rl->law_of_support,
                     rl->law_support, rl->law_dof, rl->law_local, rl->ke_u,    rl->ke_l, rl->th_el, rl->Ne,
                     rl->fm_u,      rl->fm_l,    rl->up,     rl->kc,         rl->g,
-                    rl->fmc,       rl->ikc,     rl->slip,
+                    rl->fmc,       rl->ikc,     rl->slip,   rl->jump_law,   rl->jump_df,
                     rl->g_old,     rl->b_old,   rl->loaded, rl->dT,         rl->th_dof,
                     rl->th_f,      rl->rl_f,    rl->rl_f_old, rl->smax,     rl->smin,
                     rl->urel_max,  rl->ax_dof,  rl->ax_work};
@@ -284,7 +286,12 @@ static void update_loaded(vtb_integrator *it, int l, int n_ranges, const double 
     rl->fmc[l] = now ? rl->fm_l[l] : rl->fm_u[l];
     rl->ikc[l] = 1.0 / rl->kc[l];
     const double k_new = rl->kc[l];
+    double f_pre = f;
     f = clip(f, rl->fmc[l]);
+    if (f != f_pre && rl->n_jump < rl->n_law) {
+        rl->jump_law[rl->n_jump] = l;
+        rl->jump_df[rl->n_jump++] = f_pre - f;
+    }
     double urel = it->ts.u[rl->law_dof[l]] - rl->b_old[l];
     rl->up[l] = urel - f / k_new;
     it->en.plastic += e_before - 0.5 * f * f / k_new;
@@ -470,6 +477,13 @@ void vtbi_rail_commit(vtb_integrator *it)
             rl->up[l] = up;
         }
     }
+    /* a force that fell at the step's start: the step's trapezoid on the
+     * rail has the force from before the fall, the spring's from after */
+    for (int q = 0; q < rl->n_jump; ++q) {
+        int r = rl->law_dof[rl->jump_law[q]];
+        wp += 0.5 * rl->jump_df[q] * (un[r] - u[r]);
+    }
+    rl->n_jump = 0;
     memcpy(rl->g_old, rl->g, (size_t)rl->n_law * sizeof(double));
     it->en.plastic += wp;
     it->en.base += wb;

@@ -55,6 +55,12 @@ struct vtbi_rail {
     double *kc, *fmc, *ikc;            /* stiffness, limit, 1 / stiffness as loaded now */
     double *up;                        /* committed plastic slip */
     unsigned char *slip;               /* the iterate slips (the last sweep that saw it) */
+    /* supports whose force fell to the limit at this step's start, and by
+     * how much: the step integrates the support's force from before the
+     * fall (Newmark's equation at t_n holds with it) */
+    int n_jump;
+    int *jump_law;
+    double *jump_df;
     double *g, *g_old;                 /* correction forces u_new and u carry */
     double *b_old;                     /* base x the committed state used */
     unsigned char *loaded;             /* loaded now (this step's) */

@@ -270,6 +270,7 @@ int vtb_integrator_solve_static(vtb_integrator *it)
             return s;
         }
     }
+    rl->n_jump = 0; /* a fall of force in statics is only a new state */
     memcpy(it->ts.u, un, bytes);
     memset(it->ts.ud, 0, bytes);
     memset(it->ts.udd, 0, bytes);
