@@ -262,7 +262,8 @@ int vtb_integrator_get_coupler(const vtb_integrator *it, int coupler, int key, d
     if (coupler < 0 || coupler >= it->n_couplers)
         return it->n_couplers == 0
                    ? vtb_fail(it->err, VTB_E_RANGE,
-                              "a train of one car has no couplers (index %d)", coupler)
+                              "a train of %s has no couplers (index %d)",
+                              it->n_cars == 0 ? "no cars" : "one car", coupler)
                    : vtb_fail(it->err, VTB_E_RANGE, "coupler must be 0..%d, got %d",
                               it->n_couplers - 1, coupler);
     const struct vtbi_coupler *cp = &it->couplers[coupler];
