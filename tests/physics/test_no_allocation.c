@@ -2,7 +2,8 @@
  * counted while an integrator steps (Polach, irregular ring, locking
  * torque, monitor point, support forces read, callbacks on), which must
  * see zero calls; and a train holding speed, then braking, with the WSP
- * and the brake heat on.  Skipped (77) under sanitizers, which own malloc. */
+ * and the brake heat on; the track-bridge interaction's laws, loads and
+ * reads.  Skipped (77) under sanitizers, which own malloc. */
 #define _GNU_SOURCE
 #include <stddef.h>
 
@@ -142,6 +143,69 @@ int main(void)
           "allocations",
           (long long)total, during);
     vtb_integrator_free(it);
+
+    /* track-bridge interaction (1.3): a bilinear track with a ballastless
+     * zone and a warm zone, the codes' braking load moving with a braking
+     * car, the host reading the rail's stress, the supports' slip and the
+     * envelopes each step and the support forces in every iteration; then
+     * a track without a vehicle whose free ends slip as it cools under a
+     * ramped load */
+    {
+        vtb_vehicle *veh = NULL;
+        vtb_track *tr = NULL;
+        vtb_contact *ct = NULL;
+        MUST(vtb_vehicle_create(&veh));
+        MUST(vtb_track_create(VTB_TRACK_CIRCULAR, &tr));
+        MUST(vtb_contact_create(&ct));
+        MUST(vtb_track_set_resistance(tr, VTB_RESISTANCE_BILINEAR, 2e-3, 2e4, 6e4));
+        MUST(vtb_track_add_zone(tr, 30.0, 60.0, VTB_RESISTANCE_BILINEAR, 5e-4, 4e4, 6e4, NULL));
+        MUST(vtb_track_add_temperature_zone(tr, 40.0, 50.0, 30.0, NULL));
+        MUST(vtb_integrator_create(veh, tr, ct, &it));
+        MUST(vtb_integrator_set_brake_torque(it, VTB_ALL_WHEELS, 9000.0));
+        MUST(vtb_integrator_add_rail_load(it, -60.0, 0.0, 4e4, 8e4, 1, 0.05, NULL));
+        MUST(vtb_integrator_set_iteration_callback(it, on_iteration, fz));
+        MUST(vtb_integrator_init(it));
+        MUST(vtb_integrator_step(it, 10));
+        double sg[200], ur[200], up[200], smax[200], smin[200], um[200], pw = 0.0;
+        int ld[200];
+        before = allocations;
+        for (int k = 0; k < 5000; ++k) {
+            MUST(vtb_integrator_step(it, 1));
+            MUST(vtb_integrator_get_rail_range(it, 150, 100, NULL, NULL, sg));
+            MUST(vtb_integrator_get_support_slip_range(it, 150, 100, ur, up, ld));
+            MUST(vtb_integrator_get_rail_envelope(it, 150, 100, smax, smin));
+            MUST(vtb_integrator_get_support_envelope(it, 150, 100, um));
+        }
+        MUST(vtb_integrator_get(it, VTB_Q_ENERGY_PLASTIC_WORK, &pw));
+        during = allocations - before;
+        check(during == 0 && pw > 0.0,
+              "bilinear track under a moving braking load (plastic work %g J), host reads: 5000 "
+              "steps made %ld allocations",
+              pw, during);
+        vtb_integrator_free(it);
+        vtb_track_free(tr);
+        MUST(vtb_track_create(VTB_TRACK_LONG, &tr));
+        MUST(vtb_track_set(tr, VTB_TRACK_LENGTH, 300.0));
+        MUST(vtb_track_set(tr, VTB_TRACK_FREE_ENDS, 1.0));
+        MUST(vtb_track_set(tr, VTB_TRACK_RAIL_TEMPERATURE_CHANGE, -40.0));
+        MUST(vtb_track_set_resistance(tr, VTB_RESISTANCE_BILINEAR, 5e-4, 4e4, 6e4));
+        MUST(vtb_integrator_create_train(0, NULL, NULL, tr, NULL, &it));
+        MUST(vtb_integrator_add_rail_load(it, 0.0, 20.0, -3e5, 0.0, 0, 0.2, NULL));
+        MUST(vtb_integrator_init(it));
+        MUST(vtb_integrator_step(it, 10));
+        before = allocations;
+        MUST(vtb_integrator_step(it, 2000));
+        MUST(vtb_integrator_get(it, VTB_Q_ENERGY_PLASTIC_WORK, &pw));
+        during = allocations - before;
+        check(during == 0 && pw > 0.0,
+              "no vehicle, free ends slipping under a ramped load (plastic work %g J): 2000 "
+              "steps made %ld allocations",
+              pw, during);
+        vtb_integrator_free(it);
+        vtb_vehicle_free(veh);
+        vtb_track_free(tr);
+        vtb_contact_free(ct);
+    }
     free(fz);
     free(x);
     free(r);
