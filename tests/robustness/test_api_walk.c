@@ -188,6 +188,10 @@ static const struct keyrule track_rules[] = {
     {VTB_TRACK_ELEMENTS_PER_SPAN, "elements per span", R_RANGE, 1.0, 32.0, 0, 1,
      EX(1.0, 32.0, 33.0, 2.5)},
     {VTB_TRACK_ELEMENT_BENDING, "element bending", R_BOOL, 0, 0, 0, 0, EX(0.5, 1.0, 2.0)},
+    {VTB_TRACK_ALPHA, "alpha", R_NONNEG, 0, 0, 0, 0, 0, {0}},
+    {VTB_TRACK_RAIL_TEMPERATURE_CHANGE, "rail temperature change", R_RANGE, -200.0, 200.0, 0, 0,
+     EX(-200.0, 200.0, 200.0001, -200.0001)},
+    {VTB_TRACK_FREE_ENDS, "free ends", R_BOOL, 0, 0, 0, 0, EX(0.5, 1.0, 2.0)},
 };
 static const struct keyrule contact_rules[] = {
     {VTB_CONTACT_KH, "kH", R_POS, 0, 0, 0, 0, 0, {0}},
@@ -1534,6 +1538,145 @@ static void walk_pure(void)
 /* ---- trains: the coupler handle, composition, per-car and per-coupler
  * calls ------------------------------------------------------------------ */
 
+/* The 1.3 track-bridge calls (docs/track-bridge.md): handles, values,
+ * ranges and states; the physics is tests/track_bridge. */
+static void walk_track_bridge(void)
+{
+    double d = 0.0;
+    int n = 0, law = 0;
+    vtb_track *t = NULL;
+    MUST(vtb_track_create(VTB_TRACK_CIRCULAR, &t));
+#define TMSG vtb_track_errmsg(t)
+    BAD("vtb_track_set_resistance", "handle NULL", vtb_track_set_resistance(NULL, 1, 2e-3, 2e4, 6e4),
+        VTB_E_NULL, NULL, NULL);
+    BAD("vtb_track_get_resistance", "handle NULL", vtb_track_get_resistance(NULL, &law, &d, &d, &d),
+        VTB_E_NULL, NULL, NULL);
+    BAD("vtb_track_add_zone", "handle NULL", vtb_track_add_zone(NULL, 0, 1, 1, 2e-3, 2e4, 6e4, NULL),
+        VTB_E_NULL, NULL, NULL);
+    BAD("vtb_track_add_temperature_zone", "handle NULL",
+        vtb_track_add_temperature_zone(NULL, 0, 1, 1.0, NULL), VTB_E_NULL, NULL, NULL);
+    BAD("vtb_track_zone_count", "handle NULL", vtb_track_zone_count(NULL, &n, &n), VTB_E_NULL,
+        NULL, NULL);
+    for (int j = 0; j < NVCLASS; ++j) {
+        double v = vclass[j];
+        char what[64];
+        snprintf(what, sizeof what, "u0 %g", v);
+        if (!(v > 0.0 && v <= 0.1))
+            BAD("vtb_track_set_resistance", what, vtb_track_set_resistance(t, 1, v, 2e4, 6e4),
+                VTB_E_INVALID, TMSG, "u0");
+        snprintf(what, sizeof what, "unloaded %g", v);
+        if (!(isfinite(v) && v > 0.0 && v <= 6e4))
+            BAD("vtb_track_set_resistance", what, vtb_track_set_resistance(t, 1, 2e-3, v, 6e4),
+                VTB_E_INVALID, TMSG, "unloaded");
+        snprintf(what, sizeof what, "x_begin %g", v);
+        if (!isfinite(v) || v >= 1.0)
+            BAD("vtb_track_add_zone", what, vtb_track_add_zone(t, v, 1.0, 0, 2e-3, 2e4, 6e4, NULL),
+                VTB_E_INVALID, TMSG, "x_begin");
+        snprintf(what, sizeof what, "dT %g", v);
+        if (!isfinite(v) || fabs(v) > 200.0)
+            BAD("vtb_track_add_temperature_zone", what,
+                vtb_track_add_temperature_zone(t, 0.0, 1.0, v, NULL), VTB_E_INVALID, TMSG, "dT");
+    }
+    BAD("vtb_track_set_resistance", "law 7", vtb_track_set_resistance(t, 7, 2e-3, 2e4, 6e4),
+        VTB_E_INVALID, TMSG, "law");
+    GOOD("vtb_track_set_resistance", "ballastless", vtb_track_set_resistance(t, 1, 5e-4, 4e4, 6e4));
+    GOOD("vtb_track_get_resistance", "all NULL", vtb_track_get_resistance(t, NULL, NULL, NULL, NULL));
+    GOOD("vtb_track_add_zone", "a ballasted zone", vtb_track_add_zone(t, 0, 30, 1, 2e-3, 2e4, 6e4, NULL));
+    GOOD("vtb_track_add_temperature_zone", "a warm zone",
+         vtb_track_add_temperature_zone(t, 10, 20, 35.0, NULL));
+    GOOD("vtb_track_zone_count", "NULL outputs", vtb_track_zone_count(t, NULL, NULL));
+#undef TMSG
+
+    vtb_integrator *it = NULL;
+    MUST(vtb_integrator_create_train(0, NULL, NULL, t, NULL, &it));
+#define IMSG vtb_integrator_errmsg(it)
+    double x[4] = {0}, N[4] = {0};
+    int ld[4] = {0};
+    BAD("vtb_integrator_add_rail_load", "handle NULL",
+        vtb_integrator_add_rail_load(NULL, 0, 1, 1, 1, 0, 0, NULL), VTB_E_NULL, NULL, NULL);
+    BAD("vtb_integrator_set_rail_load", "handle NULL",
+        vtb_integrator_set_rail_load(NULL, 0, 0, 1, 1, 1, 0, 0), VTB_E_NULL, NULL, NULL);
+    BAD("vtb_integrator_clear_rail_loads", "handle NULL", vtb_integrator_clear_rail_loads(NULL),
+        VTB_E_NULL, NULL, NULL);
+    BAD("vtb_integrator_rail_load_count", "handle NULL", vtb_integrator_rail_load_count(NULL, &n),
+        VTB_E_NULL, NULL, NULL);
+    BAD("vtb_integrator_rail_load_count", "n NULL", vtb_integrator_rail_load_count(it, NULL),
+        VTB_E_NULL, IMSG, "n");
+    BAD("vtb_integrator_solve_static", "handle NULL", vtb_integrator_solve_static(NULL),
+        VTB_E_NULL, NULL, NULL);
+    BAD("vtb_integrator_solve_static", "before init", vtb_integrator_solve_static(it), VTB_E_STATE,
+        IMSG, "prepared");
+    BAD("vtb_integrator_rail_node_count", "handle NULL", vtb_integrator_rail_node_count(NULL, &n),
+        VTB_E_NULL, NULL, NULL);
+    BAD("vtb_integrator_rail_node_count", "before init", vtb_integrator_rail_node_count(it, &n),
+        VTB_E_STATE, IMSG, "prepared");
+    BAD("vtb_integrator_get_rail_range", "handle NULL",
+        vtb_integrator_get_rail_range(NULL, 0, 1, x, N, N), VTB_E_NULL, NULL, NULL);
+    BAD("vtb_integrator_get_support_slip_range", "handle NULL",
+        vtb_integrator_get_support_slip_range(NULL, 0, 1, x, x, ld), VTB_E_NULL, NULL, NULL);
+    BAD("vtb_integrator_get_rail_envelope", "handle NULL",
+        vtb_integrator_get_rail_envelope(NULL, 0, 1, x, x), VTB_E_NULL, NULL, NULL);
+    BAD("vtb_integrator_get_support_envelope", "handle NULL",
+        vtb_integrator_get_support_envelope(NULL, 0, 1, x), VTB_E_NULL, NULL, NULL);
+    BAD("vtb_integrator_reset_envelope", "handle NULL", vtb_integrator_reset_envelope(NULL),
+        VTB_E_NULL, NULL, NULL);
+    BAD("vtb_integrator_reset_envelope", "before init", vtb_integrator_reset_envelope(it),
+        VTB_E_STATE, IMSG, "prepared");
+    for (int j = 0; j < NVCLASS; ++j) {
+        double v = vclass[j];
+        char what[64];
+        snprintf(what, sizeof what, "qx %g", v);
+        if (!(isfinite(v) && fabs(v) <= 1e12))
+            BAD("vtb_integrator_add_rail_load", what,
+                vtb_integrator_add_rail_load(it, 0, 1, v, 0, 0, 0, NULL), VTB_E_INVALID, IMSG, "qx");
+        snprintf(what, sizeof what, "ramp %g", v);
+        if (!(isfinite(v) && v >= 0.0))
+            BAD("vtb_integrator_add_rail_load", what,
+                vtb_integrator_add_rail_load(it, 0, 1, 1, 0, 0, v, NULL), VTB_E_INVALID, IMSG, "ramp");
+    }
+    BAD("vtb_integrator_add_rail_load", "moving without a train",
+        vtb_integrator_add_rail_load(it, 0, 1, 1, 0, 1, 0, NULL), VTB_E_STATE, IMSG, "train");
+    for (int j = 0; j < NICLASS; ++j)
+        BAD("vtb_integrator_set_rail_load", "index class",
+            vtb_integrator_set_rail_load(it, iclass[j], 0, 1, 1, 1, 0, 0), VTB_E_RANGE, IMSG,
+            "rail load");
+    GOOD("vtb_integrator_add_rail_load", "ramped", vtb_integrator_add_rail_load(it, 5, 25, 1e4, 4e4, 0, 0.1, NULL));
+    GOOD("vtb_integrator_set_rail_load", "index 0", vtb_integrator_set_rail_load(it, 0, 5, 25, 2e4, 8e4, 0, 0.1));
+    GOOD("vtb_integrator_rail_load_count", "one", vtb_integrator_rail_load_count(it, &n));
+    CHECK_INT("one rail load", n, 1);
+    MUST(vtb_integrator_init(it));
+    GOOD("vtb_integrator_rail_node_count", "prepared", vtb_integrator_rail_node_count(it, &n));
+    for (int j = 0; j < NICLASS; ++j) {
+        BAD("vtb_integrator_get_rail_range", "first class",
+            vtb_integrator_get_rail_range(it, iclass[j], 1, x, N, N), VTB_E_RANGE, IMSG, "nodes");
+        BAD("vtb_integrator_get_rail_range", "n class",
+            vtb_integrator_get_rail_range(it, 0, iclass[j], x, N, N), VTB_E_RANGE, IMSG, "nodes");
+        BAD("vtb_integrator_get_support_slip_range", "first class",
+            vtb_integrator_get_support_slip_range(it, iclass[j], 1, x, x, ld), VTB_E_RANGE, IMSG,
+            "supports");
+        BAD("vtb_integrator_get_rail_envelope", "first class",
+            vtb_integrator_get_rail_envelope(it, iclass[j], 1, x, x), VTB_E_RANGE, IMSG, "nodes");
+        BAD("vtb_integrator_get_support_envelope", "n class",
+            vtb_integrator_get_support_envelope(it, 0, iclass[j], x), VTB_E_RANGE, IMSG,
+            "supports");
+    }
+    GOOD("vtb_integrator_get_rail_range", "wrapping", vtb_integrator_get_rail_range(it, n - 2, 4, x, N, N));
+    GOOD("vtb_integrator_get_support_slip_range", "all NULL",
+         vtb_integrator_get_support_slip_range(it, 0, 4, NULL, NULL, NULL));
+    GOOD("vtb_integrator_step", "ramp", vtb_integrator_step(it, 100));
+    GOOD("vtb_integrator_get_rail_envelope", "4 nodes", vtb_integrator_get_rail_envelope(it, 0, 4, x, N));
+    GOOD("vtb_integrator_get_support_envelope", "4", vtb_integrator_get_support_envelope(it, 0, 4, x));
+    GOOD("vtb_integrator_solve_static", "prepared", vtb_integrator_solve_static(it));
+    GOOD("vtb_integrator_reset_envelope", "prepared", vtb_integrator_reset_envelope(it));
+    GOOD("vtb_integrator_clear_rail_loads", "prepared", vtb_integrator_clear_rail_loads(it));
+    double res = 1.0;
+    MUST(vtb_integrator_get(it, VTB_Q_ENERGY_RESIDUAL, &res));
+    check(isfinite(res) && fabs(res) < 1e-3, "track-bridge walk: the energy residual closes (%g J)", res);
+#undef IMSG
+    vtb_integrator_free(it);
+    vtb_track_free(t);
+}
+
 static void walk_train(void)
 {
     double d = 12345.0, q[VTB_NUM_DOF];
@@ -1552,8 +1695,9 @@ static void walk_train(void)
 
     /* composition */
     vtb_integrator *it = (vtb_integrator *)&d;
-    const int bad_n[] = {0, -1, VTB_MAX_CARS + 1, INT_MIN, INT_MAX};
-    for (int j = 0; j < 5; ++j) {
+    /* 0 is a track without a vehicle since 1.3 (walk_track_bridge) */
+    const int bad_n[] = {-1, VTB_MAX_CARS + 1, INT_MIN, INT_MAX};
+    for (int j = 0; j < 4; ++j) {
         snprintf(what, sizeof what, "n %d", bad_n[j]);
         it = (vtb_integrator *)&d;
         BAD("vtb_integrator_create_train", what,
@@ -1956,6 +2100,7 @@ int main(int argc, char **argv)
     walk_handles();
     walk_integrator();
     walk_train();
+    walk_track_bridge();
     walk_brake();
     walk_failed_state();
     walk_pure();
