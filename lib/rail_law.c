@@ -143,17 +143,20 @@ int vtbi_rail_prepare(vtb_integrator *it)
     rl->law_dof = zalloc(nl, sizeof(int));
     rl->law_local = zalloc(nl, sizeof(int));
     double **arrs[] = {&rl->ke_u, &rl->ke_l, &rl->fm_u,  &rl->fm_l,  &rl->up, &rl->kc,
-                       &rl->fmc,  &rl->ikc,  &rl->g,     &rl->g_old, &rl->b_old};
+                       &rl->fmc,  &rl->ikc,  &rl->g,     &rl->g_old, &rl->b_old,
+                       &rl->g_older, &rl->dg};
     for (size_t a = 0; a < sizeof arrs / sizeof arrs[0]; ++a) {
         *arrs[a] = zalloc(nl, sizeof(double));
         if (*arrs[a] == NULL) return vtb_fail(it->err, VTB_E_NOMEM, "track: out of memory");
     }
     rl->loaded = zalloc(nl, 1);
     rl->slip = zalloc(nl, 1);
+    rl->changed = zalloc(nl, sizeof(int));
     rl->jump_law = zalloc(nl, sizeof(int));
     rl->jump_df = zalloc(nl, sizeof(double));
     if (rl->law_support == NULL || rl->law_dof == NULL || rl->law_local == NULL ||
-        rl->loaded == NULL || rl->slip == NULL || rl->jump_law == NULL || rl->jump_df == NULL)
+        rl->loaded == NULL || rl->slip == NULL || rl->jump_law == NULL || rl->jump_df == NULL ||
+        rl->changed == NULL)
         return vtb_fail(it->err, VTB_E_NOMEM, "track: out of memory");
     rl->any_loaded_law = 0;
     const double spacing = t->p[VTB_TRACK_SPACING];
@@ -178,6 +181,16 @@ int vtbi_rail_prepare(vtb_integrator *it)
         rl->kc[l] = rl->ke_u[l];
         rl->fmc[l] = rl->fm_u[l];
         rl->ikc[l] = 1.0 / rl->kc[l];
+    }
+    rl->sup_dof = zalloc((size_t)ns, sizeof(int));
+    if (rl->sup_dof == NULL) return vtb_fail(it->err, VTB_E_NOMEM, "track: out of memory");
+    for (int j = 0; j < ns; ++j) rl->sup_dof[j] = fe->node_dof[3 * it->tp.support_node[j] + 2];
+    rl->law_stride = 0;
+    if (n_law == ns && ns > 1) {
+        int stride = rl->law_dof[1] - rl->law_dof[0], uniform = stride > 0;
+        for (int l = 0; l < n_law && uniform; ++l)
+            uniform = rl->law_support[l] == l && rl->law_dof[l] == rl->law_dof[0] + l * stride;
+        if (uniform) rl->law_stride = stride;
     }
     int s = prepare_thermal(it);
     if (s == VTB_OK) s = prepare_axial(it);
@@ -207,6 +220,7 @@ void vtbi_rail_release(vtb_integrator *it)
                     rl->fm_u,      rl->fm_l,    rl->up,     rl->kc,         rl->g,
                     rl->fmc,       rl->ikc,     rl->slip,   rl->jump_law,   rl->jump_df,
                     rl->g_old,     rl->b_old,   rl->loaded, rl->dT,         rl->th_dof,
+                    rl->g_older,   rl->dg,      rl->changed, rl->sup_dof,
                     rl->th_f,      rl->rl_f,    rl->rl_f_old, rl->smax,     rl->smin,
                     rl->urel_max,  rl->ax_dof,  rl->ax_work};
     for (size_t a = 0; a < sizeof ptrs / sizeof ptrs[0]; ++a) free(ptrs[a]);
@@ -296,7 +310,7 @@ static void update_loaded(vtb_integrator *it, int l, int n_ranges, const double 
     rl->up[l] = urel - f / k_new;
     it->en.plastic += e_before - 0.5 * f * f / k_new;
     rl->g_old[l] = rl->k_fac * urel - f;
-    rl->g[l] = rl->g_old[l];
+    rl->g[l] = rl->g_older[l] = rl->g_old[l]; /* no history across the switch */
 }
 
 /* The supports whose position lies within [a, b] (a <= b, less than a
@@ -311,7 +325,14 @@ static void supports_between(const vtb_integrator *it, double a, double b, int *
 
 void vtbi_rail_begin(vtb_integrator *it, double t1)
 {
+    struct vtbi_rail *rl = &it->rl;
     if (it->n_loads > 0) vtbi_rail_loads_at(it, t1, 0);
+    /* the corrections the first solve carries: extrapolated from the last
+     * two steps (they follow the rail's smooth motion), so that the sweeps
+     * after it find little to change */
+    double *restrict g = rl->g;
+    const double *restrict g0 = rl->g_old, *restrict g1 = rl->g_older;
+    for (int l = 0; l < rl->n_law; ++l) g[l] = 2.0 * g0[l] - g1[l];
     vtbi_rail_update_loaded(it, t1, 0);
 }
 
@@ -377,12 +398,12 @@ void vtbi_rail_update_loaded(vtb_integrator *it, double t1, int ramp_off)
     rl->flags_valid = 1;
 }
 
-/* One law support's check: its correction at u_new, and the change
- * applied (1), left for a full solve (2), or none (0). */
-static inline int sweep_one(vtb_integrator *it, int l, double tol)
+/* One law support's check: its correction at u_new; a change beyond the
+ * tolerance is kept in g and listed (returns 1). */
+static inline int sweep_one(vtb_integrator *it, int l, double tol, int *n_changed)
 {
     struct vtbi_rail *rl = &it->rl;
-    double *un = it->ts.u_new;
+    const double *un = it->ts.u_new;
     const double k = rl->kc[l], fm = rl->fmc[l];
     double urel = un[rl->law_dof[l]] - rl->base_x[rl->law_support[l]];
     double ft = k * (urel - rl->up[l]);
@@ -391,8 +412,8 @@ static inline int sweep_one(vtb_integrator *it, int l, double tol)
     double dg = gn - rl->g[l];
     if (fabs(dg) <= tol) return 0;
     rl->g[l] = gn;
-    if (!rl->law_local[l]) return 2;
-    vtbi_add_axial_load(it, it->tp.support_node[rl->law_support[l]], dg, un);
+    rl->dg[*n_changed] = dg;
+    rl->changed[(*n_changed)++] = l;
     return 1;
 }
 
@@ -413,32 +434,62 @@ int vtbi_rail_sweep(vtb_integrator *it, int all)
         j1 = ns - 1;
         all = 1;
     }
-    int changed = 0, full = 0, lo = ns, hi = -1;
-    if (all && rl->n_law == ns) {
-        for (int l = 0; l < rl->n_law; ++l) {
-            int r = sweep_one(it, l, tol);
-            if (r == 0) continue;
-            full |= r == 2;
-            changed = 1;
-            if (l < lo) lo = l;
-            hi = l;
+    int nc = 0, lo = ns, hi = -1;
+    if (all && rl->law_stride > 0) {
+        /* every support, in order, at a fixed stride: the loop the
+         * compiler can keep tight (sweep_one's arithmetic) */
+        const int st = rl->law_stride, nl = rl->n_law;
+        const double kf = rl->k_fac;
+        const double *restrict ux = it->ts.u_new + rl->law_dof[0], *restrict bx = rl->base_x,
+                               *restrict kc = rl->kc, *restrict fmc = rl->fmc,
+                               *restrict up = rl->up;
+        double *restrict g = rl->g;
+        unsigned char *restrict slip = rl->slip;
+        for (int l = 0; l < nl; ++l) {
+            double urel = ux[(size_t)l * st] - bx[l];
+            double ft = kc[l] * (urel - up[l]), fm = fmc[l];
+            double fc = ft > fm ? fm : (ft < -fm ? -fm : ft);
+            slip[l] = ft != fc;
+            double gn = kf * urel - fc, d = gn - g[l];
+            if (fabs(d) > tol) {
+                g[l] = gn;
+                rl->dg[nc] = d;
+                rl->changed[nc++] = l;
+            }
+        }
+        if (nc > 0) {
+            lo = rl->changed[0];
+            hi = rl->changed[nc - 1];
+        }
+    } else if (all && rl->n_law == ns) {
+        for (int l = 0; l < rl->n_law; ++l) sweep_one(it, l, tol, &nc);
+        if (nc > 0) {
+            lo = rl->changed[0];
+            hi = rl->changed[nc - 1];
         }
     } else {
         for (int jj = j0; jj <= j1; ++jj) {
             int j = jj < 0 ? jj + ns : (jj >= ns ? jj - ns : jj);
             int l = rl->law_of_support[j];
-            if (l < 0) continue;
-            int r = sweep_one(it, l, tol);
-            if (r == 0) continue;
-            full |= r == 2;
-            changed = 1;
+            if (l < 0 || !sweep_one(it, l, tol, &nc)) continue;
             if (jj < lo) lo = jj;
             if (jj > hi) hi = jj;
         }
     }
     rl->sweep_lo = lo;
     rl->sweep_hi = hi;
-    return full ? 2 : changed;
+    if (nc == 0) return 0;
+    /* many changes: one solve costs less than their stored responses (81
+     * nodes each; measured, a solve costs what about n_dof / 10 of them) */
+    int full = nc * 10 > it->tp.fe.n_dof;
+    for (int q = 0; q < nc && !full; ++q) full = !rl->law_local[rl->changed[q]];
+    if (full) return 2;
+    for (int q = 0; q < nc; ++q) {
+        int l = rl->changed[q];
+        vtbi_add_axial_load(it, it->tp.support_node[rl->law_support[l]], rl->dg[q],
+                            it->ts.u_new);
+    }
+    return 1;
 }
 
 void vtbi_rail_commit(vtb_integrator *it)
@@ -484,7 +535,12 @@ void vtbi_rail_commit(vtb_integrator *it)
         wp += 0.5 * rl->jump_df[q] * (un[r] - u[r]);
     }
     rl->n_jump = 0;
-    memcpy(rl->g_old, rl->g, (size_t)rl->n_law * sizeof(double));
+    /* g becomes the committed state's, the old one the step before's; the
+     * next step's begin predicts g anew */
+    double *older = rl->g_older;
+    rl->g_older = rl->g_old;
+    rl->g_old = rl->g;
+    rl->g = older; /* filled by the next begin's predictor */
     it->en.plastic += wp;
     it->en.base += wb;
     if (it->n_loads > 0) {
@@ -680,7 +736,7 @@ int vtbi_rail_static_axial(vtb_integrator *it, const double *rhs, double *u, dou
         if (fm < DBL_MAX) wp += fm * fabs(up - rl->up[l]);
         rl->up[l] = up;
         rl->b_old[l] = rl->base_x[j];
-        rl->g[l] = rl->g_old[l] = kf * urel - f;
+        rl->g[l] = rl->g_old[l] = rl->g_older[l] = kf * urel - f;
     }
     if (work != NULL) *work = wp;
     return VTB_OK;

@@ -50,6 +50,10 @@ struct vtbi_rail {
     int *law_of_support; /* n_support: index into the law arrays, or -1 */
     int *law_support;    /* n_law: support index */
     int *law_dof;        /* axial free DOF */
+    /* > 0: every support is a law support, law l is support l and its
+     * axial DOF is law_dof[0] + l * law_stride (the sweeps' fast path) */
+    int law_stride;
+    int *sup_dof;        /* n_support: the axial DOF of every support */
     int *law_local;      /* 1: the stored axial response applies there */
     double *ke_u, *ke_l, *fm_u, *fm_l; /* elastic stiffness and limit, unloaded and loaded */
     double *kc, *fmc, *ikc;            /* stiffness, limit, 1 / stiffness as loaded now */
@@ -62,6 +66,9 @@ struct vtbi_rail {
     int *jump_law;
     double *jump_df;
     double *g, *g_old;                 /* correction forces u_new and u carry */
+    double *g_older;                   /* and the step before (the predictor) */
+    double *dg;                        /* sweep scratch: the changes found */
+    int *changed;                      /* sweep scratch: the supports changed */
     double *b_old;                     /* base x the committed state used */
     unsigned char *loaded;             /* loaded now (this step's) */
     int any_loaded_law;                /* some law has loaded != unloaded */

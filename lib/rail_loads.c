@@ -146,7 +146,33 @@ static void lump(vtb_integrator *it, double a, double b, double qz, double qx)
     int e0 = (int)floor(a / l), e1 = (int)floor(b / l);
     if (e0 < 0) e0 = 0;
     if (e1 >= fe->n_elements) e1 = fe->n_elements - 1;
+    /* the elements wholly covered, on the 3-DOFs-a-node layout: half the
+     * element's load to each end node, straight into the vectors */
+    int f0 = (int)ceil(a / l), f1 = (int)floor(b / l) - 1; /* elements f0..f1 covered */
+    if (f0 < e0) f0 = e0;
+    if (f1 > e1) f1 = e1;
+    const int fast = !fe->free_ends && f0 <= f1 && (fe->periodic || (f0 >= 1 && f1 <= fe->n_elements - 2));
+    if (fast) {
+        const int first = fe->periodic ? 0 : 1, n = fe->n_dof;
+        const double hz = -0.5 * l * qz, hx = 0.5 * l * qx;
+        for (int e = f0; e <= f1; ++e) {
+            int r0 = 3 * (e - first), r1 = r0 + 3;
+            if (r1 >= n) r1 -= n; /* the ring's last element */
+            rl->rl_f[r0] += hz;
+            rl->rl_f[r0 + 2] += hx;
+            rl->rl_f[r1] += hz;
+            rl->rl_f[r1 + 2] += hx;
+        }
+        int lo = 3 * (f0 - first), hi = 3 * (f1 + 1 - first) + 2;
+        if (hi >= n) { /* wrapped onto node 0 */
+            lo = 0;
+            hi = n - 1;
+        }
+        if (lo < rl->rl_lo) rl->rl_lo = lo;
+        if (hi > rl->rl_hi) rl->rl_hi = hi;
+    }
     for (int e = e0; e <= e1; ++e) {
+        if (fast && e >= f0 && e <= f1) continue;
         double p0 = fmax(a, e * l), p1 = fmin(b, (e + 1) * l);
         if (!(p1 > p0)) continue;
         /* the linear shape functions' integrals over the covered part */

@@ -150,20 +150,31 @@ static void envelope_take(vtb_integrator *it, int restart)
     }
     /* node i between elements i - 1 and i (the long track's ends: one) */
     const double first_left = fe->periodic ? Ne[ne - 1] : Ne[0];
-    for (int i = 0; i < nn; ++i) {
-        double left = i == 0 ? first_left : Ne[i - 1], right = i < ne ? Ne[i] : Ne[ne - 1];
-        double sg = (left + right) * half_inv_a;
-        if (restart) {
-            smax[i] = smin[i] = sg;
-        } else {
+    const double s0 = (first_left + Ne[0]) * half_inv_a,
+                 s_last = (Ne[ne - 1] + (fe->periodic ? Ne[0] : Ne[ne - 1])) * half_inv_a;
+    if (restart) {
+        smax[0] = smin[0] = s0;
+        for (int i = 1; i < ne; ++i) smax[i] = smin[i] = (Ne[i - 1] + Ne[i]) * half_inv_a;
+        if (!fe->periodic) smax[nn - 1] = smin[nn - 1] = s_last;
+    } else {
+        smax[0] = fmax(smax[0], s0);
+        smin[0] = fmin(smin[0], s0);
+        for (int i = 1; i < ne; ++i) {
+            double sg = (Ne[i - 1] + Ne[i]) * half_inv_a;
             smax[i] = sg > smax[i] ? sg : smax[i];
             smin[i] = sg < smin[i] ? sg : smin[i];
         }
+        if (!fe->periodic) {
+            smax[nn - 1] = fmax(smax[nn - 1], s_last);
+            smin[nn - 1] = fmin(smin[nn - 1], s_last);
+        }
     }
+    const int *restrict sd = rl->sup_dof;
+    const double *restrict bx = rl->base_x_old;
+    double *restrict um = rl->urel_max;
     for (int j = 0; j < it->tp.n_support; ++j) {
-        int rx = fe->node_dof[3 * it->tp.support_node[j] + 2];
-        double a = fabs(u[rx] - rl->base_x_old[j]);
-        if (restart || a > rl->urel_max[j]) rl->urel_max[j] = a;
+        double a = fabs(u[sd[j]] - bx[j]);
+        um[j] = restart || a > um[j] ? a : um[j];
     }
 }
 
