@@ -10,13 +10,14 @@
 # searches for that prefix (see py_install_dir below).
 
 pymod = import('python')
-py3 = pymod.find_installation('/usr/bin/python3', required : false)
+# The package needs numpy (vtbrake/__init__.py: return values).
+py3 = pymod.find_installation('/usr/bin/python3', modules : ['numpy'], required : false)
 if not py3.found()
-  py3 = pymod.find_installation('python3', required : false)
+  py3 = pymod.find_installation('python3', modules : ['numpy'], required : false)
 endif
 
 if not py3.found()
-  message('python3 not found: the vtbrake Python package is not built')
+  message('python3 with numpy not found: the vtbrake Python package is not built')
 else
   vtb_shared_lib = libvtbrake.get_shared_lib()
 
@@ -65,10 +66,21 @@ for p in sys.argv[2:]:
   vtbrake_py_sources = files(
     'vtbrake/__init__.py',
     'vtbrake/_arrays.py',
-    'vtbrake/_core.py',
+    'vtbrake/_brake.py',
+    'vtbrake/_calls.py',
+    'vtbrake/_contact.py',
+    'vtbrake/_coupler.py',
     'vtbrake/_errors.py',
+    'vtbrake/_handle.py',
+    'vtbrake/_integrator.py',
     'vtbrake/_keys.py',
     'vtbrake/_lib.py',
+    'vtbrake/_quantities.py',
+    'vtbrake/_results.py',
+    'vtbrake/_track.py',
+    'vtbrake/_train.py',
+    'vtbrake/_vehicle.py',
+    'vtbrake/_views.py',
     'vtbrake/irregularity.py',
     'vtbrake/case.py',
     'vtbrake/casefile.py',

@@ -55,8 +55,8 @@ def descent(args):
     while True:
         x = it.get("distance")
         rows.append([x / 1e3, it.get("time"), 3.6 * it.get("speed")] +
-                    it.wheel_values("torque") +
-                    [T - KELVIN for T in it.wheel_brake_values("disc_temperature")])
+                    it.wheel_values("torque").tolist() +
+                    [T - KELVIN for T in it.wheel_brake_values("disc_temperature").tolist()])
         if x >= length:
             break
         it.step(every)
@@ -105,7 +105,7 @@ def emergency(args):
     rows = []
     while not it.get("stopped") and it.get("time") < 150.0:
         rows.append([it.get("time"), it.get("distance"), 3.6 * it.get("speed")] +
-                    it.wheel_values("slip_velocity") + it.wheel_values("torque"))
+                    it.wheel_values("slip_velocity").tolist() + it.wheel_values("torque").tolist())
         it.step(25)
     s = it.summary()
     out = {"wsp": wsp, "rows": rows, "distance": s["braking_distance_m"],

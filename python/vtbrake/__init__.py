@@ -83,8 +83,28 @@ Cases and studies
     Dask cluster (a distributed.Client), in input order, a failing case
     giving an error entry; to_frame(results) makes a pandas DataFrame.
 
-numpy is optional: array results are numpy arrays when numpy is installed,
-lists otherwise; array arguments may be any sequence or numpy array.
+Return values: one rule
+    The package depends on numpy (it is on every machine that has the
+    Python stack).  Every array-valued result is a numpy.ndarray -- the
+    matrices and states, supports(), support_range(), wheel_values(),
+    wheel_brake_values(), car_values(), coupler_values(), monitor_values(),
+    history(), spectrum_psd() of an array, irregularity_generate() --
+    float64, or int64 where the single value is an int (car_values of
+    first_wheel).  A single value is a Python float (int or bool where the
+    quantity is one: steps, lock_events, stopped, ...); a fixed group of
+    single values (option_bounds(), polach_force(), support_resultant())
+    is a tuple of floats; summary(), energy() and parameters() are dicts of
+    those.  Array arguments may be any sequence of numbers or any numpy
+    array.  HAVE_NUMPY is always True (kept for scripts that test it).
+
+Source layout (all private modules; everything public is re-exported here)
+    _lib.py (loading, the ctypes prototypes), _errors.py, _keys.py (the
+    enums), _arrays.py (numpy in and out), _calls.py (the one factory that
+    builds the C-call methods of every class from its table), _handle.py
+    (what the handles share), _vehicle.py, _track.py, _contact.py,
+    _coupler.py, _quantities.py (the integrator's option and quantity
+    tables), _views.py (Wheel, Car), _integrator.py (Integrator, with
+    _brake.py and _results.py), _train.py.
 """
 
 from . import _lib
@@ -97,8 +117,13 @@ from ._keys import (ALL_CARS, ALL_WHEELS, MAX_CARS, NUM_DOF, NUM_WHEELS, CarQuan
                     Quantity, Spectrum, Status, Surface, TrackKey, TrackKind, VehicleKey,
                     WheelQuantity)
 from ._keys import BrakeKey, CarBrakeQuantity, WheelBrakeQuantity
-from ._core import (Car, Contact, Coupler, Integrator, Track, Train, Vehicle, Wheel,
-                    hertz_coefficient)
+from ._vehicle import Vehicle
+from ._track import Track
+from ._contact import Contact, hertz_coefficient
+from ._coupler import Coupler
+from ._views import Car, Wheel
+from ._integrator import Integrator
+from ._train import Train
 from .irregularity import (irregularity_generate, spectrum_psd, spectrum_rms,
                            spectrum_variance)
 from ._arrays import HAVE_NUMPY

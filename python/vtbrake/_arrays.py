@@ -1,17 +1,22 @@
 """Conversions between Python sequences / numpy arrays and C double arrays
-(private module).  numpy is optional: without it, results are lists."""
+(private module).
 
-import ctypes
-from ctypes import c_double
-
-from ._lib import c_double_p
+numpy is a dependency of the package (see the package docstring's rule on
+return values): every array argument goes to C through
+:func:`as_c_array`, every array-valued result comes back as a
+``numpy.ndarray`` made here.
+"""
 
 try:
     import numpy as np
-except ImportError:  # pragma: no cover - exercised only where numpy is missing
-    np = None
+except ImportError as e:  # say what is missing, not just where
+    raise ImportError("vtbrake needs numpy (Debian: python3-numpy; pip: numpy), which this "
+                      "Python cannot import: %s" % e) from e
 
-HAVE_NUMPY = np is not None
+from ._lib import c_double_p
+
+#: Kept for scripts that test it: numpy is required, so always True.
+HAVE_NUMPY = True
 
 
 def as_c_array(values, name):
@@ -21,48 +26,37 @@ def as_c_array(values, name):
     a contiguous float64 copy when needed); so are lists, tuples, ranges and
     other iterables of numbers.
     """
-    if np is not None:
-        try:
-            a = np.ascontiguousarray(values, dtype=np.float64)
-        except (TypeError, ValueError) as e:
-            raise TypeError("%s must be a 1-D sequence of numbers: %s" % (name, e)) from None
-        if a.ndim != 1:
-            raise ValueError("%s must be 1-D, got an array of shape %s" % (name, a.shape))
-        return a.size, a.ctypes.data_as(c_double_p), a
     try:
-        seq = [float(v) for v in values]
+        a = np.ascontiguousarray(values, dtype=np.float64)
     except (TypeError, ValueError) as e:
         raise TypeError("%s must be a 1-D sequence of numbers: %s" % (name, e)) from None
-    arr = (c_double * len(seq))(*seq)
-    return len(seq), ctypes.cast(arr, c_double_p), arr
+    if a.ndim != 1:
+        raise ValueError("%s must be 1-D, got an array of shape %s" % (name, a.shape))
+    return a.size, a.ctypes.data_as(c_double_p), a
 
 
 class OutArray:
-    """A C double buffer of n values; .ptr for C, .result() for Python."""
+    """A C double buffer of n values: .ptr for C, .result() the ndarray."""
 
     __slots__ = ("n", "ptr", "_buf")
 
     def __init__(self, n):
         self.n = n
-        if np is not None:
-            self._buf = np.empty(n, dtype=np.float64)
-            self.ptr = self._buf.ctypes.data_as(c_double_p)
-        else:
-            self._buf = (c_double * n)()
-            self.ptr = ctypes.cast(self._buf, c_double_p)
+        self._buf = np.empty(n, dtype=np.float64)
+        self.ptr = self._buf.ctypes.data_as(c_double_p)
 
     def result(self, shape=None):
-        if np is not None:
-            return self._buf.reshape(shape) if shape is not None else self._buf
-        out = list(self._buf)
-        if shape is not None and len(shape) == 2:
-            r, c = shape
-            return [out[i * c:(i + 1) * c] for i in range(r)]
-        return out
+        """The buffer as a float64 ndarray (reshaped to shape if given)."""
+        return self._buf.reshape(shape) if shape is not None else self._buf
 
 
 def to_array(values):
-    """A list of values (or of rows) as a numpy array when numpy is present."""
-    if np is not None:
-        return np.asarray(values, dtype=np.float64)
-    return values
+    """A list of values (or of rows) as a float64 ndarray."""
+    return np.asarray(values, dtype=np.float64)
+
+
+def collect(read, key, n, conv=float):
+    """[read(k, key) for k in range(n)] as an ndarray: int64 when conv is int
+    (the quantity is a count or an index), float64 otherwise."""
+    return np.array([read(k, key) for k in range(n)],
+                    dtype=np.int64 if conv is int else np.float64)

@@ -1,5 +1,6 @@
 """The integer keys and codes of vtbrake.h, as IntEnum classes (private module;
-everything here is re-exported by :mod:`vtbrake`).
+the enums and constants are re-exported by :mod:`vtbrake`), and resolve() /
+KeyTable, which turn a name, an int or a member into a key.
 
 The values are pinned by the C header and only ever appended to.  Each enum
 member's lower-case name is the Python name used for keyword arguments and
@@ -350,3 +351,27 @@ def resolve(enum_cls, value, what):
         # A key this package does not know (say, appended by a newer
         # library): pass it through and let the C function judge it.
         return int(value)
+
+
+class KeyTable:
+    """The keys of one kind of quantity by Python name: rows (name, key,
+    doc, conv) of a table, where conv (float, int or bool) is the type of
+    the attribute; ``extra`` adds other names (aliases).  Calling it turns
+    a name, a member or an int into a key, as resolve() does."""
+
+    def __init__(self, enum_cls, what, rows, extra=None):
+        self.enum, self.what, self.rows = enum_cls, what, rows
+        self.names = {row[0]: row[1] for row in rows}
+        self.names.update(extra or {})
+        self.convs = {row[1]: row[3] for row in rows if len(row) > 3}
+
+    def __call__(self, key):
+        if isinstance(key, self.enum):
+            return key
+        if isinstance(key, str) and key in self.names:
+            return self.names[key]
+        return resolve(self.enum, key, self.what)
+
+    def conv(self, key):
+        """The type of the quantity of key (float if the table has none)."""
+        return self.convs.get(key, float)

@@ -71,7 +71,12 @@ import math
 import os
 import time as _time
 
-from ._core import Contact, Coupler, Integrator, Track, Train, Vehicle
+from ._contact import Contact
+from ._coupler import Coupler
+from ._integrator import Integrator
+from ._track import Track
+from ._train import Train
+from ._vehicle import Vehicle
 from ._keys import MAX_CARS, Spectrum, TrackKind
 from .irregularity import irregularity_generate
 
@@ -280,7 +285,7 @@ def _ring_for_train(span, spacing):
 def profile_samples(spectrum, short_wave, profile_length, seed, start, train):
     """(x, r) of the tools' make_profile() (vtbrake-run.c, tools/case.c):
     the same samples, the same generator calls, the same sums (numpy
-    arrays, or lists without numpy).  spectrum is a name of _SPECTRA or
+    arrays).  spectrum is a name of _SPECTRA or
     None for no long-wave part."""
     dx = 0.01 if short_wave else 0.1
     x0 = start - 40.0

@@ -26,7 +26,12 @@ import math
 import os
 import time as _time
 
-from ._core import Contact, Coupler, Integrator, Track, Train, Vehicle
+from ._contact import Contact
+from ._coupler import Coupler
+from ._integrator import Integrator
+from ._track import Track
+from ._train import Train
+from ._vehicle import Vehicle
 from ._keys import (MAX_CARS, BrakeKey, ContactKey, CouplerKey, Option, TrackKey,
                     VehicleKey)
 from .case import _SPECTRA, _START_CHAINAGE, _ring_for_train, profile_samples

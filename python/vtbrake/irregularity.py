@@ -39,7 +39,7 @@ def _name(sp):
 def spectrum_psd(spectrum, W):
     """One-sided PSD S(W), m^2/(rad/m), at spatial angular frequency W
     (rad/m, finite and > 0).  W may be a number (returns a float) or a
-    sequence / numpy array (returns a numpy array, a list without numpy)."""
+    sequence / numpy array (returns a numpy array)."""
     sp = _spectrum(spectrum)
     scalar = isinstance(W, (int, float))
     n, _, values = _arrays.as_c_array([W] if scalar else W, "W")
@@ -83,7 +83,7 @@ def irregularity_generate(spectrum, wavelength_min, wavelength_max, x0, dx, n, s
 
     dx (m) finite and > 0 (take dx <= wavelength_min / 10 to interpolate the
     samples linearly, as Track.set_irregularity does), n >= 1, seed an
-    unsigned 64-bit int.  Returns a numpy array (a list without numpy), or
+    unsigned 64-bit int.  Returns a numpy array, or
     (x, r) with return_x=True.
     """
     sp = _spectrum(spectrum)

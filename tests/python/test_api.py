@@ -8,12 +8,7 @@ import vtbrake
 from vtbrake import (Contact, Integrator, Track, Vehicle, VtbError, VtbInvalidError,
                      VtbKeyError, VtbRangeError, VtbStateError)
 
-try:
-    import numpy as np
-except ImportError:  # the binding works without numpy; these tests need it
-    np = None
-
-needs_numpy = unittest.skipIf(np is None, "numpy is not installed")
+import numpy as np
 
 SHORT = 2000  # steps of a short run: 0.4 s of simulated time
 
@@ -40,7 +35,6 @@ class Parameters(unittest.TestCase):
         self.assertAlmostEqual(d.total_mass, d.mc + 2 * d.mt + 4 * d.mw)
         self.assertIn("Car body mass", Vehicle.mc.__doc__)
 
-    @needs_numpy
     def test_vehicle_matrices(self):
         M, C, K = Vehicle().matrices()
         for a in (M, C, K):
@@ -218,8 +212,8 @@ class Queries(unittest.TestCase):
         self.assertEqual(w.target_torque, 5e3)
         w.target_torque = 4e3
         self.assertEqual(it.wheel(2, "target_torque"), 4e3)
-        self.assertEqual(it.wheel_values(vtbrake.WheelQuantity.TARGET_TORQUE),
-                         [5e3, 5e3, 4e3, 5e3])
+        np.testing.assert_array_equal(it.wheel_values(vtbrake.WheelQuantity.TARGET_TORQUE),
+                                      [5e3, 5e3, 4e3, 5e3])
         self.assertFalse(w.locked)
         self.assertEqual(w.first_lock_time, -1.0)
         self.assertGreater(w.vertical_force, 5e4)
@@ -250,7 +244,6 @@ class Queries(unittest.TestCase):
         self.assertEqual(s["steps"], it.steps)
         self.assertGreater(s["wall_time_s"], 0.0)
 
-    @needs_numpy
     def test_history(self):
         it = Integrator(track=Track(monitors=[60.0]), speed=10.0, torque=7e3)
         h = it.history(["speed", "distance", "wheel.creepage", "wheel[3].torque",
@@ -272,7 +265,55 @@ class Queries(unittest.TestCase):
         self.assertLess(h["speed"][-1], it.stop_speed)
 
 
-@needs_numpy
+class ReturnRule(unittest.TestCase):
+    """The package docstring's rule: every array-valued result is a numpy
+    array (float64, int64 for an int quantity), every single value a
+    Python float, int or bool."""
+
+    def assert_arrays(self, values, dtype=np.float64, n=None):
+        for a in values if isinstance(values, tuple) else (values,):
+            self.assertIsInstance(a, np.ndarray)
+            self.assertEqual(a.dtype, dtype)
+            if n is not None:
+                self.assertEqual(a.shape, (n,))
+
+    def test_rule(self):
+        self.assertIs(vtbrake.HAVE_NUMPY, True)
+        self.assert_arrays(Vehicle().matrices())
+        t = vtbrake.Train(2, Track(monitors=[55.0]), torque=5e3)
+        t.step(5)
+        self.assert_arrays(t.state(), n=21)
+        self.assert_arrays(t.car_state(1), n=21)
+        self.assert_arrays(t.supports(), n=200)
+        self.assert_arrays(t.support_range(3, 4), n=4)
+        self.assert_arrays(t.wheel_values("creepage"), n=8)
+        self.assert_arrays(t.wheel_brake_values("mean_torque"), n=8)
+        self.assert_arrays(t.car_values("speed"), n=2)
+        self.assert_arrays(t.car_values("first_wheel"), np.int64, n=2)
+        self.assert_arrays(t.coupler_values("force"), n=1)
+        self.assert_arrays(t.monitor_values(), n=1)
+        self.assert_arrays(vtbrake.spectrum_psd("german_low", [1.0, 2.0]), n=2)
+        self.assert_arrays(vtbrake.irregularity_generate("german_low", 1.0, 50.0, 0.0, 0.05, 3),
+                           n=3)
+        h = t.history(("speed", "wheel.creepage", "car[1].first_wheel"), t_max=t.time + 0.002)
+        for a in h.values():
+            self.assert_arrays(a)
+        self.assertEqual(h["wheel.creepage"].shape[1], 8)
+        for v in (t.speed, t.wheel(0, "creepage"), t.car(0, "speed"), t.coupler(0, "force"),
+                  t.monitor(0), t.get("time"), t.dt, t.wheel_brake(0, "mean_torque"),
+                  t.car_brake(0, "hold_error"), t.get_brake("hold_speed"),
+                  vtbrake.spectrum_psd("german_low", 1.0), Vehicle().total_mass):
+            self.assertIs(type(v), float)
+        for v in (t.steps, t.max_iterations, t.car(1, "first_wheel"), t.wheels[0].lock_events,
+                  t.support_count):
+            self.assertIs(type(v), int)
+        self.assertIs(type(t.stopped), bool)
+        for pair in (t.option_bounds("dt"), Contact().polach_force(1e5, 1e-3, 0.05),
+                     t.support_resultant(0, 10)):
+            self.assertIsInstance(pair, tuple)
+            self.assertTrue(all(type(v) is float for v in pair))
+
+
 class NumpyInput(unittest.TestCase):
     """numpy arrays are accepted for every profile, and give the same run as
     lists (the same doubles reach C)."""

@@ -7,19 +7,13 @@ import unittest
 import vtbrake
 from vtbrake import Integrator, Track, Train, VtbRangeError, VtbStateError
 
-try:
-    import numpy as np
-except ImportError:
-    np = None
-
-needs_numpy = unittest.skipIf(np is None, "numpy is not installed")
+import numpy as np
 
 
 def long_train():
     return Train(2, track=Track("long", length=300.0), start_chainage=120.0, torque=7e3)
 
 
-@needs_numpy
 class Range(unittest.TestCase):
     def test_range_equals_full_copy(self):
         t = long_train()
@@ -54,7 +48,6 @@ class Range(unittest.TestCase):
         self.assertEqual(Rl, 0.0)
 
 
-@needs_numpy
 class Motion(unittest.TestCase):
     def test_update_keeps_the_other_range(self):
         a = Integrator(speed=20.0).init()

@@ -10,12 +10,7 @@ import vtbrake
 from vtbrake import (Contact, Coupler, Integrator, Track, Train, Vehicle, VtbClosedError,
                      VtbInvalidError, VtbRangeError, VtbStateError)
 
-try:
-    import numpy as np
-except ImportError:  # the binding works without numpy; the histories need it here
-    np = None
-
-needs_numpy = unittest.skipIf(np is None, "numpy is not installed")
+import numpy as np
 
 SPEED = 185 / 3.6  # m/s, the paper's case
 TORQUE = 7e3       # N m per wheel
@@ -125,9 +120,11 @@ class TrainApi(unittest.TestCase):
         self.assertEqual((t.n_cars, t.n_couplers, t.n_wheels), (3, 2, 12))
         self.assertEqual(len(t.wheels), 12)
         t.init()
-        self.assertEqual(t.wheel_values("target_torque"), [7e3] * 4 + [0.0] * 4 + [5e3] * 4)
-        self.assertEqual(t.car_values("offset"), [0.0, -25.75, -51.5])
-        self.assertEqual(t.car_values("first_wheel"), [0, 4, 8])
+        eq = np.testing.assert_array_equal
+        eq(t.wheel_values("target_torque"), [7e3] * 4 + [0.0] * 4 + [5e3] * 4)
+        eq(t.car_values("offset"), [0.0, -25.75, -51.5])
+        eq(t.car_values("first_wheel"), [0, 4, 8])
+        self.assertEqual(t.car_values("first_wheel").dtype, np.int64)
         self.assertIsInstance(t.car(1, "first_wheel"), int)
         self.assertEqual(t.get("cars"), 3.0)
         c = t.cars[2]
@@ -153,15 +150,16 @@ class TrainApi(unittest.TestCase):
         t.set_car_brake_delay([0.0, 0.7])
         t.set_car_brake_delay(0.2, car=0)
         t.init()  # the wheel and car getters need the run prepared
-        self.assertEqual(t.car_values("brake_delay"), [0.2, 0.7])
-        self.assertEqual(t.wheel_values("target_torque"), [6e3] * 8)
+        eq = np.testing.assert_array_equal
+        eq(t.car_values("brake_delay"), [0.2, 0.7])
+        eq(t.wheel_values("target_torque"), [6e3] * 8)
         # torques may change during the run, delays not
         t.set_car_brake_torque(1e3, car=1)
-        self.assertEqual(t.wheel_values("target_torque"), [6e3] * 4 + [1e3] * 4)
+        eq(t.wheel_values("target_torque"), [6e3] * 4 + [1e3] * 4)
         t.set_brake_torque(2e3, wheel=7)
         self.assertEqual(t.wheel(7, "target_torque"), 2e3)
         t.set_brake_torque(list(range(8)))
-        self.assertEqual(t.wheel_values("target_torque"), list(map(float, range(8))))
+        eq(t.wheel_values("target_torque"), range(8))
         t.set_car_brake_torque([3e3, 4e3])
         self.assertEqual(t.wheels[4].target_torque, 4e3)
         with self.assertRaisesRegex(VtbStateError, "brake delays can only be set before"):
@@ -169,21 +167,20 @@ class TrainApi(unittest.TestCase):
         t.reset()
         t.set_car_brake_delay(0.1)
         t.init()
-        self.assertEqual(t.car_values("brake_delay"), [0.1, 0.1])
-        self.assertEqual(Train(3, brake_delay=0.5).init().car_values("brake_delay"),
-                         [0.0, 0.5, 1.0])
+        eq(t.car_values("brake_delay"), [0.1, 0.1])
+        eq(Train(3, brake_delay=0.5).init().car_values("brake_delay"), [0.0, 0.5, 1.0])
         t = Train(2, torque=[1.0] * 8).init()
-        self.assertEqual(t.wheel_values("target_torque"), [1.0] * 8)
+        eq(t.wheel_values("target_torque"), [1.0] * 8)
 
     def test_single_car_train_methods(self):
         it = Integrator(torque=5e3)
         self.assertEqual((it.n_cars, it.n_couplers), (1, 0))
         it.set_car_brake_torque(4e3)
         it.init()
-        self.assertEqual(it.wheel_values("target_torque"), [4e3] * 4)
+        np.testing.assert_array_equal(it.wheel_values("target_torque"), [4e3] * 4)
         self.assertEqual(len(it.cars), 1)
         self.assertEqual(it.car(0, "offset"), 0.0)
-        self.assertEqual(it.coupler_values("force"), [])
+        self.assertEqual(it.coupler_values("force").shape, (0,))
         with self.assertRaisesRegex(VtbRangeError, "a train of one car has no couplers"):
             it.coupler(0, "force")
         self.assertEqual(it.energy()["coupler_damping"], 0.0)
@@ -194,7 +191,8 @@ class TrainApi(unittest.TestCase):
             if change is not None:
                 change()
             t.step(500)
-            return t.coupler_values("force") + t.coupler_values("elongation")
+            return np.concatenate([t.coupler_values("force"),
+                                   t.coupler_values("elongation")]).tolist()
 
         stiff = Coupler(stiffness=2e7, stiffness_compression=2e7)
         a = short(stiff)
@@ -262,7 +260,6 @@ class TrainOfOne(unittest.TestCase):
         self.assertAlmostEqual(s1["braking_time_s"], 22.26, delta=0.005)
 
 
-@needs_numpy
 class TwoCarsFrontBraked(unittest.TestCase):
     """Only car 0 brakes: the coupler pushes car 1 with half the braking
     force, 2 T / Rw, and the stop takes twice as long as one car's."""
@@ -331,7 +328,6 @@ class TwoCarsFrontBraked(unittest.TestCase):
         self.assertLess(abs(s["energy_residual_rel"]), 1e-6)
 
 
-@needs_numpy
 class ThreeCarsAlike(unittest.TestCase):
     """Identical cars braked alike stop as one car, the couplers idle."""
 
@@ -358,7 +354,7 @@ class EnergyWithSlackAndDelay(unittest.TestCase):
         with Train(2, Track(), Contact(), couplers=Coupler(slack=0.02), speed=100 / 3.6,
                    torque=TORQUE, brake_delay=0.5) as t:
             self.assertTrue(t.run_until_stop(60.0))
-            self.assertEqual(t.car_values("brake_delay"), [0.0, 0.5])
+            np.testing.assert_array_equal(t.car_values("brake_delay"), [0.0, 0.5])
             e = t.energy()
             rel = e["residual"] / e["initial_kinetic"]
             self.assertEqual(rel, t.summary()["energy_residual_rel"])

@@ -1,0 +1,609 @@
+"""Integrator: the coupled vehicle-track system and its time stepping
+(private module; re-exported by :mod:`vtbrake`).
+
+The class is made of four parts:
+
+- this module: creation, options, brake torques, stepping, callbacks and
+  the queries (quantities, wheels, cars, couplers, monitors, state,
+  supports);
+- _brake.py: the brake system (speed holding, WSP, heat);
+- _results.py: summary() and history();
+- at the end of this module, ``_CALLS``: the table of the C calls the
+  methods above use, built into methods by _calls.install() (a new C call
+  is a row there, its prototype in _lib.py, and a public method that
+  checks the arguments and calls the built one).
+"""
+
+import operator
+import time as _time
+from ctypes import byref, c_double, c_int, c_int64
+
+from . import _arrays
+from ._brake import _BrakeSystem
+from ._calls import Arrays, Call, Callback, Reader, install, keyed_properties
+from ._contact import Contact
+from ._errors import StopRun, VtbClosedError, VtbStateError
+from ._handle import _Handle, component, known, new_handle
+from ._keys import ALL_CARS, ALL_WHEELS, NUM_DOF, NUM_WHEELS, Option, Quantity, Status, resolve
+from ._lib import ITERATION_CALLBACK, STEP_CALLBACK, L
+from ._results import _Results
+from ._track import Track
+from ._vehicle import Vehicle
+from ._quantities import (CAR_KEYS, COUPLER_KEYS, ENERGY, MONITOR_KEYS, OPTION_KEYS, OPTIONS,
+                          QUANTITIES, QUANTITY_KEYS, WHEEL_KEYS)
+from ._views import Car, Wheel
+
+_E_CALLBACK = int(Status.E_CALLBACK)
+
+class Integrator(_BrakeSystem, _Results, _Handle):
+    """The coupled vehicle-track system and its Newmark-beta integrator.
+
+    ``Integrator(vehicle=None, track=None, contact=None, *, torque=None,
+    step_callback=None, iteration_callback=None, **options)``
+
+    vehicle, track, contact  the components (defaults: Vehicle(), Track(),
+        Contact()).  They are *copied* into the C integrator when it is
+        created: afterwards the Python objects may be changed, reused or
+        closed without touching the integrator (and the integrator keeps no
+        reference to them).
+    torque    target brake torque, N m, of every wheel (a number) or of each
+        (a sequence of 4), see set_brake_torque().
+    options   dt, beta, gamma, tolerance, max_iterations, stop_speed, speed
+        (or initial_speed, m/s), brake_time, brake_rise, start_chainage.
+
+    The run is prepared (matrices assembled and factored, static
+    equilibrium found) by init() or by the first step; queries before that
+    raise VtbStateError.  step(n) and run_until_stop(t_max) advance it.
+
+    An Integrator is a train of one car: the train methods (n_cars, car(),
+    cars, car_state(), set_car_brake_torque(), set_car_brake_delay()) work
+    on it too.  Train is the integrator of several cars joined by couplers.
+    """
+
+    _free_name = "vtb_integrator_free"
+    _errmsg_name = "vtb_integrator_errmsg"
+
+    def __init__(self, vehicle=None, track=None, contact=None, *, torque=None,
+                 step_callback=None, iteration_callback=None, **options):
+        self._init_fields()
+        made = []
+        try:
+            vehicle = component(vehicle, Vehicle, made, "Integrator()")
+            track = component(track, Track, made, "Integrator()")
+            contact = component(contact, Contact, made, "Integrator()")
+            self._adopt(new_handle(L.vtb_integrator_create, "vtb_integrator_create",
+                                   vehicle._h, track._h, contact._h))
+            self._copied([vehicle], track, contact)
+        finally:
+            for obj in made:
+                obj.close()
+        self._configure("Integrator()", options, torque, step_callback, iteration_callback)
+
+    def _init_fields(self):
+        _Handle.__init__(self)
+        self._busy = 0
+        self._in_iteration = False
+        self._cb_error = None
+        self._step_fn = self._step_c = None
+        self._iter_fn = self._iter_c = None
+        self._retired = []  # thunks replaced while C may still be running them
+        self._wall = 0.0
+        self._n_cars = 1
+
+    def _copied(self, vehicles, track, contact):
+        """Keep what the integrator copied and cannot tell."""
+        self._n_monitor = track.monitor_count
+        self._track_kind = track.kind
+        self._wheel_radii = tuple(v.rw for v in vehicles)
+        self._wheel_radius = self._wheel_radii[0]
+        self._law = contact.law
+        if len(vehicles) > 1:
+            self._n_cars = self._car_count()
+
+    def _configure(self, who, options, torque, step_callback, iteration_callback,
+                   brake_delay=None):
+        try:
+            for name, value in options.items():
+                if name not in OPTION_KEYS.names:
+                    raise TypeError("%s got an unexpected keyword argument %r; options are: %s"
+                                    % (who, name, ", ".join(OPTION_KEYS.names)))
+                self._set_option(OPTION_KEYS.names[name], value)
+            if torque is not None:
+                self._set_torques(torque)
+            if brake_delay is not None:
+                if isinstance(brake_delay, (int, float)):
+                    for k in range(self._n_cars):
+                        self.set_car_brake_delay(k * float(brake_delay), car=k)
+                else:
+                    self.set_car_brake_delay(brake_delay)
+            if step_callback is not None:
+                self.set_step_callback(step_callback)
+            if iteration_callback is not None:
+                self.set_iteration_callback(iteration_callback)
+        except BaseException:
+            self.close()
+            raise
+
+    def _set_torques(self, torque):
+        """The constructors' torque=: a number, 4 n (each wheel) or, in a
+        train, n (each car) values."""
+        if not isinstance(torque, (int, float)) and self._n_cars > 1:
+            torque = list(torque)
+            if len(torque) == self._n_cars:
+                self.set_car_brake_torque(torque)
+                return
+            if len(torque) != NUM_WHEELS * self._n_cars:
+                raise ValueError("torque: expected 1, %d (each car) or %d (each wheel) "
+                                 "values, got %d" % (self._n_cars, NUM_WHEELS * self._n_cars,
+                                                     len(torque)))
+        self.set_brake_torque(torque)
+
+    def _check_open(self, function):
+        if self._h is None:
+            raise VtbClosedError(Status.E_NULL, "Integrator is closed", function)
+
+    # -- lifetime ----------------------------------------------------------
+
+    def close(self):
+        """Free the C integrator and drop the callbacks.  Not allowed while
+        it is stepping (from a callback or another thread): VtbStateError."""
+        if self._busy:
+            raise VtbStateError(Status.E_STATE,
+                                "close() is not allowed while the integrator is stepping "
+                                "(from one of its callbacks or from another thread)",
+                                "Integrator.close")
+        super().close()
+        self._step_fn = self._step_c = None
+        self._iter_fn = self._iter_c = None
+        self._cb_error = None
+
+    # -- options -----------------------------------------------------------
+
+    def _set_option(self, key, value):
+        try:
+            value = float(value)
+        except (TypeError, ValueError):
+            raise TypeError("option %s must be a number, got %r"
+                            % (resolve(Option, key, "option").name.lower(), value)) from None
+        self._set_option_c(key, value)
+
+    def get_option(self, option):
+        """An option by name ("dt", "speed", ...), Option or int key."""
+        return self._get_option(OPTION_KEYS(option))
+
+    def set_option(self, option, value):
+        """Set an option by name, Option or int key.  dt, beta, gamma, speed
+        and start_chainage only before the run is prepared (VtbStateError
+        afterwards; reset() returns there)."""
+        self._set_option(OPTION_KEYS(option), value)
+
+    def option_bounds(self, option):
+        """(min, max): the values set_option accepts for an option, both
+        ends included (an option without an upper limit reports the
+        largest float); whole numbers only for max_iterations."""
+        return self._option_bounds(OPTION_KEYS(option))
+
+    def options(self):
+        """All options as a dict {name: value}."""
+        return {name: getattr(self, name) for name in self.OPTIONS}
+
+    # -- brake torques -----------------------------------------------------
+
+    def set_brake_torque(self, torque, wheel=None):
+        """Target brake torque, N m (>= 0).  ``set_brake_torque(7e3)``: all
+        four wheels (in a train: every wheel); ``set_brake_torque(7e3,
+        wheel=2)``: wheel 2 (in a train 0..4n-1, numbered through the
+        train); ``set_brake_torque([t0, t1, t2, t3])``: each (4 n values in
+        a train).  Takes effect from the next step (ramped by brake_time /
+        brake_rise and the car's brake delay); may be called from the step
+        callback.  Ignored by the rigid contact law."""
+        if wheel is None and not isinstance(torque, (int, float)):
+            values = list(torque)
+            n = NUM_WHEELS * self._n_cars
+            if len(values) != n:
+                raise ValueError("set_brake_torque: expected %d torques, got %d"
+                                 % (n, len(values)))
+            for k, t in enumerate(values):
+                self.set_brake_torque(t, k)
+            return
+        w = ALL_WHEELS if wheel is None else operator.index(wheel)
+        self._set_brake_torque(w, float(torque))
+
+    def _per_car(self, values, car, fn, name):
+        """fn(car, value) for one car, or for a number (every car) or n
+        values (each car)."""
+        if car is not None:
+            fn(operator.index(car), float(values))
+            return
+        if isinstance(values, (int, float)):
+            fn(ALL_CARS, float(values))
+            return
+        values = list(values)
+        if len(values) != self._n_cars:
+            raise ValueError("%s: expected %d values (one a car), got %d"
+                             % (name, self._n_cars, len(values)))
+        for k, v in enumerate(values):
+            fn(k, float(v))
+
+    def set_car_brake_torque(self, torque, car=None):
+        """Target brake torque, N m (>= 0), of each wheel of a car:
+        ``set_car_brake_torque(7e3, car=0)``: car 0's four wheels;
+        ``set_car_brake_torque(7e3)``: every car; ``set_car_brake_torque([7e3,
+        0.0])``: each car.  As set_brake_torque() otherwise."""
+        self._per_car(torque, car, self._set_car_brake_torque, "set_car_brake_torque")
+
+    def set_car_brake_delay(self, delay, car=None):
+        """Brake delay of a car, s in [0, 1e4]: its brakes apply at
+        brake_time + delay (and rise over brake_rise from there).
+        ``set_car_brake_delay(0.5, car=1)``: car 1; ``set_car_brake_delay(d)``:
+        every car the same; ``set_car_brake_delay([0, 0.5, 1.0])``: each.
+        (The constructor's ``brake_delay=d`` gives car k the delay k d.)
+        Distances still count from brake_time.  Only before the run is
+        prepared (VtbStateError afterwards; reset() returns there)."""
+        self._per_car(delay, car, self._set_car_brake_delay, "set_car_brake_delay")
+
+    # -- running -----------------------------------------------------------
+
+    def _refuse_in_iteration(self, what):
+        if self._in_iteration:
+            raise VtbStateError(Status.E_STATE,
+                                "%s is not allowed inside the iteration callback" % what,
+                                "Integrator." + what)
+
+    def _raw_steps(self):
+        v = c_double()
+        if L.vtb_integrator_get(self._h, Quantity.STEPS, byref(v)) != 0:
+            return 0
+        return int(v.value)
+
+    def _run(self, fn, name, arg):
+        self._refuse_in_iteration(name)
+        self._cb_error = None
+        self._busy += 1
+        t0 = _time.perf_counter()
+        try:
+            s = fn(self._h, arg) if arg is not None else fn(self._h)
+        finally:
+            self._wall += _time.perf_counter() - t0
+            self._busy -= 1
+            if not self._busy:
+                self._retired.clear()
+        if s != 0:
+            exc, self._cb_error = self._cb_error, None
+            if s == _E_CALLBACK and exc is not None:
+                if isinstance(exc, StopRun):
+                    return
+                if hasattr(exc, "add_note"):
+                    exc.add_note("(raised in a vtbrake callback; re-raised by Integrator.%s, "
+                                 "the integrator is left at its last completed step)"
+                                 % name)
+                raise exc
+            self._fail(s, "vtb_integrator_" + name)
+
+    def init(self):
+        """Validate the composition and prepare the run (called implicitly by
+        the first step; again: no-op).  Returns self."""
+        self._run(L.vtb_integrator_init, "init", None)
+        return self
+
+    def reset(self):
+        """Return to the unprepared initial state, keeping options, torques
+        and callbacks; clears a failed state.  Returns self."""
+        self._refuse_in_iteration("reset")
+        self._reset()
+        self._wall = 0.0
+        return self
+
+    def step(self, n=1):
+        """Advance up to n steps; returns the number taken (fewer when the
+        vehicle stops, or a callback raised StopRun).  A Python exception
+        raised in a callback is re-raised here."""
+        n = operator.index(n)
+        before = self._raw_steps()
+        self._run(L.vtb_integrator_step, "step", n)
+        return self._raw_steps() - before
+
+    def run_until_stop(self, t_max=60.0):
+        """Step until the vehicle stops or the simulated time reaches t_max
+        (s).  Returns self.stopped."""
+        self._run(L.vtb_integrator_run_until_stop, "run_until_stop", float(t_max))
+        return self.stopped
+
+    def advance(self, n=1):
+        """Advance up to n steps (vtb_integrator_advance); returns the
+        number of steps this call completed, 0 on a stopped integrator.
+        Since 1.2 (step() counts the same from VTB_Q_STEPS)."""
+        taken = c_int64(0)
+        self._run(lambda h, m: L.vtb_integrator_advance(h, m, byref(taken)), "advance",
+                  operator.index(n))
+        return int(taken.value)
+
+    # -- callbacks (the setters are built from _CALLS) -----------------------
+
+    @property
+    def step_callback(self):
+        """The Python step callback, or None."""
+        return self._step_fn
+
+    @property
+    def iteration_callback(self):
+        """The Python iteration callback, or None."""
+        return self._iter_fn
+
+    # -- quantities and wheels ---------------------------------------------
+
+    def get(self, quantity):
+        """A scalar quantity by name ("speed", "energy_kinetic", ...),
+        Quantity or int key, as a float."""
+        return self._get(QUANTITY_KEYS(quantity))
+
+    def energy(self):
+        """The energy account, J, as a dict: kinetic, potential, elastic,
+        brake_work, suspension_damping, track_damping, creep_dissipation,
+        creep_work_on_rail, profile_work, residual, initial_kinetic,
+        base_work, and (libvtbrake 1.1) coupler_damping, 0 for one car.
+        In a train, the whole train's."""
+        return {name: self._get(key) for name, key in ENERGY if known(key)}
+
+    def wheel(self, k, quantity):
+        """Quantity (name, WheelQuantity or int key) of wheel k (0..3; in a
+        train 0..4n-1, numbered through the train), as a float (LOCKED is
+        0.0/1.0)."""
+        return self._wheel(operator.index(k), WHEEL_KEYS(quantity))
+
+    def wheel_values(self, quantity):
+        """A wheel quantity of every wheel (4, or 4 n in a train), as a
+        numpy array of floats."""
+        return _arrays.collect(self._wheel, WHEEL_KEYS(quantity), NUM_WHEELS * self._n_cars)
+
+    @property
+    def wheels(self):
+        """A tuple of Wheel views, front to rear (four, or 4 n in a train)."""
+        self._check_open("Integrator.wheels")
+        return tuple(Wheel(self, k) for k in range(NUM_WHEELS * self._n_cars))
+
+    @property
+    def wheel_radius(self):
+        """Rolling radius Rw of the vehicle the integrator was created from
+        (in a train, the leading car's), m."""
+        return self._wheel_radius
+
+    @property
+    def wheel_radii(self):
+        """The rolling radius Rw of each car, front to rear (one for an
+        Integrator), m."""
+        return self._wheel_radii
+
+    # -- cars and couplers -------------------------------------------------
+
+    @property
+    def n_cars(self):
+        """Number of cars (1 for an Integrator)."""
+        return self._n_cars
+
+    @property
+    def n_couplers(self):
+        """Number of couplers, n_cars - 1."""
+        return self._n_cars - 1
+
+    @property
+    def n_wheels(self):
+        """Number of wheels, 4 n_cars."""
+        return NUM_WHEELS * self._n_cars
+
+    def car(self, k, quantity):
+        """A per-car quantity (name, CarQuantity or int key) of car k (0..n-1,
+        front to rear): chainage, speed, deceleration, pitch, bounce,
+        distance, brake_delay, first_wheel, max_deceleration, offset.  A
+        float (first_wheel an int).  Needs the run prepared."""
+        key = CAR_KEYS(quantity)
+        v = self._car(operator.index(k), key)
+        return int(v) if CAR_KEYS.conv(key) is int else v
+
+    def car_values(self, quantity):
+        """A car quantity of every car, front to rear, as a numpy array
+        (of ints for first_wheel)."""
+        key = CAR_KEYS(quantity)
+        return _arrays.collect(self._car, key, self._n_cars, CAR_KEYS.conv(key))
+
+    @property
+    def cars(self):
+        """A tuple of Car views, front to rear (one for an Integrator)."""
+        self._check_open("Integrator.cars")
+        return tuple(Car(self, k) for k in range(self._n_cars))
+
+    def coupler(self, k, quantity):
+        """A per-coupler quantity (name, CouplerQuantity or int key) of
+        coupler k (0..n-2; coupler k joins car k and car k + 1): force,
+        elongation (both positive in tension), elongation_rate,
+        spring_force, damper_force, max_tension, max_compression,
+        max_elongation, min_elongation, elastic_energy, dissipated_energy.
+        N, m, J.  VtbRangeError for a train of one."""
+        return self._coupler(operator.index(k), COUPLER_KEYS(quantity))
+
+    def coupler_values(self, quantity):
+        """A coupler quantity of every coupler, front to rear, as a numpy
+        array (empty for one car)."""
+        return _arrays.collect(self._coupler, COUPLER_KEYS(quantity), self._n_cars - 1)
+
+    def car_state(self, k):
+        """(q, qd, qdd): the 21 displacements, velocities and accelerations
+        of car k (numpy arrays), as state() gives the leading car's."""
+        return self._get_car_state(operator.index(k))
+
+    # -- monitors and state ------------------------------------------------
+
+    @property
+    def monitor_count(self):
+        """Number of rail monitor points (those of the track at creation)."""
+        return self._n_monitor
+
+    @property
+    def track_kind(self):
+        """Kind of the track the integrator was created from."""
+        return self._track_kind
+
+    @property
+    def contact_law(self):
+        """Longitudinal contact law of the contact it was created from."""
+        return self._law
+
+    def monitor(self, index, quantity="vertical_displacement"):
+        """A rail response (name, MonitorQuantity or int key) at monitor
+        point index: vertical/longitudinal displacement (m), velocity
+        (m/s), acceleration (m/s^2), or chainage (m)."""
+        return self._monitor(operator.index(index), MONITOR_KEYS(quantity))
+
+    def monitor_values(self, quantity="vertical_displacement"):
+        """A rail response at every monitor point, as a numpy array."""
+        return _arrays.collect(self._monitor, MONITOR_KEYS(quantity), self._n_monitor)
+
+    def state(self):
+        """(q, qd, qdd): the 21 vehicle displacements, velocities and
+        accelerations (numpy arrays), DOF order of Vehicle; in a train the
+        leading car's (car_state(k) for the others)."""
+        return self._get_state()
+
+    # -- supports: embedding the track in a host structure -------------------
+
+    @property
+    def support_count(self):
+        """Number of rail supports (0 on the rigid track); known from the
+        track, so also before init (since 1.2)."""
+        return self._support_count()
+
+    def supports(self):
+        """(chainage, force_vertical, force_longitudinal) of every support:
+        m, N (positive pushing down on the base), N (positive pushing the
+        base forward); numpy arrays.  Inside the iteration callback, the
+        forces of the current iterate."""
+        return self._get_supports(self.support_count)
+
+    def support_range(self, first, n, forces=True):
+        """(chainage, force_vertical, force_longitudinal) of supports
+        first .. first+n-1 only (wrapping round the ring; past the end of
+        the long track is an error), as supports() gives them, at O(n)
+        cost.  forces=False reads the chainages alone, which works before
+        init (the forces are then None).  Since 1.2."""
+        first, n = operator.index(first), operator.index(n)
+        bufs = [_arrays.OutArray(max(n, 0)) for _ in range(3 if forces else 1)]
+        ptrs = [b.ptr for b in bufs] + [None] * (3 - len(bufs))
+        self._get_support_range(first, n, *ptrs)
+        out = [b.result() for b in bufs]
+        return tuple(out + [None] * (3 - len(out)))
+
+    def support_resultant(self, first, n, x_ref=0.0):
+        """(force_vertical, force_longitudinal, moment) of supports
+        first .. first+n-1: N (sum, positive down on the base), N (sum,
+        positive forward), N m (sum of fv (x_s - x_ref), positive turning
+        the structure nose-down; the longitudinal forces act at the level
+        of the pad bases and add nothing).  Since 1.2."""
+        return self._get_support_resultant(operator.index(first), operator.index(n),
+                                           float(x_ref))
+
+    @staticmethod
+    def _motion_arrays(z, zd, x, xd, n, fn):
+        arrays, keep = [], []
+        for name, values in (("z", z), ("zd", zd), ("x", x), ("xd", xd)):
+            if values is None:
+                arrays.append(None)
+                continue
+            m, ptr, k = _arrays.as_c_array(values, name)
+            if n is not None and m != n:
+                raise ValueError("%s: %s has %d values, expected %d" % (fn, name, m, n))
+            n = m
+            arrays.append(ptr)
+            keep.append(k)
+        return arrays, keep, operator.index(n or 0)
+
+    def set_support_motion(self, z=None, zd=None, x=None, xd=None, first=0):
+        """Prescribe the base motion (values at the end of the next step) of
+        supports first .. first+n-1: vertical displacement z and velocity
+        zd, longitudinal x and xd (m, m/s; sequences of one length n, None
+        meaning zeros).  Every other support is fixed ground; all None fixes
+        them all.  Before init (since 1.2) it sets the start's motion, which
+        init's static equilibrium sits on; it does not prepare the run."""
+        arrays, keep, n = self._motion_arrays(z, zd, x, xd, None, "set_support_motion")
+        self._set_support_motion(operator.index(first), n, *arrays)
+
+    def update_support_motion(self, first, z=None, zd=None, x=None, xd=None, n=None):
+        """As set_support_motion() for supports first .. first+n-1 only,
+        leaving every other support's base motion as it was (several
+        structures under one track).  n is the arrays' length (give it
+        when all four are None, meaning zeros).  Before init it sets the
+        start's motion, which init's static equilibrium sits on.
+        Since 1.2."""
+        arrays, keep, n = self._motion_arrays(z, zd, x, xd, n, "update_support_motion")
+        self._update_support_motion(operator.index(first), n, *arrays)
+
+    def _repr_extra(self):
+        try:
+            return " t=%.4f s v=%.3f m/s" % (self._get(Quantity.TIME), self._get(Quantity.SPEED))
+        except Exception:
+            return " (not prepared)"
+
+
+_STEP_CALLBACK_DOC = """Call ``fn(integrator)`` before every step (None removes it).
+
+        fn may read the integrator and call set_brake_torque(), e.g. for
+        wheel slide protection; it must not step.  Return None (or 0/False)
+        to go on; raise StopRun to end stepping without an error; a non-zero
+        return ends it with VtbCallbackError; any other exception ends it
+        and is re-raised by step()/run_until_stop().  The state is then that
+        of the last completed step.  Runs on the thread that steps, with
+        the GIL held.
+        """
+
+_ITERATION_CALLBACK_DOC = """Call ``fn(integrator, iteration)`` after each vehicle/track
+        iteration of a step (iteration = 1, 2, ...; None removes it), for
+        strong coupling with a host structure: read supports(), solve the
+        structure, set_support_motion(), and return True (or 1) to ask for
+        another iteration, None/False/0 when satisfied; a negative int
+        aborts the step with VtbCallbackError; StopRun ends stepping without
+        an error; any other exception is re-raised by step().  Not called
+        on the rigid track.  Stepping or reset() inside it is refused.
+        """
+
+#: The C calls of Integrator (those of the brake system are in _brake.py):
+#: method name -> what it calls; see _calls.py.
+_CALLS = {
+    # creation and options
+    "_car_count": Reader("vtb_integrator_car_count", c_int),
+    "_get_option": Reader("vtb_integrator_get_option",
+                          message="unknown integrator option %d"),
+    "_set_option_c": Call("vtb_integrator_set_option"),
+    "_option_bounds": Reader("vtb_integrator_option_bounds", outs=2),
+    # brake torques
+    "_set_brake_torque": Call("vtb_integrator_set_brake_torque"),
+    "_set_car_brake_torque": Call("vtb_integrator_set_car_brake_torque"),
+    "_set_car_brake_delay": Call("vtb_integrator_set_car_brake_delay"),
+    # running
+    "_reset": Call("vtb_integrator_reset"),
+    "set_step_callback": Callback("vtb_integrator_set_callback", STEP_CALLBACK, "step",
+                                  doc=_STEP_CALLBACK_DOC),
+    "set_iteration_callback": Callback("vtb_integrator_set_iteration_callback",
+                                       ITERATION_CALLBACK, "iter", guard=True,
+                                       doc=_ITERATION_CALLBACK_DOC),
+    # queries: (self, [index,] key) -> float
+    "_get": Reader("vtb_integrator_get"),
+    "_wheel": Reader("vtb_integrator_get_wheel"),
+    "_car": Reader("vtb_integrator_get_car"),
+    "_coupler": Reader("vtb_integrator_get_coupler"),
+    "_monitor": Reader("vtb_integrator_get_monitor"),
+    # states: (self, [car]) -> (q, qd, qdd)
+    "_get_state": Arrays("vtb_integrator_get_state", NUM_DOF),
+    "_get_car_state": Arrays("vtb_integrator_get_car_state", NUM_DOF),
+    # supports
+    "_support_count": Reader("vtb_integrator_support_count", c_int),
+    "_get_supports": Arrays("vtb_integrator_get_supports"),  # (self, n)
+    "_get_support_range": Call("vtb_integrator_get_support_range"),
+    "_get_support_resultant": Reader("vtb_integrator_get_support_resultant", outs=3),
+    "_set_support_motion": Call("vtb_integrator_set_support_motion"),
+    "_update_support_motion": Call("vtb_integrator_update_support_motion"),
+}
+install(Integrator, _CALLS)
+
+
+Integrator.QUANTITIES = tuple(keyed_properties(Integrator, QUANTITIES, Integrator._get))
+Integrator.OPTIONS = tuple(keyed_properties(Integrator, OPTIONS, Integrator._get_option,
+                                            Integrator._set_option))

@@ -1,0 +1,131 @@
+"""The tables of what an integrator is set with and reports (private
+module): one row (name, key, doc[, type]) per option, quantity, wheel, car
+and coupler quantity, and the KeyTable that finds a key by name.  The
+names are the attributes of Integrator, Wheel and Car, and the names that
+get(), wheel(), car(), coupler(), monitor() and history() accept."""
+
+from ._keys import (CarQuantity, CouplerQuantity, KeyTable, MonitorQuantity, Option, Quantity,
+                    WheelQuantity)
+
+OPTIONS = [
+    ("dt", Option.DT, "Time step, s (2e-4).  Only before the run is prepared."),
+    ("beta", Option.BETA, "Newmark beta (0.25).  Only before the run is prepared."),
+    ("gamma", Option.GAMMA, "Newmark gamma (0.5).  Only before the run is prepared."),
+    ("tolerance", Option.TOLERANCE,
+     "Vehicle/track iteration tolerance on every vertical contact force change, N (100)."),
+    ("max_iterations", Option.MAX_ITERATIONS, "Vehicle/track iterations allowed a step (50).",
+     int),
+    ("stop_speed", Option.STOP_SPEED, "Car body speed that ends a stop, m/s (0.01)."),
+    ("initial_speed", Option.SPEED,
+     "Initial speed v0, m/s (51.39 = 185 km/h); the constructor keyword is "
+     "``speed`` (or ``initial_speed``).  Only before the run is prepared."),
+    ("brake_time", Option.BRAKE_TIME, "Time of brake application, s (0)."),
+    ("brake_rise", Option.BRAKE_RISE,
+     "Brake rise time, s (0): the torque grows linearly from 0 at brake_time "
+     "to its target at brake_time + brake_rise."),
+    ("start_chainage", Option.START_CHAINAGE,
+     "Initial chainage of the car body centre, m (50).  Only before the run is prepared."),
+    ("stand_time", Option.STAND_TIME,
+     "Standstill, s (0): > 0, the train stands with every wheel held for this long "
+     "before the run counts as stopped, and a run may start at speed 0; since 1.2.  "
+     "Only before the run is prepared."),
+]
+OPTION_KEYS = KeyTable(Option, "option", OPTIONS, extra={"speed": Option.SPEED})
+
+QUANTITIES = [
+    ("time", Quantity.TIME, "Simulated time, s.", float),
+    ("steps", Quantity.STEPS, "Steps taken.", int),
+    ("iterations", Quantity.ITERATIONS, "Vehicle/track iterations of the last step.", int),
+    ("chainage", Quantity.CHAINAGE, "Car body chainage, m.", float),
+    ("speed", Quantity.SPEED,
+     "Car body speed now, m/s (the initial speed is ``initial_speed``).", float),
+    ("deceleration", Quantity.DECELERATION, "Car body deceleration (-acceleration), m/s^2.",
+     float),
+    ("distance", Quantity.DISTANCE, "Car body travel since brake application, m.", float),
+    ("stopped", Quantity.STOPPED, "True once the vehicle has stopped.", bool),
+    ("braking_distance", Quantity.BRAKING_DISTANCE,
+     "Car body travel from brake application to the stop, m (0 before the stop).", float),
+    ("braking_time", Quantity.BRAKING_TIME,
+     "Time from brake application to the stop, s (0 before the stop).", float),
+    ("mean_deceleration", Quantity.MEAN_DECELERATION,
+     "(speed at brake application - stop speed) / braking time, m/s^2.", float),
+    ("mean_iterations", Quantity.MEAN_ITERATIONS, "Mean iterations per step.", float),
+    ("gradient", Quantity.GRADIENT, "Gradient under the car body, per mille.", float),
+    ("speed_at_brake", Quantity.SPEED_AT_BRAKE,
+     "Car body speed at brake application, m/s (0 before it).", float),
+]
+QUANTITY_KEYS = KeyTable(Quantity, "quantity", QUANTITIES,
+                         extra={m.name.lower(): m for m in Quantity})
+
+ENERGY = [(m.name[len("ENERGY_"):].lower(), m) for m in Quantity
+           if m.name.startswith("ENERGY_")]
+
+COUPLER_QUANTITIES = [
+    ("force", CouplerQuantity.FORCE, "Force, N, positive in tension."),
+    ("elongation", CouplerQuantity.ELONGATION, "Elongation, m, positive in tension."),
+    ("elongation_rate", CouplerQuantity.ELONGATION_RATE, "Rate of elongation, m/s."),
+    ("spring_force", CouplerQuantity.SPRING_FORCE, "The spring's part of the force, N."),
+    ("damper_force", CouplerQuantity.DAMPER_FORCE, "The damper's part of the force, N."),
+    ("max_tension", CouplerQuantity.MAX_TENSION, "Largest force so far, N (>= 0)."),
+    ("max_compression", CouplerQuantity.MAX_COMPRESSION,
+     "Largest compressive force so far, N (>= 0)."),
+    ("max_elongation", CouplerQuantity.MAX_ELONGATION, "Largest elongation so far, m."),
+    ("min_elongation", CouplerQuantity.MIN_ELONGATION, "Smallest elongation so far, m."),
+    ("elastic_energy", CouplerQuantity.ELASTIC_ENERGY, "Energy in the spring, J."),
+    ("dissipated_energy", CouplerQuantity.DISSIPATED_ENERGY,
+     "Work of the damper since the start, J."),
+]
+COUPLER_KEYS = KeyTable(CouplerQuantity, "coupler quantity", COUPLER_QUANTITIES)
+MONITOR_KEYS = KeyTable(MonitorQuantity, "monitor quantity", [],
+                        extra={m.name.lower(): m for m in MonitorQuantity})
+
+WHEEL_QUANTITIES = [
+    ("vertical_force", WheelQuantity.VERTICAL_FORCE, "Vertical contact force P, N (>= 0).",
+     float),
+    ("creep_force", WheelQuantity.CREEP_FORCE,
+     "Longitudinal creep force F, N, positive when it brakes the wheel.", float),
+    ("creepage", WheelQuantity.CREEPAGE, "Creepage, slip / max(v, v_min).", float),
+    ("slip_velocity", WheelQuantity.SLIP_VELOCITY, "Slip velocity v - Rw omega, m/s.", float),
+    ("spin_rate", WheelQuantity.SPIN_RATE, "Spin rate omega, rad/s.", float),
+    ("locked", WheelQuantity.LOCKED, "True while the brake holds the wheel locked.", bool),
+    ("torque", WheelQuantity.TORQUE, "Brake torque acting now, N m.", float),
+    ("chainage", WheelQuantity.CHAINAGE, "Contact point chainage, m.", float),
+    ("speed", WheelQuantity.SPEED, "Wheel centre speed v, m/s.", float),
+    ("friction", WheelQuantity.FRICTION, "Polach friction coefficient mu now.", float),
+    ("locked_time", WheelQuantity.LOCKED_TIME, "Total time locked, s.", float),
+    ("lock_events", WheelQuantity.LOCK_EVENTS, "Number of times the wheel locked.", int),
+    ("release_events", WheelQuantity.RELEASE_EVENTS,
+     "Number of times a lock was released.", int),
+    ("max_creepage", WheelQuantity.MAX_CREEPAGE, "Largest creepage so far.", float),
+    ("max_vertical_force", WheelQuantity.MAX_VERTICAL_FORCE, "Largest P so far, N.", float),
+    ("max_creep_force", WheelQuantity.MAX_CREEP_FORCE, "Largest |F| so far, N.", float),
+    ("frictional_work", WheelQuantity.FRICTIONAL_WORK, "Integral of F * slip, J.", float),
+    ("target_torque", WheelQuantity.TARGET_TORQUE,
+     "Commanded target torque, N m (assigning it calls set_brake_torque()).", float),
+    ("rail_vertical", WheelQuantity.RAIL_VERTICAL, "Rail displacement under the wheel, m.",
+     float),
+    ("rail_longitudinal", WheelQuantity.RAIL_LONGITUDINAL,
+     "Rail axial displacement under the wheel, m.", float),
+    ("irregularity", WheelQuantity.IRREGULARITY, "Irregularity under the wheel, m.", float),
+    ("first_lock_time", WheelQuantity.FIRST_LOCK_TIME,
+     "Time of the first lock, s; -1 if none.", float),
+]
+WHEEL_KEYS = KeyTable(WheelQuantity, "wheel quantity", WHEEL_QUANTITIES)
+
+CAR_QUANTITIES = [
+    ("chainage", CarQuantity.CHAINAGE, "Car body chainage, m.", float),
+    ("speed", CarQuantity.SPEED, "Car body speed, m/s.", float),
+    ("deceleration", CarQuantity.DECELERATION, "Car body deceleration, m/s^2.", float),
+    ("pitch", CarQuantity.PITCH, "Car body pitch, rad, nose-up positive.", float),
+    ("bounce", CarQuantity.BOUNCE, "Car body vertical displacement, m.", float),
+    ("distance", CarQuantity.DISTANCE,
+     "Car body travel since the train's brake application, m.", float),
+    ("brake_delay", CarQuantity.BRAKE_DELAY, "The car's brake delay, s.", float),
+    ("first_wheel", CarQuantity.FIRST_WHEEL,
+     "Train-wide index of the car's first wheel (4 k for car k).", int),
+    ("max_deceleration", CarQuantity.MAX_DECELERATION,
+     "Largest car body deceleration so far, m/s^2.", float),
+    ("offset", CarQuantity.OFFSET,
+     "Body centre's chainage minus the leading car's at the start, m (<= 0).", float),
+]
+CAR_KEYS = KeyTable(CarQuantity, "car quantity", CAR_QUANTITIES)

@@ -1,0 +1,152 @@
+"""Track: rail, supports, line profile and monitor points (private module;
+re-exported by :mod:`vtbrake`)."""
+
+from ctypes import c_int
+
+from . import _arrays
+from ._calls import Call, Reader, install
+from ._handle import _Parametrised, new_handle, parametrised
+from ._keys import TrackKey, TrackKind, resolve
+from ._lib import L
+
+_TRACK_PARAMS = [
+    ("E", TrackKey.E, "Rail Young's modulus, Pa (2.06e11)."),
+    ("I", TrackKey.I, "Rail second moment of area, m^4 (3.217e-5)."),
+    ("A", TrackKey.A, "Rail cross-section area, m^2 (7.745e-3)."),
+    ("m1", TrackKey.M1, "Rail mass per length, kg/m (60.64)."),
+    ("spacing", TrackKey.SPACING, "Support spacing = element length, m (0.6)."),
+    ("kz1", TrackKey.KZ1, "Vertical support stiffness, N/m (3.43e7)."),
+    ("cz1", TrackKey.CZ1, "Vertical support damping, N s/m (3.0e4)."),
+    ("kx1", TrackKey.KX1, "Longitudinal support stiffness, N/m (7.5e7)."),
+    ("cx1", TrackKey.CX1, "Longitudinal support damping, N s/m (6.0e4)."),
+    ("ar", TrackKey.AR, "Rayleigh mass coefficient of the rail, 1/s (0)."),
+    ("br", TrackKey.BR, "Rayleigh stiffness coefficient of the rail, s (0)."),
+    ("length", TrackKey.LENGTH,
+     "Ring length 2L (circular track, default 120 m) or track length (long "
+     "track), m; a whole number of support spacings (checked when the "
+     "integrator is prepared)."),
+    ("elements_per_span", TrackKey.ELEMENTS_PER_SPAN,
+     "Euler elements per support span, a whole number 1..32 (1); since 1.1."),
+    ("element_bending", TrackKey.ELEMENT_BENDING,
+     "1: the loaded element's own bending under each wheel (default); 0: "
+     "the nodal shape functions only (libvtbrake 1.0); since 1.1."),
+]
+
+
+class Track(_Parametrised):
+    """Rail, supports, line profile and monitor points.
+
+    ``Track(kind="circular", *, gradient=None, irregularity=None,
+    monitors=(), **params)``:
+
+    kind          "circular" (a periodic ring the vehicle runs round), "long"
+                  (fixed ends, chainage 0 to length) or "rigid" (no rail
+                  deflection); or a TrackKind.
+    gradient      per mille, positive downhill: a number for the whole line,
+                  or a pair (x_start, permille) of sequences -- see
+                  set_gradient().
+    irregularity  a pair (x, r) of sequences (m), see set_irregularity().
+    monitors      chainages (m) of rail monitor points, see add_monitor().
+    **params      rail and support parameters by attribute name (E, I, A,
+                  m1, spacing, kz1, cz1, kx1, cx1, ar, br, length).
+
+    Sequences may be lists, tuples or numpy arrays.
+    """
+
+    _key_enum = TrackKey
+
+    def __init__(self, kind="circular", *, gradient=None, irregularity=None, monitors=(),
+                 **params):
+        super().__init__()
+        kind = resolve(TrackKind, kind, "track kind")
+        if not isinstance(kind, TrackKind):
+            raise ValueError("unknown track kind %d; expected 0..2" % kind)
+        self._adopt(new_handle(L.vtb_track_create, "vtb_track_create", int(kind)))
+        try:
+            self.update(**params)
+            if gradient is not None:
+                if isinstance(gradient, (int, float)):
+                    self.set_gradient(gradient)
+                else:
+                    x_start, permille = gradient
+                    self.set_gradient(permille, x_start)
+            if irregularity is not None:
+                x, r = irregularity
+                self.set_irregularity(x, r)
+            for x in monitors:
+                self.add_monitor(x)
+        except BaseException:
+            self.close()
+            raise
+
+    @property
+    def kind(self):
+        """The track kind (a TrackKind: CIRCULAR, LONG or RIGID)."""
+        return self._kind()
+
+    def set_gradient(self, permille, x_start=None):
+        """Piecewise-constant gradient profile, per mille, positive downhill.
+
+        ``set_gradient(5.0)``: 5 per mille everywhere.
+        ``set_gradient([0, 5, -2], x_start=[0, 200, 400])``: permille[j]
+        from chainage x_start[j] to x_start[j+1]; the first value also
+        applies before x_start[0], the last beyond x_start[-1].  x_start
+        strictly increasing, |permille| <= 1000.  The profile is copied.
+        """
+        if isinstance(permille, (int, float)):
+            permille = [permille]
+            if x_start is None:
+                x_start = [0.0]
+        n, pg, keep_g = _arrays.as_c_array(permille, "permille")
+        if x_start is None:
+            if n != 1:
+                raise TypeError("set_gradient: x_start is needed for a profile of %d segments"
+                                % n)
+            x_start = [0.0]
+        nx, px, keep_x = _arrays.as_c_array(x_start, "x_start")
+        if nx != n:
+            raise ValueError("set_gradient: x_start has %d values, permille %d" % (nx, n))
+        self._set_gradient(n, px, pg)
+
+    def set_irregularity(self, x, r):
+        """Vertical rail irregularity r(x), m (positive raises the rail top),
+        sampled at strictly increasing chainages x (m), interpolated
+        linearly; at least 2 samples, |r| <= 0.1 m.  A wheel beyond the
+        sampled range stops the run with VtbRangeError.  ``x = r = None``
+        (or empty sequences) restores the smooth rail.  Copied."""
+        if x is None and r is None:
+            self.clear_irregularity()
+            return
+        nx, px, keep_x = _arrays.as_c_array(x, "x")
+        nr, pr, keep_r = _arrays.as_c_array(r, "r")
+        if nx != nr:
+            raise ValueError("set_irregularity: x has %d samples, r %d" % (nx, nr))
+        self._set_irregularity(nx, px, pr)
+
+    def clear_irregularity(self):
+        """Restore the smooth rail."""
+        self._set_irregularity(0, None, None)
+
+    def add_monitor(self, x):
+        """Add a rail monitor point at chainage x (m); returns its index (0,
+        1, ...).  On the circular track the point is fixed on the ring at x
+        mod length."""
+        return self._add_monitor(float(x))
+
+    @property
+    def monitor_count(self):
+        """Number of monitor points."""
+        return self._monitor_count()
+
+    def _repr_extra(self):
+        return " %s length=%g" % (self.kind.name.lower(), self.length)
+
+
+parametrised(Track, "track", _TRACK_PARAMS, {"element_bending": bool})
+install(Track, {
+    "_kind": Reader("vtb_track_kind", c_int, conv=TrackKind),
+    "_set_gradient": Call("vtb_track_set_gradient"),
+    "_set_irregularity": Call("vtb_track_set_irregularity"),
+    "_add_monitor": Reader("vtb_track_add_monitor", c_int),
+    "_monitor_count": Reader("vtb_track_monitor_count", c_int),
+})
