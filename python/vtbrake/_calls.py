@@ -47,7 +47,7 @@ def _arity(c_name, outs):
     return len(PROTOTYPES[c_name][1]) - 1 - outs
 
 
-def _exact(template, nargs, env):
+def _exact(template, nargs, env, c_name):
     """The method of template with nargs named arguments a0, a1, ...
 
     The hot calls (a quantity, a wheel quantity, a torque: ~0.5 us each)
@@ -58,7 +58,7 @@ def _exact(template, nargs, env):
     src = template.format(params="".join(", " + n for n in names),
                           args="".join(n + ", " for n in names))
     scope = dict(env)
-    exec(src, scope)
+    exec(compile(src, "<vtbrake._calls: %s>" % c_name, "exec"), scope)
     return scope["method"]
 
 
@@ -94,7 +94,7 @@ class Reader:
         fail = _checked(self.c_name, self.message)
         if outs == 1:
             env = dict(fn=fn, ctype=ctype, conv=self.conv, fail=fail, byref=byref)
-            return _exact(_READ_ONE, _arity(self.c_name, 1), env)
+            return _exact(_READ_ONE, _arity(self.c_name, 1), env, self.c_name)
 
         def method(self, *args):
             vs = [ctype() for _ in range(outs)]
@@ -114,7 +114,7 @@ class Call:
 
     def build(self, name):
         env = dict(fn=getattr(L, self.c_name), fail=_checked(self.c_name, self.message))
-        return _exact(_CALL, _arity(self.c_name, 0), env)
+        return _exact(_CALL, _arity(self.c_name, 0), env, self.c_name)
 
 
 class Arrays:
