@@ -36,6 +36,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "dense_solve.h"
 #include "vtbrake.h"
 
 #define SPACING 0.6
@@ -257,31 +258,10 @@ static void harmonics(const double *y, const double *t, const double *th, size_t
             for (int q = 0; q < NP; ++q) A[p * NP + q] += f[p] * f[q];
         }
     }
-    /* Gaussian elimination, partial pivoting */
-    for (int c = 0; c < NP; ++c) {
-        int piv = c;
-        for (int r = c + 1; r < NP; ++r)
-            if (fabs(A[r * NP + c]) > fabs(A[piv * NP + c])) piv = r;
-        for (int q = 0; q < NP; ++q) {
-            double tmp = A[c * NP + q];
-            A[c * NP + q] = A[piv * NP + q];
-            A[piv * NP + q] = tmp;
-        }
-        double tmp = b[c];
-        b[c] = b[piv];
-        b[piv] = tmp;
-        for (int r = c + 1; r < NP; ++r) {
-            double f = A[r * NP + c] / A[c * NP + c];
-            for (int q = c; q < NP; ++q) A[r * NP + q] -= f * A[c * NP + q];
-            b[r] -= f * b[c];
-        }
-    }
-    double x[NP];
-    for (int r = NP - 1; r >= 0; --r) {
-        double s = b[r];
-        for (int q = r + 1; q < NP; ++q) s -= A[r * NP + q] * x[q];
-        x[r] = s / A[r * NP + r];
-    }
+    /* b becomes the fit's coefficients (NaNs if the fit is singular) */
+    if (vtbt_dense_solve(NP, A, b) != 0)
+        for (int p = 0; p < NP; ++p) b[p] = NAN;
+    const double *x = b;
     for (int h = 1; h <= NH; ++h) {
         amp[h - 1] = hypot(x[2 * h], x[2 * h + 1]);
         double ph = atan2(x[2 * h + 1], x[2 * h]) * 180.0 / PI;

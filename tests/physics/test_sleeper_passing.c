@@ -24,6 +24,7 @@
 #include <math.h>
 #include <stdio.h>
 
+#include "dense_solve.h"
 #include "paper_case.h"
 
 #define PI 3.14159265358979323846
@@ -49,33 +50,6 @@ static double diff(const struct fit *a, const struct fit *b, int h)
     return hypot(a->re[h] - b->re[h], a->im[h] - b->im[h]);
 }
 
-static void solve(int n, double *A, double *b, double *x)
-{
-    for (int c = 0; c < n; ++c) {
-        int piv = c;
-        for (int r = c + 1; r < n; ++r)
-            if (fabs(A[r * n + c]) > fabs(A[piv * n + c])) piv = r;
-        for (int q = 0; q < n; ++q) {
-            double t = A[c * n + q];
-            A[c * n + q] = A[piv * n + q];
-            A[piv * n + q] = t;
-        }
-        double t = b[c];
-        b[c] = b[piv];
-        b[piv] = t;
-        for (int r = c + 1; r < n; ++r) {
-            double f = A[r * n + c] / A[c * n + c];
-            for (int q = c; q < n; ++q) A[r * n + q] -= f * A[c * n + q];
-            b[r] -= f * b[c];
-        }
-    }
-    for (int r = n - 1; r >= 0; --r) {
-        double s = b[r];
-        for (int q = r + 1; q < n; ++q) s -= A[r * n + q] * x[q];
-        x[r] = s / A[r * n + r];
-    }
-}
-
 static vtb_integrator *coasting(int per_span, int bending, double m1_scale, double torque)
 {
     struct case_spec c = paper_case();
@@ -95,7 +69,7 @@ static struct fit sleeper_passing(int per_span, int bending, double m1_scale)
     MUST(vtb_integrator_set_option(it, VTB_OPT_TOLERANCE, 1.0));
     MUST(vtb_integrator_init(it));
     enum { NP = 2 + 2 * NH };
-    double A[NP * NP] = {0}, b[NP] = {0}, x[NP];
+    double A[NP * NP] = {0}, b[NP] = {0};
     const double dt = 2e-4;
     for (int i = 1; i <= 7500; ++i) {
         MUST(vtb_integrator_step(it, 1));
@@ -113,7 +87,10 @@ static struct fit sleeper_passing(int per_span, int bending, double m1_scale)
             for (int q = 0; q < NP; ++q) A[p * NP + q] += f[p] * f[q];
         }
     }
-    solve(NP, A, b, x);
+    /* b becomes the fit's coefficients; a singular fit gives NaNs, which fail the checks */
+    if (vtbt_dense_solve(NP, A, b) != 0)
+        for (int p = 0; p < NP; ++p) b[p] = NAN;
+    const double *x = b;
     struct fit r;
     for (int h = 0; h < NH; ++h) {
         r.re[h] = x[2 + 2 * h];

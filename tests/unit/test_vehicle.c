@@ -11,6 +11,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "dense_solve.h"
 #include "vtb_check.h"
 #include "vtbrake.h"
 
@@ -64,38 +65,6 @@ static void jacobi_eigen(int n, double *A, double *w, double *V)
             }
     }
     for (int i = 0; i < n; ++i) w[i] = A[i * n + i];
-}
-
-/* Gaussian elimination with partial pivoting (independent of the library). */
-static int gauss_solve(int n, double *A, double *b)
-{
-    for (int k = 0; k < n; ++k) {
-        int p = k;
-        for (int i = k + 1; i < n; ++i)
-            if (fabs(A[i * n + k]) > fabs(A[p * n + k])) p = i;
-        if (A[p * n + k] == 0.0) return -1;
-        if (p != k) {
-            for (int j = 0; j < n; ++j) {
-                double t = A[k * n + j];
-                A[k * n + j] = A[p * n + j];
-                A[p * n + j] = t;
-            }
-            double t = b[k];
-            b[k] = b[p];
-            b[p] = t;
-        }
-        for (int i = k + 1; i < n; ++i) {
-            double f = A[i * n + k] / A[k * n + k];
-            for (int j = k; j < n; ++j) A[i * n + j] -= f * A[k * n + j];
-            b[i] -= f * b[k];
-        }
-    }
-    for (int i = n - 1; i >= 0; --i) {
-        double s = b[i];
-        for (int j = i + 1; j < n; ++j) s -= A[i * n + j] * b[j];
-        b[i] = s / A[i * n + i];
-    }
-    return 0;
 }
 
 static void matvec(const double *A, const double *x, double *y)
@@ -351,7 +320,7 @@ int main(void)
                     G2[a * 9 + b] = t;
                 }
             }
-            if (gauss_solve(9, G2, rhs) != 0) worst = INFINITY;
+            if (vtbt_dense_solve(9, G2, rhs) != 0) worst = INFINITY;
             double res = 0.0;
             for (int i = 0; i < ND; ++i) {
                 double s = e[i];
@@ -379,7 +348,7 @@ int main(void)
         int i = idx[a];
         f[a] = (i == ZC || i == ZT(0) || i == ZT(1)) ? -M[i * ND + i] * G_ACC : 0.0;
     }
-    CHECK_INT("static problem: K_sub is regular", gauss_solve(nu, Ks, f), 0);
+    CHECK_INT("static problem: K_sub is regular", vtbt_dense_solve(nu, Ks, f), 0);
     double q[ND] = {0}, Kq[ND];
     for (int a = 0; a < nu; ++a) q[idx[a]] = f[a];
     matvec(K, q, Kq);
