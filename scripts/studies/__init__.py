@@ -1,8 +1,16 @@
-"""studies.py - the studies of Lu & Shi 2020, reproduced with libvtbrake.
+"""studies - the studies of libvtbrake: the paper's (Lu & Shi 2020), trains,
+Monte Carlo and the long downhill.
 
-    python3 scripts/studies.py --build build --out out/studies [--quick]
+    scripts/studies.sh [--quick] ...           (builds, then runs the paper's)
+    PYTHONPATH=scripts python3 -m studies [paper] --build build --out out/studies [--quick]
+    PYTHONPATH=scripts python3 -m studies trains --build build --out docs/trains [--quick]
+    PYTHONPATH=scripts python3 -m studies monte-carlo [--build build] [--quick --out /tmp/mc]
+    PYTHONPATH=scripts python3 -m studies downhill --build build --out docs/downhill [--quick]
 
-Runs the paper's seven studies with the programs of a build tree
+(`cd scripts && python3 -m studies ...` is the same; `python3 -m studies
+STUDY --help` gives each study's options.)
+
+The default runs the paper's seven studies with the programs of a build tree
 (vtbrake-run for single cases, vtbrake-sweep for torque x gradient grids,
 in BUILD/tools/ or BUILD/examples/) and reads the library's defaults
 through the build tree's vtbrake package (BUILD/python), writes every raw CSV history and sweep table
@@ -28,13 +36,22 @@ Nothing here tunes the model: every case runs with the library's defaults
 except for what the paper's study itself sets (torque, gradient, surface,
 contact law, track, irregularity).
 
-The package (scripts/studies/; scripts/studies.py and `python3 -m studies`
-with scripts/ on sys.path both run cli.main()):
+The package (scripts/studies/; `python3 -m studies` runs cli.run()):
 
   common.py              configuration, the example programs, CSV/JSON input,
-                         model constants, closed forms, table/figure helpers
-  s1_contact_models.py   ... s7_flexible_rigid.py: one module per study,
-                         each a Study with plan() and analyse()
-  report.py              docs/results.md around the studies' sections
-  cli.py                 the command line and the run
+                         model constants, closed forms, and the table and
+                         figure helpers every study uses (write_table,
+                         md_table, save)
+  s1_contact_models.py   ... s7_flexible_rigid.py: the paper's studies, one
+                         module each, each a Study with plan() and analyse()
+  report.py              docs/results.md around the paper studies' sections
+  trains/                the trains study (docs/trains.md): cases, analysis,
+                         figures, doc, run
+  monte_carlo/           random track profiles and the torque x gradient x
+                         surface grid on Dask (docs/monte-carlo.md): case,
+                         phases, report, run
+  downhill/              long-downhill operation with the brake system
+                         (docs/downhill.md): cases, run
+  cli.py                 the command line: the paper's studies, and the
+                         dispatch to the other studies' main()
 """

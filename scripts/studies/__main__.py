@@ -1,7 +1,7 @@
-"""`python3 -m studies` (with scripts/ on sys.path): the same as scripts/studies.py."""
+"""`python3 -m studies [STUDY] [options]` with scripts/ on sys.path (cli.run)."""
 
 import sys
 
-from .cli import main
+from .cli import run
 
-sys.exit(main())
+sys.exit(run())

@@ -1,7 +1,11 @@
-"""The driver: command line, planning, running, analysing, writing docs/."""
+"""The command line: `python3 -m studies [STUDY] [options]` (scripts/ on
+sys.path).  Without STUDY (or with `paper`), the paper's seven studies
+(cli.main, below); `trains`, `monte-carlo` and `downhill` hand the rest of
+the command line to that study's own main()."""
 
 import argparse
 import csv
+import importlib
 import json
 import os
 import resource
@@ -15,8 +19,15 @@ from . import __doc__ as PACKAGE_DOC
 # so they are imported in main(), once use_build_package() has put the build
 # tree's copy of the package first on sys.path.
 
+#: STUDY -> the module whose main(argv) runs it (relative to this package)
+OTHER_STUDIES = {
+    "trains": ".trains.run",
+    "monte-carlo": ".monte_carlo.run",
+    "downhill": ".downhill.run",
+}
 
-def use_build_package(build):
+
+def use_build_package(build, prog="studies"):
     """Make `import vtbrake` load BUILD/python/vtbrake, the copy meson makes
     in the build tree (it loads that tree's libvtbrake), if there is one;
     else an installed vtbrake.  Exits with a message when there is none."""
@@ -26,10 +37,21 @@ def use_build_package(build):
     try:
         import vtbrake
     except ImportError as e:
-        sys.exit(f"studies.py: cannot import the vtbrake package ({e}): configure and build "
+        sys.exit(f"{prog}: cannot import the vtbrake package ({e}): configure and build "
                  f"the tree first (meson setup {build} && ninja -C {build}), which makes "
                  f"{pkg}/vtbrake")
     return vtbrake
+
+
+def run(argv=None):
+    """The entry of `python3 -m studies`: dispatch on the first argument."""
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if argv and argv[0] in OTHER_STUDIES:
+        module = importlib.import_module(OTHER_STUDIES[argv[0]], __package__)
+        return module.main(argv[1:])
+    if argv and argv[0] == "paper":
+        argv = argv[1:]
+    return main(argv)
 
 
 def study_classes():
@@ -46,7 +68,8 @@ def study_classes():
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=PACKAGE_DOC.split("\n\n")[0],
+    ap = argparse.ArgumentParser(prog="studies [paper]", description=PACKAGE_DOC.split("\n\n")[0],
+                                 epilog=PACKAGE_DOC.split("\n\n", 1)[1],
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--build", default="build",
                     help="meson build tree with vtbrake-run (tools/ or examples/) and python/vtbrake (build)")
@@ -75,7 +98,7 @@ def main(argv=None):
 
     cfg = make_config(args.quick)
     runner = Runner(args.build, args.out, max(1, args.jobs), log)
-    log(f"studies.py: vtbrake {vtbrake.version()} from {os.path.dirname(vtbrake.__file__)}, "
+    log(f"studies: vtbrake {vtbrake.version()} from {os.path.dirname(vtbrake.__file__)}, "
         f"library {vtbrake.library_path()}")
     phys = Physics(library_constants())
     all_studies = study_classes()
@@ -92,7 +115,7 @@ def main(argv=None):
         r, w = s.plan()
         all_runs.update(r)
         all_sweeps.update(w)
-    log(f"studies.py: {len(all_runs)} single runs and {len(all_sweeps)} sweeps "
+    log(f"studies: {len(all_runs)} single runs and {len(all_sweeps)} sweeps "
         f"({'quick' if args.quick else 'full'}), {runner.jobs} jobs, output in {args.out}")
     sweeps = {}
     if args.reuse:
@@ -139,5 +162,5 @@ def main(argv=None):
         with open(os.path.join(args.out, "results.md"), "w") as f:  # a preview, links relative to docs/
             f.write(results_md(studies, runner.timing, time.monotonic() - t_start, cfg, runner.jobs, phys, cpu))
         log(f"wrote a preview {os.path.join(args.out, 'results.md')}")
-    log(f"studies.py: done in {total:.1f} s wall; the simulations used {cpu:.0f} s of CPU")
+    log(f"studies: done in {total:.1f} s wall; the simulations used {cpu:.0f} s of CPU")
     return 0

@@ -2,7 +2,9 @@
 reading their CSV/JSON output, the model constants, the closed-form checks,
 and the helpers for tables, figures and docs/results.md text.
 
-Every study module (s1_... to s7_...) imports what it needs from here.
+Every study module (s1_... to s7_..., trains/, monte_carlo/, downhill/)
+imports what it needs from here: the paper's studies all of it, the others
+the table and figure helpers (write_table, fmt_csv, md_table, save, plt).
 """
 
 import concurrent.futures
@@ -106,7 +108,7 @@ class Runner:
             if os.access(exe, os.X_OK):
                 return exe
         tried = " or ".join(os.path.join(build, d, name) for d in cls.PROGRAM_DIRS)
-        sys.exit(f"studies.py: {tried} not found or not executable: build the tree first "
+        sys.exit(f"studies: {tried} not found or not executable: build the tree first "
                  f"(meson setup {build} && ninja -C {build})")
 
     def _single(self, name, args):
@@ -200,7 +202,7 @@ def library_constants():
                         x0=it.start_chainage, dt=it.dt,
                         track=dict(E=tr.E, A=tr.A, spacing=tr.spacing, kx1=tr.kx1))
     except vtbrake.VtbError as e:
-        sys.exit(f"studies.py: could not read the library's defaults: {e}")
+        sys.exit(f"studies: could not read the library's defaults: {e}")
 
 
 class Physics:
@@ -244,23 +246,26 @@ class Physics:
 # --------------------------------------------------------------------------
 
 
-def write_table(path, header, rows):
+def write_table(path, header, rows, digits=6):
+    """A CSV table: the header, then the rows, floats to `digits` significant
+    digits (NaN as an empty cell)."""
     with open(path, "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(header)
         for r in rows:
-            w.writerow([fmt_csv(x) for x in r])
+            w.writerow([fmt_csv(x, digits) for x in r])
 
 
-def fmt_csv(x):
-    if isinstance(x, float):
+def fmt_csv(x, digits=6):
+    if isinstance(x, (float, np.floating)):
         if math.isnan(x):
             return ""
-        return f"{x:.6g}"
+        return f"{x:.{digits}g}"
     return x
 
 
 def md_table(header, rows):
+    """A markdown table of the header and the rows (each cell str())."""
     out = ["| " + " | ".join(header) + " |", "|" + "|".join("---" for _ in header) + "|"]
     for r in rows:
         out.append("| " + " | ".join(str(x) for x in r) + " |")
@@ -276,6 +281,7 @@ def window(t, t0, t1):
 
 
 def save(fig, path):
+    """Write a figure (110 dpi, the size of every study's figures) and close it."""
     fig.savefig(path, dpi=110)
     plt.close(fig)
 

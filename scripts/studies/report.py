@@ -16,7 +16,7 @@ def results_md(studies, timing, total, cfg, jobs, phys, cpu):
     csvs = ", ".join(f"[{t}](results/{t})" for s in studies for t in s.tables)
     return f"""# The paper's studies, reproduced
 
-This page is written by `scripts/studies.py` (run it with `scripts/studies.sh`): every number and
+This page is written by the package `scripts/studies/` (run it with `scripts/studies.sh`): every number and
 figure below comes from the simulation runs of that script, and the statements of Lu & Shi (2020)
 (`../seed/lu-shi-2020-braking-on-grade.txt`; MODEL.md section 9) stand beside them. Nothing is
 tuned to match the paper: every run uses the library's defaults (MODEL.md; the assumed values are

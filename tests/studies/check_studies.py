@@ -1,14 +1,16 @@
 #!/usr/bin/env python3
-"""check_studies.py - run scripts/studies.py --quick and check what it wrote.
+"""check_studies.py - run the paper's studies --quick and check what they wrote.
 
-    check_studies.py STUDIES_PY BUILD_ROOT WORK_DIR
+    check_studies.py SCRIPTS_DIR BUILD_ROOT WORK_DIR
 
-Runs the driver's quick mode into WORK_DIR (removed first), then checks
+Runs `python3 -m studies --quick` (the package SCRIPTS_DIR/studies/) into
+WORK_DIR (removed first), then checks
 that every study wrote its summary CSVs and figures (non-empty, PNG files
 starting with the PNG signature), that every single run left its raw
 histories and every sweep its table, and that --quick left the source
-tree's docs/results.md and docs/results/ alone.  Prints each check and
-exits non-zero on the first failure.
+tree's docs/results.md and docs/results/ alone.  The package's other
+studies are only started (STUDY --help: the command line parses).  Prints
+each check and exits non-zero when one failed.
 """
 
 import os
@@ -46,6 +48,9 @@ RUNS = {
     "s6_onset_ramp": ["run.csv", "wheels.csv", "rail.csv"],
     "s7_rigid_irregular": ["run.csv", "wheels.csv"],
 }
+
+#: the package's studies besides the paper's, started with --help only
+OTHER_STUDIES = ["trains", "monte-carlo", "downhill"]
 
 failures = 0
 
@@ -92,16 +97,24 @@ def main():
     if len(sys.argv) != 4:
         print(__doc__, file=sys.stderr)
         return 2
-    driver, build, work = sys.argv[1:]
-    docs = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(driver))), "docs")
+    scripts, build, work = sys.argv[1:]
+    scripts = os.path.abspath(scripts)
+    docs = os.path.join(os.path.dirname(scripts), "docs")
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join(p for p in (scripts, env.get("PYTHONPATH")) if p)
+    for study in OTHER_STUDIES:
+        p = subprocess.run([sys.executable, "-m", "studies", study, "--help"], env=env,
+                           capture_output=True, text=True)
+        check(p.returncode == 0 and p.stdout.startswith(f"usage: studies {study}"),
+              f"studies {study} --help: exit status {p.returncode}")
     before = snapshot(docs)
     if os.path.isdir(work):
         shutil.rmtree(work)
     os.makedirs(work)
-    cmd = [sys.executable, driver, "--build", build, "--out", work, "--quick"]
-    print("running: " + " ".join(cmd), flush=True)
-    p = subprocess.run(cmd)
-    check(p.returncode == 0, f"studies.py --quick exit status {p.returncode}")
+    cmd = [sys.executable, "-m", "studies", "--build", build, "--out", work, "--quick"]
+    print("running: PYTHONPATH=" + scripts + " " + " ".join(cmd), flush=True)
+    p = subprocess.run(cmd, env=env)
+    check(p.returncode == 0, f"studies --quick exit status {p.returncode}")
     if p.returncode != 0:
         return 1
     for study, files in EXPECTED.items():

@@ -1,7 +1,8 @@
-# tests/studies: the paper's studies driver (scripts/studies.py, the entry of
-# the package scripts/studies/) in its --quick mode -- tiny versions of all
-# seven studies -- and a check that each study wrote its summary CSVs and
-# PNG figures.  Its working files go to tests/studies/quick/ under the build
+# tests/studies: the paper's studies (`python3 -m studies` of the package
+# scripts/studies/) in their --quick mode -- tiny versions of all seven
+# studies -- and a check that each study wrote its summary CSVs and PNG
+# figures, and that the package's other studies (trains, monte-carlo,
+# downhill) start (their --help; they are not run here).  Its working files go to tests/studies/quick/ under the build
 # directory; docs/ is not touched.
 # Needs a Python with numpy and matplotlib: meson's own Python (Debian's
 # python3 with python3-numpy and python3-matplotlib); skipped without them.
@@ -13,7 +14,7 @@ studies_py = import('python').find_installation(modules : ['numpy', 'matplotlib'
 if studies_py.found()
   test('studies_quick', studies_py,
     args : [files('check_studies.py'),
-            meson.project_source_root() / 'scripts' / 'studies.py',
+            meson.project_source_root() / 'scripts',
             meson.project_build_root(),
             meson.current_build_dir() / 'quick'],
     depends : [vtbrake_run, vtbrake_sweep],
