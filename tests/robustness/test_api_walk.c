@@ -443,21 +443,296 @@ static void run_extremes(void)
     vtb_integrator_free(it);
 }
 
+/* ---- NULL for each pointer argument: one table ------------------------- */
+
+/* The objects the table's calls use, in the states the calls need: a fresh
+ * vehicle, track, contact and coupler, the default single car with one
+ * monitor point and the default train of two cars, both prepared, valid
+ * input arrays, room for every output, and the create calls' *out (new_*:
+ * garbage before each call, so that a failed call must reset it). */
+struct walk_objs {
+    vtb_vehicle *veh;
+    vtb_track *trk, *train_trk;
+    vtb_contact *con;
+    vtb_coupler *cp;
+    vtb_integrator *it, *train;
+    const vtb_vehicle *cars[2];
+    const vtb_coupler *cps[1];
+    double x[3], y[3], r[8], d[1], q[VTB_NUM_DOF], M[VTB_NUM_DOF * VTB_NUM_DOF], s[100];
+    int i;
+    int64_t taken;
+    vtb_vehicle *new_veh;
+    vtb_track *new_trk;
+    vtb_contact *new_con;
+    vtb_coupler *new_cp;
+    vtb_integrator *new_it;
+};
+
+/* whose message a refused call must set */
+enum walk_msg { WM_NONE, WM_VEHICLE, WM_TRACK, WM_CONTACT, WM_IT, WM_TRAIN };
+
+/* The table: X(function without "vtb_", whose message, the known bug that
+ * leaves the message unset or NULL, the arguments of a valid call, the
+ * names of its pointer arguments in order).  Each name is walked: the call
+ * with that argument NULL (P(k, ...): argument k) must give VTB_E_NULL and
+ * the message must name the argument (no message for the handle argument
+ * itself, nor for the functions without a handle); a failed create must
+ * set *out = NULL.  A name in brackets, "[M]", is an optional argument:
+ * NULL gives VTB_OK. */
+#define P(k, ptr) ((nul >> (k)) & 1u ? NULL : (ptr))
+#define IT P(0, o->it)
+#define TRAIN P(0, o->train)
+#define D1 P(1, o->d)
+#define I1 P(1, &o->i)
+#define Q3 P(1, o->q), P(2, o->q), P(3, o->q)
+#define NEW_IT(k) P(k, &o->new_it)
+#define G BUG_GETTER_MSG
+#define NULL_CALLS(X)                                                                              \
+    X(vehicle_create, WM_NONE, NULL, (P(0, &o->new_veh)), "out")                                   \
+    X(track_create, WM_NONE, NULL, (VTB_TRACK_CIRCULAR, P(0, &o->new_trk)), "out")                 \
+    X(contact_create, WM_NONE, NULL, (P(0, &o->new_con)), "out")                                   \
+    X(coupler_create, WM_NONE, NULL, (P(0, &o->new_cp)), "out")                                    \
+    X(integrator_create, WM_NONE, NULL, (P(0, o->veh), P(1, o->trk), P(2, o->con), NEW_IT(3)),     \
+      "vehicle", "track", "contact", "out")                                                        \
+    X(integrator_create_train, WM_NONE, NULL,                                                      \
+      (2, P(0, o->cars), P(1, o->cps), P(2, o->train_trk), P(3, o->con), NEW_IT(4)),               \
+      "cars", "[couplers]", "track", "contact", "out")                                             \
+    X(vehicle_total_mass, WM_VEHICLE, G, (P(0, o->veh), D1), "handle", "mass")                     \
+    X(vehicle_matrices, WM_VEHICLE, NULL, (P(0, o->veh), P(1, o->M), P(2, o->M), P(3, o->M)),      \
+      "handle", "[M]", "[K]", "[C]")                                                               \
+    X(track_kind, WM_TRACK, G, (P(0, o->trk), I1), "handle", "kind")                               \
+    X(track_monitor_count, WM_TRACK, G, (P(0, o->trk), I1), "handle", "n")                         \
+    X(track_set_gradient, WM_TRACK, NULL, (P(0, o->trk), 3, P(1, o->x), P(2, o->y)),               \
+      "handle", "x_start", "permille")                                                             \
+    X(track_set_irregularity, WM_TRACK, NULL, (P(0, o->trk), 3, P(1, o->x), P(2, o->r)),           \
+      "handle", "x", "r")                                                                          \
+    X(track_add_monitor, WM_TRACK, NULL, (P(0, o->trk), 10.0, I1), "handle", "[index]")            \
+    X(contact_set_law, WM_CONTACT, NULL, (P(0, o->con), VTB_CONTACT_POLACH), "handle")             \
+    X(contact_law, WM_CONTACT, G, (P(0, o->con), I1), "handle", "law")                             \
+    X(contact_set_surface, WM_CONTACT, NULL, (P(0, o->con), 0), "handle")                          \
+    X(contact_polach_force, WM_CONTACT, G, (P(0, o->con), 1e4, 0.01, 0.1, D1, P(2, o->d)),         \
+      "handle", "force", "[mu]")                                                                   \
+    X(integrator_set_brake_torque, WM_IT, NULL, (IT, 0, 1.0), "handle")                            \
+    X(integrator_get_option, WM_IT, NULL, (IT, VTB_OPT_DT, D1), "handle", "value")                 \
+    X(integrator_option_bounds, WM_IT, NULL, (IT, VTB_OPT_DT, D1, P(2, o->d)),                     \
+      "handle", "[min]", "[max]")                                                                  \
+    X(integrator_step, WM_IT, NULL, (IT, 1), "handle")                                             \
+    X(integrator_advance, WM_IT, NULL, (IT, 1, P(1, &o->taken)), "handle", "[taken]")              \
+    X(integrator_run_until_stop, WM_IT, NULL, (IT, 0.0), "handle")                                 \
+    X(integrator_init, WM_IT, NULL, (IT), "handle")                                                \
+    X(integrator_reset, WM_IT, NULL, (IT), "handle")                                               \
+    X(integrator_set_callback, WM_IT, NULL, (IT, NULL, NULL), "handle")                            \
+    X(integrator_set_iteration_callback, WM_IT, NULL, (IT, NULL, NULL), "handle")                  \
+    X(integrator_get, WM_IT, G, (IT, VTB_Q_TIME, D1), "handle", "value")                           \
+    X(integrator_get_wheel, WM_IT, G, (IT, 0, VTB_W_VERTICAL_FORCE, D1), "handle", "value")        \
+    X(integrator_get_monitor, WM_IT, G, (IT, 0, VTB_M_CHAINAGE, D1), "handle", "value")            \
+    X(integrator_get_state, WM_IT, NULL, (IT, Q3), "handle", "[q]", "[qd]", "[qdd]")               \
+    X(integrator_support_count, WM_IT, G, (IT, I1), "handle", "n")                                 \
+    X(integrator_monitor_count, WM_IT, G, (IT, I1), "handle", "n")                                 \
+    X(integrator_get_supports, WM_IT, NULL, (IT, 100, P(1, o->s), P(2, o->s), P(3, o->s)),         \
+      "handle", "[chainage]", "[force_z]", "[force_x]")                                            \
+    X(integrator_set_support_motion, WM_IT, NULL, (IT, 0, 0, NULL, NULL, NULL, NULL), "handle")    \
+    X(integrator_set_car_brake_torque, WM_TRAIN, NULL, (TRAIN, 0, 1.0), "handle")                  \
+    X(integrator_set_car_brake_delay, WM_TRAIN, NULL, (TRAIN, 0, 1.0), "handle")                   \
+    X(integrator_car_count, WM_TRAIN, NULL, (TRAIN, I1), "handle", "n")                            \
+    X(integrator_get_car, WM_TRAIN, NULL, (TRAIN, 0, VTB_C_SPEED, D1), "handle", "value")          \
+    X(integrator_get_coupler, WM_TRAIN, NULL, (TRAIN, 0, VTB_CP_FORCE, D1), "handle", "value")     \
+    X(integrator_get_car_state, WM_TRAIN, NULL, (TRAIN, 1, Q3), "handle", "[q]", "[qd]", "[qdd]")  \
+    X(integrator_brake_bounds, WM_IT, NULL, (IT, 0, D1, P(2, o->d)), "handle", "[min]", "[max]")   \
+    X(integrator_get_wheel_brake, WM_IT, NULL, (IT, 0, VTB_WB_DEMAND, D1), "handle", "value")      \
+    X(integrator_get_car_brake, WM_IT, NULL, (IT, 0, VTB_CB_HOLD_ERROR, D1), "handle", "value")    \
+    X(spectrum_psd, WM_NONE, NULL, (0, 1.0, P(0, o->d)), "S")                                      \
+    X(spectrum_variance, WM_NONE, NULL, (0, 1.0, 10.0, P(0, o->d)), "variance")                    \
+    X(irregularity_generate, WM_NONE, NULL, (0, 1.0, 80.0, 0.0, 0.1, 8, 1, P(0, o->r)), "r")
+
+#define X(id, msg, bug, args, ...)                                                             \
+    static int t_##id(struct walk_objs *o, unsigned nul) { return vtb_##id args; }
+NULL_CALLS(X)
+#undef X
+
+static const struct null_row {
+    const char *fn;
+    int (*call)(struct walk_objs *o, unsigned nul);
+    enum walk_msg msg;
+    const char *bug;
+    const char *args[6];
+} null_rows[] = {
+#define X(id, msg, bug, args, ...) {"vtb_" #id, t_##id, msg, bug, {__VA_ARGS__}},
+    NULL_CALLS(X)
+#undef X
+};
+#undef G
+#undef NEW_IT
+#undef Q3
+#undef I1
+#undef D1
+#undef TRAIN
+#undef IT
+#undef P
+
+static const char *walk_errmsg(const struct walk_objs *o, enum walk_msg m)
+{
+    switch (m) {
+    case WM_NONE: return NULL;
+    case WM_VEHICLE: return vtb_vehicle_errmsg(o->veh);
+    case WM_TRACK: return vtb_track_errmsg(o->trk);
+    case WM_CONTACT: return vtb_contact_errmsg(o->con);
+    case WM_IT: return vtb_integrator_errmsg(o->it);
+    case WM_TRAIN: return vtb_integrator_errmsg(o->train);
+    }
+    return NULL;
+}
+
+/* After a call: free what a create call made, set every *out to garbage
+ * again; returns whether a create call reset its *out to NULL. */
+static int walk_collect(struct walk_objs *o)
+{
+    void *garbage = o;
+    int reset = 0;
+#define COLLECT(h, free_h)                                                                     \
+    if (o->h != garbage) {                                                                     \
+        if (o->h == NULL) reset = 1;                                                           \
+        else free_h(o->h);                                                                     \
+    }                                                                                          \
+    o->h = garbage
+    COLLECT(new_veh, vtb_vehicle_free);
+    COLLECT(new_trk, vtb_track_free);
+    COLLECT(new_con, vtb_contact_free);
+    COLLECT(new_cp, vtb_coupler_free);
+    COLLECT(new_it, vtb_integrator_free);
+#undef COLLECT
+    return reset;
+}
+
+static void walk_null_args(void)
+{
+    struct walk_objs o = {.x = {0.0, 100.0, 200.0}, .y = {5.0, 5.0, 5.0}};
+    MUST(vtb_vehicle_create(&o.veh));
+    MUST(vtb_track_create(VTB_TRACK_CIRCULAR, &o.trk));
+    MUST(vtb_contact_create(&o.con));
+    MUST(vtb_coupler_create(&o.cp));
+    o.cars[0] = o.cars[1] = o.veh;
+    o.cps[0] = o.cp;
+    struct case_spec c = rob_default_case();
+    c.monitor = 10.0;
+    o.it = make_case(&c);
+    c.monitor = NAN;
+    c.track_length = 90.0; /* holds two cars */
+    o.train = case_train(&c, 2, NULL);
+    MUST(vtb_integrator_init(o.train));
+    MUST(vtb_track_create(VTB_TRACK_CIRCULAR, &o.train_trk));
+    MUST(vtb_track_set(o.train_trk, VTB_TRACK_LENGTH, 90.0));
+    walk_collect(&o);
+
+    char what[96];
+    for (int r = 0; r < COUNT(null_rows); ++r) {
+        const struct null_row *row = &null_rows[r];
+        int creates = 0; /* a create function: it has an out argument */
+        for (int k = 0; k < 6 && row->args[k] != NULL; ++k)
+            creates |= strcmp(row->args[k], "out") == 0;
+        for (int k = 0; k < 6 && row->args[k] != NULL; ++k) {
+            const char *arg = row->args[k];
+            int st = row->call(&o, 1u << k);
+            int reset = walk_collect(&o);
+            if (arg[0] == '[') {
+                snprintf(what, sizeof what, "%.*s NULL (optional)", (int)strlen(arg) - 2, arg + 1);
+                GOOD(row->fn, what, st);
+                continue;
+            }
+            snprintf(what, sizeof what, "%s NULL", arg);
+            const char *msg = k == 0 && row->msg != WM_NONE ? NULL : walk_errmsg(&o, row->msg);
+            bad_(row->fn, what, st, VTB_E_NULL, msg, msg ? arg : NULL, row->bug, __FILE__,
+                 __LINE__);
+            if (creates && strcmp(arg, "out") != 0)
+                CHECK_TRUE_Q("a failed create sets *out = NULL", reset);
+        }
+    }
+    vtb_integrator_free(o.train);
+    vtb_integrator_free(o.it);
+    vtb_track_free(o.train_trk);
+    vtb_coupler_free(o.cp);
+    vtb_contact_free(o.con);
+    vtb_track_free(o.trk);
+    vtb_vehicle_free(o.veh);
+}
+
+/* ---- calls refused in a state: tables of the same calls ---------------- */
+
+/* A call of the table above, with its valid arguments, that a state
+ * refuses: the status and what the message must name. */
+struct state_row {
+    const char *fn;
+    int (*call)(struct walk_objs *o, unsigned nul);
+    enum walk_msg msg;
+    int want;
+    const char *needle;
+};
+#define S(id, msg, want, needle) {"vtb_" #id, t_##id, msg, want, needle}
+
+/* before init: the queries are refused with a message that says so */
+static const struct state_row before_init[] = {
+    S(integrator_get, WM_IT, VTB_E_STATE, "prepared"),
+    S(integrator_get_wheel, WM_IT, VTB_E_STATE, "prepared"),
+    S(integrator_get_monitor, WM_IT, VTB_E_STATE, "prepared"),
+    S(integrator_get_state, WM_IT, VTB_E_STATE, "prepared"),
+    S(integrator_get_supports, WM_IT, VTB_E_STATE, "prepared"),
+    S(integrator_get_wheel_brake, WM_IT, VTB_E_STATE, "prepared"),
+    S(integrator_get_car_brake, WM_IT, VTB_E_STATE, "prepared"),
+    S(integrator_get_car, WM_TRAIN, VTB_E_STATE, "prepared"),
+    S(integrator_get_coupler, WM_TRAIN, VTB_E_STATE, "prepared"),
+    S(integrator_get_car_state, WM_TRAIN, VTB_E_STATE, "prepared"),
+};
+
+/* after a failed step (walk_failed_state): the first refused step keeps
+ * the cause in the message, the calls after it say the integrator failed */
+static const struct state_row after_failure[] = {
+    S(integrator_step, WM_IT, VTB_E_STATE, "irregularity"),
+    S(integrator_run_until_stop, WM_IT, VTB_E_STATE, "failed"),
+    S(integrator_init, WM_IT, VTB_E_STATE, "failed"),
+    S(integrator_set_support_motion, WM_IT, VTB_E_STATE, "failed"),
+};
+#undef S
+
+/* Each row's call on o, in the state `state`; a refused call must leave
+ * its outputs alone. */
+static void walk_state(const char *state, const struct state_row *rows, int n,
+                       struct walk_objs *o)
+{
+    for (int r = 0; r < n; ++r) {
+        o->d[0] = o->q[0] = o->s[0] = 12345.0;
+        int st = rows[r].call(o, 0u);
+        bad_(rows[r].fn, state, st, rows[r].want, walk_errmsg(o, rows[r].msg), rows[r].needle,
+             NULL, __FILE__, __LINE__);
+        CHECK_TRUE_Q("a refused call leaves its outputs alone",
+                     o->d[0] == 12345.0 && o->q[0] == 12345.0 && o->s[0] == 12345.0);
+    }
+}
+
+/* The single car (with a monitor point) and the train of two, unprepared. */
+static void walk_unprepared(void)
+{
+    struct case_spec c = rob_default_case();
+    c.monitor = 10.0;
+    struct walk_objs o = {.it = build_case(&c)};
+    c.monitor = NAN;
+    c.track_length = 90.0; /* holds two cars */
+    o.train = case_train(&c, 2, NULL);
+    walk_state("before init", before_init, COUNT(before_init), &o);
+    vtb_integrator_free(o.train);
+    vtb_integrator_free(o.it);
+}
+
 /* ---- handle functions other than the key setters ---------------------- */
 
 static void walk_handles(void)
 {
-    double d = 12345.0, M[VTB_NUM_DOF * VTB_NUM_DOF];
-    int i = 12345;
+    double d = 12345.0;
     char what[128], val[32];
 
     /* creation */
-    vtb_vehicle *veh = (vtb_vehicle *)&d; /* must be reset to NULL */
-    BAD("vtb_vehicle_create", "out NULL", vtb_vehicle_create(NULL), VTB_E_NULL, NULL, NULL);
+    vtb_vehicle *veh = NULL;
     MUST(vtb_vehicle_create(&veh));
     vtb_track *trk = NULL;
-    BAD("vtb_track_create", "out NULL", vtb_track_create(VTB_TRACK_CIRCULAR, NULL), VTB_E_NULL,
-        NULL, NULL);
     for (int j = 0; j < NICLASS + 2; ++j) {
         int kind = j < NICLASS ? iclass[j] : 3 + (j - NICLASS);
         vtb_track *t2 = (vtb_track *)&d;
@@ -467,7 +742,6 @@ static void walk_handles(void)
     }
     MUST(vtb_track_create(VTB_TRACK_CIRCULAR, &trk));
     vtb_contact *con = NULL;
-    BAD("vtb_contact_create", "out NULL", vtb_contact_create(NULL), VTB_E_NULL, NULL, NULL);
     MUST(vtb_contact_create(&con));
     GOOD("vtb_vehicle_free", "NULL", (vtb_vehicle_free(NULL), VTB_OK));
     GOOD("vtb_track_free", "NULL", (vtb_track_free(NULL), VTB_OK));
@@ -475,33 +749,14 @@ static void walk_handles(void)
     GOOD("vtb_integrator_free", "NULL", (vtb_integrator_free(NULL), VTB_OK));
 
     /* vehicle */
-    BAD("vtb_vehicle_total_mass", "handle NULL", vtb_vehicle_total_mass(NULL, &d), VTB_E_NULL,
-        NULL, NULL);
-    BAD_B(BUG_GETTER_MSG, "vtb_vehicle_total_mass", "mass NULL",
-          vtb_vehicle_total_mass(veh, NULL), VTB_E_NULL, vtb_vehicle_errmsg(veh), "mass");
-    BAD("vtb_vehicle_matrices", "handle NULL", vtb_vehicle_matrices(NULL, M, M, M), VTB_E_NULL,
-        NULL, NULL);
     GOOD("vtb_vehicle_matrices", "all NULL (skips)", vtb_vehicle_matrices(veh, NULL, NULL, NULL));
     GOOD("vtb_vehicle_errmsg", "NULL", vtb_vehicle_errmsg(NULL)[0] != '\0' ? VTB_OK : -99);
 
     /* track */
-    BAD("vtb_track_kind", "handle NULL", vtb_track_kind(NULL, &i), VTB_E_NULL, NULL, NULL);
-    BAD_B(BUG_GETTER_MSG, "vtb_track_kind", "kind NULL", vtb_track_kind(trk, NULL), VTB_E_NULL,
-          vtb_track_errmsg(trk), "kind");
-    BAD("vtb_track_monitor_count", "handle NULL", vtb_track_monitor_count(NULL, &i), VTB_E_NULL,
-        NULL, NULL);
-    BAD_B(BUG_GETTER_MSG, "vtb_track_monitor_count", "n NULL", vtb_track_monitor_count(trk, NULL),
-          VTB_E_NULL, vtb_track_errmsg(trk), "n");
     GOOD("vtb_track_errmsg", "NULL", vtb_track_errmsg(NULL)[0] != '\0' ? VTB_OK : -99);
 
     /* gradient: NULLs, n, then each bad value class at each position */
     double gx[3] = {0.0, 100.0, 200.0}, gg[3] = {5.0, 5.0, 5.0};
-    BAD("vtb_track_set_gradient", "handle NULL", vtb_track_set_gradient(NULL, 3, gx, gg),
-        VTB_E_NULL, NULL, NULL);
-    BAD("vtb_track_set_gradient", "x_start NULL", vtb_track_set_gradient(trk, 3, NULL, gg),
-        VTB_E_NULL, vtb_track_errmsg(trk), "x_start");
-    BAD("vtb_track_set_gradient", "permille NULL", vtb_track_set_gradient(trk, 3, gx, NULL),
-        VTB_E_NULL, vtb_track_errmsg(trk), "permille");
     BAD("vtb_track_set_gradient", "n = 0", vtb_track_set_gradient(trk, 0, gx, gg), VTB_E_INVALID,
         vtb_track_errmsg(trk), "1");
     GOOD("vtb_track_set_gradient", "+-1000 per mille (boundary)",
@@ -540,12 +795,6 @@ static void walk_handles(void)
 
     /* irregularity */
     double ix[3] = {-100.0, 0.0, 500.0}, ir[3] = {1e-3, -1e-3, 0.0};
-    BAD("vtb_track_set_irregularity", "handle NULL", vtb_track_set_irregularity(NULL, 3, ix, ir),
-        VTB_E_NULL, NULL, NULL);
-    BAD("vtb_track_set_irregularity", "x NULL", vtb_track_set_irregularity(trk, 3, NULL, ir),
-        VTB_E_NULL, vtb_track_errmsg(trk), "x");
-    BAD("vtb_track_set_irregularity", "r NULL", vtb_track_set_irregularity(trk, 3, ix, NULL),
-        VTB_E_NULL, vtb_track_errmsg(trk), "r");
     BAD("vtb_track_set_irregularity", "n = 1", vtb_track_set_irregularity(trk, 1, ix, ir),
         VTB_E_INVALID, vtb_track_errmsg(trk), "1");
     GOOD("vtb_track_set_irregularity", "n = 0, NULL arrays (smooth rail)",
@@ -578,8 +827,6 @@ static void walk_handles(void)
     MUST(vtb_track_set_irregularity(trk, 0, NULL, NULL));
 
     /* monitors */
-    BAD("vtb_track_add_monitor", "handle NULL", vtb_track_add_monitor(NULL, 1.0, &i), VTB_E_NULL,
-        NULL, NULL);
     for (int j = 0; j < NVCLASS; ++j) {
         double v = vclass[j];
         snprintf(val, sizeof val, "%g", v);
@@ -599,13 +846,6 @@ static void walk_handles(void)
     GOOD("vtb_track_add_monitor", "index NULL", vtb_track_add_monitor(trk, 10.0, NULL));
 
     /* contact */
-    BAD("vtb_contact_set_law", "handle NULL", vtb_contact_set_law(NULL, 0), VTB_E_NULL, NULL,
-        NULL);
-    BAD("vtb_contact_law", "handle NULL", vtb_contact_law(NULL, &i), VTB_E_NULL, NULL, NULL);
-    BAD_B(BUG_GETTER_MSG, "vtb_contact_law", "law NULL", vtb_contact_law(con, NULL), VTB_E_NULL,
-          vtb_contact_errmsg(con), "law");
-    BAD("vtb_contact_set_surface", "handle NULL", vtb_contact_set_surface(NULL, 0), VTB_E_NULL,
-        NULL, NULL);
     for (int j = 0; j < NICLASS + 2; ++j) {
         int e = j < NICLASS ? iclass[j] : 2 + (j - NICLASS);
         snprintf(val, sizeof val, "%d", e);
@@ -623,11 +863,6 @@ static void walk_handles(void)
 
     /* Polach force: each argument through the value classes */
     double f = 0.0, mu = 0.0;
-    BAD("vtb_contact_polach_force", "handle NULL",
-        vtb_contact_polach_force(NULL, 1e4, 0.01, 0.1, &f, &mu), VTB_E_NULL, NULL, NULL);
-    BAD_B(BUG_GETTER_MSG, "vtb_contact_polach_force", "force NULL",
-          vtb_contact_polach_force(con, 1e4, 0.01, 0.1, NULL, &mu), VTB_E_NULL,
-          vtb_contact_errmsg(con), "force");
     GOOD("vtb_contact_polach_force", "mu NULL",
          vtb_contact_polach_force(con, 1e4, 0.01, 0.1, &f, NULL));
     static const char *pname[3] = {"load P", "creepage", "slip velocity"};
@@ -707,20 +942,6 @@ static void walk_handles(void)
     }
 
     /* integrator creation */
-    vtb_integrator *it = (vtb_integrator *)&d;
-    BAD("vtb_integrator_create", "out NULL", vtb_integrator_create(veh, trk, con, NULL),
-        VTB_E_NULL, NULL, NULL);
-    BAD("vtb_integrator_create", "vehicle NULL", vtb_integrator_create(NULL, trk, con, &it),
-        VTB_E_NULL, NULL, NULL);
-    CHECK_TRUE_Q("failed vtb_integrator_create sets *out = NULL", it == NULL);
-    it = (vtb_integrator *)&d;
-    BAD("vtb_integrator_create", "track NULL", vtb_integrator_create(veh, NULL, con, &it),
-        VTB_E_NULL, NULL, NULL);
-    CHECK_TRUE_Q("failed vtb_integrator_create sets *out = NULL", it == NULL);
-    it = (vtb_integrator *)&d;
-    BAD("vtb_integrator_create", "contact NULL", vtb_integrator_create(veh, trk, NULL, &it),
-        VTB_E_NULL, NULL, NULL);
-    CHECK_TRUE_Q("failed vtb_integrator_create sets *out = NULL", it == NULL);
     GOOD("vtb_integrator_errmsg", "NULL", vtb_integrator_errmsg(NULL)[0] != '\0' ? VTB_OK : -99);
 
     vtb_vehicle_free(veh);
@@ -866,20 +1087,8 @@ static void walk_integrator(void)
     vtb_integrator *it = build_case(&c);
 #define MSG vtb_integrator_errmsg(it)
 
-    /* before init: queries are refused with a message that says so */
-    double q[VTB_NUM_DOF];
+    /* before init (the queries it refuses: walk_unprepared) */
     int n = 12345;
-    BAD("vtb_integrator_get", "before init", vtb_integrator_get(it, VTB_Q_TIME, &d), VTB_E_STATE,
-        MSG, "prepared");
-    BAD("vtb_integrator_get_wheel", "before init",
-        vtb_integrator_get_wheel(it, 0, VTB_W_VERTICAL_FORCE, &d), VTB_E_STATE, MSG, "prepared");
-    BAD("vtb_integrator_get_monitor", "before init",
-        vtb_integrator_get_monitor(it, 0, VTB_M_CHAINAGE, &d), VTB_E_STATE, MSG, "prepared");
-    BAD("vtb_integrator_get_state", "before init", vtb_integrator_get_state(it, q, q, q),
-        VTB_E_STATE, MSG, "prepared");
-    BAD("vtb_integrator_get_supports", "before init",
-        vtb_integrator_get_supports(it, 0, NULL, NULL, NULL), VTB_E_STATE, MSG, "prepared");
-    CHECK_TRUE_Q("failed queries leave outputs alone", d == 12345.0 && n == 12345);
     /* the supports are known from the track: count and chainages before
      * init (1.2), the forces only once prepared */
     GOOD("vtb_integrator_support_count", "before init", vtb_integrator_support_count(it, &n));
@@ -897,8 +1106,6 @@ static void walk_integrator(void)
     }
 
     /* torques: wheel and value classes */
-    BAD("vtb_integrator_set_brake_torque", "handle NULL",
-        vtb_integrator_set_brake_torque(NULL, 0, 1.0), VTB_E_NULL, NULL, NULL);
     for (int j = 0; j < NICLASS + 2; ++j) {
         int w = j < NICLASS ? iclass[j] : 4 + (j - NICLASS);
         if (w == VTB_ALL_WHEELS) w = -2;
@@ -918,13 +1125,9 @@ static void walk_integrator(void)
     MUST(vtb_integrator_set_brake_torque(it, VTB_ALL_WHEELS, c.torque));
 
     /* options: get with bad key / NULL */
-    BAD("vtb_integrator_get_option", "handle NULL", vtb_integrator_get_option(NULL, 0, &d),
-        VTB_E_NULL, NULL, NULL);
 
     /* option bounds: what they report is exactly what the setter accepts
      * (checked against the rules above, written from vtbrake.h) */
-    BAD("vtb_integrator_option_bounds", "handle NULL",
-        vtb_integrator_option_bounds(NULL, 0, &d, &d), VTB_E_NULL, NULL, NULL);
     for (int j = 0; j < NICLASS; ++j) {
         int k = iclass[j];
         if (k >= 0 && k < COUNT(option_rules)) continue;
@@ -961,8 +1164,6 @@ static void walk_integrator(void)
         BAD("vtb_integrator_step", what, vtb_integrator_step(it, bad_steps[j]), VTB_E_INVALID, MSG,
             val);
     }
-    BAD("vtb_integrator_step", "handle NULL", vtb_integrator_step(NULL, 1), VTB_E_NULL, NULL,
-        NULL);
     for (int j = 0; j < 3; ++j) {
         int64_t taken = 77;
         snprintf(val, sizeof val, "%lld", (long long)bad_steps[j]);
@@ -971,8 +1172,6 @@ static void walk_integrator(void)
             VTB_E_INVALID, MSG, val);
         CHECK_TRUE_Q("a refused advance reports 0 steps taken", taken == 0);
     }
-    BAD("vtb_integrator_advance", "handle NULL", vtb_integrator_advance(NULL, 1, NULL),
-        VTB_E_NULL, NULL, NULL);
     for (int j = 0; j < NVCLASS; ++j) {
         double v = vclass[j];
         if (isfinite(v) && v >= 0.0) continue; /* valid; huge ones would run long */
@@ -981,47 +1180,11 @@ static void walk_integrator(void)
         BAD("vtb_integrator_run_until_stop", what, vtb_integrator_run_until_stop(it, v),
             VTB_E_INVALID, MSG, val);
     }
-    BAD("vtb_integrator_run_until_stop", "handle NULL", vtb_integrator_run_until_stop(NULL, 1.0),
-        VTB_E_NULL, NULL, NULL);
-    BAD("vtb_integrator_init", "handle NULL", vtb_integrator_init(NULL), VTB_E_NULL, NULL, NULL);
-    BAD("vtb_integrator_reset", "handle NULL", vtb_integrator_reset(NULL), VTB_E_NULL, NULL,
-        NULL);
-    BAD("vtb_integrator_set_callback", "handle NULL", vtb_integrator_set_callback(NULL, cb_step, 0),
-        VTB_E_NULL, NULL, NULL);
-    BAD("vtb_integrator_set_iteration_callback", "handle NULL",
-        vtb_integrator_set_iteration_callback(NULL, cb_iter, 0), VTB_E_NULL, NULL, NULL);
     GOOD("vtb_integrator_step", "nsteps 0 (prepares)", vtb_integrator_step(it, 0));
     GOOD("vtb_integrator_run_until_stop", "t_max 0", vtb_integrator_run_until_stop(it, 0.0));
     GOOD("vtb_integrator_init", "again (no-op)", vtb_integrator_init(it));
 
     /* queries: keys, wheels, indices, NULL outputs */
-    BAD("vtb_integrator_get", "handle NULL", vtb_integrator_get(NULL, 0, &d), VTB_E_NULL, NULL,
-        NULL);
-    BAD("vtb_integrator_get_wheel", "handle NULL", vtb_integrator_get_wheel(NULL, 0, 0, &d),
-        VTB_E_NULL, NULL, NULL);
-    BAD("vtb_integrator_get_monitor", "handle NULL", vtb_integrator_get_monitor(NULL, 0, 0, &d),
-        VTB_E_NULL, NULL, NULL);
-    BAD("vtb_integrator_get_state", "handle NULL", vtb_integrator_get_state(NULL, q, q, q),
-        VTB_E_NULL, NULL, NULL);
-    BAD("vtb_integrator_support_count", "handle NULL", vtb_integrator_support_count(NULL, &n),
-        VTB_E_NULL, NULL, NULL);
-    BAD("vtb_integrator_get_supports", "handle NULL",
-        vtb_integrator_get_supports(NULL, 0, NULL, NULL, NULL), VTB_E_NULL, NULL, NULL);
-    BAD("vtb_integrator_set_support_motion", "handle NULL",
-        vtb_integrator_set_support_motion(NULL, 0, 0, NULL, NULL, NULL, NULL), VTB_E_NULL, NULL,
-        NULL);
-    BAD_B(BUG_GETTER_MSG, "vtb_integrator_get", "value NULL",
-          vtb_integrator_get(it, VTB_Q_TIME, NULL), VTB_E_NULL, MSG, "value");
-    BAD_B(BUG_GETTER_MSG, "vtb_integrator_get_wheel", "value NULL",
-          vtb_integrator_get_wheel(it, 0, 0, NULL), VTB_E_NULL, MSG, "value");
-    BAD_B(BUG_GETTER_MSG, "vtb_integrator_get_monitor", "value NULL",
-          vtb_integrator_get_monitor(it, 0, 0, NULL), VTB_E_NULL, MSG, "value");
-    BAD_B(BUG_GETTER_MSG, "vtb_integrator_support_count", "n NULL",
-          vtb_integrator_support_count(it, NULL), VTB_E_NULL, MSG, "n");
-    BAD("vtb_integrator_monitor_count", "handle NULL", vtb_integrator_monitor_count(NULL, &n),
-        VTB_E_NULL, NULL, NULL);
-    BAD_B(BUG_GETTER_MSG, "vtb_integrator_monitor_count", "n NULL",
-          vtb_integrator_monitor_count(it, NULL), VTB_E_NULL, MSG, "n");
     n = -1;
     GOOD("vtb_integrator_monitor_count", "prepared", vtb_integrator_monitor_count(it, &n));
     CHECK_INT("vtb_integrator_monitor_count: the one monitor", n, 1);
@@ -1299,17 +1462,10 @@ static void walk_failed_state(void)
     int nv = 0;
     CHECK_INT("failed state: the last good step is readable and finite",
               rob_nonfinite_outputs(it, &nv), 0);
-    BAD("vtb_integrator_step", "after a failure", vtb_integrator_step(it, 1), VTB_E_STATE,
-        vtb_integrator_errmsg(it), "irregularity");
+    struct walk_objs o = {.it = it};
+    walk_state("after a failure", after_failure, COUNT(after_failure), &o);
     BAD("vtb_integrator_step", "after a failure, nsteps 0", vtb_integrator_step(it, 0),
         VTB_E_STATE, vtb_integrator_errmsg(it), "failed");
-    BAD("vtb_integrator_run_until_stop", "after a failure", vtb_integrator_run_until_stop(it, 2.0),
-        VTB_E_STATE, vtb_integrator_errmsg(it), "failed");
-    BAD("vtb_integrator_init", "after a failure", vtb_integrator_init(it), VTB_E_STATE,
-        vtb_integrator_errmsg(it), "failed");
-    BAD("vtb_integrator_set_support_motion", "after a failure",
-        vtb_integrator_set_support_motion(it, 0, 0, NULL, NULL, NULL, NULL), VTB_E_STATE,
-        vtb_integrator_errmsg(it), "failed");
     BAD("vtb_integrator_update_support_motion", "after a failure",
         vtb_integrator_update_support_motion(it, 0, 0, NULL, NULL, NULL, NULL), VTB_E_STATE,
         vtb_integrator_errmsg(it), "failed");
@@ -1391,12 +1547,7 @@ static void walk_pure(void)
     GOOD("vtb_version_string", "", vtb_version_string() != NULL ? VTB_OK : -99);
 
     double S = 12345.0;
-    BAD("vtb_spectrum_psd", "S NULL", vtb_spectrum_psd(0, 1.0, NULL), VTB_E_NULL, NULL, NULL);
-    BAD("vtb_spectrum_variance", "variance NULL", vtb_spectrum_variance(0, 1.0, 10.0, NULL),
-        VTB_E_NULL, NULL, NULL);
     double r[8];
-    BAD("vtb_irregularity_generate", "r NULL",
-        vtb_irregularity_generate(0, 1.0, 80.0, 0.0, 0.1, 8, 1, NULL), VTB_E_NULL, NULL, NULL);
     for (int j = 0; j < NICLASS + 2; ++j) {
         int sp = j < NICLASS ? iclass[j] : 9 + (j - NICLASS);
         snprintf(what, sizeof what, "spectrum %d", sp);
@@ -1539,8 +1690,7 @@ static void walk_train(void)
     double d = 12345.0, q[VTB_NUM_DOF];
     int i = 12345;
     char what[160], val[32];
-    vtb_coupler *cp = (vtb_coupler *)&d;
-    BAD("vtb_coupler_create", "out NULL", vtb_coupler_create(NULL), VTB_E_NULL, NULL, NULL);
+    vtb_coupler *cp = NULL;
     MUST(vtb_coupler_create(&cp));
     GOOD("vtb_coupler_free", "NULL", (vtb_coupler_free(NULL), VTB_OK));
     GOOD("vtb_coupler_errmsg", "NULL", vtb_coupler_errmsg(NULL)[0] != '\0' ? VTB_OK : -99);
@@ -1561,20 +1711,12 @@ static void walk_train(void)
             NULL);
         CHECK_TRUE_Q("failed create_train sets *out = NULL", it == NULL);
     }
-    BAD("vtb_integrator_create_train", "out NULL",
-        vtb_integrator_create_train(2, cars, cps, p.t, p.k, NULL), VTB_E_NULL, NULL, NULL);
-    BAD("vtb_integrator_create_train", "cars NULL",
-        vtb_integrator_create_train(2, NULL, cps, p.t, p.k, &it), VTB_E_NULL, NULL, NULL);
     const vtb_vehicle *holes[2] = {p.v, NULL};
     BAD("vtb_integrator_create_train", "a car NULL",
         vtb_integrator_create_train(2, holes, cps, p.t, p.k, &it), VTB_E_NULL, NULL, NULL);
     const vtb_coupler *no_cp[1] = {NULL};
     BAD("vtb_integrator_create_train", "a coupler NULL",
         vtb_integrator_create_train(2, cars, no_cp, p.t, p.k, &it), VTB_E_NULL, NULL, NULL);
-    BAD("vtb_integrator_create_train", "track NULL",
-        vtb_integrator_create_train(2, cars, cps, NULL, p.k, &it), VTB_E_NULL, NULL, NULL);
-    BAD("vtb_integrator_create_train", "contact NULL",
-        vtb_integrator_create_train(2, cars, cps, p.t, NULL, &it), VTB_E_NULL, NULL, NULL);
     GOOD("vtb_integrator_create_train", "3 cars, default couplers (NULL)",
          vtb_integrator_create_train(3, cars, NULL, p.t, p.k, &it));
     /* three cars do not fit the 90 m ring: a clear error at init */
@@ -1629,10 +1771,6 @@ static void walk_train(void)
             BAD("vtb_integrator_set_car_brake_delay", what, st, VTB_E_INVALID,
                 vtb_integrator_errmsg(it), val);
     }
-    BAD("vtb_integrator_set_car_brake_torque", "handle NULL",
-        vtb_integrator_set_car_brake_torque(NULL, 0, 1.0), VTB_E_NULL, NULL, NULL);
-    BAD("vtb_integrator_set_car_brake_delay", "handle NULL",
-        vtb_integrator_set_car_brake_delay(NULL, 0, 1.0), VTB_E_NULL, NULL, NULL);
     MUST(vtb_integrator_set_car_brake_delay(it, VTB_ALL_CARS, 0.0));
     MUST(vtb_integrator_set_car_brake_delay(it, 1, 0.05));
     MUST(vtb_integrator_set_car_brake_torque(it, VTB_ALL_CARS, 5000.0));
@@ -1643,20 +1781,8 @@ static void walk_train(void)
         "8");
 
     /* queries before init */
-    BAD("vtb_integrator_car_count", "handle NULL", vtb_integrator_car_count(NULL, &i), VTB_E_NULL,
-        NULL, NULL);
-    BAD("vtb_integrator_car_count", "n NULL", vtb_integrator_car_count(it, NULL), VTB_E_NULL,
-        vtb_integrator_errmsg(it), "n");
     GOOD("vtb_integrator_car_count", "2 cars", vtb_integrator_car_count(it, &i));
     CHECK_INT("car count", i, 2);
-    BAD("vtb_integrator_get_car", "before init", vtb_integrator_get_car(it, 0, VTB_C_SPEED, &d),
-        VTB_E_STATE, vtb_integrator_errmsg(it), "prepared");
-    BAD("vtb_integrator_get_coupler", "before init",
-        vtb_integrator_get_coupler(it, 0, VTB_CP_FORCE, &d), VTB_E_STATE,
-        vtb_integrator_errmsg(it), "prepared");
-    BAD("vtb_integrator_get_car_state", "before init",
-        vtb_integrator_get_car_state(it, 0, q, q, q), VTB_E_STATE, vtb_integrator_errmsg(it),
-        "prepared");
     MUST(vtb_integrator_step(it, 50));
     BAD("vtb_integrator_set_car_brake_delay", "after init",
         vtb_integrator_set_car_brake_delay(it, 0, 0.1), VTB_E_STATE, vtb_integrator_errmsg(it),
@@ -1692,16 +1818,6 @@ static void walk_train(void)
         BAD("vtb_integrator_get_coupler", what, vtb_integrator_get_coupler(it, 0, key, &d),
             VTB_E_KEY, vtb_integrator_errmsg(it), val);
     }
-    BAD("vtb_integrator_get_car", "value NULL", vtb_integrator_get_car(it, 0, 0, NULL),
-        VTB_E_NULL, vtb_integrator_errmsg(it), "value");
-    BAD("vtb_integrator_get_coupler", "value NULL", vtb_integrator_get_coupler(it, 0, 0, NULL),
-        VTB_E_NULL, vtb_integrator_errmsg(it), "value");
-    BAD("vtb_integrator_get_car", "handle NULL", vtb_integrator_get_car(NULL, 0, 0, &d),
-        VTB_E_NULL, NULL, NULL);
-    BAD("vtb_integrator_get_coupler", "handle NULL", vtb_integrator_get_coupler(NULL, 0, 0, &d),
-        VTB_E_NULL, NULL, NULL);
-    BAD("vtb_integrator_get_car_state", "handle NULL",
-        vtb_integrator_get_car_state(NULL, 0, q, q, q), VTB_E_NULL, NULL, NULL);
     for (int c = 0; c < 2; ++c)
         for (int k = 0; k < CASE_NC; ++k) {
             snprintf(what, sizeof what, "car %d key %d", c, k);
@@ -1745,8 +1861,6 @@ static void walk_brake(void)
     vtb_integrator *it = build_case(&c);
 #define MSG vtb_integrator_errmsg(it)
     /* bounds: what they report is what the setter accepts */
-    BAD("vtb_integrator_brake_bounds", "handle NULL",
-        vtb_integrator_brake_bounds(NULL, 0, &d, &d), VTB_E_NULL, NULL, NULL);
     for (int j = 0; j < NICLASS + 1; ++j) {
         int k = j < NICLASS ? iclass[j] : COUNT(brake_rules);
         if (k >= 0 && k < COUNT(brake_rules)) continue;
@@ -1776,11 +1890,6 @@ static void walk_brake(void)
     }
 
     /* queries before init */
-    BAD("vtb_integrator_get_wheel_brake", "before init",
-        vtb_integrator_get_wheel_brake(it, 0, VTB_WB_DEMAND, &d), VTB_E_STATE, MSG, "prepared");
-    BAD("vtb_integrator_get_car_brake", "before init",
-        vtb_integrator_get_car_brake(it, 0, VTB_CB_HOLD_ERROR, &d), VTB_E_STATE, MSG,
-        "prepared");
     /* the disc's radii must fit together: checked at init, with heat on */
     MUST(vtb_integrator_set_brake(it, VTB_BRAKE_HEAT, 1.0));
     MUST(vtb_integrator_set_brake(it, VTB_BRAKE_HEAT_INNER_RADIUS, 0.5));
@@ -1832,14 +1941,6 @@ static void walk_brake(void)
             VTB_E_KEY, MSG, val);
         CHECK_TRUE_Q("failed brake queries leave *value alone", d == 12345.0);
     }
-    BAD("vtb_integrator_get_wheel_brake", "value NULL",
-        vtb_integrator_get_wheel_brake(it, 0, 0, NULL), VTB_E_NULL, MSG, "value");
-    BAD("vtb_integrator_get_car_brake", "value NULL", vtb_integrator_get_car_brake(it, 0, 0, NULL),
-        VTB_E_NULL, MSG, "value");
-    BAD("vtb_integrator_get_wheel_brake", "handle NULL",
-        vtb_integrator_get_wheel_brake(NULL, 0, 0, &d), VTB_E_NULL, NULL, NULL);
-    BAD("vtb_integrator_get_car_brake", "handle NULL", vtb_integrator_get_car_brake(NULL, 0, 0, &d),
-        VTB_E_NULL, NULL, NULL);
     int bad = 0;
     for (int w = 0; w < VTB_NUM_WHEELS; ++w)
         for (int k = 0; k <= VTB_WB_HEAT_CAPACITY; ++k) {
@@ -1953,6 +2054,8 @@ int main(int argc, char **argv)
         walk_keys(&a, brake_rules, COUNT(brake_rules), 5);
         vtb_integrator_free(h);
     }
+    walk_null_args();
+    walk_unprepared();
     walk_handles();
     walk_integrator();
     walk_train();
