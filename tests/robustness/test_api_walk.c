@@ -604,7 +604,86 @@ static int walk_collect(struct walk_objs *o)
     return reset;
 }
 
-static void walk_null_args(void)
+static void walk_null_args(struct walk_objs *o)
+{
+    char what[96];
+    for (int r = 0; r < COUNT(null_rows); ++r) {
+        const struct null_row *row = &null_rows[r];
+        int creates = 0; /* a create function: it has an out argument */
+        for (int k = 0; k < 6 && row->args[k] != NULL; ++k)
+            creates |= strcmp(row->args[k], "out") == 0;
+        for (int k = 0; k < 6 && row->args[k] != NULL; ++k) {
+            const char *arg = row->args[k];
+            int st = row->call(o, 1u << k);
+            int reset = walk_collect(o);
+            if (arg[0] == '[') {
+                snprintf(what, sizeof what, "%.*s NULL (optional)", (int)strlen(arg) - 2, arg + 1);
+                GOOD(row->fn, what, st);
+                continue;
+            }
+            snprintf(what, sizeof what, "%s NULL", arg);
+            const char *msg = k == 0 && row->msg != WM_NONE ? NULL : walk_errmsg(o, row->msg);
+            bad_(row->fn, what, st, VTB_E_NULL, msg, msg ? arg : NULL, row->bug, __FILE__,
+                 __LINE__);
+            if (creates && strcmp(arg, "out") != 0)
+                CHECK_TRUE_Q("a failed create sets *out = NULL", reset);
+        }
+    }
+}
+
+/* ---- the indices and keys of the indexed queries: one table ----------- */
+
+/* The queries of one index (a wheel, a monitor point, a car, a coupler)
+ * and one key: each value class of the index and of the key is refused
+ * (VTB_E_RANGE, VTB_E_KEY) with a message that names it, and leaves the
+ * output alone.  on: the single car (one monitor point) or the train of
+ * two; n: its number of indices; nkeys: the number of keys; key: a valid
+ * one. */
+static const struct indexed_query {
+    const char *fn;
+    int (*get)(const vtb_integrator *integrator, int index, int key, double *value);
+    enum walk_msg on;
+    const char *index;
+    int n, nkeys, key;
+} indexed_queries[] = {
+    {"vtb_integrator_get_wheel", vtb_integrator_get_wheel, WM_IT, "wheel", VTB_NUM_WHEELS,
+     CASE_NW, VTB_W_VERTICAL_FORCE},
+    {"vtb_integrator_get_monitor", vtb_integrator_get_monitor, WM_IT, "monitor", 1, CASE_NM,
+     VTB_M_CHAINAGE},
+    {"vtb_integrator_get_car", vtb_integrator_get_car, WM_TRAIN, "car", 2, CASE_NC, VTB_C_SPEED},
+    {"vtb_integrator_get_coupler", vtb_integrator_get_coupler, WM_TRAIN, "coupler", 1, CASE_NCP,
+     VTB_CP_FORCE},
+    {"vtb_integrator_get_wheel_brake", vtb_integrator_get_wheel_brake, WM_IT, "wheel",
+     VTB_NUM_WHEELS, VTB_WB_HEAT_CAPACITY + 1, VTB_WB_DEMAND},
+    {"vtb_integrator_get_car_brake", vtb_integrator_get_car_brake, WM_IT, "car", 1,
+     VTB_CB_GRADE_FORCE + 1, VTB_CB_HOLD_ERROR},
+};
+
+static void walk_indexed_queries(struct walk_objs *o)
+{
+    char what[64], val[32];
+    for (int r = 0; r < COUNT(indexed_queries); ++r) {
+        const struct indexed_query *q = &indexed_queries[r];
+        const vtb_integrator *it = q->on == WM_TRAIN ? o->train : o->it;
+        const char *msg = walk_errmsg(o, q->on);
+        /* the classes, then the first two past the end (-1 is no "all" here) */
+        for (int j = 0; j < NICLASS + 2; ++j) {
+            int idx = j < NICLASS ? iclass[j] : q->n + (j - NICLASS);
+            int key = j < NICLASS ? iclass[j] : q->nkeys + (j - NICLASS);
+            double d = 12345.0;
+            snprintf(val, sizeof val, "%d", idx);
+            snprintf(what, sizeof what, "%s %d", q->index, idx);
+            BAD(q->fn, what, q->get(it, idx, q->key, &d), VTB_E_RANGE, msg, val);
+            snprintf(val, sizeof val, "%d", key);
+            snprintf(what, sizeof what, "key %d", key);
+            BAD(q->fn, what, q->get(it, 0, key, &d), VTB_E_KEY, msg, val);
+            CHECK_TRUE_Q("failed queries leave *value alone", d == 12345.0);
+        }
+    }
+}
+
+/* The two tables above on their objects. */
+static void walk_tables(void)
 {
     struct walk_objs o = {.x = {0.0, 100.0, 200.0}, .y = {5.0, 5.0, 5.0}};
     MUST(vtb_vehicle_create(&o.veh));
@@ -623,30 +702,8 @@ static void walk_null_args(void)
     MUST(vtb_track_create(VTB_TRACK_CIRCULAR, &o.train_trk));
     MUST(vtb_track_set(o.train_trk, VTB_TRACK_LENGTH, 90.0));
     walk_collect(&o);
-
-    char what[96];
-    for (int r = 0; r < COUNT(null_rows); ++r) {
-        const struct null_row *row = &null_rows[r];
-        int creates = 0; /* a create function: it has an out argument */
-        for (int k = 0; k < 6 && row->args[k] != NULL; ++k)
-            creates |= strcmp(row->args[k], "out") == 0;
-        for (int k = 0; k < 6 && row->args[k] != NULL; ++k) {
-            const char *arg = row->args[k];
-            int st = row->call(&o, 1u << k);
-            int reset = walk_collect(&o);
-            if (arg[0] == '[') {
-                snprintf(what, sizeof what, "%.*s NULL (optional)", (int)strlen(arg) - 2, arg + 1);
-                GOOD(row->fn, what, st);
-                continue;
-            }
-            snprintf(what, sizeof what, "%s NULL", arg);
-            const char *msg = k == 0 && row->msg != WM_NONE ? NULL : walk_errmsg(&o, row->msg);
-            bad_(row->fn, what, st, VTB_E_NULL, msg, msg ? arg : NULL, row->bug, __FILE__,
-                 __LINE__);
-            if (creates && strcmp(arg, "out") != 0)
-                CHECK_TRUE_Q("a failed create sets *out = NULL", reset);
-        }
-    }
+    walk_null_args(&o);
+    walk_indexed_queries(&o);
     vtb_integrator_free(o.train);
     vtb_integrator_free(o.it);
     vtb_track_free(o.train_trk);
@@ -949,6 +1006,43 @@ static void walk_handles(void)
     vtb_contact_free(con);
 }
 
+/* The bounds call of a key API of the integrator (options, brake): bad
+ * keys are refused; for each key, what it reports is what the setter
+ * accepts and what the rule (written from vtbrake.h) says. */
+static void walk_bounds(const struct key_api *a, const char *fn,
+                        int (*bounds)(const vtb_integrator *, int, double *, double *),
+                        const struct keyrule *rules)
+{
+    const vtb_integrator *it = a->h;
+    char what[160], val[32];
+    double d = 12345.0;
+    for (int j = 0; j < NICLASS + 1; ++j) {
+        int k = j < NICLASS ? iclass[j] : a->nkeys;
+        if (k >= 0 && k < a->nkeys) continue;
+        snprintf(val, sizeof val, "%d", k);
+        snprintf(what, sizeof what, "key %d", k);
+        BAD(fn, what, bounds(it, k, &d, NULL), VTB_E_KEY, a->msg(a->h), val);
+    }
+    for (int k = 0; k < a->nkeys; ++k) {
+        double lo = NAN, hi = NAN, keep = NAN;
+        snprintf(what, sizeof what, "bounds of %s", rules[k].name);
+        GOOD(fn, what, bounds(it, k, &lo, &hi));
+        GOOD(fn, "NULL min and max", bounds(it, k, NULL, NULL));
+        a->get(a->h, k, &keep);
+        const double probes[4] = {lo, hi, nextafter(lo, -INFINITY), nextafter(hi, INFINITY)};
+        for (int q = 0; q < 4; ++q) {
+            snprintf(what, sizeof what, "%s bound probe %.17g: setter agrees with the rule",
+                     rules[k].name, probes[q]);
+            CHECK_TRUE_Q(what, rule_valid(&rules[k], probes[q]) == (q < 2));
+            int st = a->set(a->h, k, probes[q]);
+            snprintf(what, sizeof what, "%s bound probe %.17g: setter agrees with the bounds",
+                     rules[k].name, probes[q]);
+            CHECK_TRUE_Q(what, (st == VTB_OK) == (q < 2));
+        }
+        MUST(a->set(a->h, k, keep));
+    }
+}
+
 /* ---- the integrator: torques, state, queries, supports ----------------- */
 
 static int cb_calls = 0, cb_ret = 0, cb_step_st = 0, cb_reset_st = 0, cb_run_st = 0;
@@ -1124,37 +1218,11 @@ static void walk_integrator(void)
     }
     MUST(vtb_integrator_set_brake_torque(it, VTB_ALL_WHEELS, c.torque));
 
-    /* options: get with bad key / NULL */
-
     /* option bounds: what they report is exactly what the setter accepts
      * (checked against the rules above, written from vtbrake.h) */
-    for (int j = 0; j < NICLASS; ++j) {
-        int k = iclass[j];
-        if (k >= 0 && k < COUNT(option_rules)) continue;
-        snprintf(val, sizeof val, "%d", k);
-        snprintf(what, sizeof what, "key %d", k);
-        BAD("vtb_integrator_option_bounds", what, vtb_integrator_option_bounds(it, k, &d, NULL),
-            VTB_E_KEY, MSG, val);
-    }
-    for (int k = 0; k < COUNT(option_rules); ++k) {
-        double lo = NAN, hi = NAN, keep = NAN;
-        snprintf(what, sizeof what, "bounds of %s", option_rules[k].name);
-        GOOD("vtb_integrator_option_bounds", what, vtb_integrator_option_bounds(it, k, &lo, &hi));
-        GOOD("vtb_integrator_option_bounds", "NULL min and max",
-             vtb_integrator_option_bounds(it, k, NULL, NULL));
-        vtb_integrator_get_option(it, k, &keep);
-        const double probes[4] = {lo, hi, nextafter(lo, -INFINITY), nextafter(hi, INFINITY)};
-        for (int q = 0; q < 4; ++q) {
-            snprintf(what, sizeof what, "%s bound probe %.17g: setter agrees with the rule",
-                     option_rules[k].name, probes[q]);
-            CHECK_TRUE_Q(what, rule_valid(&option_rules[k], probes[q]) == (q < 2));
-            int st = vtb_integrator_set_option(it, k, probes[q]);
-            snprintf(what, sizeof what, "%s bound probe %.17g: setter agrees with the bounds",
-                     option_rules[k].name, probes[q]);
-            CHECK_TRUE_Q(what, (st == VTB_OK) == (q < 2));
-        }
-        MUST(vtb_integrator_set_option(it, k, keep));
-    }
+    struct key_api options = key_api_option(it);
+    walk_bounds(&options, "vtb_integrator_option_bounds", vtb_integrator_option_bounds,
+                option_rules);
 
     /* stepping arguments */
     const int64_t bad_steps[] = {-1, INT64_MIN, (int64_t)INT_MIN};
@@ -1190,32 +1258,14 @@ static void walk_integrator(void)
     CHECK_INT("vtb_integrator_monitor_count: the one monitor", n, 1);
     GOOD("vtb_integrator_get_state", "all NULL (skips)",
          vtb_integrator_get_state(it, NULL, NULL, NULL));
+    /* (the keys and indices of the per-wheel and per-monitor queries:
+     * walk_indexed_queries) */
     for (int j = 0; j < NICLASS + 2; ++j) {
-        int k = j < NICLASS ? iclass[j] : j - NICLASS;
-        int kq = j < NICLASS ? k : CASE_NQ + k, kw = j < NICLASS ? k : CASE_NW + k,
-            km = j < NICLASS ? k : CASE_NM + k;
+        int kq = j < NICLASS ? iclass[j] : CASE_NQ + (j - NICLASS);
         d = 12345.0;
         snprintf(val, sizeof val, "%d", kq);
         snprintf(what, sizeof what, "key %d", kq);
         BAD("vtb_integrator_get", what, vtb_integrator_get(it, kq, &d), VTB_E_KEY, MSG, val);
-        snprintf(val, sizeof val, "%d", kw);
-        snprintf(what, sizeof what, "key %d", kw);
-        BAD("vtb_integrator_get_wheel", what, vtb_integrator_get_wheel(it, 0, kw, &d), VTB_E_KEY,
-            MSG, val);
-        snprintf(val, sizeof val, "%d", km);
-        snprintf(what, sizeof what, "key %d", km);
-        BAD("vtb_integrator_get_monitor", what, vtb_integrator_get_monitor(it, 0, km, &d),
-            VTB_E_KEY, MSG, val);
-        int w = j < NICLASS ? k : 4 + k; /* -1 (VTB_ALL_WHEELS) is not a wheel here */
-        snprintf(val, sizeof val, "%d", w);
-        snprintf(what, sizeof what, "wheel %d", w);
-        BAD("vtb_integrator_get_wheel", what,
-            vtb_integrator_get_wheel(it, w, VTB_W_VERTICAL_FORCE, &d), VTB_E_RANGE, MSG, val);
-        int m = j < NICLASS ? k : 1 + k; /* one monitor: index 0 */
-        snprintf(val, sizeof val, "%d", m);
-        snprintf(what, sizeof what, "monitor %d", m);
-        BAD("vtb_integrator_get_monitor", what,
-            vtb_integrator_get_monitor(it, m, VTB_M_CHAINAGE, &d), VTB_E_RANGE, MSG, val);
         CHECK_TRUE_Q("failed queries leave *value alone", d == 12345.0);
     }
     int nv = 0;
@@ -1790,33 +1840,16 @@ static void walk_train(void)
     GOOD("vtb_integrator_set_car_brake_torque", "during the run",
          vtb_integrator_set_car_brake_torque(it, 0, 6000.0));
 
-    /* per-car and per-coupler queries: indices, keys, NULLs */
+    /* the car index of the car state (the indices and keys of the per-car
+     * and per-coupler queries: walk_indexed_queries) */
     for (int j = 0; j < NICLASS + 2; ++j) {
         int k = j < NICLASS ? iclass[j] : 2 + (j - NICLASS);
         snprintf(val, sizeof val, "%d", k);
         snprintf(what, sizeof what, "car %d", k);
-        d = 12345.0;
-        BAD("vtb_integrator_get_car", what, vtb_integrator_get_car(it, k, VTB_C_SPEED, &d),
-            VTB_E_RANGE, vtb_integrator_errmsg(it), val);
+        q[0] = 12345.0;
         BAD("vtb_integrator_get_car_state", what, vtb_integrator_get_car_state(it, k, q, q, q),
             VTB_E_RANGE, vtb_integrator_errmsg(it), val);
-        int kc = j < NICLASS ? iclass[j] : 1 + (j - NICLASS);
-        snprintf(val, sizeof val, "%d", kc);
-        snprintf(what, sizeof what, "coupler %d", kc);
-        BAD("vtb_integrator_get_coupler", what,
-            vtb_integrator_get_coupler(it, kc, VTB_CP_FORCE, &d), VTB_E_RANGE,
-            vtb_integrator_errmsg(it), val);
-        CHECK_TRUE_Q("failed car/coupler queries leave *value alone", d == 12345.0);
-        int key = j < NICLASS ? iclass[j] : CASE_NC + (j - NICLASS);
-        snprintf(val, sizeof val, "%d", key);
-        snprintf(what, sizeof what, "car key %d", key);
-        BAD("vtb_integrator_get_car", what, vtb_integrator_get_car(it, 0, key, &d), VTB_E_KEY,
-            vtb_integrator_errmsg(it), val);
-        key = j < NICLASS ? iclass[j] : CASE_NCP + (j - NICLASS);
-        snprintf(val, sizeof val, "%d", key);
-        snprintf(what, sizeof what, "coupler key %d", key);
-        BAD("vtb_integrator_get_coupler", what, vtb_integrator_get_coupler(it, 0, key, &d),
-            VTB_E_KEY, vtb_integrator_errmsg(it), val);
+        CHECK_TRUE_Q("a failed car state leaves q alone", q[0] == 12345.0);
     }
     for (int c = 0; c < 2; ++c)
         for (int k = 0; k < CASE_NC; ++k) {
@@ -1855,41 +1888,15 @@ static void walk_train(void)
 
 static void walk_brake(void)
 {
-    char what[160], val[64];
+    char what[160];
     double d = 12345.0;
     struct case_spec c = rob_default_case();
     vtb_integrator *it = build_case(&c);
 #define MSG vtb_integrator_errmsg(it)
     /* bounds: what they report is what the setter accepts */
-    for (int j = 0; j < NICLASS + 1; ++j) {
-        int k = j < NICLASS ? iclass[j] : COUNT(brake_rules);
-        if (k >= 0 && k < COUNT(brake_rules)) continue;
-        snprintf(val, sizeof val, "%d", k);
-        snprintf(what, sizeof what, "key %d", k);
-        BAD("vtb_integrator_brake_bounds", what, vtb_integrator_brake_bounds(it, k, &d, NULL),
-            VTB_E_KEY, MSG, val);
-    }
-    for (int k = 0; k < COUNT(brake_rules); ++k) {
-        double lo = NAN, hi = NAN, keep = NAN;
-        snprintf(what, sizeof what, "bounds of %s", brake_rules[k].name);
-        GOOD("vtb_integrator_brake_bounds", what, vtb_integrator_brake_bounds(it, k, &lo, &hi));
-        GOOD("vtb_integrator_brake_bounds", "NULL min and max",
-             vtb_integrator_brake_bounds(it, k, NULL, NULL));
-        vtb_integrator_get_brake(it, k, &keep);
-        const double probes[4] = {lo, hi, nextafter(lo, -INFINITY), nextafter(hi, INFINITY)};
-        for (int q = 0; q < 4; ++q) {
-            snprintf(what, sizeof what, "%s bound probe %.17g: setter agrees with the rule",
-                     brake_rules[k].name, probes[q]);
-            CHECK_TRUE_Q(what, rule_valid(&brake_rules[k], probes[q]) == (q < 2));
-            int st = vtb_integrator_set_brake(it, k, probes[q]);
-            snprintf(what, sizeof what, "%s bound probe %.17g: setter agrees with the bounds",
-                     brake_rules[k].name, probes[q]);
-            CHECK_TRUE_Q(what, (st == VTB_OK) == (q < 2));
-        }
-        MUST(vtb_integrator_set_brake(it, k, keep));
-    }
+    struct key_api brake = key_api_brake(it);
+    walk_bounds(&brake, "vtb_integrator_brake_bounds", vtb_integrator_brake_bounds, brake_rules);
 
-    /* queries before init */
     /* the disc's radii must fit together: checked at init, with heat on */
     MUST(vtb_integrator_set_brake(it, VTB_BRAKE_HEAT, 1.0));
     MUST(vtb_integrator_set_brake(it, VTB_BRAKE_HEAT_INNER_RADIUS, 0.5));
@@ -1916,31 +1923,7 @@ static void walk_brake(void)
     GOOD("vtb_integrator_set_brake", "WSP on again during the run",
          vtb_integrator_set_brake(it, VTB_BRAKE_WSP, 1.0));
 
-    /* indices, keys and NULLs of the queries */
-    for (int j = 0; j < NICLASS + 2; ++j) {
-        int w = j < NICLASS ? iclass[j] : 4 + (j - NICLASS);
-        snprintf(val, sizeof val, "%d", w);
-        snprintf(what, sizeof what, "wheel %d", w);
-        d = 12345.0;
-        BAD("vtb_integrator_get_wheel_brake", what,
-            vtb_integrator_get_wheel_brake(it, w, VTB_WB_DEMAND, &d), VTB_E_RANGE, MSG, val);
-        int car = j < NICLASS ? iclass[j] : 1 + (j - NICLASS);
-        snprintf(val, sizeof val, "%d", car);
-        snprintf(what, sizeof what, "car %d", car);
-        BAD("vtb_integrator_get_car_brake", what,
-            vtb_integrator_get_car_brake(it, car, VTB_CB_HOLD_ERROR, &d), VTB_E_RANGE, MSG, val);
-        int key = j < NICLASS ? iclass[j] : VTB_WB_HEAT_CAPACITY + 1 + (j - NICLASS);
-        snprintf(val, sizeof val, "%d", key);
-        snprintf(what, sizeof what, "wheel brake key %d", key);
-        BAD("vtb_integrator_get_wheel_brake", what,
-            vtb_integrator_get_wheel_brake(it, 0, key, &d), VTB_E_KEY, MSG, val);
-        key = j < NICLASS ? iclass[j] : VTB_CB_GRADE_FORCE + 1 + (j - NICLASS);
-        snprintf(val, sizeof val, "%d", key);
-        snprintf(what, sizeof what, "car brake key %d", key);
-        BAD("vtb_integrator_get_car_brake", what, vtb_integrator_get_car_brake(it, 0, key, &d),
-            VTB_E_KEY, MSG, val);
-        CHECK_TRUE_Q("failed brake queries leave *value alone", d == 12345.0);
-    }
+    /* (the indices and keys of the queries: walk_indexed_queries) */
     int bad = 0;
     for (int w = 0; w < VTB_NUM_WHEELS; ++w)
         for (int k = 0; k <= VTB_WB_HEAT_CAPACITY; ++k) {
@@ -2054,7 +2037,7 @@ int main(int argc, char **argv)
         walk_keys(&a, brake_rules, COUNT(brake_rules), 5);
         vtb_integrator_free(h);
     }
-    walk_null_args();
+    walk_tables();
     walk_unprepared();
     walk_handles();
     walk_integrator();
