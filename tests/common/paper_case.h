@@ -83,7 +83,11 @@ void run_to_stop(vtb_integrator *it, double t_max);
 void vehicle_constants(double *M, double *Jw, double *Rw);
 
 /* Number of VTB_Q_* / VTB_W_* / VTB_M_* keys. */
-#define CASE_NQ (VTB_Q_ENERGY_RAIL_LOAD_WORK + 1)
+/* the quantities the records and digests hold: 1.2's (the determinism
+ * digests of scripts/bit-identity.sh stay comparable); CASE_NQ_ALL counts
+ * every key, the track-bridge energies of 1.3 included */
+#define CASE_NQ (VTB_Q_CARS + 1)
+#define CASE_NQ_ALL (VTB_Q_ENERGY_RAIL_LOAD_WORK + 1)
 #define CASE_NW (VTB_W_FIRST_LOCK_TIME + 1)
 #define CASE_NM (VTB_M_CHAINAGE + 1)
 #define CASE_NC (VTB_C_OFFSET + 1)

@@ -1265,7 +1265,7 @@ static void walk_integrator(void)
     /* (the keys and indices of the per-wheel and per-monitor queries:
      * walk_indexed_queries) */
     for (int j = 0; j < NICLASS + 2; ++j) {
-        int kq = j < NICLASS ? iclass[j] : CASE_NQ + (j - NICLASS);
+        int kq = j < NICLASS ? iclass[j] : CASE_NQ_ALL + (j - NICLASS);
         d = 12345.0;
         snprintf(val, sizeof val, "%d", kq);
         snprintf(what, sizeof what, "key %d", kq);
