@@ -1451,17 +1451,21 @@ VTB_API int vtb_integrator_get_support_slip_range(const vtb_integrator *integrat
                                                   int n, double *u_rel, double *u_plastic,
                                                   int *loaded);
 /**
- * The running envelope since init (or the last reset_envelope, or
- * solve_static's reset of nothing: it takes the static state in), updated
- * after every step: largest and smallest stress per node (Pa).  Range
- * rules of vtb_integrator_get_rail_range; either output may be NULL.
+ * The running envelope: largest and smallest stress per node (Pa), taken
+ * after every step and every solve_static.  It is kept from init on a
+ * track that uses any of the track-bridge features (a bilinear law or
+ * zone, a rail temperature, a rail load, free ends, zero cars), else from
+ * the first vtb_integrator_reset_envelope() (a 1.2 run does not pay for
+ * it).  Range rules of vtb_integrator_get_rail_range; either output may be
+ * NULL.
  */
 VTB_API int vtb_integrator_get_rail_envelope(const vtb_integrator *integrator, int first, int n,
                                              double *stress_max, double *stress_min);
-/** Largest |u_rel| per support since init or the last reset (m). */
+/** Largest |u_rel| per support (m), kept as the stress envelope is. */
 VTB_API int vtb_integrator_get_support_envelope(const vtb_integrator *integrator, int first,
                                                 int n, double *u_rel_max);
-/** Restart the envelope from the present state.  After init. */
+/** Restart the envelope from the present state (and keep it from now on
+ *  whatever the track).  After init. */
 VTB_API int vtb_integrator_reset_envelope(vtb_integrator *integrator);
 
 #ifdef __cplusplus
