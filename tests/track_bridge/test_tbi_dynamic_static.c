@@ -9,6 +9,7 @@
  *    against the closed form;
  *  - the codes' braking load (20 kN/m forward, 80 kN/m down over 300 m)
  *    ramped over 1 s on a ballasted 20 / 60 kN/m track.
+ * And a host iterating with the track sees the same rail.
  * The dynamic run dissipates in the dampers as it goes, but in a
  * monotonic, quasi-static loading the supports slip as in statics: to
  * 0.1 % of the displacement.  The energy residual closes along the way.
@@ -88,10 +89,62 @@ static void braking(void)
     vtb_track_free(t);
 }
 
+static int host_iteration(vtb_integrator *it, int iteration, void *user)
+{
+    (void)it;
+    (void)iteration;
+    ++*(int *)user;
+    return 0;
+}
+
+/* A host iterating with the track (an iteration callback) has the laws
+ * settled in every vehicle/track pass, the others once after the
+ * vehicle's iteration: the same rail to the laws' tolerance (1e-9 m a
+ * step; checked to 1e-7 m after 2000 steps).  A braking
+ * car on a ballastless bilinear ring under the codes' moving braking load
+ * (supports slip at the load's ends). */
+static void host_iterating(void)
+{
+    double urel[2][200], up[2][200];
+    int calls = 0, ns = 0;
+    for (int pass = 0; pass < 2; ++pass) {
+        vtb_vehicle *v = NULL;
+        vtb_track *t = NULL;
+        vtb_contact *c = NULL;
+        MUST(vtb_vehicle_create(&v));
+        MUST(vtb_track_create(VTB_TRACK_CIRCULAR, &t));
+        MUST(vtb_contact_create(&c));
+        MUST(vtb_track_set_resistance(t, VTB_RESISTANCE_BILINEAR, 5e-4, 4e4, 6e4));
+        vtb_integrator *it = NULL;
+        MUST(vtb_integrator_create(v, t, c, &it));
+        MUST(vtb_integrator_set_brake_torque(it, VTB_ALL_WHEELS, 9000.0));
+        MUST(vtb_integrator_add_rail_load(it, -60.0, 0.0, 4e4, 8e4, 1, 0.05, NULL));
+        if (pass == 1) MUST(vtb_integrator_set_iteration_callback(it, host_iteration, &calls));
+        MUST(vtb_integrator_step(it, 2000));
+        MUST(vtb_integrator_support_count(it, &ns));
+        MUST(vtb_integrator_get_support_slip_range(it, 0, ns, urel[pass], up[pass], NULL));
+        vtb_integrator_free(it);
+        vtb_vehicle_free(v);
+        vtb_track_free(t);
+        vtb_contact_free(c);
+    }
+    double du = 0.0, dp = 0.0, slip = 0.0;
+    for (int j = 0; j < ns; ++j) {
+        du = fmax(du, fabs(urel[0][j] - urel[1][j]));
+        dp = fmax(dp, fabs(up[0][j] - up[1][j]));
+        slip = fmax(slip, fabs(up[0][j]));
+    }
+    check(calls > 2000, "host iterating: %d iteration callbacks", calls);
+    check(slip > 1e-6, "host iterating: supports slipped (largest u_p %g m)", slip);
+    CHECK_ABS("host iterating: the same relative displacements (m)", du, 0.0, 1e-7);
+    CHECK_ABS("host iterating: the same plastic slips (m)", dp, 0.0, 1e-7);
+}
+
 int main(int argc, char **argv)
 {
     check_args(argc, argv);
     pull();
     braking();
+    host_iterating();
     return check_summary("test_tbi_dynamic_static");
 }
