@@ -720,7 +720,8 @@ int vtbi_rail_static_axial(vtb_integrator *it, const double *rhs, double *u, dou
     if (iter >= VTBI_STATIC_MAX_ITERATIONS)
         return vtb_fail(it->err, VTB_E_CONVERGENCE,
                         "static solve: the supports' plastic iteration did not converge to %g m "
-                        "in %d Newton iterations",
+                        "in %d Newton iterations (do the loads exceed what the supports can "
+                        "carry?)",
                         VTBI_STATIC_TOLERANCE, VTBI_STATIC_MAX_ITERATIONS);
     it->rl.static_iterations = iter + 1;
     for (int i = 0; i < n; ++i) u[rl->ax_dof[i]] = x[i];

@@ -115,6 +115,17 @@ static void zero_cars(void)
     vtb_track_free(g_t);
     g_it = NULL;
 
+    /* no equilibrium: a ring loaded beyond what its supports carry */
+    MUST(vtb_track_create(VTB_TRACK_CIRCULAR, &g_t));
+    MUST(vtb_track_set_resistance(g_t, VTB_RESISTANCE_BILINEAR, 2e-3, 2e4, 2e4));
+    MUST(vtb_integrator_create_train(0, NULL, NULL, g_t, NULL, &g_it));
+    MUST(vtb_integrator_add_rail_load(g_it, 0, 120, 3e4, 0, 0, 0, NULL));
+    REFUSE("init: 30 kN/m on a ring that carries 20", vtb_integrator_init(g_it), VTB_E_CONVERGENCE,
+           "converge");
+    vtb_integrator_free(g_it);
+    vtb_track_free(g_t);
+    g_it = NULL;
+
     /* the long track past its end */
     MUST(vtb_track_create(VTB_TRACK_LONG, &g_t));
     MUST(vtb_integrator_create_train(0, NULL, NULL, g_t, NULL, &g_it));
