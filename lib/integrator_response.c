@@ -210,6 +210,11 @@ void vtbi_add_axial_load(vtb_integrator *it, int node, double value, double *u)
     int j = node - wx;
     if (j < 0) j += nn;
     int r = fe->node_dof[3 * j] + 2;
+    if (r + 3 * (lx - 1) < n) { /* no wrap round the ring */
+        double *restrict ur = u + r;
+        for (int o = 0; o < lx; ++o) ur[3 * o] += value * gx[o];
+        return;
+    }
     for (int o = 0; o < lx; ++o) {
         u[r] += value * gx[o];
         r += 3;

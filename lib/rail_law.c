@@ -245,7 +245,14 @@ void vtbi_rail_add_loads(const vtb_integrator *it, double *rhs)
 void vtbi_rail_add_corrections(const vtb_integrator *it, double *rhs)
 {
     const struct vtbi_rail *rl = &it->rl;
-    for (int l = 0; l < rl->n_law; ++l) rhs[rl->law_dof[l]] += rl->g[l];
+    const double *restrict g = rl->g;
+    if (rl->law_stride > 0) {
+        double *restrict r = rhs + rl->law_dof[0];
+        const size_t st = (size_t)rl->law_stride;
+        for (int l = 0; l < rl->n_law; ++l) r[l * st] += g[l];
+        return;
+    }
+    for (int l = 0; l < rl->n_law; ++l) rhs[rl->law_dof[l]] += g[l];
 }
 
 /* ---- the law -------------------------------------------------------------- */
