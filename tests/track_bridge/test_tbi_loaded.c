@@ -146,10 +146,52 @@ static void train_test(void)
     vtb_contact_free(c);
 }
 
+/* On the ring the loaded span goes round: 40 looks over 20000 steps (the
+ * car passes the ring's wrap at 120 m). */
+static void ring_train_test(void)
+{
+    vtb_vehicle *v = NULL;
+    vtb_track *t = NULL;
+    vtb_contact *c = NULL;
+    MUST(vtb_vehicle_create(&v));
+    MUST(vtb_track_create(VTB_TRACK_CIRCULAR, &t));
+    MUST(vtb_contact_create(&c));
+    MUST(vtb_track_set_resistance(t, VTB_RESISTANCE_BILINEAR, 2e-3, 2e4, 6e4));
+    vtb_integrator *it = NULL;
+    MUST(vtb_integrator_create(v, t, c, &it));
+    MUST(vtb_integrator_step(it, 1));
+    int ns = 0, wrong = 0;
+    MUST(vtb_integrator_support_count(it, &ns));
+    double *x = malloc((size_t)ns * sizeof(double)), front = 0.0, rear = 0.0;
+    int *ld = malloc((size_t)ns * sizeof(int));
+    for (int k = 0; k < 40; ++k) {
+        MUST(vtb_integrator_step(it, 500));
+        MUST(vtb_integrator_get_wheel(it, 0, VTB_W_CHAINAGE, &front));
+        MUST(vtb_integrator_get_wheel(it, 3, VTB_W_CHAINAGE, &rear));
+        MUST(vtb_integrator_get_support_range(it, 0, ns, x, NULL, NULL));
+        MUST(vtb_integrator_get_support_slip_range(it, 0, ns, NULL, NULL, ld));
+        for (int j = 0; j < ns; ++j) {
+            double s = fmod(x[j] - rear, 120.0), span = front - rear;
+            if (s < 0.0) s += 120.0;
+            if (s > 0.05 && s < span - 0.05) wrong += !ld[j];
+            if (s > span + 0.05 && s < 120.0 - 0.05) wrong += ld[j];
+        }
+    }
+    check(front > 140.0, "ring: the car went past the wrap (front wheel at %g m)", front);
+    CHECK_INT("ring: loaded from the rearmost to the foremost wheel, 40 looks", wrong, 0);
+    free(x);
+    free(ld);
+    vtb_integrator_free(it);
+    vtb_vehicle_free(v);
+    vtb_track_free(t);
+    vtb_contact_free(c);
+}
+
 int main(int argc, char **argv)
 {
     check_args(argc, argv);
     switch_test();
     train_test();
+    ring_train_test();
     return check_summary("test_tbi_loaded");
 }
