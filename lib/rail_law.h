@@ -43,6 +43,7 @@ struct vtbi_rail_load {
 struct vtbi_rail {
     int active;      /* anything of section 11 in use: the envelope runs */
     int envelope_on; /* the envelope is kept (active, or the host reset it) */
+    int envelope_restart; /* the next update starts it afresh */
     double k_fac;    /* the factor's axial stiffness of every support */
     double EA, A;
     /* the law supports: those whose law is not the linear k_fac */

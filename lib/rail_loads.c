@@ -57,7 +57,7 @@ int vtb_integrator_add_rail_load(vtb_integrator *it, double x_begin, double x_en
     it->n_loads++;
     /* a prepared run that had no load had no rail-load state running */
     if (it->prepared) {
-        if (!it->rl.envelope_on && it->tp.has_track) vtbi_rail_envelope_start(it);
+        if (!it->rl.envelope_on) it->rl.envelope_restart = 1; /* from the next step's state */
         it->rl.active = 1;
         it->rl.envelope_on = 1;
         vtbi_rail_loads_at(it, it->run.t, 0);

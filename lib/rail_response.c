@@ -125,63 +125,7 @@ int vtb_integrator_get_support_slip_range(const vtb_integrator *it, int first, i
     return VTB_OK;
 }
 
-/* ---- the envelope ----------------------------------------------------------- */
-
-static void envelope_take(vtb_integrator *it, int restart)
-{
-    struct vtbi_rail *rl = &it->rl;
-    const struct vtb_fe *fe = &it->tp.fe;
-    const double *restrict u = it->ts.u; /* u[n_dof] is the fixed DOFs' 0 */
-    const int *restrict ed = fe->element_dof;
-    const double *restrict th = rl->th_el;
-    double *restrict Ne = rl->Ne, *restrict smax = rl->smax, *restrict smin = rl->smin;
-    const double c = fe->EA / fe->l, half_inv_a = 0.5 / rl->A;
-    const int ne = fe->n_elements, nn = fe->n_nodes;
-    if (fe->free_ends) {
-        for (int e = 0; e < ne; ++e) Ne[e] = c * (u[ed[6 * e + 5]] - u[ed[6 * e + 2]]) - th[e];
-    } else {
-        /* 3 free DOFs a node: node i's axial DOF is 3 (i - first) + 2, the
-         * long track's end nodes fixed */
-        const int first = fe->periodic ? 0 : 1, e0 = first, e1 = fe->periodic ? ne - 1 : ne - 2;
-        const double *restrict ux = u + 2 - 3 * first;
-        for (int e = e0; e < e1; ++e) Ne[e] = c * (ux[3 * e + 3] - ux[3 * e]) - th[e];
-        for (int e = 0; e < e0; ++e) Ne[e] = c * (u[ed[6 * e + 5]] - u[ed[6 * e + 2]]) - th[e];
-        for (int e = e1; e < ne; ++e) Ne[e] = c * (u[ed[6 * e + 5]] - u[ed[6 * e + 2]]) - th[e];
-    }
-    /* node i between elements i - 1 and i (the long track's ends: one) */
-    const double first_left = fe->periodic ? Ne[ne - 1] : Ne[0];
-    const double s0 = (first_left + Ne[0]) * half_inv_a,
-                 s_last = (Ne[ne - 1] + (fe->periodic ? Ne[0] : Ne[ne - 1])) * half_inv_a;
-    if (restart) {
-        smax[0] = smin[0] = s0;
-        for (int i = 1; i < ne; ++i) smax[i] = smin[i] = (Ne[i - 1] + Ne[i]) * half_inv_a;
-        if (!fe->periodic) smax[nn - 1] = smin[nn - 1] = s_last;
-    } else {
-        smax[0] = fmax(smax[0], s0);
-        smin[0] = fmin(smin[0], s0);
-        for (int i = 1; i < ne; ++i) {
-            double sg = (Ne[i - 1] + Ne[i]) * half_inv_a;
-            smax[i] = sg > smax[i] ? sg : smax[i];
-            smin[i] = sg < smin[i] ? sg : smin[i];
-        }
-        if (!fe->periodic) {
-            smax[nn - 1] = fmax(smax[nn - 1], s_last);
-            smin[nn - 1] = fmin(smin[nn - 1], s_last);
-        }
-    }
-    const int *restrict sd = rl->sup_dof;
-    const double *restrict bx = rl->base_x_old;
-    double *restrict um = rl->urel_max;
-    for (int j = 0; j < it->tp.n_support; ++j) {
-        double a = fabs(u[sd[j]] - bx[j]);
-        um[j] = restart || a > um[j] ? a : um[j];
-    }
-}
-
-void vtbi_rail_envelope_update(vtb_integrator *it)
-{
-    if (it->rl.envelope_on && it->tp.has_track) envelope_take(it, 0);
-}
+/* ---- the envelope (taken in rail_law.c) ------------------------------------ */
 
 int vtb_integrator_reset_envelope(vtb_integrator *it)
 {
@@ -190,14 +134,8 @@ int vtb_integrator_reset_envelope(vtb_integrator *it)
     if (s != VTB_OK) return s;
     if (!it->tp.has_track) return vtb_fail(it->err, VTB_E_STATE, "the rigid track has no rail");
     it->rl.envelope_on = 1;
-    envelope_take(it, 1);
+    vtbi_rail_envelope_start(it);
     return VTB_OK;
-}
-
-/* Init's start of the envelope. */
-void vtbi_rail_envelope_start(vtb_integrator *it)
-{
-    if (it->tp.has_track) envelope_take(it, 1);
 }
 
 int vtb_integrator_get_rail_envelope(const vtb_integrator *it, int first, int n,
