@@ -64,6 +64,9 @@ if ! "$CLANG" -fsanitize=fuzzer "$out/probe.c" -o "$out/probe" >/dev/null 2>&1; 
     echo "fuzz/run.sh: $CLANG cannot link -fsanitize=fuzzer (libFuzzer missing)" >&2
     exit 3
 fi
+# lib/'s folders (lib/meson.build) and their sources
+lib_inc=(-Ilib/common -Ilib/numerics -Ilib/models -Ilib/control -Ilib/integrator)
+lib_src=(lib/*/*.c)
 defs=()
 [ "$strict" -eq 0 ] && defs+=(-DVTB_FUZZ_TOLERATE_KNOWN)
 # the bugs fixed since they were found are not tolerated any more
@@ -73,12 +76,12 @@ defs+=("-DROB_FIXED_BUGS=\"$fixed\"")
 # shellcheck disable=SC2054 # the commas belong to one compiler flag
 san=(-fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
 echo "building $out/fuzz_vtbrake ($CLANG, ASan+UBSan, $([ "$strict" -eq 0 ] && echo tolerating open bugs || echo strict); fixed: ${fixed:-none})"
-"$CLANG" -std=c11 -g -O1 "${san[@]}" "${defs[@]}" -Iinclude -Ilib "${cflags[@]}" \
-    fuzz/fuzz_vtbrake.c lib/*.c -o "$out/fuzz_vtbrake" -lcholmod -lm
+"$CLANG" -std=c11 -g -O1 "${san[@]}" "${defs[@]}" -Iinclude "${lib_inc[@]}" "${cflags[@]}" \
+    fuzz/fuzz_vtbrake.c "${lib_src[@]}" -o "$out/fuzz_vtbrake" -lcholmod -lm
 
 echo "building $out/fuzz_case (the case-file parser, tools/case.c)"
-"$CLANG" -std=c11 -g -O1 "${san[@]}" -Iinclude -Ilib -Itools "${cflags[@]}" \
-    fuzz/fuzz_case.c tools/case.c lib/*.c -o "$out/fuzz_case" -ljansson -lcholmod -lm
+"$CLANG" -std=c11 -g -O1 "${san[@]}" -Iinclude "${lib_inc[@]}" -Itools "${cflags[@]}" \
+    fuzz/fuzz_case.c tools/case.c "${lib_src[@]}" -o "$out/fuzz_case" -ljansson -lcholmod -lm
 case_seconds=$((seconds / 4 < 10 ? 10 : seconds / 4))
 if [ "$case_seconds" -ge "$seconds" ]; then case_seconds=$((seconds / 2 > 0 ? seconds / 2 : 1)); fi
 seconds=$((seconds - case_seconds))

@@ -1,30 +1,38 @@
+# lib/ in layers, each folder using only the ones above it in this list
+# (README.md, "Source layout"; scripts/check-layers.sh checks the files):
+#   common/      status and the private helpers every file shares
+#   numerics/    dense kernels, the banded track solver, the CHOLMOD shell
+#   models/      vehicle, track handle, rail FE, contact, coupler, irregularity
+#   control/     brake control and brake heat, behind brake.h
+#   integrator/  the integrator: its rooms below, lifecycle and entry points on top
 lib_sources = files(
-  'status.c',
-  'sparse_solver.c',
-  'dense.c',
-  'vehicle.c',
-  'track.c',
-  'contact.c',
-  'coupler.c',
-  'integrator.c',
-  'integrator_options.c',
-  'integrator_init.c',
-  'integrator_response.c',
-  'integrator_wheels.c',
-  'integrator_step.c',
-  'integrator_energy.c',
-  'integrator_query.c',
-  'integrator_supports.c',
-  'brake_keys.c',
-  'brake_control.c',
-  'brake_heat.c',
-  'irregularity.c',
+  'common/status.c',
+  'numerics/dense.c',
+  'numerics/sparse_solver.c',
+  'models/vehicle.c',
+  'models/track.c',
+  'models/contact.c',
+  'models/coupler.c',
+  'models/irregularity.c',
+  'control/brake_control.c',
+  'control/brake_heat.c',
+  'integrator/integrator.c',
+  'integrator/integrator_options.c',
+  'integrator/integrator_init.c',
+  'integrator/integrator_response.c',
+  'integrator/integrator_wheels.c',
+  'integrator/integrator_step.c',
+  'integrator/integrator_energy.c',
+  'integrator/integrator_query.c',
+  'integrator/integrator_supports.c',
+  'integrator/integrator_brake_keys.c',
 )
+lib_inc = include_directories('common', 'numerics', 'models', 'control', 'integrator')
 
 version_script = meson.current_source_dir() / 'vtbrake.map'
 
 libvtbrake = both_libraries('vtbrake', lib_sources,
-  include_directories : inc,
+  include_directories : [inc, lib_inc],
   c_args : ['-DVTB_BUILDING_LIBRARY'],
   dependencies : [cholmod_dep, m_dep],
   gnu_symbol_visibility : 'hidden',
@@ -42,7 +50,7 @@ vtbrake_dep = declare_dependency(link_with : libvtbrake.get_shared_lib(),
                                  include_directories : inc)
 # Tests of internal (hidden) functions link the static library.
 vtbrake_internal_dep = declare_dependency(link_with : libvtbrake.get_static_lib(),
-                                          include_directories : [inc, include_directories('.')],
+                                          include_directories : [inc, lib_inc],
                                           dependencies : [cholmod_dep, m_dep])
 
 pkg = import('pkgconfig')
