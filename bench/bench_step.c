@@ -42,7 +42,7 @@
 
 #include "integrator_impl.h"
 #include "sparse_solver.h"
-#include "track.h"
+#include "rail_fe.h"
 #include "vtbrake.h"
 
 static double now(void)

@@ -7,10 +7,12 @@
 #   integrator/  the integrator: its rooms below, lifecycle and entry points on top
 lib_sources = files(
   'common/status.c',
+  'common/keys.c',
   'numerics/dense.c',
   'numerics/sparse_solver.c',
   'models/vehicle.c',
   'models/track.c',
+  'models/rail_fe.c',
   'models/contact.c',
   'models/coupler.c',
   'models/irregularity.c',
@@ -25,7 +27,8 @@ lib_sources = files(
   'integrator/integrator_energy.c',
   'integrator/integrator_query.c',
   'integrator/integrator_supports.c',
-  'integrator/integrator_brake_keys.c',
+  'integrator/integrator_brake.c',
+  'integrator/integrator_common.c',
 )
 lib_inc = include_directories('common', 'numerics', 'models', 'control', 'integrator')
 
@@ -58,3 +61,12 @@ pkg.generate(libvtbrake.get_shared_lib(),
   name : 'vtbrake',
   filebase : 'vtbrake',
   description : 'Railway vehicle braking on a grade coupled to a flexible track')
+
+# No file of lib/ calls into a file that calls it (scripts/check-layers.sh:
+# nm on the shared library's objects, each undefined symbol joined to its
+# definition, no cycle in that graph).
+test('check_layers', find_program('../scripts/check-layers.sh'),
+  args : [meson.project_build_root()],
+  depends : libvtbrake.get_shared_lib(),
+  suite : ['layers'],
+  timeout : 60)

@@ -9,18 +9,7 @@
 #include <math.h>
 #include <string.h>
 
-#include "integrator_impl.h"
-
-/* The car's along-track gravity force, N: m g i / 1000 on every body. */
-static double car_grade_force(const vtb_integrator *it, struct vtbi_car *car)
-{
-    double f = 0.0;
-    for (int i = DOF_XC; i < ND; i += 3)
-        f += car->vp.mass_diag[i] * G_ACC *
-             vtb_gradient_at(it->tp.track, vtbi_body_chainage(car, i), &car->brake.hint_grad[i]) /
-             1000.0;
-    return f;
-}
+#include "brake.h"
 
 /* Settling (VTB_BRAKE_HOLD_SETTLE_BAND): the first interval of
  * SETTLE_TIME with |e| within the band; then the largest |e|. */
@@ -51,15 +40,14 @@ static void track_settling(const double *p, struct vtbi_brake_car *bc, double e,
 /* The PI controller of one car: feed-forward of the grade, proportional
  * and integral parts, clamped to [0, T_max]; the integral is held while
  * the output is saturated in the direction the error pushes it. */
-static void hold_step(const vtb_integrator *it, struct vtbi_car *car, double dt)
+static void hold_step(const double *p, struct vtbi_brake_car *bc,
+                      const struct vtbi_brake_car_view *v, double t, double dt)
 {
-    const double *p = it->bp.p;
-    struct vtbi_brake_car *bc = &car->brake;
-    const double Rw = car->vp.veh[VTB_VEHICLE_RW], t_max = p[VTB_BRAKE_HOLD_TORQUE_MAX];
-    const double e = car->vs.qd[DOF_XC] - p[VTB_BRAKE_HOLD_SPEED];
-    bc->grade_force = car_grade_force(it, car);
+    const double Rw = v->wheel_radius, t_max = p[VTB_BRAKE_HOLD_TORQUE_MAX];
+    const double e = v->speed - p[VTB_BRAKE_HOLD_SPEED];
+    bc->grade_force = v->grade_force;
     bc->feedforward = p[VTB_BRAKE_HOLD_FEEDFORWARD] != 0.0
-                          ? fmax(0.0, bc->grade_force) * Rw / VTB_CAR_WHEELS
+                          ? fmax(0.0, bc->grade_force) * Rw / VTB_BRAKE_WHEELS
                           : 0.0;
     bc->error = e;
     double u = bc->feedforward + p[VTB_BRAKE_HOLD_KP] * e + bc->integral;
@@ -70,21 +58,20 @@ static void hold_step(const vtb_integrator *it, struct vtbi_car *car, double dt)
         u = bc->feedforward + p[VTB_BRAKE_HOLD_KP] * e + bc->integral;
     }
     bc->torque = fmin(t_max, fmax(0.0, u));
-    track_settling(p, bc, e, it->run.t);
+    track_settling(p, bc, e, t);
 }
 
 /* One wheel's slide protection for the step: its state and the share of
  * the demand it lets through (docs/downhill.md, section 2). */
-static void wsp_step(const vtb_integrator *it, struct vtbi_car *car, int k, double dt)
+static void wsp_step(const double *p, struct vtbi_wsp_wheel *w,
+                     const struct vtbi_brake_car_view *view, int k, double dt)
 {
-    const double *p = it->bp.p;
-    struct vtbi_wsp_wheel *w = &car->brake.wsp[k];
-    const double Rw = car->vp.veh[VTB_VEHICLE_RW];
-    const double v = car->vs.qd[DOF_XC], om = car->vs.qd[DOF_PHI(k)];
+    const double Rw = view->wheel_radius;
+    const double v = view->speed, om = view->spin[k];
     const double slip = v - Rw * om;
     /* the wheel's circumferential deceleration over the last step, beyond
      * the car body's, low-pass filtered as a speed sensor's signal is */
-    double a_raw = Rw * (w->spin_prev - om) / dt + car->vs.qdd[DOF_XC];
+    double a_raw = Rw * (w->spin_prev - om) / dt + view->acceleration;
     w->spin_prev = om;
     w->decel_filt += (a_raw - w->decel_filt) * dt / (p[VTB_BRAKE_WSP_FILTER] + dt);
     const double a = w->decel_filt;
@@ -118,84 +105,87 @@ static void wsp_step(const vtb_integrator *it, struct vtbi_car *car, int k, doub
 }
 
 /* The controller's torque at the start, before any error was integrated. */
-static double hold_initial_torque(const vtb_integrator *it, struct vtbi_car *car)
+static double hold_initial_torque(const double *p, const struct vtbi_brake_car_view *v)
 {
-    const double *p = it->bp.p;
-    const double Rw = car->vp.veh[VTB_VEHICLE_RW];
+    const double Rw = v->wheel_radius;
     double ff = p[VTB_BRAKE_HOLD_FEEDFORWARD] != 0.0
-                    ? fmax(0.0, car_grade_force(it, car)) * Rw / VTB_CAR_WHEELS
+                    ? fmax(0.0, v->grade_force) * Rw / VTB_BRAKE_WHEELS
                     : 0.0;
-    double u = ff + p[VTB_BRAKE_HOLD_KP] * (car->vs.qd[DOF_XC] - p[VTB_BRAKE_HOLD_SPEED]);
+    double u = ff + p[VTB_BRAKE_HOLD_KP] * (v->speed - p[VTB_BRAKE_HOLD_SPEED]);
     return fmin(p[VTB_BRAKE_HOLD_TORQUE_MAX], fmax(0.0, u));
 }
 
-void vtbi_brake_init(vtb_integrator *it)
+int vtbi_brake_holds(const struct vtbi_brake_params *bp, int polach)
 {
-    const double *p = it->bp.p;
-    it->bp.hold_ended = 0;
-    for (int c = 0; c < it->n_cars; ++c) memset(&it->cars[c].brake, 0, sizeof it->cars[c].brake);
-    vtbi_heat_init(it);
-    const int polach = it->law == VTB_CONTACT_POLACH;
-    const int hold = polach && p[VTB_BRAKE_HOLD_SPEED] > 0.0;
-    const int fade = polach && p[VTB_BRAKE_HEAT] != 0.0 && p[VTB_BRAKE_HEAT_FADE] > 0.0;
-    for (int c = 0; c < it->n_cars; ++c) {
-        struct vtbi_car *car = &it->cars[c];
-        struct vtbi_brake_car *bc = &car->brake;
-        bc->window_start = -1.0;
-        bc->settle_time = -1.0;
-        const double T_hold = hold ? hold_initial_torque(it, car) : 0.0;
-        for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
-            struct vtbi_disc *d = &bc->disc[k];
-            struct wheel_state *w = &car->vs.w[k];
-            bc->wsp[k].factor = 1.0;
-            bc->wsp[k].spin_prev = car->vs.qd[DOF_PHI(k)];
-            d->demand = hold ? T_hold : w->torque;
-            d->fade = fade ? vtbi_heat_fade(&it->bp, d->T) : 1.0;
-            if (hold || fade) {
-                /* the brake acting at the start is the controller's (and
-                 * faded): the initial state's spin accelerations with it,
-                 * as integrator_init.c sets them (no creep force yet) */
-                w->torque = d->demand * d->fade;
-                car->vs.qdd[DOF_PHI(k)] = -w->torque / car->vp.mass_diag[DOF_PHI(k)];
-            }
-        }
-    }
+    return polach && bp->p[VTB_BRAKE_HOLD_SPEED] > 0.0;
 }
 
-void vtbi_brake_begin(vtb_integrator *it, const struct vtbi_step *st)
+void vtbi_brake_run_init(struct vtbi_brake_params *bp)
 {
-    const double *p = it->bp.p;
-    const double dt = st->dt;
-    const int polach = it->law == VTB_CONTACT_POLACH;
-    const int wsp = polach && p[VTB_BRAKE_WSP] != 0.0;
-    const int fade = p[VTB_BRAKE_HEAT] != 0.0 && p[VTB_BRAKE_HEAT_FADE] > 0.0;
-    if (polach && p[VTB_BRAKE_HOLD_SPEED] > 0.0 && !it->bp.hold_ended) {
-        double end_t = p[VTB_BRAKE_HOLD_END_TIME], end_x = p[VTB_BRAKE_HOLD_END_DISTANCE];
-        if ((end_t > 0.0 && it->run.t >= end_t) ||
-            (end_x > 0.0 && it->cars[0].vs.q[DOF_XC] >= end_x))
-            it->bp.hold_ended = 1;
+    bp->hold_ended = 0;
+    vtbi_heat_params(bp);
+}
+
+int vtbi_brake_car_init(const struct vtbi_brake_params *bp, int polach,
+                        struct vtbi_brake_car *bc, const struct vtbi_brake_car_view *v,
+                        double *torque)
+{
+    const double *p = bp->p;
+    memset(bc, 0, sizeof *bc);
+    for (int k = 0; k < VTB_BRAKE_WHEELS; ++k) vtbi_disc_start(bp, &bc->disc[k], v->spin[k]);
+    const int hold = vtbi_brake_holds(bp, polach);
+    const int fade = polach && p[VTB_BRAKE_HEAT] != 0.0 && p[VTB_BRAKE_HEAT_FADE] > 0.0;
+    bc->window_start = -1.0;
+    bc->settle_time = -1.0;
+    const double T_hold = hold ? hold_initial_torque(p, v) : 0.0;
+    for (int k = 0; k < VTB_BRAKE_WHEELS; ++k) {
+        struct vtbi_disc *d = &bc->disc[k];
+        bc->wsp[k].factor = 1.0;
+        bc->wsp[k].spin_prev = v->spin[k];
+        d->demand = hold ? T_hold : torque[k];
+        d->fade = fade ? vtbi_heat_fade(bp, d->T) : 1.0;
+        /* the brake acting at the start is the controller's (and faded) */
+        if (hold || fade) torque[k] = d->demand * d->fade;
     }
-    const int hold = polach && p[VTB_BRAKE_HOLD_SPEED] > 0.0 && !it->bp.hold_ended;
-    for (int c = 0; c < it->n_cars; ++c) {
-        struct vtbi_car *car = &it->cars[c];
-        struct vtbi_car_step *cs = &it->car_steps[c];
-        struct vtbi_brake_car *bc = &car->brake;
-        bc->hold_active = hold;
-        if (hold) hold_step(it, car, dt);
-        for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
-            struct vtbi_disc *d = &bc->disc[k];
-            struct vtbi_wsp_wheel *w = &bc->wsp[k];
-            d->demand = hold ? bc->torque : cs->torque[k];
-            if (wsp) {
-                wsp_step(it, car, k, dt);
-            } else {
-                w->factor = 1.0;
-                w->state = WSP_IDLE;
-                w->spin_prev = car->vs.qd[DOF_PHI(k)];
-            }
-            d->fade = fade ? vtbi_heat_fade(&it->bp, d->T) : 1.0;
-            /* with all three off the torque stays the host's, bit for bit */
-            if (hold || wsp || fade) cs->torque[k] = d->demand * w->factor * d->fade;
+    return hold || fade;
+}
+
+void vtbi_brake_step_flags(struct vtbi_brake_params *bp, int polach, double t, double dt,
+                           double x_lead, struct vtbi_brake_step *bs)
+{
+    const double *p = bp->p;
+    if (vtbi_brake_holds(bp, polach) && !bp->hold_ended) {
+        double end_t = p[VTB_BRAKE_HOLD_END_TIME], end_x = p[VTB_BRAKE_HOLD_END_DISTANCE];
+        if ((end_t > 0.0 && t >= end_t) || (end_x > 0.0 && x_lead >= end_x)) bp->hold_ended = 1;
+    }
+    bs->hold = vtbi_brake_holds(bp, polach) && !bp->hold_ended;
+    bs->wsp = polach && p[VTB_BRAKE_WSP] != 0.0;
+    bs->fade = p[VTB_BRAKE_HEAT] != 0.0 && p[VTB_BRAKE_HEAT_FADE] > 0.0;
+    bs->t = t;
+    bs->dt = dt;
+}
+
+void vtbi_brake_car_begin(const struct vtbi_brake_params *bp, const struct vtbi_brake_step *bs,
+                          struct vtbi_brake_car *bc, const struct vtbi_brake_car_view *v,
+                          double *torque)
+{
+    const double *p = bp->p;
+    const double dt = bs->dt;
+    bc->hold_active = bs->hold;
+    if (bs->hold) hold_step(p, bc, v, bs->t, dt);
+    for (int k = 0; k < VTB_BRAKE_WHEELS; ++k) {
+        struct vtbi_disc *d = &bc->disc[k];
+        struct vtbi_wsp_wheel *w = &bc->wsp[k];
+        d->demand = bs->hold ? bc->torque : torque[k];
+        if (bs->wsp) {
+            wsp_step(p, w, v, k, dt);
+        } else {
+            w->factor = 1.0;
+            w->state = WSP_IDLE;
+            w->spin_prev = v->spin[k];
         }
+        d->fade = bs->fade ? vtbi_heat_fade(bp, d->T) : 1.0;
+        /* with all three off the torque stays the host's, bit for bit */
+        if (bs->hold || bs->wsp || bs->fade) torque[k] = d->demand * w->factor * d->fade;
     }
 }

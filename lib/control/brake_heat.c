@@ -3,8 +3,9 @@
  * (vtbrake.h, "Brake control and brake heat"; docs/downhill.md, section 3).
  *
  * The heat is a split of the brake work, not a new sink: the work each
- * wheel's brake does in a step is computed here exactly as the energy
- * account computes VTB_Q_ENERGY_BRAKE_WORK (integrator_energy.c: mean
+ * wheel's brake does in a step is computed by the integrator
+ * (integrator_brake.c) exactly as the energy account computes
+ * VTB_Q_ENERGY_BRAKE_WORK (integrator_energy.c: mean
  * torque times the increment of the spin angle, plus the bogie's pitch
  * when the brake reacts on the bogie), so the wheels' records add up to
  * it; the disc takes VTB_BRAKE_HEAT_SHARE of it and stores, convects or
@@ -18,14 +19,13 @@
  */
 #include <math.h>
 
-#include "integrator_impl.h"
+#include "brake.h"
 
 #define STEFAN_BOLTZMANN 5.670374419e-8 /* W/(m^2 K^4), CODATA 2018 */
 #define PI 3.14159265358979323846
 
-void vtbi_heat_init(vtb_integrator *it)
+void vtbi_heat_params(struct vtbi_brake_params *bp)
 {
-    struct vtbi_brake_params *bp = &it->bp;
     const double *p = bp->p;
     double ro = p[VTB_BRAKE_HEAT_OUTER_RADIUS], ri = p[VTB_BRAKE_HEAT_INNER_RADIUS];
     double n = p[VTB_BRAKE_HEAT_DISCS];
@@ -36,12 +36,12 @@ void vtbi_heat_init(vtb_integrator *it)
     bp->area_radiation = n * faces;
     bp->ambient = p[VTB_BRAKE_HEAT_AMBIENT];
     bp->initial = p[VTB_BRAKE_HEAT_INITIAL] > 0.0 ? p[VTB_BRAKE_HEAT_INITIAL] : bp->ambient;
-    for (int c = 0; c < it->n_cars; ++c)
-        for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
-            struct vtbi_disc *d = &it->cars[c].brake.disc[k];
-            d->T = d->T_max = bp->initial;
-            d->h = vtbi_heat_convection(bp, it->cars[c].vs.qd[DOF_PHI(k)]);
-        }
+}
+
+void vtbi_disc_start(const struct vtbi_brake_params *bp, struct vtbi_disc *d, double omega)
+{
+    d->T = d->T_max = bp->initial;
+    d->h = vtbi_heat_convection(bp, omega);
 }
 
 /* Cobb & Saunders (1956), a disc rotating in still air: mean Nusselt
@@ -80,53 +80,21 @@ void vtbi_heat_step(const struct vtbi_brake_params *bp, struct vtbi_disc *d, dou
     d->radiated += q_rad;
 }
 
-void vtbi_brake_commit(vtb_integrator *it, const struct vtbi_step *st)
+void vtbi_disc_commit(const struct vtbi_brake_params *bp, struct vtbi_disc *d, double work,
+                      double tbar, int friction, double omega, double dt)
 {
-    const int heat = it->bp.p[VTB_BRAKE_HEAT] != 0.0;
-    const double share = it->bp.p[VTB_BRAKE_HEAT_SHARE];
-    for (int c = 0; c < it->n_cars; ++c) {
-        const struct vtbi_car *car = &it->cars[c];
-        const struct vtbi_car_step *cs = &it->car_steps[c];
-        struct vtbi_brake_car *bc = &it->cars[c].brake;
-        const double *dq = cs->dq;
-        for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
-            const struct wheel_state *w = &car->vs.w[k];
-            struct vtbi_disc *d = &bc->disc[k];
-            const int gp = DOF_PHI(k);
-            double work, tbar;
-            if (it->law == VTB_CONTACT_RIGID) {
-                /* as the energy account: the prescribed motion's work, no
-                 * friction brake and no heat */
-                const int gx = DOF_XW(k);
-                double Fbar = 0.5 * (w->F + cs->e[k].F);
-                double Qn = car->vp.mass_diag[gp] * car->vs.qdd[gp],
-                       Q1 = car->vp.mass_diag[gp] * cs->qdd_new[gp];
-                work = Fbar * dq[gx] - 0.5 * (Qn + Q1) * dq[gp];
-                tbar = 0.0;
-            } else {
-                tbar = 0.5 * (w->torque + cs->tau_new[k]);
-                double rot = dq[gp];
-                if (car->vp.veh[VTB_VEHICLE_BRAKE_REACTION] != 0.0)
-                    rot += dq[DOF_THT(BOGIE_OF_WHEEL(k))];
-                work = tbar * rot;
-            }
-            d->brake_work += work;
-            d->torque_time += tbar * st->dt;
-            if (heat) {
-                double omega = 0.5 * (car->vs.qd[gp] + cs->qd_new[gp]);
-                vtbi_heat_step(&it->bp, d, it->law == VTB_CONTACT_RIGID ? 0.0 : share * work,
-                               omega, st->dt);
-            }
-        }
-    }
+    d->brake_work += work;
+    d->torque_time += tbar * dt;
+    if (bp->p[VTB_BRAKE_HEAT] != 0.0)
+        vtbi_heat_step(bp, d, friction ? bp->p[VTB_BRAKE_HEAT_SHARE] * work : 0.0, omega, dt);
 }
 
-int vtbi_brake_check(vtb_integrator *it)
+int vtbi_brake_check(const struct vtbi_brake_params *bp, char *err)
 {
-    const double *p = it->bp.p;
+    const double *p = bp->p;
     if (p[VTB_BRAKE_HEAT] != 0.0 &&
         !(p[VTB_BRAKE_HEAT_INNER_RADIUS] < p[VTB_BRAKE_HEAT_OUTER_RADIUS]))
-        return vtb_fail(it->err, VTB_E_INVALID,
+        return vtb_fail(err, VTB_E_INVALID,
                         "brake key heat_inner_radius %g m must be below heat_outer_radius %g m",
                         p[VTB_BRAKE_HEAT_INNER_RADIUS], p[VTB_BRAKE_HEAT_OUTER_RADIUS]);
     return VTB_OK;

@@ -10,34 +10,6 @@
 #include "dense.h"
 #include "integrator_impl.h"
 
-void vtbi_release_prepared(vtb_integrator *it)
-{
-    vtb_spd_free(it->tp.solver);
-    it->tp.solver = NULL;
-    vtb_fe_free(&it->tp.fe);
-    double **bufs[] = {&it->ts.u,          &it->ts.ud,       &it->ts.udd,       &it->ts.rhs_hist,
-                       &it->ts.rhs,        &it->ts.u_new,    &it->ts.work1,     &it->ts.work2,
-                       &it->tp.monitor_position, &it->ts.base_force, &it->ts.base_force_old};
-    for (size_t i = 0; i < sizeof bufs / sizeof bufs[0]; ++i) {
-        free(*bufs[i]);
-        *bufs[i] = NULL;
-    }
-    free(it->tp.monitor_point);
-    it->tp.monitor_point = NULL;
-    free(it->tp.support_node);
-    it->tp.support_node = NULL;
-    free(it->tp.dof_node);
-    free(it->tp.dof_type);
-    it->tp.dof_node = it->tp.dof_type = NULL;
-    free(it->tp.green_zt);
-    free(it->tp.green_x);
-    it->tp.green_zt = it->tp.green_x = NULL;
-    it->tp.green_ok = 0;
-    it->tp.n_support = 0;
-    it->ts.base_active = it->ts.base_active_old = 0;
-    it->prepared = 0;
-}
-
 /* Where each car sits and what each coupler joins, from the copied
  * parameters (docs/MODEL.md section 10). */
 static void lay_out_train(vtb_integrator *it)
@@ -96,14 +68,8 @@ int vtb_integrator_create_train(int n, const vtb_vehicle *const *cars,
     }
     for (int k = 0; k < n - 1; ++k) {
         const double *p = couplers != NULL ? couplers[k]->p : defaults->p;
-        struct vtbi_coupler *cp = &it->couplers[k];
-        cp->k_tension = p[VTB_COUPLER_STIFFNESS];
-        cp->k_compression = p[VTB_COUPLER_STIFFNESS_COMPRESSION];
-        cp->damping = p[VTB_COUPLER_DAMPING];
-        cp->slack = p[VTB_COUPLER_SLACK];
-        cp->height = p[VTB_COUPLER_HEIGHT];
-        cp->e_front = body_height(it->cars[k].vp.veh) - cp->height;
-        cp->e_rear = body_height(it->cars[k + 1].vp.veh) - cp->height;
+        vtbi_coupler_setup(&it->couplers[k], p, body_height(it->cars[k].vp.veh),
+                           body_height(it->cars[k + 1].vp.veh));
     }
     vtb_coupler_free(defaults);
     lay_out_train(it);
@@ -221,79 +187,6 @@ int vtb_integrator_set_callback(vtb_integrator *it, vtb_step_callback callback, 
     it->callback = callback;
     it->callback_user = user;
     return VTB_OK;
-}
-
-/* ------------------------------------------------------------------------ */
-/* helpers shared by the phases                                             */
-/* ------------------------------------------------------------------------ */
-
-double vtbi_body_chainage(const struct vtbi_car *car, int dof)
-{
-    double x0 = car->x0, lc = car->vp.veh[VTB_VEHICLE_LC];
-    const double *q = car->vs.q;
-    if (dof == DOF_XC) return x0 + q[DOF_XC];
-    if (dof == DOF_XT1) return x0 + lc + q[DOF_XT1];
-    if (dof == DOF_XT2) return x0 - lc + q[DOF_XT2];
-    int k = (dof - DOF_W0) / 3;
-    return x0 + car->vp.wheel_offset[k] + q[dof];
-}
-
-void vtbi_grade_forces(const vtb_integrator *it, struct vtbi_car *car, double *f)
-{
-    for (int i = 0; i < ND; ++i) f[i] = 0.0;
-    for (int i = 2; i < ND; i += 3)
-        f[i] = car->vp.mass_diag[i] * G_ACC *
-               vtb_gradient_at(it->tp.track, vtbi_body_chainage(car, i), &car->vs.hint_grad[i]) /
-               1000.0;
-}
-
-static inline void matvec_body(int n, const double *A, const double *x, double *y)
-{
-    for (int i = 0; i < n; ++i) {
-        double s = 0.0;
-        for (int j = 0; j < n; ++j) s += A[i * n + j] * x[j];
-        y[i] = s;
-    }
-}
-
-/* The wheels' residual multiplies by the 12x12 S in every Newton
- * evaluation: with n a constant the loops unroll (same operations). */
-void vtbi_matvec(int n, const double *A, const double *x, double *y)
-{
-    if (n == NW) matvec_body(NW, A, x, y);
-    else matvec_body(n, A, x, y);
-}
-
-/* The vehicle's K and C are mostly zeros: products over the nonzeros. */
-void vtbi_sparse21_build(const double *A, struct sparse21 *S)
-{
-    S->n = 0;
-    for (int i = 0; i < ND; ++i)
-        for (int j = 0; j < ND; ++j)
-            if (A[i * ND + j] != 0.0) {
-                S->row[S->n] = (unsigned char)i;
-                S->col[S->n] = (unsigned char)j;
-                S->val[S->n] = A[i * ND + j];
-                S->n++;
-            }
-}
-
-void vtbi_sparse21_product(const struct sparse21 *S, const double *x, double *y)
-{
-    for (int i = 0; i < ND; ++i) y[i] = 0.0;
-    for (int q = 0; q < S->n; ++q) y[S->row[q]] += S->val[q] * x[S->col[q]];
-}
-
-double vtbi_csr_quadratic(const struct vtb_fe *fe, const double *vals, const double *x,
-                          const double *y)
-{
-    double s = 0.0;
-    for (int r = 0; r < fe->n_dof; ++r) {
-        double row = 0.0;
-        for (int q = fe->row_ptr[r]; q < fe->row_ptr[r + 1]; ++q) row += vals[q] * y[fe->col[q]];
-        s += x[r] * row;
-    }
-    return s;
 }
 
 int vtb_integrator_reset(vtb_integrator *it)

@@ -33,16 +33,8 @@ double vtbi_kinetic_energy(const vtb_integrator *it)
             e += 0.5 * car->vp.mass_diag[i] * car->vs.qd[i] * car->vs.qd[i];
     }
     if (it->tp.has_track)
-        e += 0.5 * vtbi_csr_quadratic(&it->tp.fe, it->tp.fe.m, it->ts.ud, it->ts.ud);
+        e += 0.5 * vtb_fe_quadratic(&it->tp.fe, it->tp.fe.m, it->ts.ud, it->ts.ud);
     return e;
-}
-
-double vtbi_coupler_elastic_energy(const struct vtbi_coupler *cp, double d)
-{
-    double half = 0.5 * cp->slack;
-    if (d > half) return 0.5 * cp->k_tension * (d - half) * (d - half);
-    if (d < -half) return 0.5 * cp->k_compression * (d + half) * (d + half);
-    return 0.0;
 }
 
 double vtbi_elastic_energy(const vtb_integrator *it)
@@ -51,11 +43,11 @@ double vtbi_elastic_energy(const vtb_integrator *it)
     for (int c = 0; c < it->n_cars; ++c) {
         const struct vtbi_car *car = &it->cars[c];
         double Kq[ND];
-        vtbi_matvec(ND, car->vp.K, car->vs.q, Kq);
+        vtb_matvec(ND, car->vp.K, car->vs.q, Kq);
         for (int i = 0; i < ND; ++i) e += 0.5 * car->vs.q[i] * Kq[i];
     }
     if (it->tp.has_track)
-        e += 0.5 * vtbi_csr_quadratic(&it->tp.fe, it->tp.fe.k, it->ts.u, it->ts.u);
+        e += 0.5 * vtb_fe_quadratic(&it->tp.fe, it->tp.fe.k, it->ts.u, it->ts.u);
     /* the loaded elements' own bending and stretching under the wheels,
      * 1/2 cz P^2 + 1/2 cx F^2 (vtb_rail_point) */
     if (it->tp.has_track && it->tp.fe.element_bending)
@@ -73,20 +65,13 @@ double vtbi_elastic_energy(const vtb_integrator *it)
     return e;
 }
 
-double vtbi_coupler_dissipation(const vtb_integrator *it)
-{
-    double e = 0.0;
-    for (int k = 0; k < it->n_couplers; ++k) e += it->couplers[k].dissipated;
-    return e;
-}
-
 double vtbi_energy_residual(const vtb_integrator *it)
 {
     const struct vtbi_energy *en = &it->en;
     double r = vtbi_kinetic_energy(it) + vtbi_potential_energy(it) + vtbi_elastic_energy(it) -
                en->initial_total + en->brake + en->suspension_damping + en->track_damping +
                en->creep - en->creep_on_rail - en->profile - en->base;
-    if (it->n_couplers > 0) r += vtbi_coupler_dissipation(it);
+    if (it->n_couplers > 0) r += vtbi_coupler_dissipation(it->couplers, it->n_couplers);
     return r;
 }
 
@@ -100,7 +85,7 @@ void vtbi_accumulate_vehicle_energy(vtb_integrator *it, const struct vtbi_step *
         const double *dq = cs->dq, *qdd_new = cs->qdd_new;
         double vbar[ND], Cv[ND];
         for (int i = 0; i < ND; ++i) vbar[i] = 0.5 * (car->vs.qd[i] + cs->qd_new[i]);
-        vtbi_sparse21_product(&car->vp.C_sparse, vbar, Cv);
+        vtb_sparse21_product(&car->vp.C_sparse, vbar, Cv);
         double d = 0.0;
         for (int i = 0; i < ND; ++i) d += dq[i] * Cv[i];
         it->en.suspension_damping += d;

@@ -27,9 +27,11 @@
 #include "brake.h"
 #include "contact.h"
 #include "coupler.h"
+#include "dense.h"
 #include "internal.h"
+#include "keys.h"
 #include "sparse_solver.h"
-#include "track.h"
+#include "rail_fe.h"
 #include "vehicle.h"
 
 /* DOF counts of one vehicle: the 9 body DOFs (car body, two bogies; z,
@@ -93,18 +95,11 @@ struct wheel_summary {
     int lock_events, release_events;
 };
 
-/* The vehicle's 21x21 K and C are mostly zeros: their nonzeros. */
-struct sparse21 {
-    int n;
-    unsigned char row[ND * ND], col[ND * ND];
-    double val[ND * ND];
-};
-
 /* What stays constant for a vehicle during a run. */
 struct vtbi_vehicle_plan {
     double veh[VTB_VEHICLE_NKEYS]; /* copy of the vehicle's parameters */
     double M[ND * ND], C[ND * ND], K[ND * ND], Keff[ND * ND];
-    struct sparse21 K_sparse, C_sparse;
+    struct vtb_sparse21 K_sparse, C_sparse; /* nonzeros of K and C */
     double mass_diag[ND];
     double Lbb[NB * NB]; /* Cholesky factor of Keff body block */
     double Kbw[NB * NW]; /* Keff body-wheel block */
@@ -194,22 +189,6 @@ struct vtbi_car {
     struct vtbi_brake_car brake; /* speed holding, WSP, discs (brake.h) */
 };
 
-/* A coupler between car k (its rear end) and car k + 1 (its front end)
- * (docs/MODEL.md section 10). */
-struct vtbi_coupler {
-    double k_tension, k_compression, damping, slack, height;
-    double e_front, e_rear; /* coupler point below the body CoM of car k, of car k+1 */
-    /* state: elongation (tension positive), its rate, force and its parts */
-    double d, dd, force, spring, damper;
-    double force_prev; /* one step back, for the predictor */
-    /* summary */
-    double max_tension, max_compression, max_elongation, min_elongation;
-    double dissipated;
-    /* step scratch: the force the cars are solved with, and the force of
-     * the coupler law at the cars' new iterate */
-    double guess, d_new, dd_new, force_new, spring_new, damper_new;
-};
-
 /* Where the run is: time, counters, brake application and stop. */
 struct vtbi_run {
     double t;
@@ -293,69 +272,34 @@ static inline double vtbi_rigid_acceleration(const vtb_integrator *it,
     return -it->cp[VTB_CONTACT_RIGID_DECEL] * vtbi_ramp(it, car, t);
 }
 
+/* The couplers' pull (their forces `guess`) on car c's body: x and pitch. */
+static inline void vtbi_car_coupler_pull(const vtb_integrator *it, int c, double *fx,
+                                         double *fth)
+{
+    const struct vtbi_car *car = &it->cars[c];
+    vtbi_coupler_pull(car->coupler_front >= 0 ? &it->couplers[car->coupler_front] : NULL,
+                      car->coupler_rear >= 0 ? &it->couplers[car->coupler_rear] : NULL, fx, fth);
+}
+
+/* ---- shared by the rooms (integrator_common.c) ---- */
 /* Chainage of a body's or wheel's longitudinal DOF. */
 VTB_HIDDEN double vtbi_body_chainage(const struct vtbi_car *car, int dof);
-/* y = A x for a dense row-major n x n matrix. */
-VTB_HIDDEN void vtbi_matvec(int n, const double *A, const double *x, double *y);
-VTB_HIDDEN void vtbi_sparse21_build(const double *A, struct sparse21 *S);
-/* y = S x */
-VTB_HIDDEN void vtbi_sparse21_product(const struct sparse21 *S, const double *x, double *y);
-/* x' A y for A one of the track's CSR value arrays (fe->k or fe->m). */
-VTB_HIDDEN double vtbi_csr_quadratic(const struct vtb_fe *fe, const double *vals,
-                                     const double *x, const double *y);
 /* Grade forces on the longitudinal DOFs at the current positions. */
 VTB_HIDDEN void vtbi_grade_forces(const vtb_integrator *it, struct vtbi_car *car, double *f);
-/* Put the loads of a car's wheels (P down, F forward on the rail) into f. */
-VTB_HIDDEN void vtbi_add_wheel_loads(const struct vtb_rail_point *pt, const double *P,
-                                     const double *F, double *f);
-
-/* ---- lifecycle (integrator.c) ---- */
-/* Free everything init allocated and return to the unprepared state. */
-VTB_HIDDEN void vtbi_release_prepared(vtb_integrator *it);
+/* The train's brake application: distances count from here. */
+VTB_HIDDEN void vtbi_apply_train_brake(vtb_integrator *it, double v, double t);
+/* VTB_OK, or VTB_E_STATE with a message if init has not run. */
+VTB_HIDDEN int vtbi_check_prepared(const vtb_integrator *it);
 
 /* ---- options (integrator_options.c) ---- */
 VTB_HIDDEN void vtbi_default_options(double *opt);
-
-/* One row of a keyed parameter table (the options, the brake keys): its
- * default and the values it accepts, the finite values in [min, max] (an
- * open end excludes the bound), whole numbers only where `whole`;
- * `runtime`: it may change during a run.  `accepts` completes the message
- * "WHAT NAME must be ...". */
-struct vtbi_key_info {
-    const char *name;
-    double value;
-    double min, max;
-    int min_open, max_open;
-    int whole;
-    int runtime;
-    const char *accepts;
-};
-
-/* VTB_OK if value may be set now for row k, else the status with a message
- * that names `what` ("option", "brake key") and the value. */
-VTB_HIDDEN int vtbi_key_check(vtb_integrator *it, const struct vtbi_key_info *k,
-                              const char *what, double value);
-/* The closed range vtbi_key_check() accepts: an open end reports the
- * nearest accepted double, an infinite one +-DBL_MAX. */
-VTB_HIDDEN void vtbi_key_bounds(const struct vtbi_key_info *k, double *min, double *max);
 
 /* ---- init (integrator_init.c) ---- */
 /* Effective track matrix K + a0 M + a1 (Cs + ar M + br K), or K alone,
  * factored. */
 VTB_HIDDEN int vtbi_factor_track(vtb_integrator *it, int effective, vtb_spd **out);
-
-/* Coupler elongation d and its rate dd from the front and rear cars'
- * body displacements and velocities. */
-VTB_HIDDEN void vtbi_coupler_kinematics(const struct vtbi_coupler *cp, const double *q_front,
-                                        const double *v_front, const double *q_rear,
-                                        const double *v_rear, double *d, double *dd);
-/* The coupler law: spring and damper force at elongation d, rate dd. */
-VTB_HIDDEN void vtbi_coupler_law(const struct vtbi_coupler *cp, double d, double dd,
-                                 double *spring, double *damper);
-/* The couplers' pull (forces cp->guess) on car c's body: x and pitch. */
-VTB_HIDDEN void vtbi_coupler_pull(const vtb_integrator *it, int c, double *fx, double *fth);
-/* The train's brake application: distances count from here. */
-VTB_HIDDEN void vtbi_apply_train_brake(vtb_integrator *it, double v, double t);
+/* Free everything init allocated and return to the unprepared state. */
+VTB_HIDDEN void vtbi_release_prepared(vtb_integrator *it);
 
 /* ---- supports (integrator_supports.c) ---- */
 /* The base motion given before init into the track's base-force vectors
@@ -364,6 +308,9 @@ VTB_HIDDEN void vtbi_apply_start_base_motion(vtb_integrator *it);
 VTB_HIDDEN void vtbi_add_start_base_statics(const vtb_integrator *it, double *rhs);
 
 /* ---- point responses (integrator_response.c) ---- */
+/* Put the loads of a car's wheels (P down, F forward on the rail) into f. */
+VTB_HIDDEN void vtbi_add_wheel_loads(const struct vtb_rail_point *pt, const double *P,
+                                     const double *F, double *f);
 VTB_HIDDEN int vtbi_prepare_point_responses(vtb_integrator *it);
 /* Whether every wheel load, as carried and as wanted now, can be moved
  * by the stored point responses. */
@@ -435,23 +382,26 @@ struct vtbi_step {
 
 VTB_HIDDEN int vtbi_step_once(vtb_integrator *it);
 
-/* ---- queries (integrator_query.c) ---- */
-/* VTB_OK, or VTB_E_STATE with a message if init has not run. */
-VTB_HIDDEN int vtbi_check_prepared(const vtb_integrator *it);
+/* ---- the brakes (integrator_brake.c; the controllers in control/brake.h) ---- */
+VTB_HIDDEN void vtbi_brake_defaults(struct vtbi_brake_params *bp);
+/* The run's initial controller, WSP and disc states, and the initial
+ * brake torque of a hold (or fade) from the start. */
+VTB_HIDDEN void vtbi_brake_init(vtb_integrator *it);
+/* This step's torques (the car steps' torque[]), after the host's callback. */
+VTB_HIDDEN void vtbi_brake_begin(vtb_integrator *it, const struct vtbi_step *st);
+/* Brake work, torque and heat of the step, before the step's state is
+ * committed. */
+VTB_HIDDEN void vtbi_brake_commit(vtb_integrator *it, const struct vtbi_step *st);
 
 /* ---- energy (integrator_energy.c) ---- */
 VTB_HIDDEN double vtbi_potential_energy(const vtb_integrator *it);
 VTB_HIDDEN double vtbi_kinetic_energy(const vtb_integrator *it);
 VTB_HIDDEN double vtbi_elastic_energy(const vtb_integrator *it);
-/* Energy the couplers' dampers dissipated since the start, J. */
-VTB_HIDDEN double vtbi_coupler_dissipation(const vtb_integrator *it);
 /* Initial energy minus the current one, plus all work done: zero but for
  * round-off and the time integration's own error. */
 VTB_HIDDEN double vtbi_energy_residual(const vtb_integrator *it);
 /* Add the vehicle's works of a step (suspension damping, brake, creep,
  * profile) to the account, before the step is committed. */
 VTB_HIDDEN void vtbi_accumulate_vehicle_energy(vtb_integrator *it, const struct vtbi_step *st);
-/* Coupler elastic energy 1/2 k g(d)^2 at elongation d. */
-VTB_HIDDEN double vtbi_coupler_elastic_energy(const struct vtbi_coupler *c, double d);
 
 #endif

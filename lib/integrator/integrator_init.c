@@ -81,8 +81,8 @@ static int prepare_vehicle(vtb_integrator *it, struct vtbi_car *car)
 {
     double *p = car->vp.veh;
     vtb_vehicle_assemble(p, car->vp.M, car->vp.C, car->vp.K);
-    vtbi_sparse21_build(car->vp.K, &car->vp.K_sparse);
-    vtbi_sparse21_build(car->vp.C, &car->vp.C_sparse);
+    vtb_sparse21_build(car->vp.K, &car->vp.K_sparse);
+    vtb_sparse21_build(car->vp.C, &car->vp.C_sparse);
     for (int i = 0; i < ND; ++i) car->vp.mass_diag[i] = car->vp.M[i * ND + i];
     for (int k = 0; k < VTB_CAR_WHEELS; ++k) car->vp.wheel_offset[k] = vtb_wheel_offset(p, k);
     for (int i = 0; i < ND * ND; ++i)
@@ -232,7 +232,7 @@ static int static_equilibrium(vtb_integrator *it)
             vtb_chol_solve(nu, A, b);
             for (int a = 0; a < nu; ++a) car->vs.q[idx[a]] = b[a];
             double Kq[ND];
-            vtbi_matvec(ND, car->vp.K, car->vs.q, Kq);
+            vtb_matvec(ND, car->vp.K, car->vs.q, Kq);
             for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
                 double P = Kq[DOF_ZW(k)] + car->vp.mass_diag[DOF_ZW(k)] * G_ACC;
                 if (!(P > 0.0))
@@ -288,61 +288,6 @@ static int static_equilibrium(vtb_integrator *it)
     return VTB_OK;
 }
 
-/* Coupler k's elongation and its rate from the cars' body DOFs. */
-void vtbi_coupler_kinematics(const struct vtbi_coupler *cp, const double *q_front,
-                             const double *v_front, const double *q_rear, const double *v_rear,
-                             double *d, double *dd)
-{
-    *d = (q_front[DOF_XC] + cp->e_front * q_front[DOF_THC]) -
-         (q_rear[DOF_XC] + cp->e_rear * q_rear[DOF_THC]);
-    *dd = (v_front[DOF_XC] + cp->e_front * v_front[DOF_THC]) -
-          (v_rear[DOF_XC] + cp->e_rear * v_rear[DOF_THC]);
-}
-
-/* The coupler law (docs/MODEL.md section 10): spring on the elongation
- * beyond the free play, damper only while the coupler is engaged (inside
- * the free play the two heads do not touch). */
-void vtbi_coupler_law(const struct vtbi_coupler *cp, double d, double dd, double *spring,
-                      double *damper)
-{
-    double half = 0.5 * cp->slack;
-    if (d > half) {
-        *spring = cp->k_tension * (d - half);
-    } else if (d < -half) {
-        *spring = cp->k_compression * (d + half);
-    } else {
-        *spring = 0.0;
-        if (cp->slack > 0.0) {
-            *damper = 0.0;
-            return;
-        }
-    }
-    *damper = cp->damping * dd;
-}
-
-/* The generalised forces on car c's body (x, pitch) of the couplers'
- * forces `guess` (tension positive): the front coupler pulls the car
- * forward, the rear one back, each through its point below the CoM. */
-void vtbi_coupler_pull(const vtb_integrator *it, int c, double *fx, double *fth)
-{
-    const struct vtbi_car *car = &it->cars[c];
-    double x = 0.0, th = 0.0;
-    if (car->coupler_front >= 0) {
-        const struct vtbi_coupler *cp = &it->couplers[car->coupler_front];
-        double f = cp->guess;
-        x += f;
-        th += cp->e_rear * f;
-    }
-    if (car->coupler_rear >= 0) {
-        const struct vtbi_coupler *cp = &it->couplers[car->coupler_rear];
-        double f = cp->guess;
-        x -= f;
-        th -= cp->e_front * f;
-    }
-    *fx = x;
-    *fth = th;
-}
-
 /* The velocities of a car at the start: everything at v0, wheels rolling. */
 static void initial_car_velocity(const vtb_integrator *it, struct vtbi_car *car)
 {
@@ -376,8 +321,8 @@ static void initial_car_state(vtb_integrator *it, struct vtbi_car *car, const do
     }
     /* consistent initial accelerations (M is diagonal) */
     double Kq[ND], Cqd[ND];
-    vtbi_matvec(ND, car->vp.K, car->vs.q, Kq);
-    vtbi_matvec(ND, car->vp.C, car->vs.qd, Cqd);
+    vtb_matvec(ND, car->vp.K, car->vs.q, Kq);
+    vtb_matvec(ND, car->vp.C, car->vs.qd, Cqd);
     for (int i = 0; i < ND; ++i) {
         double f = grade[i] - Kq[i] - Cqd[i];
         if (i % 3 == 0) f -= car->vp.mass_diag[i] * G_ACC;
@@ -395,23 +340,43 @@ static void initial_car_state(vtb_integrator *it, struct vtbi_car *car, const do
     }
 }
 
+/* The inverse of init: free what it allocated, back to the unprepared
+ * state (reset, free and a failed init call it). */
+void vtbi_release_prepared(vtb_integrator *it)
+{
+    vtb_spd_free(it->tp.solver);
+    it->tp.solver = NULL;
+    vtb_fe_free(&it->tp.fe);
+    double **bufs[] = {&it->ts.u,          &it->ts.ud,       &it->ts.udd,       &it->ts.rhs_hist,
+                       &it->ts.rhs,        &it->ts.u_new,    &it->ts.work1,     &it->ts.work2,
+                       &it->tp.monitor_position, &it->ts.base_force, &it->ts.base_force_old};
+    for (size_t i = 0; i < sizeof bufs / sizeof bufs[0]; ++i) {
+        free(*bufs[i]);
+        *bufs[i] = NULL;
+    }
+    free(it->tp.monitor_point);
+    it->tp.monitor_point = NULL;
+    free(it->tp.support_node);
+    it->tp.support_node = NULL;
+    free(it->tp.dof_node);
+    free(it->tp.dof_type);
+    it->tp.dof_node = it->tp.dof_type = NULL;
+    free(it->tp.green_zt);
+    free(it->tp.green_x);
+    it->tp.green_zt = it->tp.green_x = NULL;
+    it->tp.green_ok = 0;
+    it->tp.n_support = 0;
+    it->ts.base_active = it->ts.base_active_old = 0;
+    it->prepared = 0;
+}
+
 /* The couplers at the start: what the cars' static equilibria give (the
  * bodies move at one speed, so only a pitch difference can load one). */
 static void initial_couplers(vtb_integrator *it)
 {
     for (int k = 0; k < it->n_couplers; ++k) {
-        struct vtbi_coupler *cp = &it->couplers[k];
         const struct vtbi_car *front = &it->cars[k], *rear = &it->cars[k + 1];
-        vtbi_coupler_kinematics(cp, front->vs.q, front->vs.qd, rear->vs.q, rear->vs.qd, &cp->d,
-                                &cp->dd);
-        vtbi_coupler_law(cp, cp->d, cp->dd, &cp->spring, &cp->damper);
-        cp->force = cp->spring + cp->damper;
-        cp->force_prev = cp->force;
-        cp->guess = cp->force;
-        cp->max_tension = fmax(cp->force, 0.0);
-        cp->max_compression = fmax(-cp->force, 0.0);
-        cp->max_elongation = cp->min_elongation = cp->d;
-        cp->dissipated = 0.0;
+        vtbi_coupler_start(&it->couplers[k], front->vs.q, front->vs.qd, rear->vs.q, rear->vs.qd);
     }
 }
 
@@ -437,7 +402,7 @@ int vtb_integrator_init(vtb_integrator *it)
     }
 
     int s = check_composition(it);
-    if (s == VTB_OK) s = vtbi_brake_check(it);
+    if (s == VTB_OK) s = vtbi_brake_check(&it->bp, it->err);
     for (int c = 0; c < it->n_cars && s == VTB_OK; ++c)
         if (it->opt[VTB_OPT_STAND_TIME] > 0.0 &&
             it->cars[c].vp.veh[VTB_VEHICLE_BRAKE_REACTION] != 0.0)
@@ -465,7 +430,7 @@ int vtb_integrator_init(vtb_integrator *it)
     initial_couplers(it);
     for (int c = 0; c < it->n_cars; ++c) {
         double cf[2];
-        if (it->n_couplers > 0) vtbi_coupler_pull(it, c, &cf[0], &cf[1]);
+        if (it->n_couplers > 0) vtbi_car_coupler_pull(it, c, &cf[0], &cf[1]);
         initial_car_state(it, &it->cars[c], it->n_couplers > 0 ? cf : NULL);
     }
     if (it->tp.has_track) {

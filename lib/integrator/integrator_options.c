@@ -34,39 +34,12 @@ void vtbi_default_options(double *opt)
     for (int k = 0; k < OPT_COUNT; ++k) opt[k] = option_table[k].value;
 }
 
-int vtbi_key_check(vtb_integrator *it, const struct vtbi_key_info *k, const char *what,
-                   double value)
-{
-    if (!vtb_finite(value))
-        return vtb_fail(it->err, VTB_E_INVALID, "%s %s must be finite, got %g", what, k->name,
-                        value);
-    if (it->prepared && !k->runtime)
-        return vtb_fail(it->err, VTB_E_STATE,
-                        "%s %s can only be set before the run is prepared "
-                        "(vtb_integrator_reset() returns there)",
-                        what, k->name);
-    int above = k->min_open ? value > k->min : value >= k->min;
-    int below = k->max_open ? value < k->max : value <= k->max;
-    if (!(above && below && (!k->whole || value == floor(value))))
-        return vtb_fail(it->err, VTB_E_INVALID, "%s %s must be %s, got %g", what, k->name,
-                        k->accepts, value);
-    return VTB_OK;
-}
-
-void vtbi_key_bounds(const struct vtbi_key_info *k, double *min, double *max)
-{
-    double lo = k->min_open ? nextafter(k->min, INFINITY) : k->min;
-    double hi = k->max_open ? nextafter(k->max, -INFINITY) : k->max;
-    if (min != NULL) *min = vtb_finite(lo) ? lo : -DBL_MAX;
-    if (max != NULL) *max = vtb_finite(hi) ? hi : DBL_MAX;
-}
-
 int vtb_integrator_set_option(vtb_integrator *it, int key, double value)
 {
     if (it == NULL) return VTB_E_NULL;
     if (key < 0 || key >= OPT_COUNT)
         return vtb_fail(it->err, VTB_E_KEY, "unknown integrator option %d", key);
-    int s = vtbi_key_check(it, &option_table[key], "option", value);
+    int s = vtbi_key_check(it->err, it->prepared, &option_table[key], "option", value);
     if (s != VTB_OK) return s;
     it->opt[key] = value;
     it->err[0] = '\0';

@@ -15,14 +15,6 @@ static int finite_output(const vtb_integrator *it, double v, const char *what, i
     return VTB_OK;
 }
 
-int vtbi_check_prepared(const vtb_integrator *it)
-{
-    if (!it->prepared)
-        return vtb_fail(it->err, VTB_E_STATE,
-                        "the integrator is not prepared: call vtb_integrator_init() or step");
-    return VTB_OK;
-}
-
 int vtb_integrator_get(const vtb_integrator *it, int key, double *value)
 {
     if (it == NULL) return VTB_E_NULL;
@@ -69,7 +61,7 @@ int vtb_integrator_get(const vtb_integrator *it, int key, double *value)
     case VTB_Q_ENERGY_BASE_WORK: v = it->en.base; break;
     case VTB_Q_ENERGY_INITIAL_KINETIC: v = it->en.initial_kinetic; break;
     case VTB_Q_SPEED_AT_BRAKE: v = it->run.braking ? it->run.v_brake : 0.0; break;
-    case VTB_Q_ENERGY_COUPLER_DAMPING: v = vtbi_coupler_dissipation(it); break;
+    case VTB_Q_ENERGY_COUPLER_DAMPING: v = vtbi_coupler_dissipation(it->couplers, it->n_couplers); break;
     case VTB_Q_CARS: v = it->n_cars; break;
     default:
         return vtb_fail(it->err, VTB_E_KEY, "unknown integrator quantity %d", key);

@@ -86,8 +86,8 @@ static void vehicle_history(const vtb_integrator *it, struct vtbi_car *car, cons
         tmp_m[i] = it->nm.a2 * car->vs.qd[i] + it->nm.a3 * car->vs.qdd[i];
         tmp_c[i] = it->nm.a4 * car->vs.qd[i] + it->nm.a5 * car->vs.qdd[i];
     }
-    vtbi_sparse21_product(&car->vp.K_sparse, car->vs.q, Kq);
-    vtbi_sparse21_product(&car->vp.C_sparse, tmp_c, Cv);
+    vtb_sparse21_product(&car->vp.K_sparse, car->vs.q, Kq);
+    vtb_sparse21_product(&car->vp.C_sparse, tmp_c, Cv);
     for (int i = 0; i < ND; ++i) Mv[i] = car->vp.mass_diag[i] * tmp_m[i];
     for (int i = 0; i < ND; ++i) {
         double f = grade[i];
@@ -106,15 +106,6 @@ static void vehicle_history(const vtb_integrator *it, struct vtbi_car *car, cons
 static double wheel_chainage(const struct vtbi_car *car, int k, double dx)
 {
     return car->x0 + car->vp.wheel_offset[k] + car->vs.q[DOF_XW(k)] + dx;
-}
-
-void vtbi_apply_train_brake(vtb_integrator *it, double v, double t)
-{
-    it->run.braking = 1;
-    it->run.x_brake = it->cars[0].vs.q[DOF_XC];
-    it->run.v_brake = v;
-    it->run.t_brake_actual = t;
-    for (int c = 0; c < it->n_cars; ++c) it->cars[c].x_brake = it->cars[c].vs.q[DOF_XC];
 }
 
 /* ---- phase 1: begin ----------------------------------------------------- */
@@ -168,10 +159,7 @@ static int step_begin(vtb_integrator *it, struct vtbi_step *st)
                              dt * car->vs.qd[gx] + 0.5 * dt * dt * car->vs.qdd[gx];
         }
     }
-    for (int k = 0; k < it->n_couplers; ++k) {
-        struct vtbi_coupler *cp = &it->couplers[k];
-        cp->guess = 2.0 * cp->force - cp->force_prev;
-    }
+    for (int k = 0; k < it->n_couplers; ++k) vtbi_coupler_predict(&it->couplers[k]);
     return VTB_OK;
 }
 
@@ -249,12 +237,8 @@ static double iterate_couplers(vtb_integrator *it)
             vf[i] = vtbi_newmark_velocity(&it->nm, dqf[i], front->vs.qd[i], front->vs.qdd[i]);
             vr[i] = vtbi_newmark_velocity(&it->nm, dqr[i], rear->vs.qd[i], rear->vs.qdd[i]);
         }
-        vtbi_coupler_kinematics(cp, qf, vf, qr, vr, &cp->d_new, &cp->dd_new);
-        vtbi_coupler_law(cp, cp->d_new, cp->dd_new, &cp->spring_new, &cp->damper_new);
-        cp->force_new = cp->spring_new + cp->damper_new;
-        double d = fabs(cp->force_new - cp->guess);
+        double d = vtbi_coupler_iterate(cp, qf, vf, qr, vr);
         if (d > change) change = d;
-        cp->guess = cp->force_new;
     }
     return change;
 }
@@ -270,7 +254,7 @@ static int step_couple(vtb_integrator *it, struct vtbi_step *st)
         int s = load_track(it, st, iter);
         for (int c = 0; c < it->n_cars && s == VTB_OK; ++c) {
             struct vtbi_car_step *cs = &it->car_steps[c];
-            if (it->n_couplers > 0) vtbi_coupler_pull(it, c, &cs->coupler_x, &cs->coupler_th);
+            if (it->n_couplers > 0) vtbi_car_coupler_pull(it, c, &cs->coupler_x, &cs->coupler_th);
             s = vtbi_solve_vehicle(it, &it->cars[c], cs, st->t1, iter > 1);
         }
         if (s != VTB_OK) return step_fail(it, s);
@@ -451,8 +435,8 @@ static void step_commit_track(vtb_integrator *it)
             ud[i] = v_new;
         }
     }
-    if (ar != 0.0) damp += ar * vtbi_csr_quadratic(&it->tp.fe, it->tp.fe.m, du, vb);
-    if (br != 0.0) damp += br * vtbi_csr_quadratic(&it->tp.fe, it->tp.fe.k, du, vb);
+    if (ar != 0.0) damp += ar * vtb_fe_quadratic(&it->tp.fe, it->tp.fe.m, du, vb);
+    if (br != 0.0) damp += br * vtb_fe_quadratic(&it->tp.fe, it->tp.fe.k, du, vb);
     it->en.track_damping += damp;
     if (base) {
         /* both vectors are zero outside the union of their spans */
@@ -531,22 +515,7 @@ static void step_commit_vehicles(vtb_integrator *it, const struct vtbi_step *st)
         if (-car->vs.qdd[DOF_XC] > car->max_deceleration)
             car->max_deceleration = -car->vs.qdd[DOF_XC];
     }
-    for (int k = 0; k < it->n_couplers; ++k) {
-        struct vtbi_coupler *cp = &it->couplers[k];
-        /* the damper's work, mean force times increment as for the
-         * suspension's dampers */
-        cp->dissipated += 0.5 * (cp->damper + cp->damper_new) * (cp->d_new - cp->d);
-        cp->force_prev = cp->force;
-        cp->d = cp->d_new;
-        cp->dd = cp->dd_new;
-        cp->spring = cp->spring_new;
-        cp->damper = cp->damper_new;
-        cp->force = cp->force_new;
-        if (cp->force > cp->max_tension) cp->max_tension = cp->force;
-        if (-cp->force > cp->max_compression) cp->max_compression = -cp->force;
-        if (cp->d > cp->max_elongation) cp->max_elongation = cp->d;
-        if (cp->d < cp->min_elongation) cp->min_elongation = cp->d;
-    }
+    for (int k = 0; k < it->n_couplers; ++k) vtbi_coupler_commit(&it->couplers[k]);
     it->run.t = st->t1;
     it->run.steps++;
     it->run.last_iterations = st->iter;

@@ -154,3 +154,40 @@ void vtb_lu_solve(int n, const double *LU, const int *piv, double *b)
     if (n == VTB_FIXED_N) lu_solve_body(VTB_FIXED_N, LU, piv, b);
     else lu_solve_body(n, LU, piv, b);
 }
+
+VTB_INLINE_BODY void matvec_body(int n, const double *A, const double *x, double *y)
+{
+    for (int i = 0; i < n; ++i) {
+        double s = 0.0;
+        for (int j = 0; j < n; ++j) s += A[i * n + j] * x[j];
+        y[i] = s;
+    }
+}
+
+/* The wheels' residual multiplies by the 12x12 condensed matrix in every
+ * Newton evaluation. */
+void vtb_matvec(int n, const double *A, const double *x, double *y)
+{
+    if (n == VTB_FIXED_N) matvec_body(VTB_FIXED_N, A, x, y);
+    else matvec_body(n, A, x, y);
+}
+
+void vtb_sparse21_build(const double *A, struct vtb_sparse21 *S)
+{
+    const int nd = VTB_NUM_DOF;
+    S->n = 0;
+    for (int i = 0; i < nd; ++i)
+        for (int j = 0; j < nd; ++j)
+            if (A[i * nd + j] != 0.0) {
+                S->row[S->n] = (unsigned char)i;
+                S->col[S->n] = (unsigned char)j;
+                S->val[S->n] = A[i * nd + j];
+                S->n++;
+            }
+}
+
+void vtb_sparse21_product(const struct vtb_sparse21 *S, const double *x, double *y)
+{
+    for (int i = 0; i < VTB_NUM_DOF; ++i) y[i] = 0.0;
+    for (int q = 0; q < S->n; ++q) y[S->row[q]] += S->val[q] * x[S->col[q]];
+}

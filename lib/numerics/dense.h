@@ -14,4 +14,20 @@ VTB_HIDDEN void vtb_chol_solve(int n, const double *L, double *b);
 VTB_HIDDEN int vtb_lu_factor(int n, double *A, int *piv);
 VTB_HIDDEN void vtb_lu_solve(int n, const double *LU, const int *piv, double *b);
 
+/* y = A x. */
+VTB_HIDDEN void vtb_matvec(int n, const double *A, const double *x, double *y);
+
+/* The nonzeros of a VTB_NUM_DOF x VTB_NUM_DOF matrix (the vehicle's K and
+ * C are mostly zeros), and products over them. */
+struct vtb_sparse21 {
+    int n;
+    unsigned char row[VTB_NUM_DOF * VTB_NUM_DOF], col[VTB_NUM_DOF * VTB_NUM_DOF];
+    double val[VTB_NUM_DOF * VTB_NUM_DOF];
+};
+
+/* The nonzeros of A (row-major VTB_NUM_DOF x VTB_NUM_DOF), row by row. */
+VTB_HIDDEN void vtb_sparse21_build(const double *A, struct vtb_sparse21 *S);
+/* y = S x */
+VTB_HIDDEN void vtb_sparse21_product(const struct vtb_sparse21 *S, const double *x, double *y);
+
 #endif

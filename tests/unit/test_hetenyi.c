@@ -21,7 +21,7 @@
 
 #include "vtb_check.h"
 #include "sparse_solver.h"
-#include "track.h"
+#include "rail_fe.h"
 
 #define P_LOAD 60e3
 #define LENGTH 120.0

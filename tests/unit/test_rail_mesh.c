@@ -31,7 +31,7 @@
 
 #include "vtb_check.h"
 #include "sparse_solver.h"
-#include "track.h"
+#include "rail_fe.h"
 
 #define SPACING 0.6
 #define LENGTH 120.0

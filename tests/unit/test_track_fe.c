@@ -11,7 +11,7 @@
 
 #include "vtb_check.h"
 #include "sparse_solver.h"
-#include "track.h"
+#include "rail_fe.h"
 
 static double par(const vtb_track *t, int key)
 {

@@ -13,7 +13,7 @@
 #include <string.h>
 
 #include "sparse_solver.h"
-#include "track.h"
+#include "rail_fe.h"
 #include "vtb_check.h"
 #include "vtbrake.h"
 

@@ -1,8 +1,12 @@
 /*
- * The brake system's parameters (vtb_integrator_set_brake and friends) in
- * one table of defaults and limits, as the options' table does, and the
- * getters of the per-wheel and per-car brake quantities.  What the keys
- * mean, and where the defaults come from: vtbrake.h and docs/downhill.md.
+ * The integrator's side of the brake controllers (control/brake.h):
+ *  - the brake system's parameters (vtb_integrator_set_brake and friends)
+ *    in one table of defaults and limits, as the options' table does, and
+ *    the getters of the per-wheel and per-car brake quantities (what the
+ *    keys mean, and where the defaults come from: vtbrake.h and
+ *    docs/downhill.md);
+ *  - the hooks of init and the step: each car's view for the controllers,
+ *    their torques back into the step, and each wheel's brake work.
  */
 #include <float.h>
 #include <math.h>
@@ -85,7 +89,7 @@ int vtb_integrator_set_brake(vtb_integrator *it, int key, double value)
     if (it == NULL) return VTB_E_NULL;
     if (key < 0 || key >= VTB_BRAKE_NKEYS)
         return vtb_fail(it->err, VTB_E_KEY, "unknown brake key %d", key);
-    int s = vtbi_key_check(it, &brake_table[key], "brake key", value);
+    int s = vtbi_key_check(it->err, it->prepared, &brake_table[key], "brake key", value);
     if (s != VTB_OK) return s;
     /* switching the WSP on again gives the watchdog's lock-outs back */
     if (key == VTB_BRAKE_WSP && value != 0.0 && it->bp.p[key] == 0.0)
@@ -199,4 +203,94 @@ int vtb_integrator_get_car_brake(const vtb_integrator *it, int car, int key, dou
     default: return vtb_fail(it->err, VTB_E_KEY, "unknown car brake quantity %d", key);
     }
     return brake_output(it, v, "car brake quantity", key, value);
+}
+
+/* ---- the hooks ---------------------------------------------------------- */
+
+/* What the controllers see of a car; its grade force only when they ask
+ * for it (the speed holding), summed over the bodies as vtbi_grade_forces
+ * gives them. */
+static void car_view(const vtb_integrator *it, struct vtbi_car *car, int grade,
+                     struct vtbi_brake_car_view *v)
+{
+    v->wheel_radius = car->vp.veh[VTB_VEHICLE_RW];
+    v->speed = car->vs.qd[DOF_XC];
+    v->acceleration = car->vs.qdd[DOF_XC];
+    v->grade_force = 0.0;
+    if (grade) {
+        double f[ND];
+        vtbi_grade_forces(it, car, f);
+        double sum = 0.0;
+        for (int i = DOF_XC; i < ND; i += 3) sum += f[i];
+        v->grade_force = sum;
+    }
+    for (int k = 0; k < VTB_CAR_WHEELS; ++k) v->spin[k] = car->vs.qd[DOF_PHI(k)];
+}
+
+void vtbi_brake_init(vtb_integrator *it)
+{
+    const int polach = it->law == VTB_CONTACT_POLACH;
+    vtbi_brake_run_init(&it->bp);
+    const int hold = vtbi_brake_holds(&it->bp, polach);
+    for (int c = 0; c < it->n_cars; ++c) {
+        struct vtbi_car *car = &it->cars[c];
+        struct vtbi_brake_car_view v;
+        car_view(it, car, hold, &v);
+        double torque[VTB_CAR_WHEELS];
+        for (int k = 0; k < VTB_CAR_WHEELS; ++k) torque[k] = car->vs.w[k].torque;
+        if (!vtbi_brake_car_init(&it->bp, polach, &car->brake, &v, torque)) continue;
+        /* the initial state's spin accelerations with the controller's
+         * torque, as integrator_init.c sets them (no creep force yet) */
+        for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
+            car->vs.w[k].torque = torque[k];
+            car->vs.qdd[DOF_PHI(k)] = -torque[k] / car->vp.mass_diag[DOF_PHI(k)];
+        }
+    }
+}
+
+void vtbi_brake_begin(vtb_integrator *it, const struct vtbi_step *st)
+{
+    struct vtbi_brake_step bs;
+    vtbi_brake_step_flags(&it->bp, it->law == VTB_CONTACT_POLACH, it->run.t, st->dt,
+                          it->cars[0].vs.q[DOF_XC], &bs);
+    for (int c = 0; c < it->n_cars; ++c) {
+        struct vtbi_car *car = &it->cars[c];
+        struct vtbi_brake_car_view v;
+        car_view(it, car, bs.hold, &v);
+        vtbi_brake_car_begin(&it->bp, &bs, &car->brake, &v, it->car_steps[c].torque);
+    }
+}
+
+void vtbi_brake_commit(vtb_integrator *it, const struct vtbi_step *st)
+{
+    const int rigid = it->law == VTB_CONTACT_RIGID;
+    for (int c = 0; c < it->n_cars; ++c) {
+        const struct vtbi_car *car = &it->cars[c];
+        const struct vtbi_car_step *cs = &it->car_steps[c];
+        struct vtbi_brake_car *bc = &it->cars[c].brake;
+        const double *dq = cs->dq;
+        for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
+            const struct wheel_state *w = &car->vs.w[k];
+            const int gp = DOF_PHI(k);
+            double work, tbar;
+            if (rigid) {
+                /* as the energy account: the prescribed motion's work, no
+                 * friction brake and no heat */
+                const int gx = DOF_XW(k);
+                double Fbar = 0.5 * (w->F + cs->e[k].F);
+                double Qn = car->vp.mass_diag[gp] * car->vs.qdd[gp],
+                       Q1 = car->vp.mass_diag[gp] * cs->qdd_new[gp];
+                work = Fbar * dq[gx] - 0.5 * (Qn + Q1) * dq[gp];
+                tbar = 0.0;
+            } else {
+                tbar = 0.5 * (w->torque + cs->tau_new[k]);
+                double rot = dq[gp];
+                if (car->vp.veh[VTB_VEHICLE_BRAKE_REACTION] != 0.0)
+                    rot += dq[DOF_THT(BOGIE_OF_WHEEL(k))];
+                work = tbar * rot;
+            }
+            double omega = 0.5 * (car->vs.qd[gp] + cs->qd_new[gp]);
+            vtbi_disc_commit(&it->bp, &bc->disc[k], work, tbar, !rigid, omega, st->dt);
+        }
+    }
 }

@@ -1,0 +1,327 @@
+/* The finite-element rail of docs/MODEL.md section 3: the mesh of a
+ * track's rail, its matrices, products with them, the band ordering and
+ * the points on it. */
+#include "rail_fe.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+void vtb_fe_free(struct vtb_fe *fe)
+{
+    free(fe->node_dof);
+    free(fe->row_ptr);
+    free(fe->col);
+    free(fe->k);
+    free(fe->m);
+    free(fe->support_damping);
+    free(fe->element_dof);
+    memset(fe, 0, sizeof *fe);
+}
+
+/* Element matrices in local order (z1, th1, x1, z2, th2, x2). */
+static void element_matrices(const double *p, double l, double ke[36], double me[36])
+{
+    const double EI = p[VTB_TRACK_E] * p[VTB_TRACK_I], EA = p[VTB_TRACK_E] * p[VTB_TRACK_A];
+    const double m1 = p[VTB_TRACK_M1];
+    static const int bend[4] = {0, 1, 3, 4}, axial[2] = {2, 5};
+    const double kb[16] = {12, 6 * l, -12, 6 * l, 6 * l, 4 * l * l, -6 * l, 2 * l * l,
+                           -12, -6 * l, 12, -6 * l, 6 * l, 2 * l * l, -6 * l, 4 * l * l};
+    const double mb[16] = {156, 22 * l, 54, -13 * l, 22 * l, 4 * l * l, 13 * l, -3 * l * l,
+                           54, 13 * l, 156, -22 * l, -13 * l, -3 * l * l, -22 * l, 4 * l * l};
+    const double ka[4] = {1, -1, -1, 1}, ma[4] = {140, 70, 70, 140};
+    memset(ke, 0, 36 * sizeof(double));
+    memset(me, 0, 36 * sizeof(double));
+    for (int a = 0; a < 4; ++a)
+        for (int b = 0; b < 4; ++b) {
+            ke[bend[a] * 6 + bend[b]] = EI / (l * l * l) * kb[a * 4 + b];
+            me[bend[a] * 6 + bend[b]] = m1 * l / 420.0 * mb[a * 4 + b];
+        }
+    for (int a = 0; a < 2; ++a)
+        for (int b = 0; b < 2; ++b) {
+            ke[axial[a] * 6 + axial[b]] = EA / l * ka[a * 2 + b];
+            me[axial[a] * 6 + axial[b]] = m1 * l / 420.0 * ma[a * 2 + b];
+        }
+}
+
+static void element_dofs(const struct vtb_fe *fe, int e, int dof[6])
+{
+    int n0 = e, n1 = (e + 1) % fe->n_nodes;
+    for (int d = 0; d < 3; ++d) {
+        dof[d] = fe->node_dof[3 * n0 + d];
+        dof[3 + d] = fe->node_dof[3 * n1 + d];
+    }
+}
+
+/* Build the mesh, the CSR pattern (a DOF couples with the DOFs of its own
+ * and neighbouring nodes: at most 9 columns a row) and the matrices.  Each
+ * support span holds ELEMENTS_PER_SPAN equal elements, the supports on the
+ * span ends. */
+int vtb_fe_build(const vtb_track *t, struct vtb_fe *fe, char *err)
+{
+    memset(fe, 0, sizeof *fe);
+    const double spacing = t->p[VTB_TRACK_SPACING], length = t->p[VTB_TRACK_LENGTH];
+    const int per_span = (int)t->p[VTB_TRACK_ELEMENTS_PER_SPAN];
+    const double l = spacing / per_span;
+    double ratio = length / spacing;
+    long n_span = lround(ratio);
+    if (n_span < 3 || fabs(ratio - (double)n_span) > 1e-6 * ratio)
+        return vtb_fail(err, VTB_E_INVALID,
+                        "track length %g m must be a whole number (>= 3) of support spacings "
+                        "%g m (it is %.6g)",
+                        length, spacing, ratio);
+    long n_el = n_span * per_span;
+    if (n_el > 10000000)
+        return vtb_fail(err, VTB_E_INVALID, "track of %ld elements is too large", n_el);
+    fe->periodic = t->kind == VTB_TRACK_CIRCULAR;
+    fe->n_elements = (int)n_el;
+    fe->n_nodes = fe->periodic ? (int)n_el : (int)n_el + 1;
+    fe->per_span = per_span;
+    fe->l = l;
+    fe->spacing = spacing;
+    fe->length = length;
+    fe->element_bending = t->p[VTB_TRACK_ELEMENT_BENDING] != 0.0;
+    fe->EI = t->p[VTB_TRACK_E] * t->p[VTB_TRACK_I];
+    fe->EA = t->p[VTB_TRACK_E] * t->p[VTB_TRACK_A];
+    fe->node_dof = malloc(3 * (size_t)fe->n_nodes * sizeof(int));
+    if (fe->node_dof == NULL) goto nomem;
+    int nd = 0;
+    for (int i = 0; i < fe->n_nodes; ++i) {
+        int fixed = !fe->periodic && (i == 0 || i == fe->n_nodes - 1);
+        for (int d = 0; d < 3; ++d) fe->node_dof[3 * i + d] = fixed ? -1 : nd++;
+    }
+    fe->n_dof = nd;
+
+    /* Pattern: a DOF couples with the DOFs of its own and neighbouring
+     * nodes (bending: z, th of both; axial: x of both).  Build row-wise
+     * from the node structure: columns of node i-1, i, i+1. */
+    const int width = 9;
+    fe->row_ptr = calloc((size_t)nd + 1, sizeof(int));
+    fe->col = malloc((size_t)nd * width * sizeof(int));
+    fe->k = calloc((size_t)nd * width, sizeof(double));
+    fe->m = calloc((size_t)nd * width, sizeof(double));
+    fe->support_damping = calloc((size_t)nd, sizeof(double));
+    if (fe->row_ptr == NULL || fe->col == NULL || fe->k == NULL || fe->m == NULL ||
+        fe->support_damping == NULL)
+        goto nomem;
+    /* Every row gets exactly its candidate columns (free ones), sorted. */
+    int pos = 0;
+    for (int i = 0; i < fe->n_nodes; ++i) {
+        for (int d = 0; d < 3; ++d) {
+            int r = fe->node_dof[3 * i + d];
+            if (r < 0) continue;
+            fe->row_ptr[r] = pos;
+            int cols[9], nc = 0;
+            for (int off = -1; off <= 1; ++off) {
+                int j = i + off;
+                if (fe->periodic) j = (j + fe->n_nodes) % fe->n_nodes;
+                else if (j < 0 || j >= fe->n_nodes) continue;
+                int dd[2], ndd = 0;
+                if (d == 2) dd[ndd++] = 2;
+                else {
+                    dd[ndd++] = 0;
+                    dd[ndd++] = 1;
+                }
+                for (int q = 0; q < ndd; ++q) {
+                    int c = fe->node_dof[3 * j + dd[q]];
+                    if (c < 0) continue;
+                    int dup = 0;
+                    for (int z = 0; z < nc; ++z) dup |= cols[z] == c;
+                    if (!dup) cols[nc++] = c;
+                }
+            }
+            for (int a = 1; a < nc; ++a) /* insertion sort */
+                for (int b = a; b > 0 && cols[b - 1] > cols[b]; --b) {
+                    int tmp = cols[b];
+                    cols[b] = cols[b - 1];
+                    cols[b - 1] = tmp;
+                }
+            for (int a = 0; a < nc; ++a) fe->col[pos++] = cols[a];
+        }
+    }
+    fe->row_ptr[nd] = pos;
+
+    double *ke = fe->ke, *me = fe->me;
+    element_matrices(t->p, l, ke, me);
+    fe->element_dof = malloc(6 * (size_t)fe->n_elements * sizeof(int));
+    if (fe->element_dof == NULL) goto nomem;
+    for (int e = 0; e < fe->n_elements; ++e) {
+        int dof[6];
+        element_dofs(fe, e, dof);
+        for (int a = 0; a < 6; ++a) fe->element_dof[6 * e + a] = dof[a] < 0 ? nd : dof[a];
+        for (int a = 0; a < 6; ++a) {
+            if (dof[a] < 0) continue;
+            for (int b = 0; b < 6; ++b) {
+                if (dof[b] < 0 || (ke[a * 6 + b] == 0.0 && me[a * 6 + b] == 0.0)) continue;
+                int r = dof[a], c = dof[b], q;
+                for (q = fe->row_ptr[r]; q < fe->row_ptr[r + 1]; ++q)
+                    if (fe->col[q] == c) break;
+                fe->k[q] += ke[a * 6 + b];
+                fe->m[q] += me[a * 6 + b];
+            }
+        }
+    }
+    /* a free node's rows: its left element sees it as local node 2 (DOFs
+     * 3, 4, 5), its right one as local node 1 (DOFs 0, 1, 2) */
+    for (int w = 0; w < 2; ++w) {
+        const double *A = w == 0 ? me : ke;
+        double *S = w == 0 ? fe->ms : fe->ks;
+        for (int d = 0; d < 2; ++d) {
+            const int lrow = 3 + d, rrow = d; /* the row in the left and right element */
+            double *o = S + 6 * d;
+            o[0] = A[lrow * 6 + 0];
+            o[1] = A[lrow * 6 + 1];
+            o[2] = A[lrow * 6 + 3] + A[rrow * 6 + 0];
+            o[3] = A[lrow * 6 + 4] + A[rrow * 6 + 1];
+            o[4] = A[rrow * 6 + 3];
+            o[5] = A[rrow * 6 + 4];
+        }
+        S[12] = A[5 * 6 + 2];
+        S[13] = A[5 * 6 + 5] + A[2 * 6 + 2];
+        S[14] = A[2 * 6 + 5];
+    }
+    /* Discrete supports on the span ends: springs into K, dashpots aside. */
+    for (int i = 0; i < fe->n_nodes; i += per_span) {
+        int rz = fe->node_dof[3 * i], rx = fe->node_dof[3 * i + 2];
+        for (int s = 0; s < 2; ++s) {
+            int r = s == 0 ? rz : rx;
+            if (r < 0) continue;
+            for (int q = fe->row_ptr[r]; q < fe->row_ptr[r + 1]; ++q)
+                if (fe->col[q] == r) fe->k[q] += s == 0 ? t->p[VTB_TRACK_KZ1] : t->p[VTB_TRACK_KX1];
+            fe->support_damping[r] = s == 0 ? t->p[VTB_TRACK_CZ1] : t->p[VTB_TRACK_CX1];
+        }
+    }
+    return VTB_OK;
+nomem:
+    vtb_fe_free(fe);
+    return vtb_fail(err, VTB_E_NOMEM, "track finite elements: out of memory");
+}
+
+double vtb_fe_quadratic(const struct vtb_fe *fe, const double *vals, const double *x,
+                        const double *y)
+{
+    double s = 0.0;
+    for (int r = 0; r < fe->n_dof; ++r) {
+        double row = 0.0;
+        for (int q = fe->row_ptr[r]; q < fe->row_ptr[r + 1]; ++q) row += vals[q] * y[fe->col[q]];
+        s += x[r] * row;
+    }
+    return s;
+}
+
+void vtb_fe_band_ordering(const struct vtb_fe *fe, int *perm)
+{
+    const int nn = fe->n_nodes;
+    int k = 0;
+    for (int pass = 0; pass < 2; ++pass)
+        for (int p = 0; p < nn; ++p) {
+            /* the p-th node of the ordering */
+            int i = !fe->periodic ? p : (p % 2 == 0 ? p / 2 : nn - 1 - p / 2);
+            const int *nd = &fe->node_dof[3 * i];
+            if (pass == 0) {
+                if (nd[0] >= 0) perm[k++] = nd[0];
+                if (nd[1] >= 0) perm[k++] = nd[1];
+            } else if (nd[2] >= 0) {
+                perm[k++] = nd[2];
+            }
+        }
+}
+
+/* One free node's three rows: l, c, r are (z, th, x) of the nodes before,
+ * at and after it. */
+static inline void node_rows(const double *restrict S, const double *l, const double *c,
+                             const double *r, double *restrict o)
+{
+    o[0] = S[0] * l[0] + S[1] * l[1] + S[2] * c[0] + S[3] * c[1] + S[4] * r[0] + S[5] * r[1];
+    o[1] = S[6] * l[0] + S[7] * l[1] + S[8] * c[0] + S[9] * c[1] + S[10] * r[0] + S[11] * r[1];
+    o[2] = S[12] * l[2] + S[13] * c[2] + S[14] * r[2];
+}
+
+void vtb_fe_element_product(const struct vtb_fe *fe, char which, const double *restrict w,
+                            double *restrict out)
+{
+    const double *S = which == 'm' ? fe->ms : fe->ks;
+    static const double fixed[3] = {0.0, 0.0, 0.0};
+    const int nf = fe->n_dof / 3; /* free nodes, numbered 3 DOFs after 3 */
+    out[fe->n_dof] = 0.0;
+    if (nf == 1) {
+        node_rows(S, fe->periodic ? w : fixed, w, fe->periodic ? w : fixed, out);
+        return;
+    }
+    /* the first and last free nodes: their neighbour round the ring, or a
+     * fixed end of the long track */
+    const double *last = w + 3 * (nf - 1);
+    node_rows(S, fe->periodic ? last : fixed, w, w + 3, out);
+    for (int k = 1; k < nf - 1; ++k) {
+        const double *c = w + 3 * k;
+        node_rows(S, c - 3, c, c + 3, out + 3 * k);
+    }
+    node_rows(S, last - 3, last, fe->periodic ? w : fixed, out + 3 * (nf - 1));
+}
+
+double vtb_fe_track_position(const struct vtb_fe *fe, double x)
+{
+    if (!fe->periodic) return x;
+    double s = fmod(x, fe->length);
+    if (s < 0.0) s += fe->length;
+    if (s >= fe->length) s = 0.0;
+    return s;
+}
+
+void vtb_fe_local_response(const struct vtb_fe *fe, const struct vtb_rail_point *load,
+                           const struct vtb_rail_point *at, double *gz, double *gx)
+{
+    *gz = *gx = 0.0;
+    if (!fe->element_bending || load->element != at->element) return;
+    /* s <= a: w(s) = b^2 s^2 (3 a l - s (3 a + b)) / (6 EI l^3), u(s) = s b / (EA l);
+     * s >= a mirrored (a, b the load's distances to the ends) */
+    const double l = fe->l;
+    double a = load->xi * l, b = l - a, s = at->xi * l;
+    if (s > a) {
+        s = l - s;
+        double tmp = a;
+        a = b;
+        b = tmp;
+    }
+    *gz = b * b * s * s * (3.0 * a * l - s * (3.0 * a + b)) / (6.0 * fe->EI * l * l * l);
+    *gx = s * b / (fe->EA * l);
+}
+
+int vtb_fe_locate(const struct vtb_fe *fe, double x, struct vtb_rail_point *pt)
+{
+    double s = vtb_fe_track_position(fe, x);
+    if (!fe->periodic && (s < 0.0 || s > fe->length)) return -1;
+    int e = (int)floor(s / fe->l);
+    if (e >= fe->n_elements) e = fe->n_elements - 1;
+    if (e < 0) e = 0;
+    double l = fe->l, xi = s / l - e;
+    element_dofs(fe, e, pt->dof);
+    pt->element = e;
+    pt->xi = xi;
+    double xi2 = xi * xi, xi3 = xi2 * xi;
+    pt->nz[0] = 1.0 - 3.0 * xi2 + 2.0 * xi3;
+    pt->nz[1] = l * (xi - 2.0 * xi2 + xi3);
+    pt->nz[2] = 0.0;
+    pt->nz[3] = 3.0 * xi2 - 2.0 * xi3;
+    pt->nz[4] = l * (xi3 - xi2);
+    pt->nz[5] = 0.0;
+    pt->dnz[0] = (-6.0 * xi + 6.0 * xi2) / l;
+    pt->dnz[1] = 1.0 - 4.0 * xi + 3.0 * xi2;
+    pt->dnz[2] = 0.0;
+    pt->dnz[3] = (6.0 * xi - 6.0 * xi2) / l;
+    pt->dnz[4] = 3.0 * xi2 - 2.0 * xi;
+    pt->dnz[5] = 0.0;
+    for (int a = 0; a < 6; ++a) pt->nx[a] = 0.0;
+    pt->nx[2] = 1.0 - xi;
+    pt->nx[5] = xi;
+    pt->cz = pt->dcz = pt->cx = 0.0;
+    if (fe->element_bending) {
+        /* the fixed-fixed beam and bar under a unit point load at a = xi l,
+         * b = (1 - xi) l */
+        const double a = xi, b = 1.0 - xi;
+        pt->cz = l * l * l * a * a * a * b * b * b / (3.0 * fe->EI);
+        pt->dcz = l * l * a * a * b * b * (b - a) / fe->EI;
+        pt->cx = l * a * b / fe->EA;
+    }
+    return 0;
+}
