@@ -7,7 +7,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "dense.h"
 #include "integrator_impl.h"
 
 /* Where each car sits and what each coupler joins, from the copied
@@ -74,7 +73,7 @@ int vtb_integrator_create_train(int n, const vtb_vehicle *const *cars,
     vtb_coupler_free(defaults);
     lay_out_train(it);
     it->law = contact->law;
-    memcpy(it->cp, contact->p, sizeof it->cp);
+    memcpy(it->contact_p, contact->p, sizeof it->contact_p);
     it->err = it->err_buf;
     vtbi_default_options(it->opt);
     vtbi_brake_defaults(&it->bp);
@@ -178,6 +177,7 @@ int vtb_integrator_set_iteration_callback(vtb_integrator *it, vtb_iteration_call
     if (it == NULL) return VTB_E_NULL;
     it->iteration_callback = callback;
     it->iteration_user = user;
+    it->err[0] = '\0';
     return VTB_OK;
 }
 
@@ -186,6 +186,7 @@ int vtb_integrator_set_callback(vtb_integrator *it, vtb_step_callback callback, 
     if (it == NULL) return VTB_E_NULL;
     it->callback = callback;
     it->callback_user = user;
+    it->err[0] = '\0';
     return VTB_OK;
 }
 

@@ -1,23 +1,32 @@
 /*
  * Private to the integrator's translation units: the integrator struct,
- * grouped by role, its sizes, and the small helpers the phases share.
+ * grouped by role, its sizes, and the small helpers the rooms share.
  *
- * Where each job lives (docs/MODEL.md sections 5 and 6 for the method):
- *   integrator.c           create, free, reset, brake and callback setters,
- *                          the stepping entry points
- *   integrator_options.c   the option table, set/get/bounds
+ * Where each job lives (docs/MODEL.md sections 5 and 6 for the method),
+ * top to bottom; each file calls only files below it (README.md, "Source
+ * layout"; scripts/check-layers.sh checks it):
+ *   integrator.c           lifecycle (create, free, reset), the brake torque
+ *                          and callback setters, the stepping entry points
  *   integrator_init.c      composition checks, vehicle condensation, track
- *                          factoring, static equilibrium, initial state
- *   integrator_response.c  point compliance and stored point responses of
- *                          the track, the incremental rail update
+ *                          factoring, static equilibrium, initial state;
+ *                          release of what it prepared
+ *   integrator_step.c      one time step as a list of numbered phases
+ *   integrator_query.c     getters of state and summaries
+ *   integrator_brake.c     the brake keys and getters, and the hooks that
+ *                          call the controllers (control/brake.h)
+ *   integrator_energy.c    the energy account
+ *   integrator_supports.c  support forces out, base motion in (bridges)
  *   integrator_wheels.c    the wheel solve: Hertz through the rail's
  *                          compliance, Newton, lock and release
- *   integrator_step.c      one time step as a list of named phases
- *   integrator_energy.c    the energy account
- *   integrator_query.c     getters of state and summaries
- *   integrator_supports.c  support forces out, base motion in (bridges)
- *   brake_*.c              speed holding, wheel slide protection, brake
- *                          heat (brake.h lists them)
+ *   integrator_response.c  point compliance and stored point responses of
+ *                          the track, the incremental rail update, the
+ *                          wheel loads on the rail
+ *   integrator_options.c   the option table, set/get/bounds
+ *   integrator_common.c    what the rooms share: body chainage, grade
+ *                          forces, the train's brake application, the
+ *                          prepared check
+ * The models below them: the coupler's law and state in models/coupler.c,
+ * the contact laws in models/contact.c, the rail in models/rail_fe.c.
  */
 #ifndef VTB_INTEGRATOR_IMPL_H
 #define VTB_INTEGRATOR_IMPL_H
@@ -48,6 +57,15 @@
 #define NEWTON_HALVINGS 40     /* backtracking halvings of one Newton step */
 #define LOCK_PASSES 5          /* re-solves as wheels lock or release in a step */
 #define HERTZ_NEWTON_MAX 60    /* Newton iterations of Hertz through the compliance */
+/* Hertz through the compliance stops when its step is below this share of
+ * the approach D (round-off), and a step past y = 0 lands on y = HERTZ_Y_MIN
+ * (m) instead: the iteration takes a square root of y. */
+#define HERTZ_STEP_REL 1e-15
+#define HERTZ_Y_MIN 1e-300
+/* Armijo's sufficient decrease of the backtracking: a trial step lambda is
+ * taken once the residual norm is below (1 - ARMIJO_C lambda) times the
+ * last. */
+#define ARMIJO_C 1e-4
 
 #define RING_INFLUENCE_LENGTH 20.0 /* m each side of the vehicle */
 /* Half-widths, in support spans, of the stored response of the effective
@@ -215,7 +233,7 @@ struct vtbi_energy {
 struct vtb_integrator {
     /* components and controls */
     int law;
-    double cp[VTB_CONTACT_NKEYS]; /* copy of the contact's parameters */
+    double contact_p[VTB_CONTACT_NKEYS]; /* copy of the contact's parameters */
     double opt[OPT_COUNT];
     vtb_step_callback callback;
     void *callback_user;
@@ -243,7 +261,7 @@ struct vtb_integrator {
     struct vtbi_brake_params bp; /* brake control and heat (brake.h) */
 };
 
-/* ---- small shared helpers ---------------------------------------------- */
+/* ---- small inline helpers ---------------------------------------------- */
 
 /* Sum of n[a] v[dof[a]] over a rail point's element DOFs (fixed ones < 0). */
 static inline double vtbi_dot6(const int dof[6], const double n[6], const double *v)
@@ -269,7 +287,7 @@ static inline double vtbi_ramp(const vtb_integrator *it, const struct vtbi_car *
 static inline double vtbi_rigid_acceleration(const vtb_integrator *it,
                                              const struct vtbi_car *car, double t)
 {
-    return -it->cp[VTB_CONTACT_RIGID_DECEL] * vtbi_ramp(it, car, t);
+    return -it->contact_p[VTB_CONTACT_RIGID_DECEL] * vtbi_ramp(it, car, t);
 }
 
 /* The couplers' pull (their forces `guess`) on car c's body: x and pitch. */

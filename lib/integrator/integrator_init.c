@@ -244,7 +244,7 @@ static int static_equilibrium(vtb_integrator *it)
                 struct wheel_state *w = &car->vs.w[k];
                 w->P = P;
                 w->F = 0.0;
-                w->y = pow(P / it->cp[VTB_CONTACT_KH], 2.0 / 3.0);
+                w->y = pow(P / it->contact_p[VTB_CONTACT_KH], 2.0 / 3.0);
                 vtb_irregularity_at(it->tp.track, x, &car->vs.hint_irr[k], &w->irregularity,
                                     &w->irregularity_slope);
                 if (it->tp.has_track) vtb_fe_locate(&it->tp.fe, x, &w->point);
@@ -312,7 +312,7 @@ static void initial_car_state(vtb_integrator *it, struct vtbi_car *car, const do
         w->locked = 0;
         w->slip = 0.0;
         w->creepage = 0.0;
-        w->mu = it->cp[VTB_CONTACT_MU0];
+        w->mu = it->contact_p[VTB_CONTACT_MU0];
         w->torque = it->law == VTB_CONTACT_RIGID ? 0.0 : car->target_torque[k] * T0;
         car->vs.P_prev[k] = w->P;
         car->vs.F_prev[k] = 0.0;

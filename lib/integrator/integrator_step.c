@@ -1,6 +1,7 @@
 /*
  * One time step of the coupled vehicle-track system (docs/MODEL.md
- * sections 5 and 6), as a short list of named phases.
+ * sections 5 and 6), as a list of numbered phases (vtbi_step_once at the
+ * end runs them in order).
  *
  * Plan/execute split: vtb_integrator_init() assembles and factors everything
  * that stays constant during a run (the vehicle's condensed effective
@@ -8,16 +9,30 @@
  * compliance); a step only executes, without allocating.
  *
  * A step (Newmark-beta, incremental form):
- *  1. the track's Newmark history right-hand side (one sparse mass product);
- *  2. vehicle/track iteration: the contact loads of the current guess are
- *     put on the rail, the track is solved, and the vehicle is solved by
- *     Newton against that rail.  The vehicle solve sees the rail through a
- *     point compliance (the rail under a wheel yields by g_z per newton of
- *     extra load), so the fixed-point iteration between the two converges
- *     in one or two passes; it stops when no vertical contact force changes
- *     by more than the tolerance;
- *  3. commit: Newmark update of both subsystems, lock/release bookkeeping,
- *     energy account, summary, stop detection.
+ *  1. begin: the host's step callback, this step's torques (the targets
+ *     times the ramp), the vehicles' and the track's Newmark history (one
+ *     sparse mass product), the brake controllers' torques
+ *     (integrator_brake.c), and the predictor of the contact and coupler
+ *     forces and of the wheel positions;
+ *  2. couple: the vehicle/track iteration.  The contact loads of the
+ *     current guess are put on the rail, the track is solved, and each
+ *     vehicle is solved by Newton against that rail (integrator_wheels.c)
+ *     and the couplers' guessed forces.  The vehicle solve sees the rail
+ *     through a point compliance (the rail under a wheel yields by g_z per
+ *     newton of extra load), so the fixed-point iteration between the two
+ *     converges in one or two passes; it stops when no contact or coupler
+ *     force changes by more than the tolerance;
+ *  3. check: the new vehicle velocities and accelerations, the acting
+ *     torques, and a finite check before anything is overwritten;
+ *  4. account: the vehicles' works of the step (integrator_energy.c) and
+ *     the brakes' records and heat (integrator_brake.c);
+ *  5. commit the track: its Newmark update, with its damping, creep and
+ *     base-motion works;
+ *  6. commit the wheels: lock and release events, records and summaries;
+ *  7. commit the vehicles and couplers, and the run's clock;
+ *  8. detect the brake application and the stop.
+ * Phases 1-3 leave the last good step readable when they fail; 4-8
+ * cannot fail.
  *
  * The vehicle Newton runs on the 12 wheel DOFs only: the 9 body DOFs enter
  * linearly and are condensed out once (S = K_ww - K_wb K_bb^-1 K_bw).
@@ -46,7 +61,7 @@ static void track_history(vtb_integrator *it)
     const double a0 = it->nm.a0, a1 = it->nm.a1, a2 = it->nm.a2, a3 = it->nm.a3,
                  a4 = it->nm.a4, a5 = it->nm.a5;
     const double *restrict u = it->ts.u, *restrict ud = it->ts.ud, *restrict udd = it->ts.udd;
-    const double *restrict cs = fe->support_damping;
+    const double *restrict c_sup = fe->support_damping;
     double *restrict wm = it->ts.work1, *restrict wc = it->ts.work2, *restrict h = it->ts.rhs_hist;
     int i0 = 0;
 #if VTB_HAVE_PAIR
@@ -68,9 +83,9 @@ static void track_history(vtb_integrator *it)
 #if VTB_HAVE_PAIR
     for (; i0 + 2 <= n; i0 += 2)
         vtb_pair_store(h + i0, vtb_pair_load(h + i0) +
-                                   vtb_pair_load(cs + i0) * vtb_pair_load(wc + i0));
+                                   vtb_pair_load(c_sup + i0) * vtb_pair_load(wc + i0));
 #endif
-    for (int i = i0; i < n; ++i) h[i] += cs[i] * wc[i];
+    for (int i = i0; i < n; ++i) h[i] += c_sup[i] * wc[i];
     if (br != 0.0) { /* stiffness-proportional rail damping */
         double *restrict tmp = it->ts.rhs;
         vtb_fe_element_product(fe, 'k', wc, tmp);
@@ -352,6 +367,11 @@ static int step_check(vtb_integrator *it, struct vtbi_step *st)
     return VTB_OK;
 }
 
+/* ---- phase 4: account -------------------------------------------------- */
+
+/* vtbi_accumulate_vehicle_energy (integrator_energy.c) and
+ * vtbi_brake_commit (integrator_brake.c), called from vtbi_step_once. */
+
 /* ---- phase 5: commit the track ------------------------------------------ */
 
 /* Sum of n[a] (un - u)[dof[a]]: vtbi_dot6 of the step's increment, read
@@ -376,21 +396,21 @@ static void step_commit_track(vtb_integrator *it)
     const int n = it->tp.fe.n_dof;
     const struct vtbi_newmark nm = it->nm;
     double *restrict u = it->ts.u, *restrict ud = it->ts.ud, *restrict udd = it->ts.udd;
-    const double *restrict un = it->ts.u_new, *restrict cs = it->tp.fe.support_damping;
+    const double *restrict un = it->ts.u_new, *restrict c_sup = it->tp.fe.support_damping;
     double *restrict du = it->ts.work1, *restrict vb = it->ts.work2;
     /* the creep work on the rail, at the wheels' DOFs before u moves on */
     for (int c = 0; c < it->n_cars; ++c) {
         const struct vtbi_car *car = &it->cars[c];
-        const struct vtbi_car_step *st = &it->car_steps[c];
+        const struct vtbi_car_step *cs = &it->car_steps[c];
         for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
             double old_x = dot6_increment(car->vs.w[k].point.dof, car->vs.w[k].point.nx, un, u);
-            double new_x = dot6_increment(st->pts[k].dof, st->pts[k].nx, un, u);
-            it->en.creep_on_rail += 0.5 * (car->vs.w[k].F * old_x + st->e[k].F * new_x);
+            double new_x = dot6_increment(cs->pts[k].dof, cs->pts[k].nx, un, u);
+            it->en.creep_on_rail += 0.5 * (car->vs.w[k].F * old_x + cs->e[k].F * new_x);
             /* and on the loaded element's own stretching, which stores it
              * (1/2 cx F^2, in the elastic energy) */
             if (it->tp.fe.element_bending)
                 it->en.creep_on_rail +=
-                    0.5 * (st->pts[k].cx * st->e[k].F * st->e[k].F -
+                    0.5 * (cs->pts[k].cx * cs->e[k].F * cs->e[k].F -
                            car->vs.w[k].point.cx * car->vs.w[k].F * car->vs.w[k].F);
         }
     }
@@ -405,7 +425,7 @@ static void step_commit_track(vtb_integrator *it)
             udd[i] = vtbi_newmark_acceleration(&nm, d, ud[i], udd[i]);
             du[i] = d;
             vb[i] = 0.5 * (ud[i] + v_new);
-            damp += cs[i] * d * vb[i];
+            damp += c_sup[i] * d * vb[i];
             u[i] = un[i];
             ud[i] = v_new;
         }
@@ -418,7 +438,7 @@ static void step_commit_track(vtb_integrator *it)
             vtb_pair v = vtb_pair_load(ud + i0), a = vtb_pair_load(udd + i0);
             vtb_pair v_new = a1 * d - a4 * v - a5 * a;
             vtb_pair_store(udd + i0, a0 * d - a2 * v - a3 * a);
-            vtb_pair work = vtb_pair_load(cs + i0) * d * (0.5 * (v + v_new));
+            vtb_pair work = vtb_pair_load(c_sup + i0) * d * (0.5 * (v + v_new));
             /* summed in the scalar loop's order */
             damp += work[0];
             damp += work[1];
@@ -430,7 +450,7 @@ static void step_commit_track(vtb_integrator *it)
             double d = un[i] - u[i];
             double v_new = vtbi_newmark_velocity(&nm, d, ud[i], udd[i]);
             udd[i] = vtbi_newmark_acceleration(&nm, d, ud[i], udd[i]);
-            damp += cs[i] * d * (0.5 * (ud[i] + v_new));
+            damp += c_sup[i] * d * (0.5 * (ud[i] + v_new));
             u[i] = un[i];
             ud[i] = v_new;
         }
@@ -561,8 +581,9 @@ int vtbi_step_once(vtb_integrator *it)
     if (s == VTB_OK) s = step_couple(it, &st);
     if (s == VTB_OK) s = step_check(it, &st);
     if (s != VTB_OK) return s;
+    /* phase 4: account */
     vtbi_accumulate_vehicle_energy(it, &st);
-    vtbi_brake_commit(it, &st); /* brake records and heat (brake_heat.c) */
+    vtbi_brake_commit(it, &st); /* brake records and heat (integrator_brake.c) */
     step_commit_track(it);
     step_commit_wheels(it, &st);
     step_commit_vehicles(it, &st);

@@ -37,8 +37,8 @@ static void hertz_with_compliance(double kH, const double *gz, const double *D, 
             double dg = 1.0 + 1.5 * gz[k] * kH * sy;
             double step = g / dg;
             y[k] -= step;
-            if (y[k] <= 0.0) y[k] = 1e-300;
-            if (fabs(step) <= 1e-15 * D[k]) iterating[k] = 0;
+            if (y[k] <= 0.0) y[k] = HERTZ_Y_MIN;
+            if (fabs(step) <= HERTZ_STEP_REL * D[k]) iterating[k] = 0;
             any |= iterating[k];
         }
     }
@@ -105,18 +105,18 @@ static void wheel_forces(const vtb_integrator *it, const struct vtbi_car *car, i
 
     e->F = e->dF_dz = e->dF_dx = e->dF_dphi = 0.0;
     e->creepage = e->slip = 0.0;
-    e->mu = it->cp[VTB_CONTACT_MU0];
+    e->mu = it->contact_p[VTB_CONTACT_MU0];
     if (it->law != VTB_CONTACT_POLACH) return;
     double a1 = it->nm.a1;
     double v = vtbi_newmark_velocity(&it->nm, dq[ix], car->vs.qd[gxi], car->vs.qdd[gxi]);
     double om = vtbi_newmark_velocity(&it->nm, dq[iphi], car->vs.qd[gpi], car->vs.qdd[gpi]);
     double slip = v - Rw * om;
     double w = fabs(slip), sgn = slip >= 0.0 ? 1.0 : -1.0;
-    double vmin = it->cp[VTB_CONTACT_V_MIN];
+    double vmin = it->contact_p[VTB_CONTACT_V_MIN];
     double vv = fabs(v) > vmin ? fabs(v) : vmin;
     double cr = w / vv;
     struct vtb_polach_result pr;
-    vtb_polach_eval(it->cp, e->P, cr, w, &pr);
+    vtb_polach_eval(it->contact_p, e->P, cr, w, &pr);
     e->F = sgn * pr.force;
     e->creepage = cr;
     e->slip = slip;
@@ -140,7 +140,7 @@ static int evaluate_wheels(vtb_integrator *it, struct vtbi_car *car, const struc
         int s = wheel_geometry(it, car, k, rv, dq, &e[k], &D[k], &gz[k], &slope[k]);
         if (s != VTB_OK) return s;
     }
-    hertz_with_compliance(it->cp[VTB_CONTACT_KH], gz, D, P, dP_dD, y);
+    hertz_with_compliance(it->contact_p[VTB_CONTACT_KH], gz, D, P, dP_dD, y);
     for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
         e[k].P = P[k];
         e[k].y = y[k];
@@ -322,7 +322,7 @@ static int newton_wheels(vtb_integrator *it, struct vtbi_car *car, const double 
             s = wheel_residual(it, car, gw, rv, locked, torque, &wc, trial, e_trial, r_trial);
             if (s != VTB_OK) return s;
             norm_trial = residual_norm(car, &wc, r_trial);
-            if (norm_trial <= (1.0 - 1e-4 * lambda) * norm) break;
+            if (norm_trial <= (1.0 - ARMIJO_C * lambda) * norm) break;
         }
         memcpy(dq, trial, sizeof trial);
         memcpy(e, e_trial, sizeof e_trial);
@@ -416,7 +416,7 @@ int vtbi_solve_vehicle(vtb_integrator *it, struct vtbi_car *car, struct vtbi_car
             back_substitute(car, H, dqw, locked, e, torque, dq_full);
             for (int k = 0; k < VTB_CAR_WHEELS; ++k)
                 if (locked[k] == WHEEL_HELD &&
-                    fabs(holding_force(car, k, dq_full)) > it->cp[VTB_CONTACT_MU0] * e[k].P) {
+                    fabs(holding_force(car, k, dq_full)) > it->contact_p[VTB_CONTACT_MU0] * e[k].P) {
                     locked[k] = 1;
                     changed = 1;
                 }

@@ -344,16 +344,16 @@ static void envelope_solve(const vtb_spd *s, double *restrict w)
 {
     const int n = (int)s->n;
     const int *restrict first = s->row_first, *restrict last = s->col_last;
-    const size_t *restrict rs = s->row_start, *restrict cs = s->col_start;
+    const size_t *restrict row_st = s->row_start, *restrict col_st = s->col_start;
     const double *restrict rv = s->row_val, *restrict cv = s->col_val, *restrict dinv = s->dinv;
     for (int i = 0; i < n; ++i) {
-        const double *restrict l = rv + rs[i] - first[i];
+        const double *restrict l = rv + row_st[i] - first[i];
         double acc = w[i];
         for (int j = first[i]; j < i; ++j) acc -= l[j] * w[j];
         w[i] = acc;
     }
     for (int j = n - 1; j >= 0; --j) {
-        const double *restrict l = cv + cs[j] - (j + 1);
+        const double *restrict l = cv + col_st[j] - (j + 1);
         double acc = w[j] * dinv[j];
         for (int i = j + 1; i <= last[j]; ++i) acc -= l[i] * w[i];
         w[j] = acc;
