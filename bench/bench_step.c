@@ -87,6 +87,7 @@ static double bare_solve_seconds(const vtb_track *t, int n_solves, int ordered, 
     int made = ordered ? vtb_spd_create_ordered((size_t)fe.n_dof, nnz, rows, fe.col, vals, perm,
                                                 &s, NULL)
                        : vtb_spd_create((size_t)fe.n_dof, nnz, rows, fe.col, vals, &s, NULL);
+    if (made == VTB_OK && ordered) vtb_spd_set_band_pair(s, vtb_fe_band_pair(&fe));
     free(perm);
     if (made == VTB_OK) {
         for (int i = 0; i < fe.n_dof; ++i) b[i] = (double)(i % 7) - 3.0;

@@ -9,6 +9,7 @@ lib_sources = files(
   'common/status.c',
   'common/keys.c',
   'numerics/dense.c',
+  'numerics/band_solver.c',
   'numerics/sparse_solver.c',
   'models/vehicle.c',
   'models/track.c',

@@ -139,6 +139,7 @@ int vtbi_factor_track(vtb_integrator *it, int effective, vtb_spd **out)
     vtb_fe_band_ordering(fe, perm);
     int s = vtb_spd_create_ordered((size_t)fe->n_dof, nnz, rows, fe->col, vals, perm, out,
                                    it->err);
+    if (s == VTB_OK) vtb_spd_set_band_pair(*out, vtb_fe_band_pair(fe));
     free(rows);
     free(vals);
     free(perm);

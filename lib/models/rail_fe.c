@@ -3,6 +3,8 @@
  * the points on it. */
 #include "rail_fe.h"
 
+#include "band_solver.h"
+
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -225,6 +227,17 @@ void vtb_fe_band_ordering(const struct vtb_fe *fe, int *perm)
                 perm[k++] = nd[2];
             }
         }
+}
+
+/* The band solves of the two orderings, their widths a constant each. */
+VTB_BAND_PAIR_SOLVER(ring_bands_solve, 5, 2)
+VTB_BAND_PAIR_SOLVER(long_bands_solve, 3, 1)
+
+const struct vtb_band_pair *vtb_fe_band_pair(const struct vtb_fe *fe)
+{
+    static const struct vtb_band_pair ring = {{5, 2}, ring_bands_solve},
+                                      along = {{3, 1}, long_bands_solve};
+    return fe->periodic ? &ring : &along;
 }
 
 /* One free node's three rows: l, c, r are (z, th, x) of the nodes before,

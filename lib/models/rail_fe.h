@@ -59,6 +59,13 @@ VTB_HIDDEN double vtb_fe_quadratic(const struct vtb_fe *fe, const double *vals, 
  * the wrap-round into a band twice as wide instead of a dense border. */
 VTB_HIDDEN void vtb_fe_band_ordering(const struct vtb_fe *fe, int *perm);
 
+/* The two bands of that ordering and their solve together, for
+ * vtb_spd_set_band_pair(): half-bandwidths 5 (bending: two nodes of two
+ * DOFs back, the zig-zag's wrap-round doubling it) and 2 round the ring,
+ * 3 and 1 along a long track. */
+struct vtb_band_pair;
+VTB_HIDDEN const struct vtb_band_pair *vtb_fe_band_pair(const struct vtb_fe *fe);
+
 VTB_HIDDEN int vtb_fe_build(const vtb_track *t, struct vtb_fe *fe, char *err);
 VTB_HIDDEN void vtb_fe_free(struct vtb_fe *fe);
 

@@ -1,6 +1,8 @@
 /* CHOLMOD behind the small factor-once / solve-many interface. */
 #include "sparse_solver.h"
 
+#include "band_solver.h"
+
 #include <float.h>
 #include <math.h>
 #include <stdlib.h>
@@ -27,18 +29,11 @@ struct vtb_spd {
     size_t *row_start, *col_start;
     double *row_val, *col_val, *dinv, *work;
     size_t envelope;
-    /* The same factor as diagonal blocks of narrow bands (0 blocks if some
-     * block is wider than BAND_MAX): block b is rows block_start[b] ..
-     * block_start[b + 1] - 1 with half-bandwidth block_bw[b]; row i of it
-     * keeps L[i][i - k] at band_fwd[band_off[b] + (i - start) bw + k - 1]
-     * and L[i + k][i] at band_bwd[...] likewise, zeros outside the block. */
-    int n_blocks;
-    int *block_start, *block_bw;
-    size_t *band_off;
-    double *band_fwd, *band_bwd;
+    /* The same factor as diagonal blocks of narrow bands (band_solver.h),
+     * and the caller's solve of its two blocks together (NULL: none). */
+    struct vtb_band band;
+    const struct vtb_band_pair *pair;
 };
-
-#define BAND_MAX 8
 
 /* Entries of the unit lower factor below this are kept as zeros.  Round a
  * ring the factor's fill between the two sides of the zig-zag decays like
@@ -47,13 +42,6 @@ struct vtb_spd {
  * entry this small changes no sum of O(1) coefficients times the solution
  * by as much as its last bit. */
 #define FACTOR_FLUSH 1e-200
-
-/* Full unrolling of the band sweeps' short loops of constant length. */
-#if defined(__GNUC__) && !defined(__clang__)
-#define VTB_UNROLL _Pragma("GCC unroll 8")
-#else
-#define VTB_UNROLL
-#endif
 
 void vtb_spd_free(vtb_spd *s)
 {
@@ -73,11 +61,7 @@ void vtb_spd_free(vtb_spd *s)
     free(s->col_val);
     free(s->dinv);
     free(s->work);
-    free(s->block_start);
-    free(s->block_bw);
-    free(s->band_off);
-    free(s->band_fwd);
-    free(s->band_bwd);
+    vtb_band_free(&s->band);
     free(s);
 }
 
@@ -120,65 +104,6 @@ static cholmod_sparse *upper_triangle_csc(size_t n, size_t nnz, const int *rows,
     cholmod_sparse *A = cholmod_triplet_to_sparse(T, m, c);
     cholmod_free_triplet(&T, c);
     return A;
-}
-
-/* Split the envelope into diagonal blocks (a row's envelope never reaches
- * back before its block) and copy each into a band of its own width. */
-static int build_bands(vtb_spd *s)
-{
-    const int n = (int)s->n;
-    int *reach = malloc((size_t)n * sizeof(int)); /* min row_first over rows >= i */
-    s->block_start = malloc(((size_t)n + 1) * sizeof(int));
-    s->block_bw = malloc((size_t)n * sizeof(int));
-    s->band_off = malloc(((size_t)n + 1) * sizeof(size_t));
-    if (reach == NULL || s->block_start == NULL || s->block_bw == NULL || s->band_off == NULL) {
-        free(reach);
-        return VTB_E_NOMEM;
-    }
-    int m = n;
-    for (int i = n - 1; i >= 0; --i) {
-        if (s->row_first[i] < m) m = s->row_first[i];
-        reach[i] = m;
-    }
-    int nb = 0;
-    size_t total = 0;
-    for (int start = 0; start < n;) {
-        int end = start + 1;
-        while (end < n && reach[end] < end) ++end;
-        int bw = 0;
-        for (int i = start; i < end; ++i)
-            if (i - s->row_first[i] > bw) bw = i - s->row_first[i];
-        s->block_start[nb] = start;
-        s->block_bw[nb] = bw;
-        s->band_off[nb] = total;
-        total += (size_t)(end - start) * (size_t)bw;
-        ++nb;
-        if (bw > BAND_MAX) { /* too wide: the envelope sweep serves */
-            free(reach);
-            s->n_blocks = 0;
-            return VTB_OK;
-        }
-        start = end;
-    }
-    free(reach);
-    s->block_start[nb] = n;
-    s->band_off[nb] = total;
-    s->band_fwd = calloc(total + 1, sizeof(double));
-    s->band_bwd = calloc(total + 1, sizeof(double));
-    if (s->band_fwd == NULL || s->band_bwd == NULL) return VTB_E_NOMEM;
-    for (int b = 0; b < nb; ++b) {
-        const int start = s->block_start[b], bw = s->block_bw[b];
-        for (int i = start; i < s->block_start[b + 1]; ++i) {
-            const double *l = s->row_val + s->row_start[i] - s->row_first[i];
-            for (int j = s->row_first[i]; j < i; ++j) {
-                const int k = i - j;
-                s->band_fwd[s->band_off[b] + (size_t)(i - start) * bw + k - 1] = l[j];
-                s->band_bwd[s->band_off[b] + (size_t)(j - start) * bw + k - 1] = l[j];
-            }
-        }
-    }
-    s->n_blocks = nb;
-    return VTB_OK;
 }
 
 /* Copy the simplicial LDL' factor into the envelope layout. */
@@ -227,7 +152,10 @@ static int build_envelope(vtb_spd *s)
             s->col_val[s->col_start[j] + (i - j - 1)] = v;
         }
     s->envelope = n + s->row_start[n];
-    return build_bands(s);
+    s->band.perm = s->perm;
+    s->band.dinv = s->dinv;
+    s->band.work = s->work;
+    return vtb_band_build(&s->band, (int)n, s->row_first, s->row_start, s->row_val);
 }
 
 static int spd_create(size_t n, size_t nnz, const int *rows, const int *cols,
@@ -360,174 +288,6 @@ static void envelope_solve(const vtb_spd *s, double *restrict w)
     }
 }
 
-/* One block's sweep in progress: the next row i, its coefficients f, and
- * the last values in r, row j's in slot j % BW (forward) or
- * (rows - 1 - j) % BW (backward).  Kept in the caller's registers: every
- * use is inlined with BW a constant. */
-struct band_sweep {
-    int rows, i;
-    const int *perm;
-    const double *f, *dinv;
-    double *w;
-    double r[BAND_MAX];
-};
-
-#define BAND_INLINE static inline __attribute__((always_inline))
-
-BAND_INLINE void sweep_start(struct band_sweep *s, const vtb_spd *sp, int blk, int backward)
-{
-    const int start = sp->block_start[blk], bw = sp->block_bw[blk];
-    s->rows = sp->block_start[blk + 1] - start;
-    s->perm = sp->perm + start;
-    s->dinv = sp->dinv + start;
-    s->w = sp->work + start;
-    s->i = backward ? s->rows - 1 : 0;
-    s->f = backward ? sp->band_bwd + sp->band_off[blk] + (size_t)s->rows * bw
-                    : sp->band_fwd + sp->band_off[blk];
-    for (int k = 0; k < BAND_MAX; ++k) s->r[k] = 0.0;
-}
-
-/* Forward (L y = P b): BW rows, if the block has them left.  The chain
- * from one row to the next is one multiply and one subtract, the newest
- * term coming last. */
-BAND_INLINE int forward_chunk(struct band_sweep *s, const double *b, const int BW)
-{
-    if (s->i + BW > s->rows) return 0;
-    VTB_UNROLL
-    for (int c = 0; c < BW; ++c, s->f += BW) {
-        double acc = b[s->perm[s->i + c]];
-        VTB_UNROLL
-        for (int k = BW - 1; k >= 0; --k) acc -= s->f[k] * s->r[(c - 1 - k + 2 * BW) % BW];
-        s->r[c] = acc;
-        s->w[s->i + c] = acc;
-    }
-    s->i += BW;
-    return 1;
-}
-
-/* The last rows of the forward sweep, fewer than BW. */
-BAND_INLINE void forward_rest(struct band_sweep *s, const double *b, const int BW)
-{
-    for (; s->i < s->rows; ++s->i, s->f += BW) {
-        const int i = s->i;
-        double acc = b[s->perm[i]];
-        for (int k = BW - 1; k >= 0; --k) acc -= s->f[k] * (i - 1 - k >= 0 ? s->w[i - 1 - k] : 0.0);
-        s->w[i] = acc;
-    }
-}
-
-/* Backward (D L' z = y, x = P' z): BW rows from the end, if left. */
-BAND_INLINE int backward_chunk(struct band_sweep *s, double *x, const int BW)
-{
-    if (s->i - BW + 1 < 0) return 0;
-    VTB_UNROLL
-    for (int c = 0; c < BW; ++c) {
-        s->f -= BW;
-        const int i = s->i - c;
-        double acc = s->w[i] * s->dinv[i];
-        VTB_UNROLL
-        for (int k = BW - 1; k >= 0; --k) acc -= s->f[k] * s->r[(c - 1 - k + 2 * BW) % BW];
-        s->r[c] = acc;
-        s->w[i] = acc;
-        x[s->perm[i]] = acc;
-    }
-    s->i -= BW;
-    return 1;
-}
-
-BAND_INLINE void backward_rest(struct band_sweep *s, double *x, const int BW)
-{
-    for (; s->i >= 0; --s->i) {
-        const int i = s->i;
-        s->f -= BW;
-        double acc = s->w[i] * s->dinv[i];
-        for (int k = BW - 1; k >= 0; --k)
-            acc -= s->f[k] * (i + 1 + k < s->rows ? s->w[i + 1 + k] : 0.0);
-        s->w[i] = acc;
-        x[s->perm[i]] = acc;
-    }
-}
-
-/* Whether block B is behind block A in proportion to their rows (done:
- * the rows each has swept). */
-BAND_INLINE int lagging(const struct band_sweep *A, int a_done, const struct band_sweep *B,
-                        int b_done)
-{
-    return (long long)b_done * A->rows <= (long long)a_done * B->rows;
-}
-
-/* Solve blocks a and b (half-bandwidths BWA, BWB) together: the two
- * sweeps' chains are independent, so interleaving their rows keeps the
- * processor busy while each row waits for the one before.  b < 0: block a
- * alone.  Every forward sweep ends before a backward one starts, so x may
- * alias b. */
-BAND_INLINE void band_solve_pair(const vtb_spd *sp, int a, int b_blk, const double *b, double *x,
-                                 const int BWA, const int BWB)
-{
-    struct band_sweep A, B;
-    sweep_start(&A, sp, a, 0);
-    if (b_blk >= 0) sweep_start(&B, sp, b_blk, 0);
-    else B.rows = B.i = 0;
-    while (forward_chunk(&A, b, BWA))
-        while (lagging(&A, A.i, &B, B.i) && forward_chunk(&B, b, BWB)) continue;
-    forward_rest(&A, b, BWA);
-    if (b_blk >= 0) {
-        while (forward_chunk(&B, b, BWB)) continue;
-        forward_rest(&B, b, BWB);
-    }
-    sweep_start(&A, sp, a, 1);
-    if (b_blk >= 0) sweep_start(&B, sp, b_blk, 1);
-    else B.rows = 0, B.i = -1;
-    while (backward_chunk(&A, x, BWA))
-        while (lagging(&A, A.rows - 1 - A.i, &B, B.rows - 1 - B.i) && backward_chunk(&B, x, BWB))
-            continue;
-    backward_rest(&A, x, BWA);
-    if (b_blk >= 0) {
-        while (backward_chunk(&B, x, BWB)) continue;
-        backward_rest(&B, x, BWB);
-    }
-}
-
-/* A block of the diagonal alone (half-bandwidth 0). */
-static void diagonal_solve(const vtb_spd *sp, int blk, const double *b, double *x)
-{
-    const int start = sp->block_start[blk], rows = sp->block_start[blk + 1] - start;
-    const int *perm = sp->perm + start;
-    for (int i = 0; i < rows; ++i) x[perm[i]] = b[perm[i]] * sp->dinv[start + i];
-}
-
-static void band_solve_one(const vtb_spd *sp, int blk, const double *b, double *x)
-{
-    switch (sp->block_bw[blk]) {
-    case 0: diagonal_solve(sp, blk, b, x); break;
-    case 1: band_solve_pair(sp, blk, -1, b, x, 1, 1); break;
-    case 2: band_solve_pair(sp, blk, -1, b, x, 2, 2); break;
-    case 3: band_solve_pair(sp, blk, -1, b, x, 3, 3); break;
-    case 4: band_solve_pair(sp, blk, -1, b, x, 4, 4); break;
-    case 5: band_solve_pair(sp, blk, -1, b, x, 5, 5); break;
-    case 6: band_solve_pair(sp, blk, -1, b, x, 6, 6); break;
-    case 7: band_solve_pair(sp, blk, -1, b, x, 7, 7); break;
-    default: band_solve_pair(sp, blk, -1, b, x, BAND_MAX, BAND_MAX); break;
-    }
-}
-
-/* x = A^-1 b block by block; the track's two bands (bending 5 and axial 2
- * round the ring, 3 and 1 along a long track: vtb_fe_band_ordering)
- * together.  A block's sweeps read and write only
- * its own rows of b and x (the blocks do not couple), so x may alias b. */
-static void band_solve_all(const vtb_spd *s, const double *b, double *x)
-{
-    if (s->n_blocks == 2 && s->block_bw[0] == 5 && s->block_bw[1] == 2) { /* ring */
-        band_solve_pair(s, 0, 1, b, x, 5, 2);
-        return;
-    }
-    if (s->n_blocks == 2 && s->block_bw[0] == 3 && s->block_bw[1] == 1) { /* long track */
-        band_solve_pair(s, 0, 1, b, x, 3, 1);
-        return;
-    }
-    for (int blk = 0; blk < s->n_blocks; ++blk) band_solve_one(s, blk, b, x);
-}
-
 /* cholmod_solve2 (CHOLMOD 3) allocates its simplicial workspace Y as
  * y_rows x n, then leaves Y->nrow and Y->d at the width of the last block of
  * right-hand sides it solved; the next call finds Y "the wrong size" and
@@ -546,8 +306,8 @@ static void restore_workspace_shape(vtb_spd *s)
 int vtb_spd_solve(vtb_spd *s, const double *b, double *x)
 {
     if (s->perm != NULL) {
-        if (s->n_blocks > 0) {
-            band_solve_all(s, b, x);
+        if (s->band.n_blocks > 0) {
+            vtb_band_solve(&s->band, s->pair, b, x);
             return VTB_OK;
         }
         const size_t n = s->n;
@@ -579,3 +339,5 @@ size_t vtb_spd_envelope_size(const vtb_spd *s)
 {
     return s->perm != NULL ? s->envelope : 0;
 }
+
+void vtb_spd_set_band_pair(vtb_spd *s, const struct vtb_band_pair *pair) { s->pair = pair; }

@@ -1,11 +1,25 @@
 /*
  * Sparse symmetric positive definite solver: factor once, solve many times.
+ * The CHOLMOD shell: CHOLMOD factors (simplicial LDL'); each solver owns
+ * its own cholmod_common, so solvers in different threads never share
+ * state, and after the first solve vtb_spd_solve() allocates nothing.
  *
- * A thin shell over CHOLMOD (simplicial LDL', AMD ordering, or an
- * ordering the caller gives and an envelope solve of its own).  Each solver
- * owns its own cholmod_common, so solvers in different threads never share
- * state.  After the first solve, vtb_spd_solve() allocates nothing: the
- * right-hand side and CHOLMOD's workspace (cholmod_solve2) are reused.
+ * What solves, and who uses it:
+ *  - vtb_spd_create_ordered(): the caller's ordering, solved over the
+ *    factor as diagonal blocks of narrow bands (band_solver.c), with the
+ *    caller's solve of a pair of blocks if it gave one
+ *    (vtb_spd_set_band_pair).  This is the library's track solve: the
+ *    rail's two-band ordering (rail_fe.c) gives blocks well within
+ *    VTB_BAND_MAX.  An ordering with a wider block is solved over the
+ *    factor's envelope instead; the library's track never needs that,
+ *    and it stays as the general case that keeps "any permutation solves
+ *    correctly" true (tests/unit/test_track_solve.c checks it).
+ *  - vtb_spd_create(): CHOLMOD's own ordering (AMD) and cholmod_solve2.
+ *    The library does not call it: the tests and bench/ solve with it as
+ *    the reference the track's solve is compared with.  It stays here, not
+ *    in tests/, because it is the same factorisation with the same checks
+ *    (positive definiteness, the inputs) as the ordered path, and a second
+ *    CHOLMOD shell would repeat them.
  */
 #ifndef VTB_SPARSE_SOLVER_H
 #define VTB_SPARSE_SOLVER_H
@@ -15,6 +29,7 @@
 #include "internal.h"
 
 typedef struct vtb_spd vtb_spd;
+struct vtb_band_pair;
 
 /*
  * Build and factor the n x n symmetric matrix given by nnz triplets
@@ -41,6 +56,11 @@ VTB_HIDDEN int vtb_spd_create(size_t n, size_t nnz, const int *rows,
 VTB_HIDDEN int vtb_spd_create_ordered(size_t n, size_t nnz, const int *rows, const int *cols,
                                       const double *vals, const int *perm, vtb_spd **out,
                                       char *err);
+
+/* The caller's solve of the band factor's two blocks together, used when
+ * their half-bandwidths are pair->bw (band_solver.h); NULL: block by
+ * block.  pair must outlive s (a static one does). */
+VTB_HIDDEN void vtb_spd_set_band_pair(vtb_spd *s, const struct vtb_band_pair *pair);
 
 /* Solve A x = b; x and b may alias.  0 on success, VTB_E_SOLVER on a
  * CHOLMOD failure. */

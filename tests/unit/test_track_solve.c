@@ -87,6 +87,8 @@ static void compare(const char *what, const struct system *sy, const int *perm,
     CHECK_INT("reference factor (CHOLMOD, AMD)", st, VTB_OK);
     st = vtb_spd_create_ordered((size_t)n, sy->nnz, sy->rows, sy->fe.col, sy->vals, perm, &ord,
                                 err);
+    /* the integrator's solve: the rail's two bands together */
+    if (st == VTB_OK) vtb_spd_set_band_pair(ord, vtb_fe_band_pair(&sy->fe));
     check(st == VTB_OK, "%s: ordered factor status %d (%s)", what, st, err);
     if (ref == NULL || ord == NULL) {
         vtb_spd_free(ref);
