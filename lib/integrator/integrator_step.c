@@ -156,7 +156,7 @@ static int step_begin(vtb_integrator *it, struct vtbi_step *st)
     }
     if (it->tp.has_track) track_history(it);
     /* the built-in speed holding, slide protection and fade, after the
-     * host's callback (brake_control.c) */
+     * host's callback (integrator_brake.c, control/brake_control.c) */
     vtbi_brake_begin(it, st);
 
     for (int c = 0; c < it->n_cars; ++c) {
