@@ -63,9 +63,9 @@ pkg.generate(libvtbrake.get_shared_lib(),
   filebase : 'vtbrake',
   description : 'Railway vehicle braking on a grade coupled to a flexible track')
 
-# No file of lib/ calls into a file that calls it (scripts/check-layers.sh:
-# nm on the shared library's objects, each undefined symbol joined to its
-# definition, no cycle in that graph).
+# No file of lib/ calls into a file that calls it, nor into a folder above
+# its own (scripts/check-layers.sh: nm on the shared library's objects, each
+# undefined symbol joined to its definition, no cycle in that graph).
 test('check_layers', find_program('../scripts/check-layers.sh'),
   args : [meson.project_build_root()],
   depends : libvtbrake.get_shared_lib(),

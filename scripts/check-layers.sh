@@ -1,13 +1,16 @@
 #!/usr/bin/env bash
 # check-layers.sh BUILDDIR - fail when the library's files call each other
-# in a circle.
+# in a circle, or a folder of lib/ calls into a folder above it.
 #
 # Runs nm on each object of the shared library (BUILDDIR/lib/
 # libvtbrake.so.*.p/, folders included), joins each undefined symbol to the
 # object that defines it, and looks for a cycle in that file graph: a file
 # that calls into a file that (directly or through others) calls it back.
 # A cycle is printed as "a.c -> b.c -> a.c" with the symbol of each edge,
-# and the exit status is 1.  With no cycle it prints the files layer by
+# and the exit status is 1.  The folders of lib/ are layers too, bottom to
+# top common, numerics, models, control, integrator (lib/meson.build): a
+# call from a file into a folder above its own is printed and fails as
+# well.  With neither it prints the files layer by
 # layer (a file's layer is one more than the highest of the files it
 # calls) and exits 0.  lib/ is organised so that each room uses only the
 # rooms below it (README.md, "Source layout"); this keeps it that way.
@@ -103,6 +106,22 @@ for f in sorted(files):
     if colour[f] == WHITE:
         visit(f)
 
+# lib/'s folders, bottom to top (lib/meson.build, README.md)
+FOLDERS = ["common", "numerics", "models", "control", "integrator"]
+def rank(f):
+    folder = f.split("/")[0] if "/" in f else None
+    return FOLDERS.index(folder) if folder in FOLDERS else None
+upward = []
+for a in sorted(edges):
+    for b, sym in sorted(edges[a].items()):
+        ra, rb = rank(a), rank(b)
+        if ra is not None and rb is not None and rb > ra:
+            upward.append("%s -(%s)-> %s" % (a, sym, b))
+for u in upward:
+    print("check-layers: calls a folder above its own: " + u)
+if upward:
+    print("check-layers: the folders, bottom to top: " + " < ".join(FOLDERS))
+
 if cycles:
     for cyc in cycles:
         parts = [cyc[0]]
@@ -110,6 +129,7 @@ if cycles:
             parts.append("-(%s)-> %s" % (edges[a][b], b))
         print("check-layers: cycle: " + " ".join(parts))
     print("check-layers: %d cycle(s) among %d files" % (len(cycles), len(files)))
+if cycles or upward:
     sys.exit(1)
 
 layer = {}
@@ -121,5 +141,5 @@ for f in files:
     depth(f)
 for n in range(max(layer.values()) + 1):
     print("layer %d: %s" % (n, " ".join(sorted(f for f in files if layer[f] == n))))
-print("check-layers: no cycle among %d files" % len(files))
+print("check-layers: no cycle among %d files, no folder calls one above it" % len(files))
 PY
