@@ -510,6 +510,13 @@ static void test_integrator_state(vtb_vehicle *veh, vtb_contact *con)
     CHECK_TRUE("step(-1): message prints -1", has_word(vtb_integrator_errmsg(it), "-1"));
     EXPECT("run_until_stop(NaN)", vtb_integrator_run_until_stop(it, NAN), VTB_E_INVALID);
     EXPECT("run_until_stop(-1)", vtb_integrator_run_until_stop(it, -1.0), VTB_E_INVALID);
+    /* the callback setters are setters: success clears the message */
+    CHECK_INT("set_callback", vtb_integrator_set_callback(it, NULL, NULL), VTB_OK);
+    CHECK_TRUE("... clears the message", strcmp(vtb_integrator_errmsg(it), "") == 0);
+    EXPECT("step(-1) again", vtb_integrator_step(it, -1), VTB_E_INVALID);
+    CHECK_INT("set_iteration_callback",
+              vtb_integrator_set_iteration_callback(it, NULL, NULL), VTB_OK);
+    CHECK_TRUE("... clears the message", strcmp(vtb_integrator_errmsg(it), "") == 0);
     double v = NAN;
     EXPECT("get before init -> VTB_E_STATE", vtb_integrator_get(it, VTB_Q_TIME, &v),
            VTB_E_STATE);
