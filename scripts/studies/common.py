@@ -27,8 +27,8 @@ import matplotlib.pyplot as plt  # noqa: E402  (after the backend is chosen)
 import vtbrake  # noqa: E402
 
 # LOCAL SHIM: the library's gravity.  Neither the C API nor the vtbrake
-# package names it (it is G_ACC in lib/integrator.c), so it is copied here;
-# replace it by the package's name for it once there is one.
+# package names it (it is G_ACC in lib/integrator/integrator_impl.h), so it
+# is copied here; replace it by the package's name for it once there is one.
 G = 9.81  # m/s^2
 PAPER = "Lu & Shi (2020)"
 WHEEL_COLOURS = ["tab:blue", "tab:orange", "tab:green", "tab:red"]

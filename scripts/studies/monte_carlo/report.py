@@ -45,7 +45,9 @@ def phase_report(args, vtbrake):
     import pandas as pd
     from ..common import plt, save
 
-    G = 9.81  # m/s^2, the library's gravity (G_ACC in lib/integrator.c; not in the API)
+    # m/s^2, the library's gravity (G_ACC in lib/integrator/integrator_impl.h;
+    # not in the API)
+    G = 9.81
     with vtbrake.Vehicle() as v:
         static = v.total_mass * G / 4.0
     df = pd.read_csv(os.path.join(args.out, "seeds.csv"), float_precision="round_trip")

@@ -8,8 +8,9 @@ import numpy as np
 
 import vtbrake
 
-# LOCAL SHIM: the library's gravity (G_ACC in lib/integrator_impl.h); neither
-# the C API nor the package names it.  Used only for the closed forms.
+# LOCAL SHIM: the library's gravity (G_ACC in
+# lib/integrator/integrator_impl.h); neither the C API nor the package names
+# it.  Used only for the closed forms.
 G = 9.81
 RATED_N = 1000e3  # Fuxing intermediate coupler, rated tension (issue 11)
 N_CARS = 8
