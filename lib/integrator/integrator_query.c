@@ -61,7 +61,9 @@ int vtb_integrator_get(const vtb_integrator *it, int key, double *value)
     case VTB_Q_ENERGY_BASE_WORK: v = it->en.base; break;
     case VTB_Q_ENERGY_INITIAL_KINETIC: v = it->en.initial_kinetic; break;
     case VTB_Q_SPEED_AT_BRAKE: v = it->run.braking ? it->run.v_brake : 0.0; break;
-    case VTB_Q_ENERGY_COUPLER_DAMPING: v = vtbi_coupler_dissipation(it->couplers, it->n_couplers); break;
+    case VTB_Q_ENERGY_COUPLER_DAMPING:
+        v = vtbi_coupler_dissipation(it->couplers, it->n_couplers);
+        break;
     case VTB_Q_CARS: v = it->n_cars; break;
     default:
         return vtb_fail(it->err, VTB_E_KEY, "unknown integrator quantity %d", key);

@@ -415,8 +415,8 @@ int vtbi_solve_vehicle(vtb_integrator *it, struct vtbi_car *car, struct vtbi_car
         if (hold) { /* static friction: a wheel held beyond mu0 P slides */
             back_substitute(car, H, dqw, locked, e, torque, dq_full);
             for (int k = 0; k < VTB_CAR_WHEELS; ++k)
-                if (locked[k] == WHEEL_HELD &&
-                    fabs(holding_force(car, k, dq_full)) > it->contact_p[VTB_CONTACT_MU0] * e[k].P) {
+                if (locked[k] == WHEEL_HELD && fabs(holding_force(car, k, dq_full)) >
+                                                   it->contact_p[VTB_CONTACT_MU0] * e[k].P) {
                     locked[k] = 1;
                     changed = 1;
                 }

@@ -88,7 +88,8 @@ struct band_sweep {
 };
 
 
-VTB_BAND_INLINE void sweep_start(struct band_sweep *s, const struct vtb_band *sp, int blk, int backward)
+VTB_BAND_INLINE void sweep_start(struct band_sweep *s, const struct vtb_band *sp, int blk,
+                                 int backward)
 {
     const int start = sp->block_start[blk], bw = sp->block_bw[blk];
     s->rows = sp->block_start[blk + 1] - start;
@@ -175,8 +176,8 @@ VTB_BAND_INLINE int lagging(const struct band_sweep *A, int a_done, const struct
  * processor busy while each row waits for the one before.  b < 0: block a
  * alone.  Every forward sweep ends before a backward one starts, so x may
  * alias b. */
-VTB_BAND_INLINE void band_solve_pair(const struct vtb_band *sp, int a, int b_blk, const double *b, double *x,
-                                 const int BWA, const int BWB)
+VTB_BAND_INLINE void band_solve_pair(const struct vtb_band *sp, int a, int b_blk, const double *b,
+                                     double *x, const int BWA, const int BWB)
 {
     struct band_sweep A, B;
     sweep_start(&A, sp, a, 0);
