@@ -182,7 +182,7 @@ VTB_BAND_INLINE void band_solve_pair(const struct vtb_band *sp, int a, int b_blk
     struct band_sweep A, B;
     sweep_start(&A, sp, a, 0);
     if (b_blk >= 0) sweep_start(&B, sp, b_blk, 0);
-    else B.rows = B.i = 0;
+    else B = (struct band_sweep){.rows = 0, .i = 0}; /* block a alone: B has no rows */
     while (forward_chunk(&A, b, BWA))
         while (lagging(&A, A.i, &B, B.i) && forward_chunk(&B, b, BWB)) continue;
     forward_rest(&A, b, BWA);
@@ -192,7 +192,7 @@ VTB_BAND_INLINE void band_solve_pair(const struct vtb_band *sp, int a, int b_blk
     }
     sweep_start(&A, sp, a, 1);
     if (b_blk >= 0) sweep_start(&B, sp, b_blk, 1);
-    else B.rows = 0, B.i = -1;
+    else B = (struct band_sweep){.rows = 0, .i = -1};
     while (backward_chunk(&A, x, BWA))
         while (lagging(&A, A.rows - 1 - A.i, &B, B.rows - 1 - B.i) && backward_chunk(&B, x, BWB))
             continue;
