@@ -1,43 +1,9 @@
-/* Track data, its finite-element model and line profiles. */
-#ifndef VTB_TRACK_H
-#define VTB_TRACK_H
+/* The rail's finite-element model (docs/MODEL.md section 3), built from a
+ * track handle. */
+#ifndef VTB_RAIL_FE_H
+#define VTB_RAIL_FE_H
 
-#include <stddef.h>
-
-#include "internal.h"
-
-#define VTB_TRACK_NKEYS 14
-#define VTB_TRACK_MAX_ELEMENTS_PER_SPAN 32
-
-struct vtb_track {
-    int kind;
-    double p[VTB_TRACK_NKEYS];
-    size_t n_gradient;
-    double *gradient_x;
-    double *gradient_permille;
-    size_t n_irregularity;
-    double *irregularity_x;
-    double *irregularity_r;
-    int n_monitor;
-    int cap_monitor;
-    double *monitor_x;
-    /* err points at err_buf: getters of a const handle report through it */
-    char *err;
-    char err_buf[VTB_ERRMSG_SIZE];
-};
-
-/* Deep copy; NULL on out of memory. */
-VTB_HIDDEN vtb_track *vtb_track_clone(const vtb_track *t);
-
-/* Gradient (per mille) at chainage x; *hint caches the segment. */
-VTB_HIDDEN double vtb_gradient_at(const vtb_track *t, double x, size_t *hint);
-/* Integral of the gradient (per mille times m) from 0 to x, exact for the
- * piecewise-constant profile. */
-VTB_HIDDEN double vtb_gradient_integral(const vtb_track *t, double x);
-/* Irregularity r(x) and slope r'(x); returns 0, or -1 if x is outside the
- * sampled range (then r = r' = 0).  A smooth rail is 0 everywhere. */
-VTB_HIDDEN int vtb_irregularity_at(const vtb_track *t, double x, size_t *hint, double *r,
-                                   double *slope);
+#include "track.h"
 
 /* Finite-element model of the rail: 3 DOF a node (z, th, x).  A support
  * span holds per_span elements; the supports sit on the span ends, the
@@ -81,6 +47,10 @@ struct vtb_fe {
 VTB_HIDDEN void vtb_fe_element_product(const struct vtb_fe *fe, char which,
                                        const double *restrict w, double *restrict out);
 
+/* x' A y for A one of the CSR value arrays (fe->k or fe->m). */
+VTB_HIDDEN double vtb_fe_quadratic(const struct vtb_fe *fe, const double *vals, const double *x,
+                                   const double *y);
+
 /* An ordering of the free DOFs (perm[k] = the DOF k-th in the factor,
  * n_dof entries) that makes the track matrix two bands: the bending DOFs
  * (z, th) first, then the axial ones (x), which do not couple with them;
@@ -88,6 +58,13 @@ VTB_HIDDEN void vtb_fe_element_product(const struct vtb_fe *fe, char which,
  * both sides of node 0 round the ring (0, n-1, 1, n-2, ...), which turns
  * the wrap-round into a band twice as wide instead of a dense border. */
 VTB_HIDDEN void vtb_fe_band_ordering(const struct vtb_fe *fe, int *perm);
+
+/* The two bands of that ordering and their solve together, for
+ * vtb_spd_set_band_pair(): half-bandwidths 5 (bending: two nodes of two
+ * DOFs back, the zig-zag's wrap-round doubling it) and 2 round the ring,
+ * 3 and 1 along a long track. */
+struct vtb_band_pair;
+VTB_HIDDEN const struct vtb_band_pair *vtb_fe_band_pair(const struct vtb_fe *fe);
 
 VTB_HIDDEN int vtb_fe_build(const vtb_track *t, struct vtb_fe *fe, char *err);
 VTB_HIDDEN void vtb_fe_free(struct vtb_fe *fe);

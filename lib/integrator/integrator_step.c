@@ -1,6 +1,7 @@
 /*
  * One time step of the coupled vehicle-track system (docs/MODEL.md
- * sections 5 and 6), as a short list of named phases.
+ * sections 5 and 6), as a list of numbered phases (vtbi_step_once at the
+ * end runs them in order).
  *
  * Plan/execute split: vtb_integrator_init() assembles and factors everything
  * that stays constant during a run (the vehicle's condensed effective
@@ -8,16 +9,30 @@
  * compliance); a step only executes, without allocating.
  *
  * A step (Newmark-beta, incremental form):
- *  1. the track's Newmark history right-hand side (one sparse mass product);
- *  2. vehicle/track iteration: the contact loads of the current guess are
- *     put on the rail, the track is solved, and the vehicle is solved by
- *     Newton against that rail.  The vehicle solve sees the rail through a
- *     point compliance (the rail under a wheel yields by g_z per newton of
- *     extra load), so the fixed-point iteration between the two converges
- *     in one or two passes; it stops when no vertical contact force changes
- *     by more than the tolerance;
- *  3. commit: Newmark update of both subsystems, lock/release bookkeeping,
- *     energy account, summary, stop detection.
+ *  1. begin: the host's step callback, this step's torques (the targets
+ *     times the ramp), the vehicles' and the track's Newmark history (one
+ *     sparse mass product), the brake controllers' torques
+ *     (integrator_brake.c), and the predictor of the contact and coupler
+ *     forces and of the wheel positions;
+ *  2. couple: the vehicle/track iteration.  The contact loads of the
+ *     current guess are put on the rail, the track is solved, and each
+ *     vehicle is solved by Newton against that rail (integrator_wheels.c)
+ *     and the couplers' guessed forces.  The vehicle solve sees the rail
+ *     through a point compliance (the rail under a wheel yields by g_z per
+ *     newton of extra load), so the fixed-point iteration between the two
+ *     converges in one or two passes; it stops when no contact or coupler
+ *     force changes by more than the tolerance;
+ *  3. check: the new vehicle velocities and accelerations, the acting
+ *     torques, and a finite check before anything is overwritten;
+ *  4. account: the vehicles' works of the step (integrator_energy.c) and
+ *     the brakes' records and heat (integrator_brake.c);
+ *  5. commit the track: its Newmark update, with its damping, creep and
+ *     base-motion works;
+ *  6. commit the wheels: lock and release events, records and summaries;
+ *  7. commit the vehicles and couplers, and the run's clock;
+ *  8. detect the brake application and the stop.
+ * Phases 1-3 leave the last good step readable when they fail; 4-8
+ * cannot fail.
  *
  * The vehicle Newton runs on the 12 wheel DOFs only: the 9 body DOFs enter
  * linearly and are condensed out once (S = K_ww - K_wb K_bb^-1 K_bw).
@@ -46,7 +61,7 @@ static void track_history(vtb_integrator *it)
     const double a0 = it->nm.a0, a1 = it->nm.a1, a2 = it->nm.a2, a3 = it->nm.a3,
                  a4 = it->nm.a4, a5 = it->nm.a5;
     const double *restrict u = it->ts.u, *restrict ud = it->ts.ud, *restrict udd = it->ts.udd;
-    const double *restrict cs = fe->support_damping;
+    const double *restrict c_sup = fe->support_damping;
     double *restrict wm = it->ts.work1, *restrict wc = it->ts.work2, *restrict h = it->ts.rhs_hist;
     int i0 = 0;
 #if VTB_HAVE_PAIR
@@ -68,9 +83,9 @@ static void track_history(vtb_integrator *it)
 #if VTB_HAVE_PAIR
     for (; i0 + 2 <= n; i0 += 2)
         vtb_pair_store(h + i0, vtb_pair_load(h + i0) +
-                                   vtb_pair_load(cs + i0) * vtb_pair_load(wc + i0));
+                                   vtb_pair_load(c_sup + i0) * vtb_pair_load(wc + i0));
 #endif
-    for (int i = i0; i < n; ++i) h[i] += cs[i] * wc[i];
+    for (int i = i0; i < n; ++i) h[i] += c_sup[i] * wc[i];
     if (br != 0.0) { /* stiffness-proportional rail damping */
         double *restrict tmp = it->ts.rhs;
         vtb_fe_element_product(fe, 'k', wc, tmp);
@@ -86,8 +101,8 @@ static void vehicle_history(const vtb_integrator *it, struct vtbi_car *car, cons
         tmp_m[i] = it->nm.a2 * car->vs.qd[i] + it->nm.a3 * car->vs.qdd[i];
         tmp_c[i] = it->nm.a4 * car->vs.qd[i] + it->nm.a5 * car->vs.qdd[i];
     }
-    vtbi_sparse21_product(&car->vp.K_sparse, car->vs.q, Kq);
-    vtbi_sparse21_product(&car->vp.C_sparse, tmp_c, Cv);
+    vtb_sparse21_product(&car->vp.K_sparse, car->vs.q, Kq);
+    vtb_sparse21_product(&car->vp.C_sparse, tmp_c, Cv);
     for (int i = 0; i < ND; ++i) Mv[i] = car->vp.mass_diag[i] * tmp_m[i];
     for (int i = 0; i < ND; ++i) {
         double f = grade[i];
@@ -106,15 +121,6 @@ static void vehicle_history(const vtb_integrator *it, struct vtbi_car *car, cons
 static double wheel_chainage(const struct vtbi_car *car, int k, double dx)
 {
     return car->x0 + car->vp.wheel_offset[k] + car->vs.q[DOF_XW(k)] + dx;
-}
-
-void vtbi_apply_train_brake(vtb_integrator *it, double v, double t)
-{
-    it->run.braking = 1;
-    it->run.x_brake = it->cars[0].vs.q[DOF_XC];
-    it->run.v_brake = v;
-    it->run.t_brake_actual = t;
-    for (int c = 0; c < it->n_cars; ++c) it->cars[c].x_brake = it->cars[c].vs.q[DOF_XC];
 }
 
 /* ---- phase 1: begin ----------------------------------------------------- */
@@ -150,7 +156,7 @@ static int step_begin(vtb_integrator *it, struct vtbi_step *st)
     }
     if (it->tp.has_track) track_history(it);
     /* the built-in speed holding, slide protection and fade, after the
-     * host's callback (brake_control.c) */
+     * host's callback (integrator_brake.c, control/brake_control.c) */
     vtbi_brake_begin(it, st);
 
     for (int c = 0; c < it->n_cars; ++c) {
@@ -168,10 +174,7 @@ static int step_begin(vtb_integrator *it, struct vtbi_step *st)
                              dt * car->vs.qd[gx] + 0.5 * dt * dt * car->vs.qdd[gx];
         }
     }
-    for (int k = 0; k < it->n_couplers; ++k) {
-        struct vtbi_coupler *cp = &it->couplers[k];
-        cp->guess = 2.0 * cp->force - cp->force_prev;
-    }
+    for (int k = 0; k < it->n_couplers; ++k) vtbi_coupler_predict(&it->couplers[k]);
     return VTB_OK;
 }
 
@@ -249,12 +252,8 @@ static double iterate_couplers(vtb_integrator *it)
             vf[i] = vtbi_newmark_velocity(&it->nm, dqf[i], front->vs.qd[i], front->vs.qdd[i]);
             vr[i] = vtbi_newmark_velocity(&it->nm, dqr[i], rear->vs.qd[i], rear->vs.qdd[i]);
         }
-        vtbi_coupler_kinematics(cp, qf, vf, qr, vr, &cp->d_new, &cp->dd_new);
-        vtbi_coupler_law(cp, cp->d_new, cp->dd_new, &cp->spring_new, &cp->damper_new);
-        cp->force_new = cp->spring_new + cp->damper_new;
-        double d = fabs(cp->force_new - cp->guess);
+        double d = vtbi_coupler_iterate(cp, qf, vf, qr, vr);
         if (d > change) change = d;
-        cp->guess = cp->force_new;
     }
     return change;
 }
@@ -270,7 +269,7 @@ static int step_couple(vtb_integrator *it, struct vtbi_step *st)
         int s = load_track(it, st, iter);
         for (int c = 0; c < it->n_cars && s == VTB_OK; ++c) {
             struct vtbi_car_step *cs = &it->car_steps[c];
-            if (it->n_couplers > 0) vtbi_coupler_pull(it, c, &cs->coupler_x, &cs->coupler_th);
+            if (it->n_couplers > 0) vtbi_car_coupler_pull(it, c, &cs->coupler_x, &cs->coupler_th);
             s = vtbi_solve_vehicle(it, &it->cars[c], cs, st->t1, iter > 1);
         }
         if (s != VTB_OK) return step_fail(it, s);
@@ -368,6 +367,11 @@ static int step_check(vtb_integrator *it, struct vtbi_step *st)
     return VTB_OK;
 }
 
+/* ---- phase 4: account -------------------------------------------------- */
+
+/* vtbi_accumulate_vehicle_energy (integrator_energy.c) and
+ * vtbi_brake_commit (integrator_brake.c), called from vtbi_step_once. */
+
 /* ---- phase 5: commit the track ------------------------------------------ */
 
 /* Sum of n[a] (un - u)[dof[a]]: vtbi_dot6 of the step's increment, read
@@ -392,21 +396,21 @@ static void step_commit_track(vtb_integrator *it)
     const int n = it->tp.fe.n_dof;
     const struct vtbi_newmark nm = it->nm;
     double *restrict u = it->ts.u, *restrict ud = it->ts.ud, *restrict udd = it->ts.udd;
-    const double *restrict un = it->ts.u_new, *restrict cs = it->tp.fe.support_damping;
+    const double *restrict un = it->ts.u_new, *restrict c_sup = it->tp.fe.support_damping;
     double *restrict du = it->ts.work1, *restrict vb = it->ts.work2;
     /* the creep work on the rail, at the wheels' DOFs before u moves on */
     for (int c = 0; c < it->n_cars; ++c) {
         const struct vtbi_car *car = &it->cars[c];
-        const struct vtbi_car_step *st = &it->car_steps[c];
+        const struct vtbi_car_step *cs = &it->car_steps[c];
         for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
             double old_x = dot6_increment(car->vs.w[k].point.dof, car->vs.w[k].point.nx, un, u);
-            double new_x = dot6_increment(st->pts[k].dof, st->pts[k].nx, un, u);
-            it->en.creep_on_rail += 0.5 * (car->vs.w[k].F * old_x + st->e[k].F * new_x);
+            double new_x = dot6_increment(cs->pts[k].dof, cs->pts[k].nx, un, u);
+            it->en.creep_on_rail += 0.5 * (car->vs.w[k].F * old_x + cs->e[k].F * new_x);
             /* and on the loaded element's own stretching, which stores it
              * (1/2 cx F^2, in the elastic energy) */
             if (it->tp.fe.element_bending)
                 it->en.creep_on_rail +=
-                    0.5 * (st->pts[k].cx * st->e[k].F * st->e[k].F -
+                    0.5 * (cs->pts[k].cx * cs->e[k].F * cs->e[k].F -
                            car->vs.w[k].point.cx * car->vs.w[k].F * car->vs.w[k].F);
         }
     }
@@ -421,7 +425,7 @@ static void step_commit_track(vtb_integrator *it)
             udd[i] = vtbi_newmark_acceleration(&nm, d, ud[i], udd[i]);
             du[i] = d;
             vb[i] = 0.5 * (ud[i] + v_new);
-            damp += cs[i] * d * vb[i];
+            damp += c_sup[i] * d * vb[i];
             u[i] = un[i];
             ud[i] = v_new;
         }
@@ -434,7 +438,7 @@ static void step_commit_track(vtb_integrator *it)
             vtb_pair v = vtb_pair_load(ud + i0), a = vtb_pair_load(udd + i0);
             vtb_pair v_new = a1 * d - a4 * v - a5 * a;
             vtb_pair_store(udd + i0, a0 * d - a2 * v - a3 * a);
-            vtb_pair work = vtb_pair_load(cs + i0) * d * (0.5 * (v + v_new));
+            vtb_pair work = vtb_pair_load(c_sup + i0) * d * (0.5 * (v + v_new));
             /* summed in the scalar loop's order */
             damp += work[0];
             damp += work[1];
@@ -446,13 +450,13 @@ static void step_commit_track(vtb_integrator *it)
             double d = un[i] - u[i];
             double v_new = vtbi_newmark_velocity(&nm, d, ud[i], udd[i]);
             udd[i] = vtbi_newmark_acceleration(&nm, d, ud[i], udd[i]);
-            damp += cs[i] * d * (0.5 * (ud[i] + v_new));
+            damp += c_sup[i] * d * (0.5 * (ud[i] + v_new));
             u[i] = un[i];
             ud[i] = v_new;
         }
     }
-    if (ar != 0.0) damp += ar * vtbi_csr_quadratic(&it->tp.fe, it->tp.fe.m, du, vb);
-    if (br != 0.0) damp += br * vtbi_csr_quadratic(&it->tp.fe, it->tp.fe.k, du, vb);
+    if (ar != 0.0) damp += ar * vtb_fe_quadratic(&it->tp.fe, it->tp.fe.m, du, vb);
+    if (br != 0.0) damp += br * vtb_fe_quadratic(&it->tp.fe, it->tp.fe.k, du, vb);
     it->en.track_damping += damp;
     if (base) {
         /* both vectors are zero outside the union of their spans */
@@ -531,22 +535,7 @@ static void step_commit_vehicles(vtb_integrator *it, const struct vtbi_step *st)
         if (-car->vs.qdd[DOF_XC] > car->max_deceleration)
             car->max_deceleration = -car->vs.qdd[DOF_XC];
     }
-    for (int k = 0; k < it->n_couplers; ++k) {
-        struct vtbi_coupler *cp = &it->couplers[k];
-        /* the damper's work, mean force times increment as for the
-         * suspension's dampers */
-        cp->dissipated += 0.5 * (cp->damper + cp->damper_new) * (cp->d_new - cp->d);
-        cp->force_prev = cp->force;
-        cp->d = cp->d_new;
-        cp->dd = cp->dd_new;
-        cp->spring = cp->spring_new;
-        cp->damper = cp->damper_new;
-        cp->force = cp->force_new;
-        if (cp->force > cp->max_tension) cp->max_tension = cp->force;
-        if (-cp->force > cp->max_compression) cp->max_compression = -cp->force;
-        if (cp->d > cp->max_elongation) cp->max_elongation = cp->d;
-        if (cp->d < cp->min_elongation) cp->min_elongation = cp->d;
-    }
+    for (int k = 0; k < it->n_couplers; ++k) vtbi_coupler_commit(&it->couplers[k]);
     it->run.t = st->t1;
     it->run.steps++;
     it->run.last_iterations = st->iter;
@@ -592,8 +581,9 @@ int vtbi_step_once(vtb_integrator *it)
     if (s == VTB_OK) s = step_couple(it, &st);
     if (s == VTB_OK) s = step_check(it, &st);
     if (s != VTB_OK) return s;
+    /* phase 4: account */
     vtbi_accumulate_vehicle_energy(it, &st);
-    vtbi_brake_commit(it, &st); /* brake records and heat (brake_heat.c) */
+    vtbi_brake_commit(it, &st); /* brake records and heat (integrator_brake.c) */
     step_commit_track(it);
     step_commit_wheels(it, &st);
     step_commit_vehicles(it, &st);
