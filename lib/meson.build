@@ -17,6 +17,7 @@ lib_sources = files(
   'models/contact.c',
   'models/coupler.c',
   'models/irregularity.c',
+  'models/track_resistance.c',
   'control/brake_control.c',
   'control/brake_heat.c',
   'integrator/integrator.c',
@@ -30,6 +31,9 @@ lib_sources = files(
   'integrator/integrator_supports.c',
   'integrator/integrator_brake.c',
   'integrator/integrator_common.c',
+  'integrator/rail_law.c',
+  'integrator/rail_loads.c',
+  'integrator/rail_response.c',
 )
 lib_inc = include_directories('common', 'numerics', 'models', 'control', 'integrator')
 
