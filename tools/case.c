@@ -23,7 +23,7 @@ static const char *const coupler_keys[VTBC_N_COUPLER] = {"stiffness", "stiffness
                                                          "damping", "slack", "height"};
 static const char *const track_keys[VTBC_N_TRACK] = {
     "e", "i", "a", "m1", "spacing", "kz1", "cz1", "kx1", "cx1", "ar", "br", "length",
-    "elements_per_span", "element_bending"};
+    "elements_per_span", "element_bending", "alpha", "rail_temperature_change", "free_ends"};
 static const char *const contact_keys[VTBC_N_CONTACT] = {
     "kh", "mu0", "ka", "ks", "a", "b", "semi_a", "semi_b", "c11", "g", "v_min", "rigid_decel"};
 static const char *const option_keys[VTBC_N_OPTION] = {
@@ -43,6 +43,8 @@ static const char *const spectrum_names[] = {"german-low", "german-high", "fra-1
 static const char *const kind_names[] = {"circular", "long", "rigid"};
 static const char *const law_names[] = {"polach", "rigid"};
 static const char *const surface_names[] = {"dry", "wet"};
+static const char *const resistance_law_names[] = {"linear", "bilinear"};
+static const char *const mode_names[] = {"dynamic", "static"};
 
 static void say(char *err, size_t n, const char *fmt, ...)
 {
@@ -105,6 +107,9 @@ int vtbc_defaults(struct vtb_case *c, char *err, size_t n_err)
     for (int k = 0; s == VTB_OK && k < VTBC_N_COUPLER; ++k)
         s = vtb_coupler_get(cpl, k, &c->coupler[0][k]);
     for (int k = 0; s == VTB_OK && k < VTBC_N_TRACK; ++k) s = vtb_track_get(trk, k, &c->track[k]);
+    if (s == VTB_OK)
+        s = vtb_track_get_resistance(trk, &c->resistance.law, &c->resistance.u0,
+                                     &c->resistance.unloaded, &c->resistance.loaded);
     for (int k = 0; s == VTB_OK && k < VTBC_N_CONTACT; ++k)
         s = vtb_contact_get(con, k, &c->contact[k]);
     for (int k = 0; s == VTB_OK && k < VTBC_N_OPTION; ++k)
@@ -150,7 +155,8 @@ int vtbc_defaults(struct vtb_case *c, char *err, size_t n_err)
 
 void vtbc_set_cars(struct vtb_case *c, int n)
 {
-    for (int k = c->n_cars; k < n; ++k) {
+    /* from no car: car[0] still holds the case's vehicle and torque */
+    for (int k = c->n_cars > 0 ? c->n_cars : 1; k < n; ++k) {
         c->car[k] = c->car[k - 1];
         if (k >= 2) memcpy(c->coupler[k - 1], c->coupler[k - 2], sizeof c->coupler[0]);
     }
@@ -279,8 +285,8 @@ static int read_cars(struct reader *r, struct vtb_case *c, const json_t *cars,
 {
     if (want(r, "cars", cars, JSON_ARRAY, "an array of cars") != 0) return -1;
     size_t n = json_array_size(cars);
-    if (n < 1 || n > VTB_MAX_CARS)
-        return fail(r, "cars", "must hold 1..%d cars, got %zu", VTB_MAX_CARS, n);
+    if (n > VTB_MAX_CARS)
+        return fail(r, "cars", "must hold 0..%d cars, got %zu", VTB_MAX_CARS, n);
     struct vtbc_car first = c->car[0];
     for (size_t k = 0; k < n; ++k) {
         char p[64];
@@ -312,7 +318,7 @@ static int read_couplers(struct reader *r, struct vtb_case *c, const json_t *a)
 {
     if (want(r, "couplers", a, JSON_ARRAY, "an array of couplers") != 0) return -1;
     size_t n = json_array_size(a);
-    size_t need = (size_t)c->n_cars - 1;
+    size_t need = c->n_cars > 0 ? (size_t)c->n_cars - 1 : 0;
     if (n != need && n != 1)
         return fail(r, "couplers", "%zu coupler%s for %d car%s: give %zu (or 1 for all)", n,
                     n == 1 ? "" : "s", c->n_cars, c->n_cars == 1 ? "" : "s", need);
@@ -335,17 +341,132 @@ static int read_couplers(struct reader *r, struct vtb_case *c, const json_t *a)
     return 0;
 }
 
+/* A resistance object over *res: the keys given replace its values. */
+static int read_resistance(struct reader *r, const char *path, const json_t *o,
+                           struct vtbc_resistance *res)
+{
+    static const char *const keys[] = {"law", "u0", "unloaded", "loaded"};
+    if (want(r, path, o, JSON_OBJECT, "an object") != 0) return -1;
+    const char *key;
+    json_t *v;
+    json_object_foreach((json_t *)o, key, v)
+    {
+        char p[256];
+        snprintf(p, sizeof p, "%s.%s", path, key);
+        int j = key_index(key, keys, 4);
+        if (j < 0) return unknown(r, p, keys, 4);
+        if (j == 0 && choice(r, p, v, resistance_law_names, 2, &res->law) != 0) return -1;
+        double *dst[] = {NULL, &res->u0, &res->unloaded, &res->loaded};
+        if (j > 0 && number(r, p, v, dst[j]) != 0) return -1;
+    }
+    return 0;
+}
+
+/* track.zones: each zone's resistance starts from the track's. */
+static int read_zones(struct reader *r, struct vtb_case *c, const json_t *a)
+{
+    static const char *const keys[] = {"x_begin", "x_end", "resistance",
+                                       "rail_temperature_change"};
+    if (want(r, "track.zones", a, JSON_ARRAY, "an array of zones") != 0) return -1;
+    size_t n = json_array_size(a);
+    if (n > VTBC_MAX_ZONES)
+        return fail(r, "track.zones", "at most %d zones, got %zu", VTBC_MAX_ZONES, n);
+    for (size_t k = 0; k < n; ++k) {
+        char p[64];
+        snprintf(p, sizeof p, "track.zones[%zu]", k);
+        const json_t *o = json_array_get(a, k);
+        if (want(r, p, o, JSON_OBJECT, "an object") != 0) return -1;
+        struct vtbc_zone *z = &c->zone[k];
+        memset(z, 0, sizeof *z);
+        z->resistance = c->resistance;
+        int have[2] = {0, 0};
+        const char *key;
+        json_t *v;
+        json_object_foreach((json_t *)o, key, v)
+        {
+            char q[128];
+            snprintf(q, sizeof q, "%s.%s", p, key);
+            int j = key_index(key, keys, 4);
+            if (j < 0) return unknown(r, q, keys, 4);
+            if (j < 2) {
+                if (number(r, q, v, j == 0 ? &z->x_begin : &z->x_end) != 0) return -1;
+                have[j] = 1;
+            } else if (j == 2) {
+                if (read_resistance(r, q, v, &z->resistance) != 0) return -1;
+                z->has_resistance = 1;
+            } else {
+                if (number(r, q, v, &z->rail_temperature_change) != 0) return -1;
+                z->has_temperature = 1;
+            }
+        }
+        if (!have[0] || !have[1])
+            return fail(r, p, "needs x_begin and x_end (m)");
+        if (!z->has_resistance && !z->has_temperature)
+            return fail(r, p, "give resistance, rail_temperature_change or both");
+    }
+    c->n_zones = (int)n;
+    return 0;
+}
+
+/* loads: x_begin and x_end required, qx, qz 0, moving false, ramp 0. */
+static int read_loads(struct reader *r, struct vtb_case *c, const json_t *a)
+{
+    static const char *const keys[] = {"x_begin", "x_end", "qx", "qz", "moving", "ramp"};
+    if (want(r, "loads", a, JSON_ARRAY, "an array of loads") != 0) return -1;
+    size_t n = json_array_size(a);
+    if (n > VTBC_MAX_LOADS)
+        return fail(r, "loads", "at most %d loads, got %zu", VTBC_MAX_LOADS, n);
+    for (size_t k = 0; k < n; ++k) {
+        char p[64];
+        snprintf(p, sizeof p, "loads[%zu]", k);
+        const json_t *o = json_array_get(a, k);
+        if (want(r, p, o, JSON_OBJECT, "an object") != 0) return -1;
+        struct vtbc_load *l = &c->load[k];
+        memset(l, 0, sizeof *l);
+        int have[2] = {0, 0};
+        const char *key;
+        json_t *v;
+        json_object_foreach((json_t *)o, key, v)
+        {
+            char q[128];
+            snprintf(q, sizeof q, "%s.%s", p, key);
+            int j = key_index(key, keys, 6);
+            if (j < 0) return unknown(r, q, keys, 6);
+            double moving = 0.0;
+            double *dst[] = {&l->x_begin, &l->x_end, &l->qx, &l->qz, &moving, &l->ramp};
+            if (j == 4 && !json_is_boolean(v) && !json_is_number(v))
+                return fail(r, q, "must be true or false, got %s", type_name(v));
+            if (number(r, q, v, dst[j]) != 0) return -1;
+            if (j == 4) {
+                if (moving != 0.0 && moving != 1.0)
+                    return fail(r, q, "must be true or false (or 1/0), got %.17g", moving);
+                l->moving = moving != 0.0;
+            }
+            if (j < 2) have[j] = 1;
+        }
+        if (!have[0] || !have[1]) return fail(r, p, "needs x_begin and x_end (m)");
+    }
+    c->n_loads = (int)n;
+    return 0;
+}
+
 static int read_track(struct reader *r, struct vtb_case *c, const json_t *o)
 {
-    static const char *const extra[] = {"kind", "gradient", "irregularity", "monitors"};
+    static const char *const extra[] = {"kind",     "gradient",   "irregularity",
+                                        "monitors", "resistance", "zones"};
     if (want(r, "track", o, JSON_OBJECT, "an object") != 0) return -1;
     const json_t *v;
     if ((v = json_object_get(o, "kind")) != NULL &&
         choice(r, "track.kind", v, kind_names, 3, &c->track_kind) != 0)
         return -1;
-    if (read_numbers(r, "track", o, track_keys, VTBC_N_TRACK, c->track, extra, 4,
+    if (read_numbers(r, "track", o, track_keys, VTBC_N_TRACK, c->track, extra, 6,
                      VTB_TRACK_LENGTH) != 0)
         return -1;
+    /* the track's law before the zones, which start from it */
+    if ((v = json_object_get(o, "resistance")) != NULL &&
+        read_resistance(r, "track.resistance", v, &c->resistance) != 0)
+        return -1;
+    if ((v = json_object_get(o, "zones")) != NULL && read_zones(r, c, v) != 0) return -1;
     if ((v = json_object_get(o, "gradient")) != NULL) {
         if (json_is_number(v)) {
             c->n_segments = 1;
@@ -441,7 +562,7 @@ static int read_contact(struct reader *r, struct vtb_case *c, const json_t *o)
 
 static int read_run(struct reader *r, struct vtb_case *c, const json_t *o)
 {
-    static const char *const keys[] = {"t_max", "distance_max", "sample_rate", "out"};
+    static const char *const keys[] = {"t_max", "distance_max", "sample_rate", "out", "mode"};
     if (want(r, "run", o, JSON_OBJECT, "an object") != 0) return -1;
     const char *key;
     json_t *v;
@@ -449,11 +570,13 @@ static int read_run(struct reader *r, struct vtb_case *c, const json_t *o)
     {
         char p[128];
         snprintf(p, sizeof p, "run.%s", key);
-        int j = key_index(key, keys, 4);
-        if (j < 0) return unknown(r, p, keys, 4);
+        int j = key_index(key, keys, 5);
+        if (j < 0) return unknown(r, p, keys, 5);
         double *dst[] = {&c->t_max, &c->distance_max, &c->sample_rate};
         if (j < 3) {
             if (number(r, p, v, dst[j]) != 0) return -1;
+        } else if (j == 4) {
+            if (choice(r, p, v, mode_names, 2, &c->static_mode) != 0) return -1;
         } else if (json_is_null(v)) {
             c->out[0] = '\0';
         } else {
@@ -483,14 +606,14 @@ int vtbc_from_json(struct vtb_case *c, const char *text, size_t length, char *er
         rc = fail(&r, "(top level)", "must be an object, got %s", type_name(root));
         goto done;
     }
-    static const char *const top[] = {"vehicle", "cars",  "couplers", "track",
-                                      "contact", "integrator", "brake", "run", "format"};
+    static const char *const top[] = {"vehicle", "cars",  "couplers", "track", "contact",
+                                      "integrator", "brake", "run", "loads", "format"};
     const char *key;
     json_t *v;
     json_object_foreach(root, key, v)
     {
-        if (key_index(key, top, 9) < 0) {
-            rc = unknown(&r, key, top, 9);
+        if (key_index(key, top, 10) < 0) {
+            rc = unknown(&r, key, top, 10);
             goto done;
         }
     }
@@ -523,6 +646,7 @@ int vtbc_from_json(struct vtb_case *c, const char *text, size_t length, char *er
         (rc = read_numbers(&r, "brake", v, brake_keys, VTBC_N_BRAKE, c->brake, NULL, 0, -1)) != 0)
         goto done;
     if ((v = json_object_get(root, "run")) != NULL && (rc = read_run(&r, c, v)) != 0) goto done;
+    if ((v = json_object_get(root, "loads")) != NULL && (rc = read_loads(&r, c, v)) != 0) goto done;
 done:
     json_decref(root);
     return rc;
@@ -569,6 +693,7 @@ int vtbc_load_file(struct vtb_case *c, const char *path, char *err, size_t n_err
 /* Leading car's body centre minus the last car's at the start, m. */
 static double train_offset(const struct vtb_case *c)
 {
+    if (c->n_cars < 2) return 0.0; /* one car, or the track alone */
     int same = 1;
     for (int k = 1; k < c->n_cars; ++k)
         same &= c->car[k].vehicle[VTB_VEHICLE_LENGTH] == c->car[0].vehicle[VTB_VEHICLE_LENGTH];
@@ -597,7 +722,8 @@ static double ring_for_train(double span, double spacing)
 
 int vtbc_resolve(struct vtb_case *c, char *err, size_t n_err)
 {
-    const struct vtbc_car *front = &c->car[0], *last = &c->car[c->n_cars - 1];
+    /* no car: car[0] (the case's vehicle) stands for the train it lacks */
+    const struct vtbc_car *front = &c->car[0], *last = &c->car[c->n_cars > 0 ? c->n_cars - 1 : 0];
     const double train = train_offset(c);
     const double span = front->vehicle[VTB_VEHICLE_LC] + front->vehicle[VTB_VEHICLE_LT] +
                         last->vehicle[VTB_VEHICLE_LC] + last->vehicle[VTB_VEHICLE_LT] + train;
@@ -609,6 +735,18 @@ int vtbc_resolve(struct vtb_case *c, char *err, size_t n_err)
     }
     if (isnan(c->option[VTB_OPT_START_CHAINAGE]))
         c->option[VTB_OPT_START_CHAINAGE] = VTBC_START_CHAINAGE + train;
+    if (c->n_cars == 0 && c->track_kind == VTB_TRACK_RIGID) {
+        say(err, n_err, "cars: no vehicle (cars: []) needs a circular or long track, not rigid");
+        return -1;
+    }
+    if (c->static_mode && c->track_kind == VTB_TRACK_RIGID) {
+        say(err, n_err, "run.mode: a static run solves the track: give a circular or long track");
+        return -1;
+    }
+    if (c->n_cars == 0 && c->distance_max > 0.0) {
+        say(err, n_err, "run.distance_max: there is no vehicle to travel (cars: []): use run.t_max");
+        return -1;
+    }
     const double start = c->option[VTB_OPT_START_CHAINAGE];
     const double length = c->track[VTB_TRACK_LENGTH];
     if (c->track_kind == VTB_TRACK_LONG && c->n_cars > 1 &&
@@ -634,6 +772,12 @@ static json_t *add_numbers(json_t *o, const char *const *keys, int n, const doub
 static json_t *numbers(const char *const *keys, int n, const double *v)
 {
     return add_numbers(json_object(), keys, n, v);
+}
+
+static json_t *resistance_json(const struct vtbc_resistance *r)
+{
+    return json_pack("{s:s, s:f, s:f, s:f}", "law", resistance_law_names[r->law], "u0", r->u0,
+                     "unloaded", r->unloaded, "loaded", r->loaded);
 }
 
 char *vtbc_to_json(const struct vtb_case *c)
@@ -674,7 +818,26 @@ char *vtbc_to_json(const struct vtb_case *c)
     json_t *mon = json_array();
     for (int k = 0; k < c->n_monitors; ++k) json_array_append_new(mon, json_real(c->monitor[k]));
     json_object_set_new(track, "monitors", mon);
+    json_object_set_new(track, "resistance", resistance_json(&c->resistance));
+    json_t *zones = json_array();
+    for (int k = 0; k < c->n_zones; ++k) {
+        const struct vtbc_zone *z = &c->zone[k];
+        json_t *o = json_pack("{s:f, s:f}", "x_begin", z->x_begin, "x_end", z->x_end);
+        if (z->has_resistance) json_object_set_new(o, "resistance", resistance_json(&z->resistance));
+        if (z->has_temperature)
+            json_object_set_new(o, "rail_temperature_change", json_real(z->rail_temperature_change));
+        json_array_append_new(zones, o);
+    }
+    json_object_set_new(track, "zones", zones);
     json_object_set_new(root, "track", track);
+    json_t *loads = json_array();
+    for (int k = 0; k < c->n_loads; ++k) {
+        const struct vtbc_load *l = &c->load[k];
+        json_array_append_new(loads, json_pack("{s:f, s:f, s:f, s:f, s:b, s:f}", "x_begin",
+                                               l->x_begin, "x_end", l->x_end, "qx", l->qx, "qz",
+                                               l->qz, "moving", l->moving, "ramp", l->ramp));
+    }
+    json_object_set_new(root, "loads", loads);
     json_t *contact = json_object();
     json_object_set_new(contact, "law", json_string(law_names[c->law]));
     json_object_set_new(contact, "surface", json_string(surface_names[c->surface]));
@@ -683,9 +846,10 @@ char *vtbc_to_json(const struct vtb_case *c)
     json_object_set_new(root, "integrator", numbers(option_keys, VTBC_N_OPTION, c->option));
     json_object_set_new(root, "brake", numbers(brake_keys, VTBC_N_BRAKE, c->brake));
     json_object_set_new(root, "run",
-                        json_pack("{s:f, s:f, s:f, s:o}", "t_max", c->t_max, "distance_max",
+                        json_pack("{s:f, s:f, s:f, s:o, s:s}", "t_max", c->t_max, "distance_max",
                                   c->distance_max, "sample_rate", c->sample_rate, "out",
-                                  c->out[0] ? json_string(c->out) : json_null()));
+                                  c->out[0] ? json_string(c->out) : json_null(), "mode",
+                                  mode_names[c->static_mode]));
     char *text = json_dumps(root, JSON_INDENT(2) | JSON_REAL_PRECISION(17));
     json_decref(root);
     return text;
@@ -813,6 +977,36 @@ int vtbc_build(const struct vtb_case *c, struct vtbc_handles *h, char *path, siz
             REFUSE(s, "track.%s", track_keys[j]);
         }
     }
+    struct vtbc_resistance fresh;
+    if ((s = vtb_track_get_resistance(h->track, &fresh.law, &fresh.u0, &fresh.unloaded,
+                                      &fresh.loaded)) != VTB_OK) {
+        msg = vtb_track_errmsg(h->track);
+        REFUSE(s, "track.resistance");
+    }
+    if ((fresh.law != c->resistance.law || differs(fresh.u0, c->resistance.u0) ||
+         differs(fresh.unloaded, c->resistance.unloaded) ||
+         differs(fresh.loaded, c->resistance.loaded)) &&
+        (s = vtb_track_set_resistance(h->track, c->resistance.law, c->resistance.u0,
+                                      c->resistance.unloaded, c->resistance.loaded)) != VTB_OK) {
+        msg = vtb_track_errmsg(h->track);
+        REFUSE(s, "track.resistance");
+    }
+    for (int k = 0; k < c->n_zones; ++k) {
+        const struct vtbc_zone *z = &c->zone[k];
+        const struct vtbc_resistance *zr = &z->resistance;
+        if (z->has_resistance &&
+            (s = vtb_track_add_zone(h->track, z->x_begin, z->x_end, zr->law, zr->u0,
+                                    zr->unloaded, zr->loaded, NULL)) != VTB_OK) {
+            msg = vtb_track_errmsg(h->track);
+            REFUSE(s, "track.zones[%d].resistance", k);
+        }
+        if (z->has_temperature &&
+            (s = vtb_track_add_temperature_zone(h->track, z->x_begin, z->x_end,
+                                                z->rail_temperature_change, NULL)) != VTB_OK) {
+            msg = vtb_track_errmsg(h->track);
+            REFUSE(s, "track.zones[%d].rail_temperature_change", k);
+        }
+    }
     if ((s = vtb_track_set_gradient(h->track, (size_t)c->n_segments, c->segment_x,
                                     c->segment_permille)) != VTB_OK) {
         msg = vtb_track_errmsg(h->track);
@@ -859,6 +1053,8 @@ int vtbc_build(const struct vtb_case *c, struct vtbc_handles *h, char *path, siz
     }
     if (c->n_cars == 1) {
         s = vtb_integrator_create(h->vehicle[0], h->track, h->contact, &h->integrator);
+    } else if (c->n_cars == 0) { /* the track alone */
+        s = vtb_integrator_create_train(0, NULL, NULL, h->track, h->contact, &h->integrator);
     } else {
         const vtb_vehicle *cars[VTB_MAX_CARS];
         const vtb_coupler *couplers[VTB_MAX_CARS];
@@ -883,7 +1079,9 @@ int vtbc_build(const struct vtb_case *c, struct vtbc_handles *h, char *path, siz
     }
     int same = 1;
     for (int k = 1; k < c->n_cars; ++k) same &= !differs(c->car[k].torque, c->car[0].torque);
-    if (same) {
+    if (c->n_cars == 0) {
+        /* no wheel to brake */
+    } else if (same) {
         if ((s = vtb_integrator_set_brake_torque(it, VTB_ALL_WHEELS, c->car[0].torque)) != VTB_OK) {
             msg = vtb_integrator_errmsg(it);
             REFUSE(s, "cars[0].torque");
@@ -910,12 +1108,29 @@ int vtbc_build(const struct vtb_case *c, struct vtbc_handles *h, char *path, siz
             REFUSE(s, "brake.%s", brake_keys[j]);
         }
     }
+    for (int k = 0; k < c->n_loads; ++k) {
+        const struct vtbc_load *l = &c->load[k];
+        if ((s = vtb_integrator_add_rail_load(it, l->x_begin, l->x_end, l->qx, l->qz, l->moving,
+                                              l->ramp, NULL)) != VTB_OK) {
+            msg = vtb_integrator_errmsg(it);
+            REFUSE(s, "loads[%d]", k);
+        }
+    }
     if ((s = vtb_integrator_init(it)) != VTB_OK) {
         say(path, n_path, "init");
         say(err, n_err, "init: %s (%s)", vtb_integrator_errmsg(it), vtb_strerror(s));
         return input_status(s);
     }
     return 0;
+}
+
+int vtbc_uses_rail(const struct vtb_case *c)
+{
+    if (c->track_kind == VTB_TRACK_RIGID) return 0;
+    return c->resistance.law != VTB_RESISTANCE_LINEAR || c->n_zones > 0 ||
+           c->track[VTB_TRACK_RAIL_TEMPERATURE_CHANGE] != 0.0 ||
+           c->track[VTB_TRACK_FREE_ENDS] != 0.0 || c->n_loads > 0 ||
+           c->n_cars == 0 || c->static_mode;
 }
 
 int vtbc_option_error(const char *program, int c, char **argv)

@@ -20,12 +20,14 @@
 
 #define VTBC_N_VEHICLE 22 /* VTB_VEHICLE_MC .. VTB_VEHICLE_LENGTH */
 #define VTBC_N_COUPLER 5  /* VTB_COUPLER_STIFFNESS .. VTB_COUPLER_HEIGHT */
-#define VTBC_N_TRACK 14   /* VTB_TRACK_E .. VTB_TRACK_ELEMENT_BENDING */
+#define VTBC_N_TRACK 17   /* VTB_TRACK_E .. VTB_TRACK_FREE_ENDS */
 #define VTBC_N_CONTACT 12 /* VTB_CONTACT_KH .. VTB_CONTACT_RIGID_DECEL */
 #define VTBC_N_OPTION 11  /* VTB_OPT_DT .. VTB_OPT_STAND_TIME */
 #define VTBC_N_BRAKE 38   /* VTB_BRAKE_HOLD_SPEED .. VTB_BRAKE_HEAT_FADE_MIN */
 #define VTBC_MAX_SEGMENTS 64
 #define VTBC_MAX_MONITORS 16
+#define VTBC_MAX_ZONES 64
+#define VTBC_MAX_LOADS 64
 /* Where the body centre of one car, and of a train's last car, starts, m
  * (the library's default VTB_OPT_START_CHAINAGE). */
 #define VTBC_START_CHAINAGE 50.0
@@ -36,8 +38,34 @@ struct vtbc_car {
     double brake_delay; /* s */
 };
 
+/* A longitudinal resistance law of the track (docs/MODEL.md section 11):
+ * per metre of track (both rails), as the codes give it. */
+struct vtbc_resistance {
+    int law;         /* enum vtb_resistance_law */
+    double u0;       /* m, elastic limit of the relative displacement */
+    double unloaded; /* N/m per metre of track, the slip resistance off the train */
+    double loaded;   /* N/m per metre of track, under the train or a vertical load */
+};
+
+/* track.zones[k]: another law, another rail temperature, or both, for the
+ * supports with x_begin <= x < x_end. */
+struct vtbc_zone {
+    double x_begin, x_end; /* m, chainage */
+    int has_resistance, has_temperature;
+    struct vtbc_resistance resistance;
+    double rail_temperature_change; /* K */
+};
+
+/* loads[k]: a distributed rail load, per metre of track. */
+struct vtbc_load {
+    double x_begin, x_end; /* m, chainage (at init for a moving load) */
+    double qx, qz;         /* N/m, forward and down */
+    int moving;            /* moves with the leading car body */
+    double ramp;           /* s, rise time from 0 (0: at once) */
+};
+
 struct vtb_case {
-    int n_cars;
+    int n_cars; /* 0: the track alone (cars: []) */
     struct vtbc_car car[VTB_MAX_CARS];
     double coupler[VTB_MAX_CARS][VTBC_N_COUPLER]; /* n_cars - 1 of them */
     int track_kind;                               /* enum vtb_track_kind */
@@ -49,11 +77,17 @@ struct vtb_case {
     double seed, profile_length;
     int n_monitors;
     double monitor[VTBC_MAX_MONITORS];
+    struct vtbc_resistance resistance; /* track.resistance */
+    int n_zones;
+    struct vtbc_zone zone[VTBC_MAX_ZONES];
+    int n_loads;
+    struct vtbc_load load[VTBC_MAX_LOADS];
     int law, surface; /* enum vtb_contact_law, enum vtb_surface */
     double contact[VTBC_N_CONTACT];
     double option[VTBC_N_OPTION]; /* [VTB_OPT_START_CHAINAGE] NaN: the default for the train */
     double brake[VTBC_N_BRAKE];
     double t_max, distance_max, sample_rate;
+    int static_mode; /* run.mode: 0 "dynamic", 1 "static" */
     char out[1024]; /* CSV histories directory, "" for none */
 };
 
@@ -94,6 +128,13 @@ void vtbc_set_cars(struct vtb_case *c, int n);
 int vtbc_build(const struct vtb_case *c, struct vtbc_handles *h, char *path, size_t n_path,
                char *err, size_t n_err);
 void vtbc_free_handles(struct vtbc_handles *h);
+
+/* Whether the case uses anything of the track-bridge interaction (a
+ * bilinear law, a zone, a rail temperature, a load, no vehicle, a static
+ * run) on a track that is not rigid: then vtbrake-run prints its "rail"
+ * block and writes rail_envelope.csv.  A 1.2 case does not, so its output
+ * stays as it was. */
+int vtbc_uses_rail(const struct vtb_case *c);
 
 /* The names of the spectra as the case file and the CLI spell them. */
 const char *vtbc_spectrum_name(int spectrum);

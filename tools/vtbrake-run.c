@@ -65,6 +65,12 @@ static void usage(FILE *f)
           "  --gradient-profile \"x0:i0,x1:i1,...\"\n"
           "                        piecewise-constant gradient: i_j per mille from\n"
           "                        chainage x_j (overrides --gradient-permille)\n"
+          "  --mode dynamic|static dynamic: the braking run (default); static: the track's\n"
+          "                        static equilibrium under the case's loads and\n"
+          "                        temperatures after init, no time step\n"
+          "  --rail-temperature-change K\n"
+          "                        uniform rail temperature change, K (0); the JSON adds\n"
+          "                        \"rail\" (docs/cases.md)\n"
           "  --out DIR             write CSV time histories to DIR\n"
           "  --sample-rate HZ      sampling rate of the CSV histories, Hz (1000)\n",
           f);
@@ -174,7 +180,7 @@ enum flag {
     F_SHORT_WAVE, F_SEED, F_PROFILE_LENGTH, F_GRADIENT_PROFILE, F_OUT, F_SAMPLE_RATE,
     F_CARS, F_CAR_TORQUES, F_COUPLER_STIFFNESS, F_COUPLER_DAMPING, F_COUPLER_SLACK,
     F_BRAKE_DELAY, F_HOLD_SPEED, F_DISTANCE_MAX, F_WSP, F_HEAT, F_AMBIENT, F_DISC_INITIAL,
-    F_DISCS, F_EMISSIVITY, F_FADE
+    F_DISCS, F_EMISSIVITY, F_FADE, F_MODE, F_RAIL_DT
 };
 
 static const struct option long_options[] = {
@@ -220,6 +226,8 @@ static const struct option long_options[] = {
     {"discs-per-wheel", required_argument, NULL, F_DISCS},
     {"emissivity", required_argument, NULL, F_EMISSIVITY},
     {"fade-per-k", required_argument, NULL, F_FADE},
+    {"mode", required_argument, NULL, F_MODE},
+    {"rail-temperature-change", required_argument, NULL, F_RAIL_DT},
     {NULL, 0, NULL, 0}};
 
 /* The case's key paths (indices left out) each flag sets: a value the
@@ -241,7 +249,9 @@ static const struct {
     {F_BRAKE_DELAY, "cars.brake_delay"}, {F_HOLD_SPEED, "brake.hold_speed"},
     {F_HOLD_SPEED, "integrator.speed"}, {F_AMBIENT, "brake.heat_ambient"},
     {F_DISC_INITIAL, "brake.heat_initial"}, {F_DISCS, "brake.heat_discs"},
-    {F_EMISSIVITY, "brake.heat_emissivity"}, {F_FADE, "brake.heat_fade"}};
+    {F_EMISSIVITY, "brake.heat_emissivity"}, {F_FADE, "brake.heat_fade"},
+    {F_DISTANCE_MAX, "run.distance_max"}, {F_MODE, "run.mode"}, {F_TRACK, "run.mode"},
+    {F_TRACK, "cars"}, {F_RAIL_DT, "track.rail_temperature_change"}};
 
 struct given {
     int flag;
@@ -352,7 +362,7 @@ static const int numeric_flags[] = {
     F_SPEED, F_TORQUE, F_GRADIENT, F_DECEL, F_RING, F_TRACK_LENGTH, F_DT, F_TMAX, F_TOLERANCE,
     F_RISE, F_MONITOR, F_SEED, F_PROFILE_LENGTH, F_SAMPLE_RATE, F_CARS, F_COUPLER_STIFFNESS,
     F_COUPLER_DAMPING, F_COUPLER_SLACK, F_BRAKE_DELAY, F_HOLD_SPEED, F_DISTANCE_MAX, F_AMBIENT,
-    F_DISC_INITIAL, F_DISCS, F_EMISSIVITY, F_FADE};
+    F_DISC_INITIAL, F_DISCS, F_EMISSIVITY, F_FADE, F_RAIL_DT};
 
 /* A heat key from its flag: the heat flags turn the heat model on. */
 static void set_heat(struct vtb_case *c, int key, double value)
@@ -492,6 +502,12 @@ static int apply_flags(const struct run_args *a, struct vtb_case *c)
         case F_DISCS: set_heat(c, VTB_BRAKE_HEAT_DISCS, x); break;
         case F_EMISSIVITY: set_heat(c, VTB_BRAKE_HEAT_EMISSIVITY, x); break;
         case F_FADE: set_heat(c, VTB_BRAKE_HEAT_FADE, x); break;
+        case F_MODE:
+            if (strcmp(v, "dynamic") == 0) c->static_mode = 0;
+            else if (strcmp(v, "static") == 0) c->static_mode = 1;
+            else return bad_value(f, v, "must be dynamic or static");
+            break;
+        case F_RAIL_DT: c->track[VTB_TRACK_RAIL_TEMPERATURE_CHANGE] = x; break;
         default: break;
         }
     }
@@ -658,6 +674,128 @@ static void print_brake_json(const vtb_integrator *it)
     printf("  ],\n");
 }
 
+/* ---- the rail (issue 24) -------------------------------------------------- */
+
+/* The rail's responses at the end of a run: per node its chainage and the
+ * largest and smallest stress (Pa), per support its chainage, largest
+ * |x_rail - x_base| (m) and plastic slip (m).  A dynamic run reads the
+ * envelope since init; a static run the final state (the largest and
+ * smallest stress then both the stress now). */
+struct rail_state {
+    int n_nodes, n_supports;
+    double *x, *stress_max, *stress_min;
+    double *x_support, *u_rel_max, *u_plastic;
+};
+
+static void free_rail(struct rail_state *r)
+{
+    free(r->x);
+    free(r->stress_max);
+    free(r->stress_min);
+    free(r->x_support);
+    free(r->u_rel_max);
+    free(r->u_plastic);
+    memset(r, 0, sizeof *r);
+}
+
+static int read_rail(const vtb_integrator *it, int static_mode, struct rail_state *r)
+{
+    memset(r, 0, sizeof *r);
+    int s = vtb_integrator_rail_node_count(it, &r->n_nodes);
+    if (s == VTB_OK) s = vtb_integrator_support_count(it, &r->n_supports);
+    if (s != VTB_OK) return s;
+    size_t n = (size_t)r->n_nodes + 1, m = (size_t)r->n_supports + 1;
+    r->x = malloc(n * sizeof(double));
+    r->stress_max = malloc(n * sizeof(double));
+    r->stress_min = malloc(n * sizeof(double));
+    r->x_support = malloc(m * sizeof(double));
+    r->u_rel_max = malloc(m * sizeof(double));
+    r->u_plastic = malloc(m * sizeof(double));
+    if (!r->x || !r->stress_max || !r->stress_min || !r->x_support || !r->u_rel_max ||
+        !r->u_plastic)
+        return VTB_E_NOMEM;
+    const int nn = r->n_nodes, ns = r->n_supports;
+    if (static_mode) {
+        s = vtb_integrator_get_rail_range(it, 0, nn, r->x, NULL, r->stress_max);
+        if (s == VTB_OK) memcpy(r->stress_min, r->stress_max, (size_t)nn * sizeof(double));
+        if (s == VTB_OK)
+            s = vtb_integrator_get_support_slip_range(it, 0, ns, r->u_rel_max, r->u_plastic, NULL);
+        for (int j = 0; s == VTB_OK && j < ns; ++j) r->u_rel_max[j] = fabs(r->u_rel_max[j]);
+    } else {
+        s = vtb_integrator_get_rail_range(it, 0, nn, r->x, NULL, NULL);
+        if (s == VTB_OK)
+            s = vtb_integrator_get_rail_envelope(it, 0, nn, r->stress_max, r->stress_min);
+        if (s == VTB_OK) s = vtb_integrator_get_support_envelope(it, 0, ns, r->u_rel_max);
+        if (s == VTB_OK)
+            s = vtb_integrator_get_support_slip_range(it, 0, ns, NULL, r->u_plastic, NULL);
+    }
+    if (s == VTB_OK) s = vtb_integrator_get_support_range(it, 0, ns, r->x_support, NULL, NULL);
+    return s;
+}
+
+/* The JSON's "rail": the extremes of the stress (MPa, tension positive)
+ * and of |u_rel| (mm) with where they are (the first node or support that
+ * has them), and the supports that have slipped (plastic slip non-zero). */
+static void print_rail_json(const struct rail_state *r)
+{
+    int imax = 0, imin = 0, jmax = 0, slipped = 0;
+    for (int i = 1; i < r->n_nodes; ++i) {
+        if (r->stress_max[i] > r->stress_max[imax]) imax = i;
+        if (r->stress_min[i] < r->stress_min[imin]) imin = i;
+    }
+    for (int j = 0; j < r->n_supports; ++j) {
+        if (r->u_rel_max[j] > r->u_rel_max[jmax]) jmax = j;
+        slipped += r->u_plastic[j] != 0.0;
+    }
+    const int nodes = r->n_nodes > 0, supports = r->n_supports > 0;
+    printf("  \"rail\": {\"stress_max_MPa\": %.4f, \"stress_max_at_m\": %.3f, "
+           "\"stress_min_MPa\": %.4f, \"stress_min_at_m\": %.3f, "
+           "\"relative_displacement_max_mm\": %.5f, \"relative_displacement_max_at_m\": %.3f, "
+           "\"slipped_supports\": %d},\n",
+           nodes ? 1e-6 * r->stress_max[imax] : 0.0, nodes ? r->x[imax] : 0.0,
+           nodes ? 1e-6 * r->stress_min[imin] : 0.0, nodes ? r->x[imin] : 0.0,
+           supports ? 1e3 * r->u_rel_max[jmax] : 0.0, supports ? r->x_support[jmax] : 0.0,
+           slipped);
+}
+
+/* rail_envelope.csv: a row a node; the support columns on the nodes that
+ * carry a support (matched by chainage, modulo the ring), empty on the
+ * others (the element-internal nodes, the long track's fixed ends). */
+static int write_rail_envelope(const char *dir, const struct rail_state *r, double length,
+                               double h, int ring)
+{
+    if (mkdir(dir, 0777) != 0 && errno != EEXIST) return -1;
+    char path[4096];
+    snprintf(path, sizeof path, "%s/rail_envelope.csv", dir);
+    FILE *f = fopen(path, "w");
+    if (f == NULL) return -1;
+    const long long period = llround(length / h);
+    const long long n_keys = ring ? period : period + 1;
+    int *support_at = malloc((size_t)(n_keys > 0 ? n_keys : 1) * sizeof(int));
+    if (support_at == NULL) {
+        fclose(f);
+        return -1;
+    }
+    for (long long k = 0; k < n_keys; ++k) support_at[k] = -1;
+    for (int j = 0; j < r->n_supports; ++j) {
+        long long k = llround(r->x_support[j] / h);
+        if (ring) k = ((k % period) + period) % period;
+        if (k >= 0 && k < n_keys) support_at[k] = j;
+    }
+    fputs("x_m,stress_max_MPa,stress_min_MPa,relative_displacement_max_mm,plastic_slip_mm\n", f);
+    for (int i = 0; i < r->n_nodes; ++i) {
+        fprintf(f, "%.4f,%.6f,%.6f", r->x[i], 1e-6 * r->stress_max[i], 1e-6 * r->stress_min[i]);
+        long long k = llround(r->x[i] / h);
+        if (ring) k = ((k % period) + period) % period;
+        int j = k >= 0 && k < n_keys ? support_at[k] : -1;
+        if (j >= 0) fprintf(f, ",%.6f,%.6f\n", 1e3 * r->u_rel_max[j], 1e3 * r->u_plastic[j]);
+        else fputs(",,\n", f);
+    }
+    free(support_at);
+    int bad = ferror(f);
+    return fclose(f) != 0 || bad ? -1 : 0;
+}
+
 static int lib_error(const char *what, int status, const char *msg)
 {
     fprintf(stderr, "vtbrake-run: %s: %s (%s)\n", what, msg, vtb_strerror(status));
@@ -681,6 +819,17 @@ static int open_history(const char *dir, struct history *h, int have_monitor, in
     char path[4096];
     snprintf(path, sizeof path, "%s/run.csv", dir);
     h->run = fopen(path, "w");
+    if (n_cars == 0) { /* the track alone: the time and the iterations, the monitor */
+        if (have_monitor) {
+            snprintf(path, sizeof path, "%s/rail.csv", dir);
+            h->rail = fopen(path, "w");
+        }
+        if (h->run == NULL || (have_monitor && h->rail == NULL)) return -1;
+        fputs("time_s,iterations\n", h->run);
+        if (h->rail)
+            fputs("time_s,rail_z_m,rail_x_m,rail_z_acc_m_s2,rail_x_acc_m_s2\n", h->rail);
+        return 0;
+    }
     snprintf(path, sizeof path, "%s/wheels.csv", dir);
     h->wheels = fopen(path, "w");
     if (have_monitor) {
@@ -715,11 +864,29 @@ static int open_history(const char *dir, struct history *h, int have_monitor, in
     return 0;
 }
 
+/* rail.csv's row: the first monitor at time t. */
+static void write_monitor(const vtb_integrator *it, struct history *h, double t)
+{
+    if (h->rail == NULL) return;
+    double m[4];
+    static const int mk[] = {VTB_M_VERTICAL_DISPLACEMENT, VTB_M_LONGITUDINAL_DISPLACEMENT,
+                             VTB_M_VERTICAL_ACCELERATION, VTB_M_LONGITUDINAL_ACCELERATION};
+    for (int c = 0; c < 4; ++c) vtb_integrator_get_monitor(it, 0, mk[c], &m[c]);
+    fprintf(h->rail, "%.4f,%.6e,%.6e,%.6e,%.6e\n", t, m[0], m[1], m[2], m[3]);
+}
+
 static void write_history(const vtb_integrator *it, struct history *h)
 {
     double v[8];
     static const int qk[] = {VTB_Q_TIME,     VTB_Q_CHAINAGE, VTB_Q_SPEED, VTB_Q_DECELERATION,
                              VTB_Q_DISTANCE, VTB_Q_GRADIENT, VTB_Q_ITERATIONS};
+    if (h->n_cars == 0) {
+        vtb_integrator_get(it, VTB_Q_TIME, &v[0]);
+        vtb_integrator_get(it, VTB_Q_ITERATIONS, &v[6]);
+        fprintf(h->run, "%.4f,%g\n", v[0], v[6]);
+        write_monitor(it, h, v[0]);
+        return;
+    }
     for (int i = 0; i < 7; ++i) vtb_integrator_get(it, qk[i], &v[i]);
     fprintf(h->run, "%.4f,%.6f,%.6f,%.6f,%.6f,%g,%g\n", v[0], v[1], v[2], v[3], v[4], v[5], v[6]);
     fprintf(h->wheels, "%.4f", v[0]);
@@ -743,13 +910,7 @@ static void write_history(const vtb_integrator *it, struct history *h)
         }
         fputc('\n', h->couplers);
     }
-    if (h->rail) {
-        double m[4];
-        static const int mk[] = {VTB_M_VERTICAL_DISPLACEMENT, VTB_M_LONGITUDINAL_DISPLACEMENT,
-                                 VTB_M_VERTICAL_ACCELERATION, VTB_M_LONGITUDINAL_ACCELERATION};
-        for (int c = 0; c < 4; ++c) vtb_integrator_get_monitor(it, 0, mk[c], &m[c]);
-        fprintf(h->rail, "%.4f,%.6e,%.6e,%.6e,%.6e\n", v[0], m[0], m[1], m[2], m[3]);
-    }
+    write_monitor(it, h, v[0]);
 }
 
 static void close_history(struct history *h)
@@ -808,11 +969,37 @@ static void write_brake_history(const vtb_integrator *it, struct history *h)
     fputc('\n', h->brakes);
 }
 
+/* The JSON of the track alone (cars: []): no vehicle field, "cars": 0,
+ * the rail, the energy residual in J (there is no vehicle's kinetic
+ * energy to scale it by). */
+static void print_track_json(const vtb_integrator *it, const struct rail_state *rail, double wall)
+{
+    double t = 0.0, steps = 0.0, iterations = 0.0, residual = 0.0;
+    vtb_integrator_get(it, VTB_Q_TIME, &t);
+    vtb_integrator_get(it, VTB_Q_STEPS, &steps);
+    vtb_integrator_get(it, VTB_Q_MEAN_ITERATIONS, &iterations);
+    vtb_integrator_get(it, VTB_Q_ENERGY_RESIDUAL, &residual);
+    printf("{\n");
+    printf("  \"time_s\": %.4f,\n", t);
+    printf("  \"cars\": 0,\n");
+    print_rail_json(rail);
+    printf("  \"energy_residual_J\": %.3e,\n", residual);
+    printf("  \"steps\": %.0f,\n", steps);
+    printf("  \"mean_iterations\": %.4f,\n", iterations);
+    printf("  \"wall_time_s\": %.3f\n", wall);
+    printf("}\n");
+}
+
 /* The JSON object.  A train (n_cars > 1) adds "cars", each wheel's "car"
  * (1-based), "couplers" and "car_summary"; one car prints what it always
- * printed. */
-static void print_json(const vtb_integrator *it, int n_cars, double wall)
+ * printed.  `rail` (NULL for a 1.2 case: vtbc_uses_rail()) adds "rail". */
+static void print_json(const vtb_integrator *it, int n_cars, const struct rail_state *rail,
+                       double wall)
 {
+    if (n_cars == 0) {
+        print_track_json(it, rail, wall);
+        return;
+    }
     double q[32];
     static const int keys[] = {VTB_Q_BRAKING_DISTANCE, VTB_Q_BRAKING_TIME,
                                VTB_Q_STOPPED,          VTB_Q_MEAN_DECELERATION,
@@ -870,6 +1057,7 @@ static void print_json(const vtb_integrator *it, int n_cars, double wall)
         printf("  ],\n");
     }
     print_brake_json(it); /* issue 13: only with the brake system on */
+    if (rail != NULL) print_rail_json(rail); /* issue 24: only with its keys in use */
     printf("  \"energy_residual_rel\": %.3e,\n", q[7] > 0 ? q[6] / q[7] : 0.0);
     printf("  \"steps\": %.0f,\n", q[4]);
     printf("  \"mean_iterations\": %.4f,\n", q[5]);
@@ -984,7 +1172,11 @@ int main(int argc, char **argv)
     prog.start = prog.last = t0;
     if (prog.on) vtb_integrator_set_callback(it, progress_step, &prog);
     rc = 1;
-    if (c.out[0] != '\0') {
+    struct rail_state rail = {0};
+    const int use_rail = vtbc_uses_rail(&c);
+    if (c.static_mode) {
+        s = vtb_integrator_solve_static(it);
+    } else if (c.out[0] != '\0') {
         struct history hist;
         if (open_history(c.out, &hist, c.n_monitors > 0, c.n_cars) != 0 ||
             open_brake_history(c.out, &hist, it) != 0) {
@@ -1013,12 +1205,26 @@ int main(int argc, char **argv)
     clock_gettime(CLOCK_MONOTONIC, &t1);
     progress_end(&prog);
     if (s != VTB_OK) {
-        rc = lib_error("run", s, vtb_integrator_errmsg(it));
+        rc = lib_error(c.static_mode ? "static solve" : "run", s, vtb_integrator_errmsg(it));
         goto done;
     }
-    print_json(it, c.n_cars, seconds_since(&t0, &t1));
+    if (use_rail) {
+        if ((s = read_rail(it, c.static_mode, &rail)) != VTB_OK) {
+            rc = lib_error("rail", s, vtb_integrator_errmsg(it));
+            goto done;
+        }
+        if (c.out[0] != '\0' &&
+            write_rail_envelope(c.out, &rail, c.track[VTB_TRACK_LENGTH],
+                                c.track[VTB_TRACK_SPACING] / c.track[VTB_TRACK_ELEMENTS_PER_SPAN],
+                                c.track_kind == VTB_TRACK_CIRCULAR) != 0) {
+            fprintf(stderr, "vtbrake-run: cannot write to %s: %s\n", c.out, strerror(errno));
+            goto done;
+        }
+    }
+    print_json(it, c.n_cars, use_rail ? &rail : NULL, seconds_since(&t0, &t1));
     rc = 0;
 done:
+    free_rail(&rail);
     vtbc_free_handles(&h);
     return rc;
 }

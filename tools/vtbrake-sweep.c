@@ -381,6 +381,12 @@ int main(int argc, char **argv)
                 case_file ? ": " : "", err);
         return 2;
     }
+    if (base.n_cars == 0 || base.static_mode) { /* a sweep of braking runs needs both */
+        fprintf(stderr, "vtbrake-sweep: %s%s%s: a sweep brakes a vehicle: run it with vtbrake-run\n",
+                case_file ? case_file : "", case_file ? ": " : "",
+                base.n_cars == 0 ? "cars: no vehicle (cars: [])" : "run.mode: static");
+        return 2;
+    }
     if (n_torques == 0) torques[n_torques++] = base.car[0].torque / 1e3;
     if (n_gradients == 0) gradients[n_gradients++] = base.segment_permille[0];
     int rc = check_grid(&base, torques, n_torques, gradients, n_gradients, case_file);
