@@ -26,6 +26,11 @@
 #                     --case, load_case()/run_case() = the CLI for every
 #                     examples/cases/ file, every flag of both tools with
 #                     a bad value, --progress, README block, man pages
+#   python-rail-case  the track-bridge keys of issue 24 (resistance, zones,
+#                     rail temperature, loads, cars: [], run.mode): print
+#                     and round trip, bad files with key paths, the rail
+#                     block and rail_envelope.csv against closed forms,
+#                     1.2 cases without it, Python = the CLI
 #   python-sweep      vtbrake.sweep(): serial = process pool = a 2-worker
 #                     Dask LocalCluster, bit for bit; failing cases in
 #                     place; dead workers' cases rerun; the cluster leaves
@@ -64,6 +69,7 @@ if is_variable('py3') and py3.found()
     'case-file' : 240,
     'sweep' : 300,
     'bridge' : 120,
+    'rail-case' : 300,
   }
   foreach name, timeout : py_tests
     test('python-' + name, py3,

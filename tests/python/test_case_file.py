@@ -106,8 +106,9 @@ class CaseFiles(unittest.TestCase):
 
     def test_examples_python_equals_cli(self):
         names = sorted(f for f in os.listdir(EXAMPLES) if f.endswith(".json"))
-        self.assertEqual(names, ["eight-car-unit.json", "long-track-monitor.json", "paper.json",
-                                 "wet-rail.json"])
+        self.assertEqual(names, ["ballastless-braking.json", "eight-car-unit.json",
+                                 "long-track-monitor.json", "paper.json",
+                                 "rail-break-static.json", "wet-rail.json"])
         for name in names:
             with self.subTest(example=name):
                 path = os.path.join(EXAMPLES, name)
@@ -272,7 +273,8 @@ class CaseFiles(unittest.TestCase):
             "--brake-delay": "-1", "--hold-speed-kmh": "-10", "--distance-max": "-1",
             "--wsp": "maybe", "--heat": "maybe", "--ambient-c": "-300",
             "--disc-initial-c": "-300", "--discs-per-wheel": "0", "--emissivity": "2",
-            "--fade-per-k": "5", "--case": os.path.join(self.tmp.name, "nope.json"),
+            "--fade-per-k": "5", "--mode": "quasi", "--rail-temperature-change": "x",
+            "--case": os.path.join(self.tmp.name, "nope.json"),
         }
         no_value = {"--print-case", "--progress", "--no-progress", "--version", "--help"}
         self.assertEqual(self.flags_of(self.cli) - no_value, set(bad_run))

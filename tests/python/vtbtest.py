@@ -55,6 +55,11 @@ def cli_args(**case):
 def format_like_cli(s):
     """The summary dict as vtbrake-run's print_json() prints it (the same
     printf formats, line for line), without the wall_time_s line."""
+    if s.get("cars") == 0:  # the track alone: print_track_json()
+        return ["{", '  "time_s": %.4f,' % s["time_s"], '  "cars": 0,', _format_rail_like_cli(s),
+                '  "energy_residual_J": %.3e,' % s["energy_residual_J"],
+                '  "steps": %.0f,' % s["steps"],
+                '  "mean_iterations": %.4f,' % s["mean_iterations"], "}"]
     out = ["{"]
     out.append('  "braking_distance_m": %.3f,' % s["braking_distance_m"])
     out.append('  "braking_time_s": %.4f,' % s["braking_time_s"])
@@ -95,11 +100,25 @@ def format_like_cli(s):
                           "," if k < s["cars"] - 1 else ""))
         out.append("  ],")
     out += _format_brake_like_cli(s)
+    if "rail" in s:
+        out.append(_format_rail_like_cli(s))
     out.append('  "energy_residual_rel": %.3e,' % s["energy_residual_rel"])
     out.append('  "steps": %.0f,' % s["steps"])
     out.append('  "mean_iterations": %.4f,' % s["mean_iterations"])
     out.append("}")
     return out
+
+
+def _format_rail_like_cli(s):
+    """print_rail_json()'s line (issue 24)."""
+    r = s["rail"]
+    return ('  "rail": {"stress_max_MPa": %.4f, "stress_max_at_m": %.3f, '
+            '"stress_min_MPa": %.4f, "stress_min_at_m": %.3f, '
+            '"relative_displacement_max_mm": %.5f, "relative_displacement_max_at_m": %.3f, '
+            '"slipped_supports": %d},'
+            % (r["stress_max_MPa"], r["stress_max_at_m"], r["stress_min_MPa"],
+               r["stress_min_at_m"], r["relative_displacement_max_mm"],
+               r["relative_displacement_max_at_m"], r["slipped_supports"]))
 
 
 def _format_brake_like_cli(s):
