@@ -310,6 +310,8 @@ static int read_cars(struct reader *r, struct vtb_case *c, const json_t *cars,
             if (j == 2 && number(r, q, v, &car->brake_delay) != 0) return -1;
         }
     }
+    /* no car: car[0] keeps the file's vehicle (printed as "vehicle") */
+    if (n == 0) memcpy(c->car[0].vehicle, base, sizeof c->car[0].vehicle);
     c->n_cars = (int)n;
     return 0;
 }

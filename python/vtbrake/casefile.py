@@ -47,6 +47,13 @@ _SURFACES = ("dry", "wet")
 _PRESET = ("mu0", "ka", "ks", "a", "b")  # what a surface preset sets
 _MAX_SEGMENTS = 64
 _MAX_MONITORS = 16
+_MAX_ZONES = 64
+_MAX_LOADS = 64
+_RESISTANCE_LAWS = ("linear", "bilinear")
+_MODES = ("dynamic", "static")
+_RESISTANCE = ("law", "u0", "unloaded", "loaded")
+_ZONE = ("x_begin", "x_end", "resistance", "rail_temperature_change")
+_LOAD = ("x_begin", "x_end", "qx", "qz", "moving", "ramp")
 
 
 def _values(handle, names):
@@ -59,6 +66,7 @@ def case_defaults():
     with Vehicle() as v, Coupler() as cp, Track("circular") as t, Contact() as c:
         vehicle, coupler = _values(v, _VEHICLE), _values(cp, _COUPLER)
         track, contact = _values(t, _TRACK), _values(c, _CONTACT)
+        law, u0, unloaded, loaded = t.get_resistance()
         with Integrator(v, t, c) as it:
             option = {n: it.get_option(i) for i, n in enumerate(_OPTION)}
             brake = {n: it.get_brake(i) for i, n in enumerate(_BRAKE)}
@@ -69,12 +77,17 @@ def case_defaults():
     track.update(gradient=[[0.0, 0.0]],
                  irregularity={"spectrum": "none", "short_wave": False, "seed": 1,
                                "profile_length": 3000.0},
-                 monitors=[])
+                 monitors=[],
+                 resistance={"law": _RESISTANCE_LAWS[int(law)], "u0": u0,
+                             "unloaded": unloaded, "loaded": loaded},
+                 zones=[])
     return {"format": FORMAT, "vehicle": vehicle,
             "cars": [{"torque": 7e3, "brake_delay": 0.0}], "couplers": [],
-            "track": track, "contact": dict({"law": "polach", "surface": "dry"}, **contact),
+            "track": track, "loads": [],
+            "contact": dict({"law": "polach", "surface": "dry"}, **contact),
             "integrator": option, "brake": brake,
-            "run": {"t_max": 60.0, "distance_max": 0.0, "sample_rate": 1000.0, "out": None},
+            "run": {"t_max": 60.0, "distance_max": 0.0, "sample_rate": 1000.0, "out": None,
+                    "mode": "dynamic"},
             "_coupler": coupler}
 
 
@@ -137,12 +150,83 @@ def _surface_preset(surface):
         return {n: c.get(n) for n in _PRESET}
 
 
+def _resistance(path, obj, dst):
+    """A resistance object over dst (a dict of _RESISTANCE), in place."""
+    for key, v in _object(path, obj).items():
+        p = "%s.%s" % (path, key)
+        if key == "law":
+            dst[key] = _choice(p, v, _RESISTANCE_LAWS)
+        elif key in _RESISTANCE:
+            dst[key] = _number(p, v)
+        else:
+            _unknown(p, _RESISTANCE)
+    return dst
+
+
+def _zones(a, track_resistance):
+    """track.zones: each zone's resistance starts from the track's."""
+    if not isinstance(a, list):
+        _fail("track.zones", "must be an array of zones, got %s" % _type(a))
+    if len(a) > _MAX_ZONES:
+        _fail("track.zones", "at most %d zones, got %d" % (_MAX_ZONES, len(a)))
+    zones = []
+    for k, o in enumerate(a):
+        p = "track.zones[%d]" % k
+        z = {}
+        for key, v in _object(p, o).items():
+            q = "%s.%s" % (p, key)
+            if key in ("x_begin", "x_end", "rail_temperature_change"):
+                z[key] = _number(q, v)
+            elif key == "resistance":
+                z[key] = _resistance(q, v, dict(track_resistance))
+            else:
+                _unknown(q, _ZONE)
+        if "x_begin" not in z or "x_end" not in z:
+            _fail(p, "needs x_begin and x_end (m)")
+        if "resistance" not in z and "rail_temperature_change" not in z:
+            _fail(p, "give resistance, rail_temperature_change or both")
+        zones.append({k: z[k] for k in _ZONE if k in z})  # the CLI's order
+    return zones
+
+
+def _loads(a):
+    """loads: x_begin and x_end required, qx, qz 0, moving false, ramp 0."""
+    if not isinstance(a, list):
+        _fail("loads", "must be an array of loads, got %s" % _type(a))
+    if len(a) > _MAX_LOADS:
+        _fail("loads", "at most %d loads, got %d" % (_MAX_LOADS, len(a)))
+    loads = []
+    for k, o in enumerate(a):
+        p = "loads[%d]" % k
+        load = {"x_begin": 0.0, "x_end": 0.0, "qx": 0.0, "qz": 0.0, "moving": False,
+                "ramp": 0.0}
+        have = set()
+        for key, v in _object(p, o).items():
+            q = "%s.%s" % (p, key)
+            if key not in _LOAD:
+                _unknown(q, _LOAD)
+            if key == "moving":
+                if not isinstance(v, (bool, int, float)):
+                    _fail(q, "must be true or false, got %s" % _type(v))
+                m = _number(q, v)
+                if m not in (0.0, 1.0):
+                    _fail(q, "must be true or false (or 1/0), got %.17g" % m)
+                load[key] = m != 0.0
+            else:
+                load[key] = _number(q, v)
+            have.add(key)
+        if "x_begin" not in have or "x_end" not in have:
+            _fail(p, "needs x_begin and x_end (m)")
+        loads.append(load)
+    return loads
+
+
 def parse_case(data, base=None):
     """A case dict (a file's content: some keys) overlaid on ``base`` (the
     defaults), checked as the CLI checks it; the result is unresolved."""
     c = copy.deepcopy(base if base is not None else case_defaults())
     top = ("vehicle", "cars", "couplers", "track", "contact", "integrator", "brake", "run",
-           "format")
+           "loads", "format")
     if not isinstance(data, dict):
         _fail("(top level)", "must be an object, got %s" % _type(data))
     for key in data:
@@ -158,8 +242,8 @@ def parse_case(data, base=None):
         a = data["cars"]
         if not isinstance(a, list):
             _fail("cars", "must be an array of cars, got %s" % _type(a))
-        if not 1 <= len(a) <= MAX_CARS:
-            _fail("cars", "must hold 1..%d cars, got %d" % (MAX_CARS, len(a)))
+        if len(a) > MAX_CARS:
+            _fail("cars", "must hold 0..%d cars, got %d" % (MAX_CARS, len(a)))
         first = cars[0]
         new = []
         for k, o in enumerate(a):
@@ -188,20 +272,21 @@ def parse_case(data, base=None):
     c["_full"] = full
     n = len(cars)
     proto = c.pop("_coupler")  # a fresh coupler's values
-    couplers = [dict(proto) for _ in range(n - 1)]
+    need = max(n - 1, 0)
+    couplers = [dict(proto) for _ in range(need)]
     if "couplers" in data:
         a = data["couplers"]
         if not isinstance(a, list):
             _fail("couplers", "must be an array of couplers, got %s" % _type(a))
-        if len(a) not in (n - 1, 1):
+        if len(a) not in (need, 1):
             _fail("couplers", "%d coupler%s for %d car%s: give %d (or 1 for all)"
-                  % (len(a), "" if len(a) == 1 else "s", n, "" if n == 1 else "s", n - 1))
+                  % (len(a), "" if len(a) == 1 else "s", n, "" if n == 1 else "s", need))
         parsed = []
         for k, o in enumerate(a):
             d = dict(proto)
             _numbers("couplers[%d]" % k, o, _COUPLER, d)
             parsed.append(d)
-        couplers = [dict(parsed[0]) for _ in range(n - 1)] if len(a) == 1 else parsed
+        couplers = [dict(parsed[0]) for _ in range(need)] if len(a) == 1 else parsed
     c["couplers"] = couplers
     c.pop("_coupler", None)
     if "track" in data:
@@ -209,7 +294,14 @@ def parse_case(data, base=None):
         if "kind" in t:
             c["track"]["kind"] = _choice("track.kind", t["kind"], _KINDS)
         _numbers("track", t, _TRACK, c["track"],
-                 extra=("kind", "gradient", "irregularity", "monitors"), nullable="length")
+                 extra=("kind", "gradient", "irregularity", "monitors", "resistance", "zones"),
+                 nullable="length")
+        # the track's law before the zones, which start from it
+        if "resistance" in t:
+            c["track"]["resistance"] = _resistance("track.resistance", t["resistance"],
+                                                   dict(c["track"]["resistance"]))
+        if "zones" in t:
+            c["track"]["zones"] = _zones(t["zones"], c["track"]["resistance"])
         if "gradient" in t:
             g = t["gradient"]
             if isinstance(g, (int, float)) and not isinstance(g, bool):
@@ -281,22 +373,28 @@ def parse_case(data, base=None):
             p = "run.%s" % key
             if key in ("t_max", "distance_max", "sample_rate"):
                 run[key] = _number(p, v)
+            elif key == "mode":
+                run[key] = _choice(p, v, _MODES)
             elif key == "out":
                 if v is not None and not (isinstance(v, str) and 0 < len(v) < 1024):
                     _fail(p, "must be a directory name or null")
                 run[key] = v
             else:
-                _unknown(p, ("t_max", "distance_max", "sample_rate", "out"))
+                _unknown(p, ("t_max", "distance_max", "sample_rate", "out", "mode"))
         if not run["sample_rate"] > 0.0:
             _fail("run.sample_rate", "must be > 0 Hz")
         if not run["t_max"] >= 0.0:
             _fail("run.t_max", "must be >= 0 s")
         if not run["distance_max"] >= 0.0:
             _fail("run.distance_max", "must be >= 0 m")
+    if "loads" in data:
+        c["loads"] = _loads(data["loads"])
     return c
 
 
 def _train_offset(full):
+    if len(full) < 2:  # one car, or the track alone
+        return 0.0
     lengths = [v["length"] for v in full]
     if all(x == lengths[0] for x in lengths):
         return float(len(full) - 1) * lengths[0]
@@ -309,9 +407,12 @@ def _train_offset(full):
 def resolve_case(c):
     """Fill in the ring length and start chainage left to the train (in
     place, and returned), as tools/case.c's vtbc_resolve()."""
-    full = c.get("_full") or [dict(c["vehicle"], **car.get("vehicle", {})) for car in c["cars"]]
+    full = c.get("_full")
+    if full is None:
+        full = [dict(c["vehicle"], **car.get("vehicle", {})) for car in c["cars"]]
     c["_full"] = full
-    front, last = full[0], full[-1]
+    # no car: the case's vehicle stands for the train it lacks
+    front, last = (full[0], full[-1]) if full else (c["vehicle"], c["vehicle"])
     train = _train_offset(full)
     span = front["lc"] + front["lt"] + last["lc"] + last["lt"] + train
     t = c["track"]
@@ -323,6 +424,12 @@ def resolve_case(c):
     o = c["integrator"]
     if o["start_chainage"] is None:
         o["start_chainage"] = _START_CHAINAGE + train
+    if not full and t["kind"] == "rigid":
+        _fail("cars", "no vehicle (cars: []) needs a circular or long track, not rigid")
+    if c["run"]["mode"] == "static" and t["kind"] == "rigid":
+        _fail("run.mode", "a static run solves the track: give a circular or long track")
+    if not full and c["run"]["distance_max"] > 0.0:
+        _fail("run.distance_max", "there is no vehicle to travel (cars: []): use run.t_max")
     if t["kind"] == "long" and len(full) > 1 and \
             not (o["start_chainage"] + front["lc"] + front["lt"] < t["length"]):
         _fail("track.length", "a train of %d cars starts beyond the %g m long track: give a "
