@@ -749,6 +749,12 @@ int vtbc_resolve(struct vtb_case *c, char *err, size_t n_err)
         say(err, n_err, "run.distance_max: there is no vehicle to travel (cars: []): use run.t_max");
         return -1;
     }
+    for (int k = 0; c->n_cars == 0 && k < c->n_loads; ++k)
+        if (c->load[k].moving) {
+            say(err, n_err, "loads[%d].moving: a moving load moves with the leading car, and "
+                "there is none (cars: [])", k);
+            return -1;
+        }
     const double start = c->option[VTB_OPT_START_CHAINAGE];
     const double length = c->track[VTB_TRACK_LENGTH];
     if (c->track_kind == VTB_TRACK_LONG && c->n_cars > 1 &&

@@ -733,9 +733,14 @@ static int read_rail(const vtb_integrator *it, int static_mode, struct rail_stat
     return s;
 }
 
+/* A support has slipped when its |plastic slip| exceeds 1 nm: a support
+ * that never reached its limit keeps a slip of the order of 1e-19 m, the
+ * rounding of the return mapping. */
+#define SLIP_MIN 1e-9
+
 /* The JSON's "rail": the extremes of the stress (MPa, tension positive)
  * and of |u_rel| (mm) with where they are (the first node or support that
- * has them), and the supports that have slipped (plastic slip non-zero). */
+ * has them), and the supports that have slipped (|u_p| > SLIP_MIN). */
 static void print_rail_json(const struct rail_state *r)
 {
     int imax = 0, imin = 0, jmax = 0, slipped = 0;
@@ -745,7 +750,7 @@ static void print_rail_json(const struct rail_state *r)
     }
     for (int j = 0; j < r->n_supports; ++j) {
         if (r->u_rel_max[j] > r->u_rel_max[jmax]) jmax = j;
-        slipped += r->u_plastic[j] != 0.0;
+        slipped += fabs(r->u_plastic[j]) > SLIP_MIN;
     }
     const int nodes = r->n_nodes > 0, supports = r->n_supports > 0;
     printf("  \"rail\": {\"stress_max_MPa\": %.4f, \"stress_max_at_m\": %.3f, "

@@ -430,6 +430,10 @@ def resolve_case(c):
         _fail("run.mode", "a static run solves the track: give a circular or long track")
     if not full and c["run"]["distance_max"] > 0.0:
         _fail("run.distance_max", "there is no vehicle to travel (cars: []): use run.t_max")
+    for k, load in enumerate(c["loads"]):
+        if not full and load["moving"]:
+            _fail("loads[%d].moving" % k, "a moving load moves with the leading car, and there "
+                  "is none (cars: [])")
     if t["kind"] == "long" and len(full) > 1 and \
             not (o["start_chainage"] + front["lc"] + front["lt"] < t["length"]):
         _fail("track.length", "a train of %d cars starts beyond the %g m long track: give a "

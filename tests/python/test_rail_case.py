@@ -185,7 +185,7 @@ class RailCases(unittest.TestCase):
              "run.mode: a static run solves the track"),
             (dict(long0, run={"distance_max": 10.0}), "run.distance_max: there is no vehicle"),
             (dict(long0, loads=[{"x_begin": 0.0, "x_end": 10.0, "qx": 1e3, "moving": True}]),
-             "loads[0]: "),
+             "loads[0].moving: a moving load moves with the leading car"),
         ]
         for k, (data, text) in enumerate(cases):
             path = self.write("bad%d.json" % k, data)
