@@ -88,9 +88,10 @@ Return values: one rule
     Python stack).  Every array-valued result is a numpy.ndarray -- the
     matrices and states, supports(), support_range(), wheel_values(),
     wheel_brake_values(), car_values(), coupler_values(), monitor_values(),
-    history(), spectrum_psd() of an array, irregularity_generate() --
-    float64, or int64 where the single value is an int (car_values of
-    first_wheel).  A single value is a Python float (int or bool where the
+    history(), spectrum_psd() of an array, irregularity_generate(),
+    rail_range(), support_slip_range(), rail_envelope(), support_envelope()
+    -- float64, or int64 where the single value is an int (car_values of
+    first_wheel, support_slip_range's loaded flags).  A single value is a Python float (int or bool where the
     quantity is one: steps, lock_events, stopped, ...); a fixed group of
     single values (option_bounds(), polach_force(), support_resultant())
     is a tuple of floats; summary(), energy() and parameters() are dicts of
@@ -114,8 +115,8 @@ from ._errors import (StopRun, VtbCallbackError, VtbClosedError, VtbConvergenceE
                       VtbStateError, error_class)
 from ._keys import (ALL_CARS, ALL_WHEELS, MAX_CARS, NUM_DOF, NUM_WHEELS, CarQuantity,
                     ContactKey, ContactLaw, CouplerKey, CouplerQuantity, MonitorQuantity, Option,
-                    Quantity, Spectrum, Status, Surface, TrackKey, TrackKind, VehicleKey,
-                    WheelQuantity)
+                    Quantity, ResistanceLaw, Spectrum, Status, Surface, TrackKey, TrackKind,
+                    VehicleKey, WheelQuantity)
 from ._keys import BrakeKey, CarBrakeQuantity, WheelBrakeQuantity
 from ._vehicle import Vehicle
 from ._track import Track
@@ -170,7 +171,8 @@ __all__ = [
     "VtbMemoryError", "VtbStateError", "VtbSimulationError", "VtbSolverError",
     "VtbConvergenceError", "VtbNumericError", "VtbCallbackError", "VtbClosedError",
     "StopRun", "error_class",
-    "Status", "VehicleKey", "TrackKind", "TrackKey", "ContactLaw", "Surface", "ContactKey",
+    "Status", "VehicleKey", "TrackKind", "TrackKey", "ResistanceLaw", "ContactLaw", "Surface",
+    "ContactKey",
     "Option", "Quantity", "WheelQuantity", "MonitorQuantity", "Spectrum",
     "CouplerKey", "CarQuantity", "CouplerQuantity",
     "BrakeKey", "WheelBrakeQuantity", "CarBrakeQuantity",

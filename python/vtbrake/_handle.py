@@ -7,14 +7,16 @@ from ctypes import byref, c_void_p
 
 from ._calls import Call, Reader, install, keyed_properties
 from ._errors import VtbClosedError, make_error
-from ._keys import Option, Quantity, Status, VehicleKey, resolve
+from ._keys import Option, Quantity, Status, TrackKey, VehicleKey, resolve
 from ._lib import L, errmsg
 
 #: The library version (vtb_version_number) that introduced a key; keys not
 #: listed are 1.0's.  parameters() and energy() leave out what an older
 #: 1.x library does not know.
 _SINCE = {VehicleKey.LENGTH: 10100, Quantity.ENERGY_COUPLER_DAMPING: 10100,
-          Option.STAND_TIME: 10200}
+          Option.STAND_TIME: 10200, TrackKey.ALPHA: 10300,
+          TrackKey.RAIL_TEMPERATURE_CHANGE: 10300, TrackKey.FREE_ENDS: 10300,
+          Quantity.ENERGY_PLASTIC_WORK: 10300, Quantity.ENERGY_RAIL_LOAD_WORK: 10300}
 
 
 def known(key):

@@ -16,7 +16,7 @@ The class is made of four parts:
 
 import operator
 import time as _time
-from ctypes import byref, c_double, c_int, c_int64
+from ctypes import POINTER, byref, c_double, c_int, c_int64
 
 from . import _arrays
 from ._brake import _BrakeSystem
@@ -95,9 +95,10 @@ class Integrator(_BrakeSystem, _Results, _Handle):
         self._n_monitor = track.monitor_count
         self._track_kind = track.kind
         self._wheel_radii = tuple(v.rw for v in vehicles)
-        self._wheel_radius = self._wheel_radii[0]
+        # no vehicle (a Train of 0 cars, since 1.3): no wheel
+        self._wheel_radius = self._wheel_radii[0] if vehicles else float("nan")
         self._law = contact.law
-        if len(vehicles) > 1:
+        if len(vehicles) != 1:
             self._n_cars = self._car_count()
 
     def _configure(self, who, options, torque, step_callback, iteration_callback,
@@ -501,6 +502,136 @@ class Integrator(_BrakeSystem, _Results, _Handle):
         return self._get_support_resultant(operator.index(first), operator.index(n),
                                            float(x_ref))
 
+    # -- track-bridge interaction (libvtbrake 1.3, docs/MODEL.md section 11) --
+
+    def add_rail_load(self, x_begin, x_end, qx=0.0, qz=0.0, moving=False, ramp=0.0):
+        """A distributed rail load over the chainages [x_begin, x_end] (m):
+        qx N/m forward (+x), qz N/m down, **per metre of track, both rails**
+        (the one-rail model takes half), as the codes give them (braking
+        20e3 over 300 m, vertical 80e3).  moving: the range moves with the
+        leading car body (not without a car).  ramp s: the load rises
+        linearly from 0 at t = 0 to full at t = ramp (0: at once).  A load
+        with qz > 0 marks the supports under it as loaded.  Before init or
+        between steps.  Returns its index (0, 1, ...)."""
+        return self._add_rail_load(float(x_begin), float(x_end), float(qx), float(qz),
+                                   1 if moving else 0, float(ramp))
+
+    def set_rail_load(self, index, x_begin, x_end, qx=0.0, qz=0.0, moving=False, ramp=0.0):
+        """Replace rail load `index` (arguments as add_rail_load())."""
+        self._set_rail_load(operator.index(index), float(x_begin), float(x_end), float(qx),
+                            float(qz), 1 if moving else 0, float(ramp))
+
+    def clear_rail_loads(self):
+        """Remove every rail load."""
+        self._clear_rail_loads()
+
+    @property
+    def rail_load_count(self):
+        """Number of rail loads."""
+        return self._rail_load_count()
+
+    def solve_static(self):
+        """The track's static equilibrium now: the rail under its supports'
+        laws (the plastic state carried on, so successive calls are a staged
+        analysis), the rail loads at full value, the temperatures, the base
+        motion and the wheels' present contact forces held; the rail's
+        velocities and accelerations set to zero, the time unchanged.  After
+        init (prepares the integrator if needed).  VtbConvergenceError if
+        the plastic iteration does not converge."""
+        self.init()
+        self._solve_static()
+
+    @property
+    def rail_node_count(self):
+        """Number of rail nodes (the FE mesh's; the long track's ends
+        included).  After init."""
+        return self._rail_node_count()
+
+    def _span(self, first, n, count):
+        first = operator.index(first)
+        return first, count - first if n is None else operator.index(n)
+
+    def _ranged(self, read, first, n, count):
+        """read(first, n, *pointers) into `count` new arrays of n doubles."""
+        bufs = [_arrays.OutArray(max(n, 0)) for _ in range(count)]
+        read(first, n, *[b.ptr for b in bufs])
+        return tuple(b.result() for b in bufs)
+
+    def rail_range(self, first=0, n=None):
+        """(x, N, stress) of rail nodes first .. first+n-1 (n None: to the
+        last node): chainage m, axial force N (tension positive; at a node
+        the mean of its two elements) and stress N / A, Pa, as numpy arrays.
+        O(n); the ring's range wraps.  After init."""
+        first, n = self._span(first, n, self.rail_node_count)
+        return self._ranged(self._get_rail_range, first, n, 3)
+
+    def support_slip_range(self, first=0, n=None):
+        """(u_rel, u_plastic, loaded) of supports first .. first+n-1 (n None:
+        to the last), the indexing of support_range(): the relative
+        displacement x_rail - x_base (m), the plastic slip (m, 0 with the
+        linear law) and the loaded flag (an int64 array, 0/1).  After init."""
+        first, n = self._span(first, n, self.support_count)
+        u_rel, u_p = _arrays.OutArray(max(n, 0)), _arrays.OutArray(max(n, 0))
+        loaded = _arrays.np.zeros(max(n, 0), dtype=_arrays.np.intc)
+        self._get_support_slip_range(first, n, u_rel.ptr, u_p.ptr,
+                                     loaded.ctypes.data_as(POINTER(c_int)))
+        return u_rel.result(), u_p.result(), loaded.astype(_arrays.np.int64)
+
+    def rail_envelope(self, first=0, n=None):
+        """(stress_max, stress_min) per rail node since init or the last
+        reset_envelope(), Pa (range as rail_range())."""
+        first, n = self._span(first, n, self.rail_node_count)
+        return self._ranged(self._get_rail_envelope, first, n, 2)
+
+    def support_envelope(self, first=0, n=None):
+        """The largest |u_rel| per support since init or the last
+        reset_envelope(), m (range as support_slip_range())."""
+        first, n = self._span(first, n, self.support_count)
+        return self._ranged(self._get_support_envelope, first, n, 1)[0]
+
+    def reset_envelope(self):
+        """Restart the envelope from the present state."""
+        self._reset_envelope()
+
+    def rail_summary(self, static=False):
+        """vtbrake-run's "rail" object (docs/cases.md): stress_max_MPa,
+        stress_max_at_m, stress_min_MPa, stress_min_at_m (one rail's
+        stress, tension positive, at the first node that has it),
+        relative_displacement_max_mm, relative_displacement_max_at_m (the
+        support's chainage now) and slipped_supports (|u_p| > 1 nm).  From
+        the envelope, or with static=True from the present state (what a
+        static run reports)."""
+        if static:
+            x, _, smax = self.rail_range()
+            smin = smax
+            u_rel, u_p, _ = self.support_slip_range()
+            u_rel = abs(u_rel)
+        else:
+            x = self.rail_range()[0]
+            smax, smin = self.rail_envelope()
+            u_rel = self.support_envelope()
+            u_p = self.support_slip_range()[1]
+        xs = self.support_range(0, self.support_count, forces=False)[0]
+        imax, imin, jmax = 0, 0, 0
+        for i in range(1, len(x)):  # the first node that has it, as the CLI
+            if smax[i] > smax[imax]:
+                imax = i
+            if smin[i] < smin[imin]:
+                imin = i
+        for j in range(1, len(u_rel)):
+            if u_rel[j] > u_rel[jmax]:
+                jmax = j
+        nodes, supports = len(x) > 0, len(u_rel) > 0
+        return {
+            "stress_max_MPa": 1e-6 * float(smax[imax]) if nodes else 0.0,
+            "stress_max_at_m": float(x[imax]) if nodes else 0.0,
+            "stress_min_MPa": 1e-6 * float(smin[imin]) if nodes else 0.0,
+            "stress_min_at_m": float(x[imin]) if nodes else 0.0,
+            "relative_displacement_max_mm": 1e3 * float(u_rel[jmax]) if supports else 0.0,
+            "relative_displacement_max_at_m": float(xs[jmax]) if supports else 0.0,
+            "slipped_supports": int((abs(u_p) > 1e-9).sum()),
+        }
+
     @staticmethod
     def _motion_arrays(z, zd, x, xd, n, fn):
         arrays, keep = [], []
@@ -600,6 +731,18 @@ _CALLS = {
     "_get_support_resultant": Reader("vtb_integrator_get_support_resultant", outs=3),
     "_set_support_motion": Call("vtb_integrator_set_support_motion"),
     "_update_support_motion": Call("vtb_integrator_update_support_motion"),
+    # track-bridge interaction (1.3)
+    "_add_rail_load": Reader("vtb_integrator_add_rail_load", c_int),
+    "_set_rail_load": Call("vtb_integrator_set_rail_load"),
+    "_clear_rail_loads": Call("vtb_integrator_clear_rail_loads"),
+    "_rail_load_count": Reader("vtb_integrator_rail_load_count", c_int),
+    "_solve_static": Call("vtb_integrator_solve_static"),
+    "_rail_node_count": Reader("vtb_integrator_rail_node_count", c_int),
+    "_get_rail_range": Call("vtb_integrator_get_rail_range"),
+    "_get_support_slip_range": Call("vtb_integrator_get_support_slip_range"),
+    "_get_rail_envelope": Call("vtb_integrator_get_rail_envelope"),
+    "_get_support_envelope": Call("vtb_integrator_get_support_envelope"),
+    "_reset_envelope": Call("vtb_integrator_reset_envelope"),
 }
 install(Integrator, _CALLS)
 

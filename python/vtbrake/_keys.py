@@ -94,6 +94,18 @@ class TrackKey(enum.IntEnum):
     LENGTH = 11
     ELEMENTS_PER_SPAN = 12  # since 1.1
     ELEMENT_BENDING = 13  # since 1.1
+    ALPHA = 14  # since 1.3
+    RAIL_TEMPERATURE_CHANGE = 15  # since 1.3
+    FREE_ENDS = 16  # since 1.3
+
+
+class ResistanceLaw(enum.IntEnum):
+    """The track's longitudinal resistance law (vtb_resistance_law, since
+    1.3): LINEAR is VTB_TRACK_KX1 per support with no limit (1.2's law),
+    BILINEAR elastic-perfectly plastic (docs/MODEL.md section 11)."""
+
+    LINEAR = 0
+    BILINEAR = 1
 
 
 class ContactLaw(enum.IntEnum):
@@ -164,6 +176,8 @@ class Quantity(enum.IntEnum):
     ENERGY_BASE_WORK = 25
     ENERGY_COUPLER_DAMPING = 26  # since 1.1
     CARS = 27  # since 1.1
+    ENERGY_PLASTIC_WORK = 28  # since 1.3
+    ENERGY_RAIL_LOAD_WORK = 29  # since 1.3
 
 
 class CarQuantity(enum.IntEnum):

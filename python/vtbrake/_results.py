@@ -32,8 +32,23 @@ class _Results:
         distance_m (travel since the brake application), max_deceleration_ms2.
         The distances, times and decelerations are
         the leading car's, the energy the whole train's.  A train of one
-        gives exactly the single car's summary."""
+        gives exactly the single car's summary.
+
+        Without a vehicle (a Train of 0 cars, libvtbrake 1.3) the vehicle's
+        keys are left out, as vtbrake-run does for ``cars: []``: time_s,
+        cars (0), rail (rail_summary(), the envelope), energy_residual_J,
+        steps, mean_iterations, wall_time_s."""
         g = self._get
+        if self._n_cars == 0:  # the track alone (a Train of 0 cars, since 1.3)
+            return {
+                "time_s": g(Quantity.TIME),
+                "cars": 0,
+                "rail": self.rail_summary(),
+                "energy_residual_J": g(Quantity.ENERGY_RESIDUAL),
+                "steps": int(g(Quantity.STEPS)),
+                "mean_iterations": g(Quantity.MEAN_ITERATIONS),
+                "wall_time_s": self._wall,
+            }
         train = self._n_cars > 1
         wheels = []
         for k in range(NUM_WHEELS * self._n_cars):

@@ -1,12 +1,12 @@
 """Track: rail, supports, line profile and monitor points (private module;
 re-exported by :mod:`vtbrake`)."""
 
-from ctypes import c_int
+from ctypes import byref, c_double, c_int
 
 from . import _arrays
 from ._calls import Call, Reader, install
 from ._handle import _Parametrised, new_handle, parametrised
-from ._keys import TrackKey, TrackKind, resolve
+from ._keys import ResistanceLaw, TrackKey, TrackKind, resolve
 from ._lib import L
 
 _TRACK_PARAMS = [
@@ -30,6 +30,13 @@ _TRACK_PARAMS = [
     ("element_bending", TrackKey.ELEMENT_BENDING,
      "1: the loaded element's own bending under each wheel (default); 0: "
      "the nodal shape functions only (libvtbrake 1.0); since 1.1."),
+    ("alpha", TrackKey.ALPHA, "Rail thermal expansion coefficient, 1/K (1.2e-5); since 1.3."),
+    ("rail_temperature_change", TrackKey.RAIL_TEMPERATURE_CHANGE,
+     "Uniform rail temperature change dT, K (0, |dT| <= 200): the rail's axial "
+     "force is N = EA (du/dx - alpha dT), tension positive; since 1.3."),
+    ("free_ends", TrackKey.FREE_ENDS,
+     "The long track's ends, axially: False (default) held, as in 1.2; True "
+     "free (the rail ends there: a rail break, an expansion device); since 1.3."),
 ]
 
 
@@ -138,15 +145,71 @@ class Track(_Parametrised):
         """Number of monitor points."""
         return self._monitor_count()
 
+    # -- track-bridge interaction (libvtbrake 1.3, docs/MODEL.md section 11) --
+
+    def set_resistance(self, law="bilinear", u0=None, unloaded=None, loaded=None):
+        """The longitudinal resistance law of the whole track (zones may
+        override it): law "linear" (VTB_TRACK_KX1 per support, no limit:
+        1.2's law, the default) or "bilinear" (elastic-perfectly plastic
+        with memory), or a ResistanceLaw; u0 m (> 0, <= 0.1), the elastic
+        limit of the rail-base relative displacement; unloaded and loaded,
+        the slip resistance N/m **per metre of track, both rails** (the
+        library's one-rail model takes half), > 0, loaded >= unloaded.  A
+        value left None keeps the track's (default 2e-3 m, 2e4, 6e4 N/m).
+        The linear law keeps and ignores the three numbers."""
+        law = resolve(ResistanceLaw, law, "resistance law")
+        _, u, a, b = self.get_resistance()
+        self._set_resistance(int(law), float(u if u0 is None else u0),
+                             float(a if unloaded is None else unloaded),
+                             float(b if loaded is None else loaded))
+
+    def get_resistance(self):
+        """(law, u0, unloaded, loaded): the track's law as a ResistanceLaw,
+        m, N/m and N/m per metre of track."""
+        law, u0, unloaded, loaded = c_int(), c_double(), c_double(), c_double()
+        s = L.vtb_track_get_resistance(self._h, byref(law), byref(u0), byref(unloaded),
+                                       byref(loaded))
+        if s != 0:
+            self._fail(s, "vtb_track_get_resistance")
+        return ResistanceLaw(law.value), u0.value, unloaded.value, loaded.value
+
+    def add_zone(self, x_begin, x_end, law="bilinear", u0=None, unloaded=None, loaded=None):
+        """A resistance zone: the supports at chainages x_begin <= x < x_end
+        (m) carry this law instead of the track's (arguments as
+        set_resistance(); a value left None takes the track's); a later zone
+        wins where zones overlap.  Returns its index (0, 1, ...)."""
+        law = resolve(ResistanceLaw, law, "resistance law")
+        _, u, a, b = self.get_resistance()
+        return self._add_zone(float(x_begin), float(x_end), int(law),
+                              float(u if u0 is None else u0),
+                              float(a if unloaded is None else unloaded),
+                              float(b if loaded is None else loaded))
+
+    def add_temperature_zone(self, x_begin, x_end, dT):
+        """A temperature zone: the rail elements whose middle lies in
+        x_begin <= x < x_end (m) have the rail temperature change dT (K)
+        instead of the track's rail_temperature_change; a later zone wins
+        where zones overlap.  Returns its index (0, 1, ...)."""
+        return self._add_temperature_zone(float(x_begin), float(x_end), float(dT))
+
+    @property
+    def zone_count(self):
+        """(resistance zones, temperature zones)."""
+        return self._zone_count()
+
     def _repr_extra(self):
         return " %s length=%g" % (self.kind.name.lower(), self.length)
 
 
-parametrised(Track, "track", _TRACK_PARAMS, {"element_bending": bool})
+parametrised(Track, "track", _TRACK_PARAMS, {"element_bending": bool, "free_ends": bool})
 install(Track, {
     "_kind": Reader("vtb_track_kind", c_int, conv=TrackKind),
     "_set_gradient": Call("vtb_track_set_gradient"),
     "_set_irregularity": Call("vtb_track_set_irregularity"),
     "_add_monitor": Reader("vtb_track_add_monitor", c_int),
     "_monitor_count": Reader("vtb_track_monitor_count", c_int),
+    "_set_resistance": Call("vtb_track_set_resistance"),
+    "_add_zone": Reader("vtb_track_add_zone", c_int),
+    "_add_temperature_zone": Reader("vtb_track_add_temperature_zone", c_int),
+    "_zone_count": Reader("vtb_track_zone_count", c_int, outs=2),
 })

@@ -24,7 +24,11 @@ class Train(Integrator):
     **options)``
 
     cars      a sequence of Vehicle (cars[0] leading; cars may differ), or an
-              int n for n default Vehicles.  1..MAX_CARS (64).  Car k + 1's
+              int n for n default Vehicles.  1..MAX_CARS (64), or 0 (an
+              empty sequence) for the track alone, without a vehicle (since
+              1.3): the codes' load-model analyses with rail loads
+              (add_rail_load), temperatures and the static solve; its
+              summary() has no vehicle field.  Car k + 1's
               body centre starts (L_k + L_(k+1)) / 2 behind car k's, L the
               cars' Vehicle.length; start_chainage places the leading car.
     couplers  None (the library's default coupler everywhere), one Coupler
@@ -64,7 +68,7 @@ class Train(Integrator):
             else:
                 # n default cars; for an n out of range the library refuses n
                 # before it reads the (then empty) array.
-                cars = [None] * n if 1 <= n <= MAX_CARS else []
+                cars = [None] * n if 0 <= n <= MAX_CARS else []
             vehicles = [component(v, Vehicle, made, "Train()") for v in cars]
             track = component(track, Track, made, "Train()")
             contact = component(contact, Contact, made, "Train()")
@@ -85,7 +89,7 @@ class Train(Integrator):
                                                None if joints is None else joints,
                                                track._h, contact._h, byref(out))
             if st != 0:
-                raise make_error(st, "a train has 1..%d cars, got %d" % (MAX_CARS, n)
+                raise make_error(st, "a train has 0..%d cars, got %d" % (MAX_CARS, n)
                                  if st == Status.E_RANGE else "", "vtb_integrator_create_train")
             if not out.value:
                 raise make_error(Status.E_NOMEM, "returned no handle",

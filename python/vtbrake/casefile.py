@@ -532,6 +532,18 @@ def setup_case_file(case):
         trk = Track(t["kind"])
         made.append(trk)
         _apply(trk, _TRACK, t, "track")
+        r = t["resistance"]
+        fresh = trk.get_resistance()
+        if (int(fresh[0]) != _RESISTANCE_LAWS.index(r["law"]) or _differs(fresh[1], r["u0"])
+                or _differs(fresh[2], r["unloaded"]) or _differs(fresh[3], r["loaded"])):
+            trk.set_resistance(r["law"], r["u0"], r["unloaded"], r["loaded"])
+        for z in t["zones"]:
+            if "resistance" in z:
+                zr = z["resistance"]
+                trk.add_zone(z["x_begin"], z["x_end"], zr["law"], zr["u0"], zr["unloaded"],
+                             zr["loaded"])
+            if "rail_temperature_change" in z:
+                trk.add_temperature_zone(z["x_begin"], z["x_end"], z["rail_temperature_change"])
         trk.set_gradient([g for _, g in t["gradient"]], [x for x, _ in t["gradient"]])
         train = _train_offset(full)
         irr = t["irregularity"]
@@ -545,6 +557,8 @@ def setup_case_file(case):
         _apply(con, _CONTACT, c["contact"], "contact")
         if n == 1:
             it = Integrator(vehicles[0], trk, con)
+        elif n == 0:  # the track alone
+            it = Train([], trk, con)
         else:
             it = Train(vehicles, trk, con, couplers=couplers)
     finally:
@@ -555,7 +569,9 @@ def setup_case_file(case):
             if _differs(it.get_option(i), c["integrator"][name]):
                 it.set_option(i, c["integrator"][name])
         torques = [car["torque"] for car in c["cars"]]
-        if all(not _differs(x, torques[0]) for x in torques):
+        if not torques:
+            pass  # no wheel to brake
+        elif all(not _differs(x, torques[0]) for x in torques):
             it.set_brake_torque(torques[0])
         else:
             for k, x in enumerate(torques):
@@ -566,6 +582,9 @@ def setup_case_file(case):
         for i, name in enumerate(_BRAKE):
             if _differs(it.get_brake(i), c["brake"][name]):
                 it.set_brake(i, c["brake"][name])
+        for load in c["loads"]:
+            it.add_rail_load(load["x_begin"], load["x_end"], load["qx"], load["qz"],
+                             load["moving"], load["ramp"])
         it.init()
     except BaseException:
         it.close()
@@ -573,14 +592,30 @@ def setup_case_file(case):
     return it, c
 
 
+def uses_rail(c):
+    """Whether a case uses the track-bridge interaction on a track that is not
+    rigid (tools/case.c's vtbc_uses_rail()): then the summary has "rail"."""
+    t = c["track"]
+    return t["kind"] != "rigid" and (
+        t["resistance"]["law"] != "linear" or bool(t["zones"]) or
+        t["rail_temperature_change"] != 0.0 or t["free_ends"] != 0.0 or bool(c["loads"]) or
+        not c["cars"] or c["run"]["mode"] == "static")
+
+
 def run_case_file(case):
     """Run a case dict as vtbrake-run runs it (without --out histories) and
-    return the summary with the keys and values of its JSON."""
+    return the summary with the keys and values of its JSON: with the
+    track-bridge keys in use (uses_rail) its "rail" object, a static run
+    (run.mode "static") the state after solve_static(), a case without a
+    vehicle the track alone's keys (docs/cases.md)."""
     it, c = setup_case_file(case)
     with it:
         t_max, dmax = c["run"]["t_max"], c["run"]["distance_max"]
+        static = c["run"]["mode"] == "static"
         t0 = _time.perf_counter()
-        if not dmax > 0.0:
+        if static:
+            it.solve_static()
+        elif not dmax > 0.0:
             it.run_until_stop(t_max)
         else:  # vtbrake-run.c's run_until(): one step at a time to the distance
             dt = it.get_option("dt")
@@ -592,5 +627,14 @@ def run_case_file(case):
                 t = it.get("time")
         wall = _time.perf_counter() - t0
         s = it.summary()
+        if uses_rail(c):
+            rail = it.rail_summary(static)
+            if "rail" in s:  # the track alone's summary has it (the envelope)
+                s["rail"] = rail
+            else:  # the CLI's place: before energy_residual_rel
+                keys = list(s)
+                at = keys.index("energy_residual_rel")
+                s = dict([(k, s[k]) for k in keys[:at]] + [("rail", rail)] +
+                         [(k, s[k]) for k in keys[at:]])
     s["wall_time_s"] = wall
     return s

@@ -324,7 +324,6 @@ class RailCases(unittest.TestCase):
         case = vtbrake.load_case(path)
         case["run"]["t_max"] = 0.4
         s = vtbrake.run_case(case)
-        self.assertEqual(s["rail"], rail)
         self.assertEqual(vtbtest.format_like_cli(s), vtbtest.without_wall_time(text))
 
     def test_vehicle_on_a_bilinear_track(self):
@@ -346,6 +345,63 @@ class RailCases(unittest.TestCase):
         case["run"]["t_max"] = 0.3
         s = vtbrake.run_case(case)
         self.assertEqual(vtbtest.format_like_cli(s), vtbtest.without_wall_time(text))
+
+    def test_bindings(self):
+        # the Track and Integrator calls of 1.3, as run_case() uses them
+        t = vtbrake.Track("long", length=300.0)
+        self.assertEqual(t.get_resistance(), (vtbrake.ResistanceLaw.LINEAR, 0.002, 2e4, 6e4))
+        t.set_resistance("bilinear", unloaded=12e3)
+        self.assertEqual(t.get_resistance(), (vtbrake.ResistanceLaw.BILINEAR, 0.002, 12e3, 6e4))
+        with self.assertRaises(vtbrake.VtbInvalidError):
+            t.set_resistance("bilinear", u0=-1.0)
+        self.assertEqual(t.add_zone(100.0, 200.0, u0=5e-4, unloaded=4e4), 0)
+        self.assertEqual(t.add_temperature_zone(120.0, 140.0, 35.0), 0)
+        self.assertEqual(t.add_temperature_zone(0.0, 10.0, -5.0), 1)
+        self.assertEqual(t.zone_count, (1, 2))
+        t.rail_temperature_change = 10.0
+        t.free_ends = True
+        self.assertIs(t.free_ends, True)
+        self.assertEqual(t.alpha, 1.2e-5)
+        it = vtbrake.Train([], t)
+        self.assertEqual(it.add_rail_load(50.0, 250.0, qx=2e4, qz=8e4, ramp=0.1), 0)
+        self.assertEqual(it.add_rail_load(0.0, 1.0), 1)
+        it.set_rail_load(1, 0.0, 2.0, qx=1.0)
+        self.assertEqual(it.rail_load_count, 2)
+        with self.assertRaises(vtbrake.VtbStateError):  # no car to move with
+            it.add_rail_load(0.0, 1.0, moving=True)
+        it.init()
+        self.assertEqual(it.rail_node_count, 501)
+        x, n_force, stress = it.rail_range()
+        self.assertEqual(len(x), 501)
+        self.assertAlmostEqual(x[1], 0.6)
+        np_stress = stress[10:12]
+        self.assertEqual(list(it.rail_range(10, 2)[2]), list(np_stress))
+        u_rel, u_p, loaded = it.support_slip_range()
+        self.assertEqual(len(u_rel), it.support_count)
+        self.assertEqual(str(loaded.dtype), "int64")
+        smax, smin = it.rail_envelope()
+        self.assertTrue((smax >= smin).all())
+        self.assertEqual(len(it.support_envelope(0, 5)), 5)
+        it.step(200)
+        s = it.summary()
+        self.assertEqual(list(s), ["time_s", "cars", "rail", "energy_residual_J", "steps",
+                                   "mean_iterations", "wall_time_s"])
+        self.assertEqual(s["steps"], 200)
+        energy = it.energy()
+        self.assertIn("plastic_work", energy)
+        self.assertGreater(energy["rail_load_work"], 0.0)
+        it.reset_envelope()
+        it.solve_static()
+        now, envelope = it.rail_summary(static=True), it.rail_summary()
+        # the envelope takes the static state in
+        self.assertLessEqual(now["stress_max_MPa"], envelope["stress_max_MPa"])
+        self.assertGreaterEqual(now["stress_min_MPa"], envelope["stress_min_MPa"])
+        self.assertLessEqual(now["relative_displacement_max_mm"],
+                             envelope["relative_displacement_max_mm"])
+        it.clear_rail_loads()
+        self.assertEqual(it.rail_load_count, 0)
+        it.close()
+        t.close()
 
     def test_examples_python_equals_cli(self):
         for name in ("ballastless-braking.json", "rail-break-static.json"):

@@ -220,8 +220,9 @@ class TrainApi(unittest.TestCase):
             t.set_car_brake_torque(-1.0, car=0)
         with self.assertRaises(ValueError):
             t.car(0, "colour")
-        for n in (0, [], 65):
-            with self.assertRaisesRegex(VtbRangeError, "a train has 1..64 cars, got") as cm:
+        # 0 cars ([]) is the track alone since 1.3 (test_rail_case.py)
+        for n in (65, -1):
+            with self.assertRaisesRegex(VtbRangeError, "a train has 0..64 cars, got") as cm:
                 Train(n)
             self.assertEqual(cm.exception.function, "vtb_integrator_create_train")
         with self.assertRaisesRegex(ValueError, "3 cars need 2 couplers, got 1"):
