@@ -416,7 +416,10 @@ def run_case(*case_file, **case):
 
     run_case(case) with one positional argument, a dict in the case-file
     format (docs/cases.md; vtbrake.load_case()) or the path of a case file,
-    runs that case as ``vtbrake-run --case`` does (vtbrake.casefile).
+    runs that case as ``vtbrake-run --case`` does (vtbrake.casefile),
+    the track-bridge keys of libvtbrake 1.3 included: its summary then has
+    vtbrake-run's "rail" object, and a case without a vehicle (``cars:
+    []``) the track alone's keys (docs/cases.md).
 
     TypeError for an unknown keyword; ValueError for a
     value the CLI refuses; the package's VtbError (with the library's
