@@ -244,35 +244,55 @@ static int key_index(const char *key, const char *const *keys, int n)
     return -1;
 }
 
+/* The keys of object o at `path`, each one of keys[0..n-1] (else an
+ * "unknown key"), handed to fn(r, its path, its index, its value, dst). */
+typedef int (*key_reader)(struct reader *r, const char *path, int j, const json_t *v,
+                          void *dst);
+static int read_keys(struct reader *r, const char *path, const json_t *o,
+                     const char *const *keys, int n, key_reader fn, void *dst)
+{
+    if (want(r, path, o, JSON_OBJECT, "an object") != 0) return -1;
+    const char *key;
+    json_t *v;
+    json_object_foreach((json_t *)o, key, v)
+    {
+        char p[256];
+        snprintf(p, sizeof p, "%s.%s", path, key);
+        int j = key_index(key, keys, n);
+        if (j < 0) return unknown(r, p, keys, n);
+        if (fn(r, p, j, v, dst) != 0) return -1;
+    }
+    return 0;
+}
+
+struct numbers_dst {
+    double *values;
+    int n, nullable_key;
+};
+
+static int number_key(struct reader *r, const char *path, int j, const json_t *v, void *dst)
+{
+    struct numbers_dst *d = dst;
+    if (j >= d->n) return 0; /* an extra key: the caller reads it */
+    if (j == d->nullable_key && json_is_null(v)) {
+        d->values[j] = NAN;
+        return 0;
+    }
+    return number(r, path, v, &d->values[j]);
+}
+
 /* An object of numeric keys into values[]; `extra` keys are skipped here
  * (the caller reads them). */
 static int read_numbers(struct reader *r, const char *path, const json_t *obj,
                         const char *const *keys, int n, double *values, const char *const *extra,
                         int n_extra, int nullable_key)
 {
-    if (want(r, path, obj, JSON_OBJECT, "an object") != 0) return -1;
-    const char *key;
-    json_t *v;
-    json_object_foreach((json_t *)obj, key, v)
-    {
-        char p[256];
-        snprintf(p, sizeof p, "%s.%s", path, key);
-        if (key_index(key, extra, n_extra) >= 0) continue;
-        int k = key_index(key, keys, n);
-        if (k < 0) {
-            const char *all[64];
-            int m = 0;
-            for (int j = 0; j < n; ++j) all[m++] = keys[j];
-            for (int j = 0; j < n_extra; ++j) all[m++] = extra[j];
-            return unknown(r, p, all, m);
-        }
-        if (k == nullable_key && json_is_null(v)) {
-            values[k] = NAN;
-            continue;
-        }
-        if (number(r, p, v, &values[k]) != 0) return -1;
-    }
-    return 0;
+    const char *all[64];
+    int m = 0;
+    for (int j = 0; j < n; ++j) all[m++] = keys[j];
+    for (int j = 0; j < n_extra; ++j) all[m++] = extra[j];
+    struct numbers_dst d = {values, n, nullable_key};
+    return read_keys(r, path, obj, all, m, number_key, &d);
 }
 
 static int read_vehicle(struct reader *r, const char *path, const json_t *obj, double *values)
@@ -343,23 +363,97 @@ static int read_couplers(struct reader *r, struct vtb_case *c, const json_t *a)
     return 0;
 }
 
+/* The size of an array at `path` of at most `max` objects (`what`: "zones")
+ * into *n.  Returns 0 or -1 with a message. */
+static int array_size(struct reader *r, const char *path, const json_t *a, size_t max,
+                      const char *what, size_t *n)
+{
+    char type[64];
+    snprintf(type, sizeof type, "an array of %s", what);
+    if (want(r, path, a, JSON_ARRAY, type) != 0) return -1;
+    *n = json_array_size(a);
+    if (*n > max) return fail(r, path, "at most %zu %s, got %zu", max, what, *n);
+    return 0;
+}
+
+static const char *const resistance_keys[] = {"law", "u0", "unloaded", "loaded"};
+
+static int resistance_key(struct reader *r, const char *path, int j, const json_t *v, void *dst)
+{
+    struct vtbc_resistance *res = dst;
+    if (j == 0) return choice(r, path, v, resistance_law_names, 2, &res->law);
+    double *x[] = {NULL, &res->u0, &res->unloaded, &res->loaded};
+    return number(r, path, v, x[j]);
+}
+
 /* A resistance object over *res: the keys given replace its values. */
 static int read_resistance(struct reader *r, const char *path, const json_t *o,
                            struct vtbc_resistance *res)
 {
-    static const char *const keys[] = {"law", "u0", "unloaded", "loaded"};
-    if (want(r, path, o, JSON_OBJECT, "an object") != 0) return -1;
-    const char *key;
-    json_t *v;
-    json_object_foreach((json_t *)o, key, v)
-    {
-        char p[256];
-        snprintf(p, sizeof p, "%s.%s", path, key);
-        int j = key_index(key, keys, 4);
-        if (j < 0) return unknown(r, p, keys, 4);
-        if (j == 0 && choice(r, p, v, resistance_law_names, 2, &res->law) != 0) return -1;
-        double *dst[] = {NULL, &res->u0, &res->unloaded, &res->loaded};
-        if (j > 0 && number(r, p, v, dst[j]) != 0) return -1;
+    return read_keys(r, path, o, resistance_keys, 4, resistance_key, res);
+}
+
+/* What a zone or a load object gave: x_begin and x_end, both required. */
+struct ranged {
+    void *item;
+    int have_begin, have_end;
+};
+
+static const char *const zone_keys[] = {"x_begin", "x_end", "resistance",
+                                        "rail_temperature_change"};
+
+static int zone_key(struct reader *r, const char *path, int j, const json_t *v, void *dst)
+{
+    struct ranged *g = dst;
+    struct vtbc_zone *z = g->item;
+    if (j == 0) g->have_begin = 1;
+    if (j == 1) g->have_end = 1;
+    if (j == 2) {
+        z->has_resistance = 1;
+        return read_resistance(r, path, v, &z->resistance);
+    }
+    z->has_temperature |= j == 3;
+    double *x[] = {&z->x_begin, &z->x_end, NULL, &z->rail_temperature_change};
+    return number(r, path, v, x[j]);
+}
+
+static const char *const load_keys[] = {"x_begin", "x_end", "qx", "qz", "moving", "ramp"};
+
+static int load_key(struct reader *r, const char *path, int j, const json_t *v, void *dst)
+{
+    struct ranged *g = dst;
+    struct vtbc_load *l = g->item;
+    if (j == 0) g->have_begin = 1;
+    if (j == 1) g->have_end = 1;
+    if (j == 4) {
+        double moving = 0.0;
+        if (!json_is_boolean(v) && !json_is_number(v))
+            return fail(r, path, "must be true or false, got %s", type_name(v));
+        if (number(r, path, v, &moving) != 0) return -1;
+        if (moving != 0.0 && moving != 1.0)
+            return fail(r, path, "must be true or false (or 1/0), got %.17g", moving);
+        l->moving = moving != 0.0;
+        return 0;
+    }
+    double *x[] = {&l->x_begin, &l->x_end, &l->qx, &l->qz, NULL, &l->ramp};
+    return number(r, path, v, x[j]);
+}
+
+/* An array of zones or loads: element k of `size` bytes at items + k size,
+ * cleared (then `proto` copied over it if not NULL) and read by fn. */
+static int read_ranged(struct reader *r, const char *path, const json_t *a, size_t max,
+                       const char *what, const char *const *keys, int n_keys, key_reader fn,
+                       void *items, size_t size, const void *proto, size_t *n)
+{
+    if (array_size(r, path, a, max, what, n) != 0) return -1;
+    for (size_t k = 0; k < *n; ++k) {
+        char p[64];
+        snprintf(p, sizeof p, "%s[%zu]", path, k);
+        struct ranged g = {(char *)items + k * size, 0, 0};
+        memset(g.item, 0, size);
+        if (proto != NULL) memcpy(g.item, proto, size);
+        if (read_keys(r, p, json_array_get(a, k), keys, n_keys, fn, &g) != 0) return -1;
+        if (!g.have_begin || !g.have_end) return fail(r, p, "needs x_begin and x_end (m)");
     }
     return 0;
 }
@@ -367,45 +461,19 @@ static int read_resistance(struct reader *r, const char *path, const json_t *o,
 /* track.zones: each zone's resistance starts from the track's. */
 static int read_zones(struct reader *r, struct vtb_case *c, const json_t *a)
 {
-    static const char *const keys[] = {"x_begin", "x_end", "resistance",
-                                       "rail_temperature_change"};
-    if (want(r, "track.zones", a, JSON_ARRAY, "an array of zones") != 0) return -1;
-    size_t n = json_array_size(a);
-    if (n > VTBC_MAX_ZONES)
-        return fail(r, "track.zones", "at most %d zones, got %zu", VTBC_MAX_ZONES, n);
-    for (size_t k = 0; k < n; ++k) {
-        char p[64];
-        snprintf(p, sizeof p, "track.zones[%zu]", k);
-        const json_t *o = json_array_get(a, k);
-        if (want(r, p, o, JSON_OBJECT, "an object") != 0) return -1;
-        struct vtbc_zone *z = &c->zone[k];
-        memset(z, 0, sizeof *z);
-        z->resistance = c->resistance;
-        int have[2] = {0, 0};
-        const char *key;
-        json_t *v;
-        json_object_foreach((json_t *)o, key, v)
-        {
-            char q[128];
-            snprintf(q, sizeof q, "%s.%s", p, key);
-            int j = key_index(key, keys, 4);
-            if (j < 0) return unknown(r, q, keys, 4);
-            if (j < 2) {
-                if (number(r, q, v, j == 0 ? &z->x_begin : &z->x_end) != 0) return -1;
-                have[j] = 1;
-            } else if (j == 2) {
-                if (read_resistance(r, q, v, &z->resistance) != 0) return -1;
-                z->has_resistance = 1;
-            } else {
-                if (number(r, q, v, &z->rail_temperature_change) != 0) return -1;
-                z->has_temperature = 1;
-            }
-        }
-        if (!have[0] || !have[1])
-            return fail(r, p, "needs x_begin and x_end (m)");
-        if (!z->has_resistance && !z->has_temperature)
+    struct vtbc_zone proto;
+    memset(&proto, 0, sizeof proto);
+    proto.resistance = c->resistance;
+    size_t n;
+    if (read_ranged(r, "track.zones", a, VTBC_MAX_ZONES, "zones", zone_keys, 4, zone_key,
+                    c->zone, sizeof c->zone[0], &proto, &n) != 0)
+        return -1;
+    for (size_t k = 0; k < n; ++k)
+        if (!c->zone[k].has_resistance && !c->zone[k].has_temperature) {
+            char p[64];
+            snprintf(p, sizeof p, "track.zones[%zu]", k);
             return fail(r, p, "give resistance, rail_temperature_change or both");
-    }
+        }
     c->n_zones = (int)n;
     return 0;
 }
@@ -413,41 +481,10 @@ static int read_zones(struct reader *r, struct vtb_case *c, const json_t *a)
 /* loads: x_begin and x_end required, qx, qz 0, moving false, ramp 0. */
 static int read_loads(struct reader *r, struct vtb_case *c, const json_t *a)
 {
-    static const char *const keys[] = {"x_begin", "x_end", "qx", "qz", "moving", "ramp"};
-    if (want(r, "loads", a, JSON_ARRAY, "an array of loads") != 0) return -1;
-    size_t n = json_array_size(a);
-    if (n > VTBC_MAX_LOADS)
-        return fail(r, "loads", "at most %d loads, got %zu", VTBC_MAX_LOADS, n);
-    for (size_t k = 0; k < n; ++k) {
-        char p[64];
-        snprintf(p, sizeof p, "loads[%zu]", k);
-        const json_t *o = json_array_get(a, k);
-        if (want(r, p, o, JSON_OBJECT, "an object") != 0) return -1;
-        struct vtbc_load *l = &c->load[k];
-        memset(l, 0, sizeof *l);
-        int have[2] = {0, 0};
-        const char *key;
-        json_t *v;
-        json_object_foreach((json_t *)o, key, v)
-        {
-            char q[128];
-            snprintf(q, sizeof q, "%s.%s", p, key);
-            int j = key_index(key, keys, 6);
-            if (j < 0) return unknown(r, q, keys, 6);
-            double moving = 0.0;
-            double *dst[] = {&l->x_begin, &l->x_end, &l->qx, &l->qz, &moving, &l->ramp};
-            if (j == 4 && !json_is_boolean(v) && !json_is_number(v))
-                return fail(r, q, "must be true or false, got %s", type_name(v));
-            if (number(r, q, v, dst[j]) != 0) return -1;
-            if (j == 4) {
-                if (moving != 0.0 && moving != 1.0)
-                    return fail(r, q, "must be true or false (or 1/0), got %.17g", moving);
-                l->moving = moving != 0.0;
-            }
-            if (j < 2) have[j] = 1;
-        }
-        if (!have[0] || !have[1]) return fail(r, p, "needs x_begin and x_end (m)");
-    }
+    size_t n;
+    if (read_ranged(r, "loads", a, VTBC_MAX_LOADS, "loads", load_keys, 6, load_key, c->load,
+                    sizeof c->load[0], NULL, &n) != 0)
+        return -1;
     c->n_loads = (int)n;
     return 0;
 }

@@ -168,12 +168,18 @@ def _resistance(path, obj, dst):
     return dst
 
 
+def _array(path, a, most, what):
+    """An array at path of at most `most` objects (what: "zones")."""
+    if not isinstance(a, list):
+        _fail(path, "must be an array of %s, got %s" % (what, _type(a)))
+    if len(a) > most:
+        _fail(path, "at most %d %s, got %d" % (most, what, len(a)))
+    return a
+
+
 def _zones(a, track_resistance):
     """track.zones: each zone's resistance starts from the track's."""
-    if not isinstance(a, list):
-        _fail("track.zones", "must be an array of zones, got %s" % _type(a))
-    if len(a) > _MAX_ZONES:
-        _fail("track.zones", "at most %d zones, got %d" % (_MAX_ZONES, len(a)))
+    _array("track.zones", a, _MAX_ZONES, "zones")
     zones = []
     for k, o in enumerate(a):
         p = "track.zones[%d]" % k
@@ -196,10 +202,7 @@ def _zones(a, track_resistance):
 
 def _loads(a):
     """loads: x_begin and x_end required, qx, qz 0, moving false, ramp 0."""
-    if not isinstance(a, list):
-        _fail("loads", "must be an array of loads, got %s" % _type(a))
-    if len(a) > _MAX_LOADS:
-        _fail("loads", "at most %d loads, got %d" % (_MAX_LOADS, len(a)))
+    _array("loads", a, _MAX_LOADS, "loads")
     loads = []
     for k, o in enumerate(a):
         p = "loads[%d]" % k

@@ -7,7 +7,6 @@ import json
 import os
 import re
 import subprocess
-import tempfile
 import unittest
 
 import vtbrake
@@ -17,17 +16,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 EXAMPLES = os.path.join(HERE, "..", "..", "examples", "cases")
 
 
-class CaseFiles(unittest.TestCase):
-    @classmethod
-    def setUpClass(cls):
-        cls.cli = vtbtest.env_path("VTBRAKE_TEST_RUN")
-        cls.sweep = os.path.join(os.path.dirname(cls.cli), "vtbrake-sweep")
-        cls.tmp = tempfile.TemporaryDirectory()
-
-    @classmethod
-    def tearDownClass(cls):
-        cls.tmp.cleanup()
-
+class CaseFiles(vtbtest.ToolTest):
     def run_tool(self, tool, *args, status=0):
         p = subprocess.run([tool] + [str(a) for a in args], capture_output=True, text=True,
                            timeout=120)

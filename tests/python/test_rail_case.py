@@ -10,7 +10,6 @@ import json
 import math
 import os
 import subprocess
-import tempfile
 import unittest
 
 import vtbrake
@@ -27,17 +26,7 @@ ENVELOPE_COLUMNS = ["x_m", "stress_max_MPa", "stress_min_MPa", "relative_displac
 E, A, ALPHA = 206e9, 7.745e-3, 1.2e-5
 
 
-class RailCases(unittest.TestCase):
-    @classmethod
-    def setUpClass(cls):
-        cls.cli = vtbtest.env_path("VTBRAKE_TEST_RUN")
-        cls.sweep = os.path.join(os.path.dirname(cls.cli), "vtbrake-sweep")
-        cls.tmp = tempfile.TemporaryDirectory()
-
-    @classmethod
-    def tearDownClass(cls):
-        cls.tmp.cleanup()
-
+class RailCases(vtbtest.ToolTest):
     def run_tool(self, *args, tool=None, status=0):
         p = subprocess.run([tool or self.cli] + [str(a) for a in args], capture_output=True,
                            text=True, timeout=300)

@@ -2,6 +2,8 @@
 
 import os
 import sys
+import tempfile
+import unittest
 
 import vtbrake
 
@@ -12,6 +14,21 @@ def env_path(name):
     if not p:
         raise RuntimeError("%s is not set: run the tests with `meson test --suite python`" % name)
     return p
+
+
+class ToolTest(unittest.TestCase):
+    """A test of the tools: cls.cli (vtbrake-run), cls.sweep (vtbrake-sweep)
+    and cls.tmp, a temporary directory removed after the class."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.cli = env_path("VTBRAKE_TEST_RUN")
+        cls.sweep = os.path.join(os.path.dirname(cls.cli), "vtbrake-sweep")
+        cls.tmp = tempfile.TemporaryDirectory()
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
 
 
 def cli_case(speed_kmh=185.0, torque_knm=7.0, gradient=0.0, surface="dry", contact="polach",
