@@ -55,6 +55,12 @@ struct vtbi_rail {
     double *kc, *fmc, *ikc;            /* stiffness, limit, 1 / stiffness as loaded now */
     double *up;                        /* committed plastic slip */
     unsigned char *slip;               /* the iterate slips (the last sweep that saw it) */
+    /* supports whose force fell to the limit at this step's start, and by
+     * how much: the step integrates the support's force from before the
+     * fall (Newmark's equation at t_n holds with it) */
+    int n_jump;
+    int *jump_law;
+    double *jump_df;
     double *g, *g_old;                 /* correction forces u_new and u carry */
     double *b_old;                     /* base x the committed state used */
     unsigned char *loaded;             /* loaded now (this step's) */
@@ -124,6 +130,9 @@ VTB_HIDDEN int vtbi_rail_static_axial(vtb_integrator *it, const double *rhs, dou
  * solve is wanted; all: check every support, else those the last sweep's
  * changes reached); commit (energy, memory); envelope. */
 VTB_HIDDEN void vtbi_rail_begin(vtb_integrator *it, double t1);
+/* The loaded flags at time t1 (ramp_off: every rail load at full value)
+ * and the switch of the supports whose flag changes. */
+VTB_HIDDEN void vtbi_rail_update_loaded(vtb_integrator *it, double t1, int ramp_off);
 VTB_HIDDEN int vtbi_rail_sweep(vtb_integrator *it, int all);
 VTB_HIDDEN void vtbi_rail_commit(vtb_integrator *it);
 VTB_HIDDEN void vtbi_rail_envelope_update(vtb_integrator *it);
