@@ -265,6 +265,31 @@ class RailCases(vtbtest.ToolTest):
             self.assertEqual(reader.fieldnames, ENVELOPE_COLUMNS)
             return list(reader)
 
+    def test_dynamic_ramp_reaches_the_static_answer(self):
+        # a ballastless track pushed past its slip resistance (50 > 40 kN/m)
+        # by a load ramped over 2 s: the dynamic run's envelope is the
+        # static run's state (the codes' analysis is static)
+        path = self.write("ramp.json", {
+            "cars": [], "track": {"kind": "long", "length": 300.0, "resistance": {
+                "law": "bilinear", "u0": 5e-4, "unloaded": 4e4, "loaded": 6e4}},
+            "loads": [{"x_begin": 100.0, "x_end": 200.0, "qx": 5e4, "ramp": 2.0}],
+            "run": {"t_max": 3.0}})
+        dynamic = json.loads(self.run_tool("--case", path).stdout)["rail"]
+        text = self.run_tool("--case", path, "--mode", "static").stdout
+        static = json.loads(text)["rail"]
+        self.assertGreater(static["slipped_supports"], 100)
+        self.assertGreater(static["relative_displacement_max_mm"], 4.0)
+        for key in ("stress_max_MPa", "stress_min_MPa", "relative_displacement_max_mm"):
+            self.assertAlmostEqual(dynamic[key], static[key], delta=1e-3 * abs(static[key]))
+        for key in ("stress_max_at_m", "stress_min_at_m", "relative_displacement_max_at_m"):
+            self.assertEqual(dynamic[key], static[key])
+        self.assertAlmostEqual(dynamic["slipped_supports"], static["slipped_supports"], delta=2)
+        # the static run in Python: the same JSON, every printed digit
+        case = vtbrake.load_case(path)
+        case["run"]["mode"] = "static"
+        s = vtbrake.run_case(case)
+        self.assertEqual(vtbtest.format_like_cli(s), vtbtest.without_wall_time(text))
+
     def test_ring_at_plus_50_k_static_with_a_vehicle(self):
         # -E alpha dT everywhere (a restrained rail); the vehicle's fields
         # are those of the start
@@ -279,6 +304,13 @@ class RailCases(vtbtest.ToolTest):
         self.assertAlmostEqual(rail["stress_min_MPa"], -E * ALPHA * 50 / 1e6, delta=0.01)
         self.assertLess(rail["relative_displacement_max_mm"], 0.01)
         self.assertEqual(rail["slipped_supports"], 0)
+        # the same from a case file, in Python: every printed digit
+        path = self.write("ring50.json", {"track": {"rail_temperature_change": 50.0},
+                                          "run": {"mode": "static"}})
+        text = self.run_tool("--case", path).stdout
+        self.assertEqual(json.loads(text)["rail"], rail)
+        s = vtbrake.run_case(vtbrake.load_case(path))
+        self.assertEqual(vtbtest.format_like_cli(s), vtbtest.without_wall_time(text))
 
     def test_track_alone_braking_load(self):
         path = os.path.join(EXAMPLES, "ballastless-braking.json")
