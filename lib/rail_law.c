@@ -245,7 +245,14 @@ void vtbi_rail_add_loads(const vtb_integrator *it, double *rhs)
 void vtbi_rail_add_corrections(const vtb_integrator *it, double *rhs)
 {
     const struct vtbi_rail *rl = &it->rl;
-    for (int l = 0; l < rl->n_law; ++l) rhs[rl->law_dof[l]] += rl->g[l];
+    const double *restrict g = rl->g;
+    if (rl->law_stride > 0) {
+        double *restrict r = rhs + rl->law_dof[0];
+        const size_t st = (size_t)rl->law_stride;
+        for (int l = 0; l < rl->n_law; ++l) r[l * st] += g[l];
+        return;
+    }
+    for (int l = 0; l < rl->n_law; ++l) rhs[rl->law_dof[l]] += g[l];
 }
 
 /* ---- the law -------------------------------------------------------------- */
@@ -720,7 +727,8 @@ int vtbi_rail_static_axial(vtb_integrator *it, const double *rhs, double *u, dou
     if (iter >= VTBI_STATIC_MAX_ITERATIONS)
         return vtb_fail(it->err, VTB_E_CONVERGENCE,
                         "static solve: the supports' plastic iteration did not converge to %g m "
-                        "in %d Newton iterations",
+                        "in %d Newton iterations (do the loads exceed what the supports can "
+                        "carry?)",
                         VTBI_STATIC_TOLERANCE, VTBI_STATIC_MAX_ITERATIONS);
     it->rl.static_iterations = iter + 1;
     for (int i = 0; i < n; ++i) u[rl->ax_dof[i]] = x[i];
