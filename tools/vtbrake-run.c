@@ -683,6 +683,7 @@ static void print_brake_json(const vtb_integrator *it)
  * smallest stress then both the stress now). */
 struct rail_state {
     int n_nodes, n_supports;
+    double ring; /* the ring's length, 0 on the long track */
     double *x, *stress_max, *stress_min;
     double *x_support, *u_rel_max, *u_plastic;
 };
@@ -698,9 +699,11 @@ static void free_rail(struct rail_state *r)
     memset(r, 0, sizeof *r);
 }
 
-static int read_rail(const vtb_integrator *it, int static_mode, struct rail_state *r)
+static int read_rail(const vtb_integrator *it, int static_mode, double ring,
+                     struct rail_state *r)
 {
     memset(r, 0, sizeof *r);
+    r->ring = ring;
     int s = vtb_integrator_rail_node_count(it, &r->n_nodes);
     if (s == VTB_OK) s = vtb_integrator_support_count(it, &r->n_supports);
     if (s != VTB_OK) return s;
@@ -753,13 +756,19 @@ static void print_rail_json(const struct rail_state *r)
         slipped += fabs(r->u_plastic[j]) > SLIP_MIN;
     }
     const int nodes = r->n_nodes > 0, supports = r->n_supports > 0;
+    /* on the ring, where on it (0 <= x < length), as the nodes' chainages */
+    double at_support = supports ? r->x_support[jmax] : 0.0;
+    if (r->ring > 0.0) {
+        at_support = fmod(at_support, r->ring);
+        if (at_support < 0.0) at_support += r->ring;
+    }
     printf("  \"rail\": {\"stress_max_MPa\": %.4f, \"stress_max_at_m\": %.3f, "
            "\"stress_min_MPa\": %.4f, \"stress_min_at_m\": %.3f, "
            "\"relative_displacement_max_mm\": %.5f, \"relative_displacement_max_at_m\": %.3f, "
            "\"slipped_supports\": %d},\n",
            nodes ? 1e-6 * r->stress_max[imax] : 0.0, nodes ? r->x[imax] : 0.0,
            nodes ? 1e-6 * r->stress_min[imin] : 0.0, nodes ? r->x[imin] : 0.0,
-           supports ? 1e3 * r->u_rel_max[jmax] : 0.0, supports ? r->x_support[jmax] : 0.0,
+           supports ? 1e3 * r->u_rel_max[jmax] : 0.0, at_support,
            slipped);
 }
 
@@ -1214,7 +1223,8 @@ int main(int argc, char **argv)
         goto done;
     }
     if (use_rail) {
-        if ((s = read_rail(it, c.static_mode, &rail)) != VTB_OK) {
+        const double ring = c.track_kind == VTB_TRACK_CIRCULAR ? c.track[VTB_TRACK_LENGTH] : 0.0;
+        if ((s = read_rail(it, c.static_mode, ring, &rail)) != VTB_OK) {
             rc = lib_error("rail", s, vtb_integrator_errmsg(it));
             goto done;
         }

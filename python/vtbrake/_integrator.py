@@ -14,6 +14,7 @@ The class is made of four parts:
   checks the arguments and calls the built one).
 """
 
+import math
 import operator
 import time as _time
 from ctypes import POINTER, byref, c_double, c_int, c_int64
@@ -24,7 +25,8 @@ from ._calls import Arrays, Call, Callback, Reader, install, keyed_properties
 from ._contact import Contact
 from ._errors import StopRun, VtbClosedError, VtbStateError
 from ._handle import _Handle, component, known, new_handle
-from ._keys import ALL_CARS, ALL_WHEELS, NUM_DOF, NUM_WHEELS, Option, Quantity, Status, resolve
+from ._keys import (ALL_CARS, ALL_WHEELS, NUM_DOF, NUM_WHEELS, Option, Quantity, Status,
+                    TrackKind, resolve)
 from ._lib import ITERATION_CALLBACK, STEP_CALLBACK, L
 from ._results import _Results
 from ._track import Track
@@ -94,6 +96,7 @@ class Integrator(_BrakeSystem, _Results, _Handle):
         """Keep what the integrator copied and cannot tell."""
         self._n_monitor = track.monitor_count
         self._track_kind = track.kind
+        self._track_length = track.length
         self._wheel_radii = tuple(v.rw for v in vehicles)
         # no vehicle (a Train of 0 cars, since 1.3): no wheel
         self._wheel_radius = self._wheel_radii[0] if vehicles else float("nan")
@@ -598,7 +601,9 @@ class Integrator(_BrakeSystem, _Results, _Handle):
         stress_max_at_m, stress_min_MPa, stress_min_at_m (one rail's
         stress, tension positive, at the first node that has it),
         relative_displacement_max_mm, relative_displacement_max_at_m (the
-        support's chainage now) and slipped_supports (|u_p| > 1 nm).  From
+        support's chainage now; on the ring its place on the ring, 0 <= x <
+        length, as the nodes' chainages) and slipped_supports (|u_p| > 1
+        nm).  From
         the envelope, or with static=True from the present state (what a
         static run reports)."""
         if static:
@@ -622,13 +627,18 @@ class Integrator(_BrakeSystem, _Results, _Handle):
             if u_rel[j] > u_rel[jmax]:
                 jmax = j
         nodes, supports = len(x) > 0, len(u_rel) > 0
+        at_support = float(xs[jmax]) if supports else 0.0
+        if self._track_kind == TrackKind.CIRCULAR:  # where on the ring, as the nodes
+            at_support = math.fmod(at_support, self._track_length)
+            if at_support < 0.0:
+                at_support += self._track_length
         return {
             "stress_max_MPa": 1e-6 * float(smax[imax]) if nodes else 0.0,
             "stress_max_at_m": float(x[imax]) if nodes else 0.0,
             "stress_min_MPa": 1e-6 * float(smin[imin]) if nodes else 0.0,
             "stress_min_at_m": float(x[imin]) if nodes else 0.0,
             "relative_displacement_max_mm": 1e3 * float(u_rel[jmax]) if supports else 0.0,
-            "relative_displacement_max_at_m": float(xs[jmax]) if supports else 0.0,
+            "relative_displacement_max_at_m": at_support,
             "slipped_supports": int((abs(u_p) > 1e-9).sum()),
         }
 

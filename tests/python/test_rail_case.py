@@ -359,6 +359,9 @@ class RailCases(vtbtest.ToolTest):
         plain = json.loads(self.run_tool("--torque-knm", "9", "--tmax", "0.3").stdout)
         self.assertEqual([k for k in out if k != "rail"], list(plain))
         self.assertEqual(list(out)[-5], "rail")  # before energy_residual_rel
+        for key in ("stress_max_at_m", "stress_min_at_m", "relative_displacement_max_at_m"):
+            self.assertGreaterEqual(out["rail"][key], 0.0)  # the place on the 120 m ring
+            self.assertLess(out["rail"][key], 120.0)
         self.assertEqual(sorted(os.listdir(out_dir)), ["rail_envelope.csv", "run.csv",
                                                        "wheels.csv"])
         self.assertEqual(len(self.envelope(out_dir)), 200)  # the ring: 120 m / 0.6 m nodes
