@@ -52,6 +52,13 @@ _SURFACES = ("dry", "wet")
 _PRESET = ("mu0", "ka", "ks", "a", "b")  # what a surface preset sets
 _MAX_SEGMENTS = 64
 _MAX_MONITORS = 16
+_MAX_ZONES = 64
+_MAX_LOADS = 64
+_RESISTANCE_LAWS = ("linear", "bilinear")
+_MODES = ("dynamic", "static")
+_RESISTANCE = ("law", "u0", "unloaded", "loaded")
+_ZONE = ("x_begin", "x_end", "resistance", "rail_temperature_change")
+_LOAD = ("x_begin", "x_end", "qx", "qz", "moving", "ramp")
 
 
 def _values(handle, names):
@@ -64,6 +71,7 @@ def case_defaults():
     with Vehicle() as v, Coupler() as cp, Track("circular") as t, Contact() as c:
         vehicle, coupler = _values(v, _VEHICLE), _values(cp, _COUPLER)
         track, contact = _values(t, _TRACK), _values(c, _CONTACT)
+        law, u0, unloaded, loaded = t.get_resistance()
         with Integrator(v, t, c) as it:
             option = {n: it.get_option(i) for i, n in enumerate(_OPTION)}
             brake = {n: it.get_brake(i) for i, n in enumerate(_BRAKE)}
@@ -74,12 +82,17 @@ def case_defaults():
     track.update(gradient=[[0.0, 0.0]],
                  irregularity={"spectrum": "none", "short_wave": False, "seed": 1,
                                "profile_length": 3000.0},
-                 monitors=[])
+                 monitors=[],
+                 resistance={"law": _RESISTANCE_LAWS[int(law)], "u0": u0,
+                             "unloaded": unloaded, "loaded": loaded},
+                 zones=[])
     return {"format": FORMAT, "vehicle": vehicle,
             "cars": [{"torque": 7e3, "brake_delay": 0.0}], "couplers": [],
-            "track": track, "contact": dict({"law": "polach", "surface": "dry"}, **contact),
+            "track": track, "loads": [],
+            "contact": dict({"law": "polach", "surface": "dry"}, **contact),
             "integrator": option, "brake": brake,
-            "run": {"t_max": 60.0, "distance_max": 0.0, "sample_rate": 1000.0, "out": None},
+            "run": {"t_max": 60.0, "distance_max": 0.0, "sample_rate": 1000.0, "out": None,
+                    "mode": "dynamic"},
             "_coupler": coupler}
 
 
@@ -142,12 +155,86 @@ def _surface_preset(surface):
         return {n: c.get(n) for n in _PRESET}
 
 
+def _resistance(path, obj, dst):
+    """A resistance object over dst (a dict of _RESISTANCE), in place."""
+    for key, v in _object(path, obj).items():
+        p = "%s.%s" % (path, key)
+        if key == "law":
+            dst[key] = _choice(p, v, _RESISTANCE_LAWS)
+        elif key in _RESISTANCE:
+            dst[key] = _number(p, v)
+        else:
+            _unknown(p, _RESISTANCE)
+    return dst
+
+
+def _array(path, a, most, what):
+    """An array at path of at most `most` objects (what: "zones")."""
+    if not isinstance(a, list):
+        _fail(path, "must be an array of %s, got %s" % (what, _type(a)))
+    if len(a) > most:
+        _fail(path, "at most %d %s, got %d" % (most, what, len(a)))
+    return a
+
+
+def _zones(a, track_resistance):
+    """track.zones: each zone's resistance starts from the track's."""
+    _array("track.zones", a, _MAX_ZONES, "zones")
+    zones = []
+    for k, o in enumerate(a):
+        p = "track.zones[%d]" % k
+        z = {}
+        for key, v in _object(p, o).items():
+            q = "%s.%s" % (p, key)
+            if key in ("x_begin", "x_end", "rail_temperature_change"):
+                z[key] = _number(q, v)
+            elif key == "resistance":
+                z[key] = _resistance(q, v, dict(track_resistance))
+            else:
+                _unknown(q, _ZONE)
+        if "x_begin" not in z or "x_end" not in z:
+            _fail(p, "needs x_begin and x_end (m)")
+        if "resistance" not in z and "rail_temperature_change" not in z:
+            _fail(p, "give resistance, rail_temperature_change or both")
+        zones.append({k: z[k] for k in _ZONE if k in z})  # the CLI's order
+    return zones
+
+
+def _loads(a):
+    """loads: x_begin and x_end required, qx, qz 0, moving false, ramp 0."""
+    _array("loads", a, _MAX_LOADS, "loads")
+    loads = []
+    for k, o in enumerate(a):
+        p = "loads[%d]" % k
+        load = {"x_begin": 0.0, "x_end": 0.0, "qx": 0.0, "qz": 0.0, "moving": False,
+                "ramp": 0.0}
+        have = set()
+        for key, v in _object(p, o).items():
+            q = "%s.%s" % (p, key)
+            if key not in _LOAD:
+                _unknown(q, _LOAD)
+            if key == "moving":
+                if not isinstance(v, (bool, int, float)):
+                    _fail(q, "must be true or false, got %s" % _type(v))
+                m = _number(q, v)
+                if m not in (0.0, 1.0):
+                    _fail(q, "must be true or false (or 1/0), got %.17g" % m)
+                load[key] = m != 0.0
+            else:
+                load[key] = _number(q, v)
+            have.add(key)
+        if "x_begin" not in have or "x_end" not in have:
+            _fail(p, "needs x_begin and x_end (m)")
+        loads.append(load)
+    return loads
+
+
 def parse_case(data, base=None):
     """A case dict (a file's content: some keys) overlaid on ``base`` (the
     defaults), checked as the CLI checks it; the result is unresolved."""
     c = copy.deepcopy(base if base is not None else case_defaults())
     top = ("vehicle", "cars", "couplers", "track", "contact", "integrator", "brake", "run",
-           "format")
+           "loads", "format")
     if not isinstance(data, dict):
         _fail("(top level)", "must be an object, got %s" % _type(data))
     for key in data:
@@ -163,8 +250,8 @@ def parse_case(data, base=None):
         a = data["cars"]
         if not isinstance(a, list):
             _fail("cars", "must be an array of cars, got %s" % _type(a))
-        if not 1 <= len(a) <= MAX_CARS:
-            _fail("cars", "must hold 1..%d cars, got %d" % (MAX_CARS, len(a)))
+        if len(a) > MAX_CARS:
+            _fail("cars", "must hold 0..%d cars, got %d" % (MAX_CARS, len(a)))
         first = cars[0]
         new = []
         for k, o in enumerate(a):
@@ -193,20 +280,21 @@ def parse_case(data, base=None):
     c["_full"] = full
     n = len(cars)
     proto = c.pop("_coupler")  # a fresh coupler's values
-    couplers = [dict(proto) for _ in range(n - 1)]
+    need = max(n - 1, 0)
+    couplers = [dict(proto) for _ in range(need)]
     if "couplers" in data:
         a = data["couplers"]
         if not isinstance(a, list):
             _fail("couplers", "must be an array of couplers, got %s" % _type(a))
-        if len(a) not in (n - 1, 1):
+        if len(a) not in (need, 1):
             _fail("couplers", "%d coupler%s for %d car%s: give %d (or 1 for all)"
-                  % (len(a), "" if len(a) == 1 else "s", n, "" if n == 1 else "s", n - 1))
+                  % (len(a), "" if len(a) == 1 else "s", n, "" if n == 1 else "s", need))
         parsed = []
         for k, o in enumerate(a):
             d = dict(proto)
             _numbers("couplers[%d]" % k, o, _COUPLER, d)
             parsed.append(d)
-        couplers = [dict(parsed[0]) for _ in range(n - 1)] if len(a) == 1 else parsed
+        couplers = [dict(parsed[0]) for _ in range(need)] if len(a) == 1 else parsed
     c["couplers"] = couplers
     c.pop("_coupler", None)
     if "track" in data:
@@ -214,7 +302,14 @@ def parse_case(data, base=None):
         if "kind" in t:
             c["track"]["kind"] = _choice("track.kind", t["kind"], _KINDS)
         _numbers("track", t, _TRACK, c["track"],
-                 extra=("kind", "gradient", "irregularity", "monitors"), nullable="length")
+                 extra=("kind", "gradient", "irregularity", "monitors", "resistance", "zones"),
+                 nullable="length")
+        # the track's law before the zones, which start from it
+        if "resistance" in t:
+            c["track"]["resistance"] = _resistance("track.resistance", t["resistance"],
+                                                   dict(c["track"]["resistance"]))
+        if "zones" in t:
+            c["track"]["zones"] = _zones(t["zones"], c["track"]["resistance"])
         if "gradient" in t:
             g = t["gradient"]
             if isinstance(g, (int, float)) and not isinstance(g, bool):
@@ -286,22 +381,28 @@ def parse_case(data, base=None):
             p = "run.%s" % key
             if key in ("t_max", "distance_max", "sample_rate"):
                 run[key] = _number(p, v)
+            elif key == "mode":
+                run[key] = _choice(p, v, _MODES)
             elif key == "out":
                 if v is not None and not (isinstance(v, str) and 0 < len(v) < 1024):
                     _fail(p, "must be a directory name or null")
                 run[key] = v
             else:
-                _unknown(p, ("t_max", "distance_max", "sample_rate", "out"))
+                _unknown(p, ("t_max", "distance_max", "sample_rate", "out", "mode"))
         if not run["sample_rate"] > 0.0:
             _fail("run.sample_rate", "must be > 0 Hz")
         if not run["t_max"] >= 0.0:
             _fail("run.t_max", "must be >= 0 s")
         if not run["distance_max"] >= 0.0:
             _fail("run.distance_max", "must be >= 0 m")
+    if "loads" in data:
+        c["loads"] = _loads(data["loads"])
     return c
 
 
 def _train_offset(full):
+    if len(full) < 2:  # one car, or the track alone
+        return 0.0
     lengths = [v["length"] for v in full]
     if all(x == lengths[0] for x in lengths):
         return float(len(full) - 1) * lengths[0]
@@ -314,9 +415,12 @@ def _train_offset(full):
 def resolve_case(c):
     """Fill in the ring length and start chainage left to the train (in
     place, and returned), as tools/case.c's vtbc_resolve()."""
-    full = c.get("_full") or [dict(c["vehicle"], **car.get("vehicle", {})) for car in c["cars"]]
+    full = c.get("_full")
+    if full is None:
+        full = [dict(c["vehicle"], **car.get("vehicle", {})) for car in c["cars"]]
     c["_full"] = full
-    front, last = full[0], full[-1]
+    # no car: the case's vehicle stands for the train it lacks
+    front, last = (full[0], full[-1]) if full else (c["vehicle"], c["vehicle"])
     train = _train_offset(full)
     span = front["lc"] + front["lt"] + last["lc"] + last["lt"] + train
     t = c["track"]
@@ -328,6 +432,16 @@ def resolve_case(c):
     o = c["integrator"]
     if o["start_chainage"] is None:
         o["start_chainage"] = _START_CHAINAGE + train
+    if not full and t["kind"] == "rigid":
+        _fail("cars", "no vehicle (cars: []) needs a circular or long track, not rigid")
+    if c["run"]["mode"] == "static" and t["kind"] == "rigid":
+        _fail("run.mode", "a static run solves the track: give a circular or long track")
+    if not full and c["run"]["distance_max"] > 0.0:
+        _fail("run.distance_max", "there is no vehicle to travel (cars: []): use run.t_max")
+    for k, load in enumerate(c["loads"]):
+        if not full and load["moving"]:
+            _fail("loads[%d].moving" % k, "a moving load moves with the leading car, and there "
+                  "is none (cars: [])")
     if t["kind"] == "long" and len(full) > 1 and \
             not (o["start_chainage"] + front["lc"] + front["lt"] < t["length"]):
         _fail("track.length", "a train of %d cars starts beyond the %g m long track: give a "
@@ -421,6 +535,18 @@ def setup_case_file(case):
         trk = Track(t["kind"])
         made.append(trk)
         _apply(trk, _TRACK, t, "track")
+        r = t["resistance"]
+        fresh = trk.get_resistance()
+        if (int(fresh[0]) != _RESISTANCE_LAWS.index(r["law"]) or _differs(fresh[1], r["u0"])
+                or _differs(fresh[2], r["unloaded"]) or _differs(fresh[3], r["loaded"])):
+            trk.set_resistance(r["law"], r["u0"], r["unloaded"], r["loaded"])
+        for z in t["zones"]:
+            if "resistance" in z:
+                zr = z["resistance"]
+                trk.add_zone(z["x_begin"], z["x_end"], zr["law"], zr["u0"], zr["unloaded"],
+                             zr["loaded"])
+            if "rail_temperature_change" in z:
+                trk.add_temperature_zone(z["x_begin"], z["x_end"], z["rail_temperature_change"])
         trk.set_gradient([g for _, g in t["gradient"]], [x for x, _ in t["gradient"]])
         train = _train_offset(full)
         irr = t["irregularity"]
@@ -434,6 +560,8 @@ def setup_case_file(case):
         _apply(con, _CONTACT, c["contact"], "contact")
         if n == 1:
             it = Integrator(vehicles[0], trk, con)
+        elif n == 0:  # the track alone
+            it = Train([], trk, con)
         else:
             it = Train(vehicles, trk, con, couplers=couplers)
     finally:
@@ -444,7 +572,9 @@ def setup_case_file(case):
             if _differs(it.get_option(i), c["integrator"][name]):
                 it.set_option(i, c["integrator"][name])
         torques = [car["torque"] for car in c["cars"]]
-        if all(not _differs(x, torques[0]) for x in torques):
+        if not torques:
+            pass  # no wheel to brake
+        elif all(not _differs(x, torques[0]) for x in torques):
             it.set_brake_torque(torques[0])
         else:
             for k, x in enumerate(torques):
@@ -455,6 +585,9 @@ def setup_case_file(case):
         for i, name in enumerate(_BRAKE):
             if _differs(it.get_brake(i), c["brake"][name]):
                 it.set_brake(i, c["brake"][name])
+        for load in c["loads"]:
+            it.add_rail_load(load["x_begin"], load["x_end"], load["qx"], load["qz"],
+                             load["moving"], load["ramp"])
         it.init()
     except BaseException:
         it.close()
@@ -462,14 +595,30 @@ def setup_case_file(case):
     return it, c
 
 
+def uses_rail(c):
+    """Whether a case uses the track-bridge interaction on a track that is not
+    rigid (tools/case.c's vtbc_uses_rail()): then the summary has "rail"."""
+    t = c["track"]
+    return t["kind"] != "rigid" and (
+        t["resistance"]["law"] != "linear" or bool(t["zones"]) or
+        t["rail_temperature_change"] != 0.0 or t["free_ends"] != 0.0 or bool(c["loads"]) or
+        not c["cars"] or c["run"]["mode"] == "static")
+
+
 def run_case_file(case):
     """Run a case dict as vtbrake-run runs it (without --out histories) and
-    return the summary with the keys and values of its JSON."""
+    return the summary with the keys and values of its JSON: with the
+    track-bridge keys in use (uses_rail) its "rail" object, a static run
+    (run.mode "static") the state after solve_static(), a case without a
+    vehicle the track alone's keys (docs/cases.md)."""
     it, c = setup_case_file(case)
     with it:
         t_max, dmax = c["run"]["t_max"], c["run"]["distance_max"]
+        static = c["run"]["mode"] == "static"
         t0 = _time.perf_counter()
-        if not dmax > 0.0:
+        if static:
+            it.solve_static()
+        elif not dmax > 0.0:
             it.run_until_stop(t_max)
         else:  # vtbrake-run.c's run_until(): one step at a time to the distance
             dt = it.get_option("dt")
@@ -481,5 +630,14 @@ def run_case_file(case):
                 t = it.get("time")
         wall = _time.perf_counter() - t0
         s = it.summary()
+        if uses_rail(c):
+            rail = it.rail_summary(static)
+            if "rail" in s:  # the track alone's summary has it (the envelope)
+                s["rail"] = rail
+            else:  # the CLI's place: before energy_residual_rel
+                keys = list(s)
+                at = keys.index("energy_residual_rel")
+                s = dict([(k, s[k]) for k in keys[:at]] + [("rail", rail)] +
+                         [(k, s[k]) for k in keys[at:]])
     s["wall_time_s"] = wall
     return s

@@ -7,7 +7,6 @@ import json
 import os
 import re
 import subprocess
-import tempfile
 import unittest
 
 import vtbrake
@@ -17,17 +16,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 EXAMPLES = os.path.join(HERE, "..", "..", "examples", "cases")
 
 
-class CaseFiles(unittest.TestCase):
-    @classmethod
-    def setUpClass(cls):
-        cls.cli = vtbtest.env_path("VTBRAKE_TEST_RUN")
-        cls.sweep = os.path.join(os.path.dirname(cls.cli), "vtbrake-sweep")
-        cls.tmp = tempfile.TemporaryDirectory()
-
-    @classmethod
-    def tearDownClass(cls):
-        cls.tmp.cleanup()
-
+class CaseFiles(vtbtest.ToolTest):
     def run_tool(self, tool, *args, status=0):
         p = subprocess.run([tool] + [str(a) for a in args], capture_output=True, text=True,
                            timeout=120)
@@ -106,8 +95,9 @@ class CaseFiles(unittest.TestCase):
 
     def test_examples_python_equals_cli(self):
         names = sorted(f for f in os.listdir(EXAMPLES) if f.endswith(".json"))
-        self.assertEqual(names, ["eight-car-unit.json", "long-track-monitor.json", "paper.json",
-                                 "wet-rail.json"])
+        self.assertEqual(names, ["ballastless-braking.json", "eight-car-unit.json",
+                                 "long-track-monitor.json", "paper.json",
+                                 "rail-break-static.json", "wet-rail.json"])
         for name in names:
             with self.subTest(example=name):
                 path = os.path.join(EXAMPLES, name)
@@ -272,7 +262,8 @@ class CaseFiles(unittest.TestCase):
             "--brake-delay": "-1", "--hold-speed-kmh": "-10", "--distance-max": "-1",
             "--wsp": "maybe", "--heat": "maybe", "--ambient-c": "-300",
             "--disc-initial-c": "-300", "--discs-per-wheel": "0", "--emissivity": "2",
-            "--fade-per-k": "5", "--case": os.path.join(self.tmp.name, "nope.json"),
+            "--fade-per-k": "5", "--mode": "quasi", "--rail-temperature-change": "x",
+            "--case": os.path.join(self.tmp.name, "nope.json"),
         }
         no_value = {"--print-case", "--progress", "--no-progress", "--version", "--help"}
         self.assertEqual(self.flags_of(self.cli) - no_value, set(bad_run))
