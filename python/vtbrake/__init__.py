@@ -12,8 +12,26 @@ step it, read the results::
         print(it.braking_distance, it.summary()["wheels"][0]["lock_events"])
 
 Units are SI everywhere (m, s, kg, N, N m, rad) except gradients, in per
-mille (positive downhill).  Wheels are numbered 0..3 from front to rear
-(the summary's "wheel" field counts 1..4, as vtbrake-run prints).
+mille (positive downhill); every key enum's help lists its units.
+
+Numbers
+    Every argument that takes a number takes any real number: int, float,
+    the numpy scalars (np.int64, np.float32, ...), a 0-d array; where a
+    function takes several (torques of each wheel, a gradient profile), any
+    sequence or array of them.  A string is a TypeError, even "7000".
+
+Indices and numbers: one rule
+    An *index* -- an argument (wheel(k, q), car(k, q), coupler(k, q),
+    monitor(i), support ranges), a position in an array (wheel_values(),
+    history()'s columns) or a history label ("wheel[0].creepage", "q[3]")
+    -- counts from 0, front to rear, and a negative index counts from the
+    end, as in Python (wheel=-1 is the last wheel).  A *number* in a
+    record copied from vtbrake-run's JSON -- the summary's "wheel", "car"
+    and "coupler" fields, and to_frame()'s wheel1_..., car1_...,
+    coupler1_... columns -- counts from 1, as the JSON prints it: number =
+    index + 1 (JSON wheel 1 is wheel(0, ...)).  The JSON's names are not
+    changed.  "Every wheel" and "every car" are wheel=None / car=None (or
+    ALL_WHEELS / ALL_CARS, sentinels that are not ints), never an index.
 
 Trains (libvtbrake 1.1)
     Train(cars, track, contact, couplers=None, torque=..., brake_delay=...)
@@ -51,8 +69,10 @@ Callbacks
     original exception is re-raised by step() / run_until_stop().  Raise
     StopRun to end stepping early without an error.  The ctypes thunk is kept
     on the Integrator for as long as C holds it.  Cost: a do-nothing Python
-    step callback adds well under a microsecond to a step (~15 us on the
-    120 m ring); each query or set_brake_torque() from it ~0.6 us.
+    step callback adds about 0.4 us to a step, whose own cost is about
+    6.5 us on the 120 m ring (20000 steps, best of 5, on a loaded 2-core
+    machine); each query or set_brake_torque() called from it adds about
+    0.5 to 1 us more.
 
 Threads and the GIL
     The library has no global mutable state: distinct integrators may step
@@ -75,6 +95,26 @@ Library lookup
     ImportError says what was found where.  library_path() tells which file
     was loaded.
 
+Bridge hosts: the zero-copy path
+    A host that couples its own structure to the track exchanges, every
+    step, the supports' forces and their base motion.  Every range call
+    takes (first, n, ...): supports first .. first+n-1.  first, n =
+    it.supports_between(x_begin, x_end) finds a structure's supports by
+    docs/bridge.md's rule; it.track_parameters() gives the track's kz1,
+    cz1, kx1, cx1, spacing, ... .  Each step::
+
+        it.support_forces(first, n, out=(fv, fl))     # forces only, in place
+        ...host advances its structure with fv, fl...
+        it.update_support_motion(first, n, z, zd, x, xd)
+        it.advance(1)
+
+    With fv, fl, z, zd, x, xd 1-D C-contiguous float64 numpy arrays of n
+    values, these calls allocate nothing and convert nothing (an array is
+    checked once and its address kept): the binding adds about 2.5 us to
+    the exchange's C calls (bench/bench_host.py).  Other inputs are
+    converted (a copy) as before.  examples/python/bridge_host.py is a
+    worked host with a small numpy deck.
+
 Cases and studies
     run_case(**case) runs one case as vtbrake-run does (keywords = its long
     flags with - as _) and returns the summary with the keys and values of
@@ -88,7 +128,8 @@ Return values: one rule
     Python stack).  Every array-valued result is a numpy.ndarray -- the
     matrices and states, supports(), support_range(), wheel_values(),
     wheel_brake_values(), car_values(), coupler_values(), monitor_values(),
-    history(), spectrum_psd() of an array, irregularity_generate() --
+    history() (a dict of them, a History), spectrum_psd() of an array,
+    irregularity_generate() --
     float64, or int64 where the single value is an int (car_values of
     first_wheel).  A single value is a Python float (int or bool where the
     quantity is one: steps, lock_events, stopped, ...); a fixed group of

@@ -2,7 +2,6 @@
 and brake heat (libvtbrake 1.1), as a part of Integrator (private module;
 the methods are Integrator's)."""
 
-import operator
 from ctypes import c_double
 
 from ._calls import Call, Reader, install
@@ -18,6 +17,8 @@ def _brake_key(key):
 class _BrakeSystem:
     """Integrator's brake-system methods (mixed into Integrator)."""
 
+    __slots__ = ()
+
     def set_brake(self, key, value):
         """Set a brake-system parameter by name ("hold_speed", "wsp",
         "heat_ambient", ...: the lower-case BrakeKey names), BrakeKey or int
@@ -26,12 +27,8 @@ class _BrakeSystem:
         the step callback; the heat_ keys only before the run is prepared
         (VtbStateError afterwards)."""
         key = _brake_key(key)
-        try:
-            value = float(value)
-        except (TypeError, ValueError):
-            raise TypeError("brake key %s must be a number, got %r"
-                            % (getattr(key, "name", str(key)).lower(), value)) from None
-        self._set_brake(key, value)
+        self._set_brake(key, _arrays.real(value, "brake key %s"
+                                          % getattr(key, "name", str(key)).lower()))
 
     def update_brake(self, **params):
         """set_brake() for each keyword, in order: it.update_brake(hold_speed=55.6,
@@ -61,7 +58,7 @@ class _BrakeSystem:
         heat_capacity (J/K).  The disc and heat ones need heat on
         (VtbStateError otherwise)."""
         key = resolve(WheelBrakeQuantity, quantity, "wheel brake quantity")
-        return self._wheel_brake(operator.index(k), key)
+        return self._wheel_brake(self._index(k, NUM_WHEELS * self._n_cars, "wheel"), key)
 
     def wheel_brake_values(self, quantity):
         """A per-wheel brake quantity of every wheel, as a numpy array."""
@@ -75,7 +72,7 @@ class _BrakeSystem:
         since settling), hold_torque, hold_feedforward, hold_integral (N m
         per wheel), grade_force (N)."""
         key = resolve(CarBrakeQuantity, quantity, "car brake quantity")
-        return self._car_brake(operator.index(k), key)
+        return self._car_brake(self._index(k, self._n_cars, "car"), key)
 
     def _brake_summary(self):
         """The brake system's part of summary(), as vtbrake-run prints it:

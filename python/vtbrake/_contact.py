@@ -3,10 +3,11 @@ module; re-exported by :mod:`vtbrake`)."""
 
 from ctypes import c_double, c_int
 
+from ._arrays import real
 from ._calls import Call, Reader, install
 from ._errors import VtbInvalidError
 from ._handle import _Parametrised, new_handle, parametrised
-from ._keys import ContactKey, ContactLaw, Status, Surface, resolve
+from ._keys import ContactKey, ContactLaw, Status, Surface, document, resolve
 from ._lib import L
 
 _CONTACT_PARAMS = [
@@ -57,6 +58,7 @@ class Contact(_Parametrised):
     is the wet preset with mu0 changed.
     """
 
+    __slots__ = ()
     _key_enum = ContactKey
 
     def __init__(self, surface="dry", law="polach", **params):
@@ -107,7 +109,8 @@ class Contact(_Parametrised):
         """(force, mu): the longitudinal creep force magnitude (N) of the
         Polach law for wheel load P (N), creepage and slip velocity (m/s),
         all >= 0, and the friction coefficient mu0 ((1 - A) exp(-B w) + A)."""
-        return self._polach_force(float(P), float(creepage), float(slip_velocity))
+        return self._polach_force(real(P, "P"), real(creepage, "creepage"),
+                                  real(slip_velocity, "slip_velocity"))
 
     def _repr_extra(self):
         surf = self.surface
@@ -128,9 +131,10 @@ def hertz_coefficient(E, nu, Rw, Rr):
     """Hertz coefficient kH = sqrt(2/3) E/(1-nu^2) (Rw Rr)^(1/4), N/m^1.5, for
     Young's modulus E, Poisson's ratio nu, wheel radius Rw and rail head
     radius Rr.  VtbInvalidError outside E > 0, 0 <= nu < 1, Rw, Rr > 0."""
-    v = L.vtb_hertz_coefficient(float(E), float(nu), float(Rw), float(Rr))
+    v = L.vtb_hertz_coefficient(real(E, "E"), real(nu, "nu"), real(Rw, "Rw"), real(Rr, "Rr"))
     if v != v:
         raise VtbInvalidError(Status.E_INVALID,
                               "needs E > 0, 0 <= nu < 1, Rw > 0, Rr > 0; got E=%g, nu=%g, "
                               "Rw=%g, Rr=%g" % (E, nu, Rw, Rr), "vtb_hertz_coefficient")
     return v
+document(ContactKey, {key: doc for _, key, doc in _CONTACT_PARAMS})

@@ -2,7 +2,7 @@
 re-exported by :mod:`vtbrake`)."""
 
 from ._handle import _Parametrised, new_handle, parametrised
-from ._keys import CouplerKey
+from ._keys import CouplerKey, document
 from ._lib import L
 
 _COUPLER_PARAMS = [
@@ -35,6 +35,7 @@ class Coupler(_Parametrised):
     height), each checked by the library when set (VtbInvalidError).
     """
 
+    __slots__ = ()
     _key_enum = CouplerKey
 
     def __init__(self, **params):
@@ -47,3 +48,4 @@ class Coupler(_Parametrised):
 
 
 parametrised(Coupler, "coupler", _COUPLER_PARAMS)
+document(CouplerKey, {key: doc for _, key, doc in _COUPLER_PARAMS})

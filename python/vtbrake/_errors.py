@@ -111,7 +111,15 @@ class VtbCallbackError(VtbError, RuntimeError):
 
 
 class VtbClosedError(VtbNullError, ValueError):
-    """The Python object was closed: its C handle is gone."""
+    """The Python object was closed (close(), the end of a ``with`` block):
+    its C handle is freed and it cannot be used again -- create a new one.
+    A ValueError, as Python's own operations on a closed file are; status
+    VTB_E_NULL (what the C library says of the NULL handle)."""
+
+    def _text(self):
+        where = self.function + ": " if self.function else ""
+        return "%s%s: the object was closed and its C handle freed; create a new one" % (
+            where, self.errmsg or "closed")
 
 
 class StopRun(Exception):

@@ -5,6 +5,7 @@ parameters of the four components (Vehicle, Track, Contact, Coupler)."""
 import weakref
 from ctypes import byref, c_void_p
 
+from ._arrays import is_number
 from ._calls import Call, Reader, install, keyed_properties
 from ._errors import VtbClosedError, make_error
 from ._keys import Option, Quantity, Status, VehicleKey, resolve
@@ -24,7 +25,14 @@ def known(key):
 
 class _Handle:
     """Owns one C handle: frees it exactly once (close(), ``with``, garbage
-    collection or interpreter exit, whichever comes first)."""
+    collection or interpreter exit, whichever comes first).
+
+    The handle classes have ``__slots__``: assigning an attribute they do
+    not have (a typo such as ``it.stop_sped = 0.5``) raises AttributeError
+    instead of creating it.  A subclass of your own without ``__slots__``
+    gets a ``__dict__`` again and may carry attributes of its own."""
+
+    __slots__ = ("_h", "_finalizer", "__weakref__")
 
     _free_name = ""
     _errmsg_name = ""
@@ -126,6 +134,7 @@ class _Parametrised(_Handle):
     """Shared machinery of the four components: keyed get/set, keyword
     arguments, parameters().  A subclass is made by :func:`parametrised`."""
 
+    __slots__ = ()
     _key_enum = None
     _what = "parameter"
     #: Python attribute name -> key, filled in by parametrised()
@@ -137,12 +146,10 @@ class _Parametrised(_Handle):
         return resolve(self._key_enum, key, "%s %s" % (type(self).__name__.lower(), self._what))
 
     def _set(self, key, value):
-        try:
-            value = float(value)
-        except (TypeError, ValueError):
-            raise TypeError("%s.%s must be a number, got %r"
-                            % (type(self).__name__, self._attr_of(key), value)) from None
-        self._set_c(key, value)
+        if not is_number(value):
+            raise TypeError("%s.%s must be a real number, got %r"
+                            % (type(self).__name__, self._attr_of(key), value))
+        self._set_c(key, float(value))
 
     def _attr_of(self, key):
         for name, k in self._names.items():

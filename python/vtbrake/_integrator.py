@@ -14,15 +14,17 @@ The class is made of four parts:
   checks the arguments and calls the built one).
 """
 
+import numbers
 import operator
 import time as _time
+import warnings
 from ctypes import byref, c_double, c_int, c_int64
 
 from . import _arrays
 from ._brake import _BrakeSystem
 from ._calls import Arrays, Call, Callback, Reader, install, keyed_properties
 from ._contact import Contact
-from ._errors import StopRun, VtbClosedError, VtbStateError
+from ._errors import StopRun, VtbClosedError, VtbRangeError, VtbStateError
 from ._handle import _Handle, component, known, new_handle
 from ._keys import ALL_CARS, ALL_WHEELS, NUM_DOF, NUM_WHEELS, Option, Quantity, Status, resolve
 from ._lib import ITERATION_CALLBACK, STEP_CALLBACK, L
@@ -34,6 +36,23 @@ from ._quantities import (CAR_KEYS, COUPLER_KEYS, ENERGY, MONITOR_KEYS, OPTION_K
 from ._views import Car, Wheel
 
 _E_CALLBACK = int(Status.E_CALLBACK)
+_F64 = _arrays.np.dtype(_arrays.np.float64)
+_perf_counter = _time.perf_counter
+_advance = L.vtb_integrator_advance
+_get_range = L.vtb_integrator_get_support_range
+_update_motion = L.vtb_integrator_update_support_motion
+_address = _arrays.address
+
+
+def _is_int(v):
+    return type(v) is int or isinstance(v, numbers.Integral)
+
+
+def _deprecated(old, new):
+    warnings.warn("Integrator.%s is deprecated since 1.3: write %s (every range call takes "
+                  "first, n first)" % (old, new), DeprecationWarning, stacklevel=3)
+
+_C_ALL = int(ALL_WHEELS)  # VTB_ALL_WHEELS == VTB_ALL_CARS == -1
 
 class Integrator(_BrakeSystem, _Results, _Handle):
     """The coupled vehicle-track system and its Newmark-beta integrator.
@@ -60,6 +79,11 @@ class Integrator(_BrakeSystem, _Results, _Handle):
     on it too.  Train is the integrator of several cars joined by couplers.
     """
 
+    # Every attribute of an instance (see _Handle: no others can be set).
+    __slots__ = ("_busy", "_in_iteration", "_cb_error", "_step_fn", "_step_c", "_iter_fn",
+                 "_iter_c", "_retired", "_wall", "_n_cars", "_n_monitor", "_track_kind",
+                 "_wheel_radii", "_wheel_radius", "_law", "_track_params", "_taken",
+                 "_taken_ref")
     _free_name = "vtb_integrator_free"
     _errmsg_name = "vtb_integrator_errmsg"
 
@@ -89,11 +113,14 @@ class Integrator(_BrakeSystem, _Results, _Handle):
         self._retired = []  # thunks replaced while C may still be running them
         self._wall = 0.0
         self._n_cars = 1
+        self._taken = c_int64(0)
+        self._taken_ref = byref(self._taken)
 
     def _copied(self, vehicles, track, contact):
         """Keep what the integrator copied and cannot tell."""
         self._n_monitor = track.monitor_count
         self._track_kind = track.kind
+        self._track_params = track.parameters()
         self._wheel_radii = tuple(v.rw for v in vehicles)
         self._wheel_radius = self._wheel_radii[0]
         self._law = contact.law
@@ -111,9 +138,10 @@ class Integrator(_BrakeSystem, _Results, _Handle):
             if torque is not None:
                 self._set_torques(torque)
             if brake_delay is not None:
-                if isinstance(brake_delay, (int, float)):
+                if _arrays.is_number(brake_delay):
+                    d = _arrays.real(brake_delay, "brake_delay")
                     for k in range(self._n_cars):
-                        self.set_car_brake_delay(k * float(brake_delay), car=k)
+                        self.set_car_brake_delay(k * d, car=k)
                 else:
                     self.set_car_brake_delay(brake_delay)
             if step_callback is not None:
@@ -127,8 +155,8 @@ class Integrator(_BrakeSystem, _Results, _Handle):
     def _set_torques(self, torque):
         """The constructors' torque=: a number, 4 n (each wheel) or, in a
         train, n (each car) values."""
-        if not isinstance(torque, (int, float)) and self._n_cars > 1:
-            torque = list(torque)
+        if not _arrays.is_number(torque) and self._n_cars > 1:
+            torque = _arrays.reals(torque, "torque")
             if len(torque) == self._n_cars:
                 self.set_car_brake_torque(torque)
                 return
@@ -141,6 +169,19 @@ class Integrator(_BrakeSystem, _Results, _Handle):
     def _check_open(self, function):
         if self._h is None:
             raise VtbClosedError(Status.E_NULL, "Integrator is closed", function)
+
+    def _index(self, k, count, what):
+        """An index argument: an int (any integer type, numpy's included);
+        a negative one counts from the end, as in Python (-1 the last);
+        below -count a VtbRangeError.  One beyond the end is left to C,
+        whose VtbRangeError names the range."""
+        k = operator.index(k)
+        if k < 0:
+            if k < -count:
+                raise VtbRangeError(Status.E_RANGE, "%s index %d is out of range for %d"
+                                    % (what, k, count), "Integrator")
+            k += count
+        return k
 
     # -- lifetime ----------------------------------------------------------
 
@@ -160,12 +201,10 @@ class Integrator(_BrakeSystem, _Results, _Handle):
     # -- options -----------------------------------------------------------
 
     def _set_option(self, key, value):
-        try:
-            value = float(value)
-        except (TypeError, ValueError):
-            raise TypeError("option %s must be a number, got %r"
-                            % (resolve(Option, key, "option").name.lower(), value)) from None
-        self._set_option_c(key, value)
+        if not _arrays.is_number(value):
+            _arrays.real(value, "option %s" % getattr(resolve(Option, key, "option"), "name",
+                                                      str(key)).lower())
+        self._set_option_c(key, float(value))
 
     def get_option(self, option):
         """An option by name ("dt", "speed", ...), Option or int key."""
@@ -197,33 +236,35 @@ class Integrator(_BrakeSystem, _Results, _Handle):
         a train).  Takes effect from the next step (ramped by brake_time /
         brake_rise and the car's brake delay); may be called from the step
         callback.  Ignored by the rigid contact law."""
-        if wheel is None and not isinstance(torque, (int, float)):
-            values = list(torque)
-            n = NUM_WHEELS * self._n_cars
-            if len(values) != n:
-                raise ValueError("set_brake_torque: expected %d torques, got %d"
-                                 % (n, len(values)))
-            for k, t in enumerate(values):
-                self.set_brake_torque(t, k)
+        n = NUM_WHEELS * self._n_cars
+        if wheel is not None and wheel is not ALL_WHEELS:
+            self._set_brake_torque(self._index(wheel, n, "wheel"),
+                                   _arrays.real(torque, "set_brake_torque: torque"))
             return
-        w = ALL_WHEELS if wheel is None else operator.index(wheel)
-        self._set_brake_torque(w, float(torque))
+        if _arrays.is_number(torque):
+            self._set_brake_torque(_C_ALL, float(torque))
+            return
+        values = _arrays.reals(torque, "set_brake_torque: torque")
+        if len(values) != n:
+            raise ValueError("set_brake_torque: expected %d torques, got %d" % (n, len(values)))
+        for k, t in enumerate(values):
+            self._set_brake_torque(k, t)
 
     def _per_car(self, values, car, fn, name):
         """fn(car, value) for one car, or for a number (every car) or n
         values (each car)."""
-        if car is not None:
-            fn(operator.index(car), float(values))
+        if car is not None and car is not ALL_CARS:
+            fn(self._index(car, self._n_cars, "car"), _arrays.real(values, name))
             return
-        if isinstance(values, (int, float)):
-            fn(ALL_CARS, float(values))
+        if _arrays.is_number(values):
+            fn(_C_ALL, float(values))
             return
-        values = list(values)
+        values = _arrays.reals(values, name)
         if len(values) != self._n_cars:
             raise ValueError("%s: expected %d values (one a car), got %d"
                              % (name, self._n_cars, len(values)))
         for k, v in enumerate(values):
-            fn(k, float(v))
+            fn(k, v)
 
     def set_car_brake_torque(self, torque, car=None):
         """Target brake torque, N m (>= 0), of each wheel of a car:
@@ -269,16 +310,21 @@ class Integrator(_BrakeSystem, _Results, _Handle):
             if not self._busy:
                 self._retired.clear()
         if s != 0:
-            exc, self._cb_error = self._cb_error, None
-            if s == _E_CALLBACK and exc is not None:
-                if isinstance(exc, StopRun):
-                    return
-                if hasattr(exc, "add_note"):
-                    exc.add_note("(raised in a vtbrake callback; re-raised by Integrator.%s, "
-                                 "the integrator is left at its last completed step)"
-                                 % name)
-                raise exc
-            self._fail(s, "vtb_integrator_" + name)
+            self._stepping_failed(s, name)
+
+    def _stepping_failed(self, s, name):
+        """After a stepping call returned s != 0: re-raise the callback's
+        exception (none for StopRun), or raise the VtbError."""
+        exc, self._cb_error = self._cb_error, None
+        if s == _E_CALLBACK and exc is not None:
+            if isinstance(exc, StopRun):
+                return
+            if hasattr(exc, "add_note"):
+                exc.add_note("(raised in a vtbrake callback; re-raised by Integrator.%s, "
+                             "the integrator is left at its last completed step)"
+                             % name)
+            raise exc
+        self._fail(s, "vtb_integrator_" + name)
 
     def init(self):
         """Validate the composition and prepare the run (called implicitly by
@@ -306,17 +352,32 @@ class Integrator(_BrakeSystem, _Results, _Handle):
     def run_until_stop(self, t_max=60.0):
         """Step until the vehicle stops or the simulated time reaches t_max
         (s).  Returns self.stopped."""
-        self._run(L.vtb_integrator_run_until_stop, "run_until_stop", float(t_max))
+        self._run(L.vtb_integrator_run_until_stop, "run_until_stop",
+                  _arrays.real(t_max, "run_until_stop: t_max"))
         return self.stopped
 
     def advance(self, n=1):
         """Advance up to n steps (vtb_integrator_advance); returns the
         number of steps this call completed, 0 on a stopped integrator.
-        Since 1.2 (step() counts the same from VTB_Q_STEPS)."""
-        taken = c_int64(0)
-        self._run(lambda h, m: L.vtb_integrator_advance(h, m, byref(taken)), "advance",
-                  operator.index(n))
-        return int(taken.value)
+        Since 1.2 (step() counts the same from VTB_Q_STEPS).  The host's
+        call of every step: one C call and no allocation."""
+        if self._in_iteration:
+            self._refuse_in_iteration("advance")
+        if type(n) is not int:
+            n = operator.index(n)
+        self._cb_error = None
+        self._busy += 1
+        t0 = _perf_counter()
+        try:
+            s = _advance(self._h, n, self._taken_ref)
+        finally:
+            self._wall += _perf_counter() - t0
+            self._busy -= 1
+            if not self._busy and self._retired:
+                self._retired.clear()
+        if s != 0:
+            self._stepping_failed(s, "advance")  # returns for StopRun
+        return self._taken.value
 
     # -- callbacks (the setters are built from _CALLS) -----------------------
 
@@ -349,7 +410,8 @@ class Integrator(_BrakeSystem, _Results, _Handle):
         """Quantity (name, WheelQuantity or int key) of wheel k (0..3; in a
         train 0..4n-1, numbered through the train), as a float (LOCKED is
         0.0/1.0)."""
-        return self._wheel(operator.index(k), WHEEL_KEYS(quantity))
+        return self._wheel(self._index(k, NUM_WHEELS * self._n_cars, "wheel"),
+                           WHEEL_KEYS(quantity))
 
     def wheel_values(self, quantity):
         """A wheel quantity of every wheel (4, or 4 n in a train), as a
@@ -397,7 +459,7 @@ class Integrator(_BrakeSystem, _Results, _Handle):
         distance, brake_delay, first_wheel, max_deceleration, offset.  A
         float (first_wheel an int).  Needs the run prepared."""
         key = CAR_KEYS(quantity)
-        v = self._car(operator.index(k), key)
+        v = self._car(self._index(k, self._n_cars, "car"), key)
         return int(v) if CAR_KEYS.conv(key) is int else v
 
     def car_values(self, quantity):
@@ -419,7 +481,8 @@ class Integrator(_BrakeSystem, _Results, _Handle):
         spring_force, damper_force, max_tension, max_compression,
         max_elongation, min_elongation, elastic_energy, dissipated_energy.
         N, m, J.  VtbRangeError for a train of one."""
-        return self._coupler(operator.index(k), COUPLER_KEYS(quantity))
+        return self._coupler(self._index(k, self._n_cars - 1, "coupler"),
+                             COUPLER_KEYS(quantity))
 
     def coupler_values(self, quantity):
         """A coupler quantity of every coupler, front to rear, as a numpy
@@ -429,7 +492,7 @@ class Integrator(_BrakeSystem, _Results, _Handle):
     def car_state(self, k):
         """(q, qd, qdd): the 21 displacements, velocities and accelerations
         of car k (numpy arrays), as state() gives the leading car's."""
-        return self._get_car_state(operator.index(k))
+        return self._get_car_state(self._index(k, self._n_cars, "car"))
 
     # -- monitors and state ------------------------------------------------
 
@@ -452,7 +515,8 @@ class Integrator(_BrakeSystem, _Results, _Handle):
         """A rail response (name, MonitorQuantity or int key) at monitor
         point index: vertical/longitudinal displacement (m), velocity
         (m/s), acceleration (m/s^2), or chainage (m)."""
-        return self._monitor(operator.index(index), MONITOR_KEYS(quantity))
+        return self._monitor(self._index(index, self._n_monitor, "monitor"),
+                             MONITOR_KEYS(quantity))
 
     def monitor_values(self, quantity="vertical_displacement"):
         """A rail response at every monitor point, as a numpy array."""
@@ -479,18 +543,112 @@ class Integrator(_BrakeSystem, _Results, _Handle):
         forces of the current iterate."""
         return self._get_supports(self.support_count)
 
-    def support_range(self, first, n, forces=True):
+    # Every range call takes (first, n, ...): supports first .. first+n-1,
+    # a negative first counting from the end; n the number of supports, and
+    # every array given has n values.  The zero-copy path: out= arrays for
+    # the reads, float64 arrays as they are for the updates.
+
+    def _first(self, first):
+        first = operator.index(first)
+        if first < 0:
+            first = self._index(first, self.support_count, "support")
+        return first
+
+    def support_range(self, first, n, forces=True, *, out=None):
         """(chainage, force_vertical, force_longitudinal) of supports
         first .. first+n-1 only (wrapping round the ring; past the end of
         the long track is an error), as supports() gives them, at O(n)
         cost.  forces=False reads the chainages alone, which works before
-        init (the forces are then None).  Since 1.2."""
-        first, n = operator.index(first), operator.index(n)
-        bufs = [_arrays.OutArray(max(n, 0)) for _ in range(3 if forces else 1)]
-        ptrs = [b.ptr for b in bufs] + [None] * (3 - len(bufs))
-        self._get_support_range(first, n, *ptrs)
-        out = [b.result() for b in bufs]
-        return tuple(out + [None] * (3 - len(out)))
+        init (the forces are then None).  out=(chainage, fv, fl): arrays
+        to fill instead of new ones (1-D C-contiguous float64 of n values;
+        a None entry is not read and comes back None).  Since 1.2; out=
+        since 1.3.  A host that needs only the forces, every step, calls
+        support_forces()."""
+        first, n = self._first(first), operator.index(n)
+        if out is None:
+            out = [_arrays.np.empty(max(n, 0)) for _ in range(3 if forces else 1)]
+            out += [None] * (3 - len(out))
+        elif len(out) != 3:
+            raise TypeError("support_range: out must be (chainage, fv, fl), got %d arrays"
+                            % len(out))
+        self._read_range(first, n, *out)
+        return tuple(out)
+
+    def support_forces(self, first, n, out=None):
+        """(force_vertical, force_longitudinal) of supports first ..
+        first+n-1 (N, signs of supports()), without the chainages: the
+        host's read of every step or iteration.  out=(fv, fl): 1-D
+        C-contiguous float64 numpy arrays of n values, filled in place and
+        returned (no allocation, no conversion, nothing copied but the n
+        forces; a None entry is not read); without out, two new arrays.
+        Since 1.3."""
+        if type(first) is not int or first < 0:
+            first = self._first(first)
+        if type(n) is not int:
+            n = operator.index(n)
+        if out is None:
+            out = (_arrays.np.empty(max(n, 0)), _arrays.np.empty(max(n, 0)))
+        fv, fl = out
+        s = _get_range(self._h, first, n, None,
+                       None if fv is None else _address(fv, n, "force_vertical", True),
+                       None if fl is None else _address(fl, n, "force_longitudinal", True))
+        if s != 0:
+            self._fail(s, "vtb_integrator_get_support_range")
+        return out
+
+    def support_chainages(self, first=0, n=None, out=None):
+        """The chainages of supports first .. first+n-1 (n None: all from
+        first to the last), m; before init too (the start's).  out: an array
+        to fill.  Since 1.3."""
+        first = self._first(first)
+        n = self.support_count - first if n is None else operator.index(n)
+        ch = _arrays.np.empty(max(n, 0)) if out is None else out
+        self._read_range(first, n, ch, None, None)
+        return ch
+
+    def _read_range(self, first, n, ch, fv, fl):
+        a = _arrays.address
+        s = L.vtb_integrator_get_support_range(
+            self._h, first, n,
+            None if ch is None else a(ch, n, "chainage", True),
+            None if fv is None else a(fv, n, "force_vertical", True),
+            None if fl is None else a(fl, n, "force_longitudinal", True))
+        if s != 0:
+            self._fail(s, "vtb_integrator_get_support_range")
+
+    def supports_between(self, x_begin, x_end, behind=False):
+        """(first, n): the supports a structure over the chainages
+        [x_begin, x_end] (m) takes, by docs/bridge.md's rule: those with
+        x_begin <= x_s <= x_end, or x_begin < x_s <= x_end with
+        behind=True (a structure behind this one, ending at x_begin,
+        already takes the pad there).  The chainages are those of now
+        (before init, the start's; on the ring they follow the train, so
+        ask again when it has moved); on the ring a range may wrap round
+        the end (first + n > support_count), as every range call accepts.
+        (first, 0) when no support lies there.  Since 1.3."""
+        x_begin = _arrays.real(x_begin, "x_begin")
+        x_end = _arrays.real(x_end, "x_end")
+        ch = self.support_chainages()
+        np = _arrays.np
+        inside = (ch > x_begin if behind else ch >= x_begin) & (ch <= x_end)
+        idx = np.flatnonzero(inside)
+        if idx.size == 0:
+            return int(np.searchsorted(ch, x_begin)) % max(len(ch), 1), 0
+        count = len(ch)
+        # the first support of the run: one whose predecessor (round the
+        # ring) is outside
+        starts = idx[~inside[idx - 1]] if idx.size < count else idx[:1]
+        if starts.size != 1:
+            raise ValueError("supports_between: the supports in [%g, %g] m are not one "
+                             "contiguous range" % (x_begin, x_end))
+        return int(starts[0]), int(idx.size)
+
+    def track_parameters(self):
+        """The parameters of the track the integrator was created from
+        (E, I, A, m1, spacing, kz1, cz1, kx1, cx1, ...: Track.parameters()
+        as they were then), as a dict; a copy kept by the binding, since
+        the integrator copied the track.  Since 1.3."""
+        return dict(self._track_params)
 
     def support_resultant(self, first, n, x_ref=0.0):
         """(force_vertical, force_longitudinal, moment) of supports
@@ -498,43 +656,84 @@ class Integrator(_BrakeSystem, _Results, _Handle):
         positive forward), N m (sum of fv (x_s - x_ref), positive turning
         the structure nose-down; the longitudinal forces act at the level
         of the pad bases and add nothing).  Since 1.2."""
-        return self._get_support_resultant(operator.index(first), operator.index(n),
-                                           float(x_ref))
+        return self._get_support_resultant(self._first(first), operator.index(n),
+                                           _arrays.real(x_ref, "x_ref"))
 
-    @staticmethod
-    def _motion_arrays(z, zd, x, xd, n, fn):
-        arrays, keep = [], []
-        for name, values in (("z", z), ("zd", zd), ("x", x), ("xd", xd)):
-            if values is None:
-                arrays.append(None)
+    def _motion(self, c_fn, name, first, n, arrays):
+        """c_fn(h, first, n, z, zd, x, xd) with the arrays as they are
+        (float64 C-contiguous), others converted; n from the arrays when
+        None."""
+        ptrs, keep = [], []
+        for label, v in zip(("z", "zd", "x", "xd"), arrays):
+            if v is None:
+                ptrs.append(None)
                 continue
-            m, ptr, k = _arrays.as_c_array(values, name)
-            if n is not None and m != n:
-                raise ValueError("%s: %s has %d values, expected %d" % (fn, name, m, n))
-            n = m
-            arrays.append(ptr)
-            keep.append(k)
-        return arrays, keep, operator.index(n or 0)
+            if type(v) is not _arrays.np.ndarray or v.dtype is not _F64:
+                m, _, v = _arrays.as_c_array(v, label)  # a conversion (a copy)
+                keep.append(v)
+            if n is None:
+                n = len(v)
+            ptrs.append(_address(v, n, "%s: %s" % (name, label), False))
+        if type(first) is not int or first < 0:
+            first = self._first(first)
+        s = c_fn(self._h, first, 0 if n is None else operator.index(n), *ptrs)
+        if s != 0:
+            self._fail(s, "vtb_integrator_" + name)
 
-    def set_support_motion(self, z=None, zd=None, x=None, xd=None, first=0):
+    def set_support_motion(self, first=0, n=None, z=None, zd=None, x=None, xd=None):
         """Prescribe the base motion (values at the end of the next step) of
         supports first .. first+n-1: vertical displacement z and velocity
-        zd, longitudinal x and xd (m, m/s; sequences of one length n, None
-        meaning zeros).  Every other support is fixed ground; all None fixes
-        them all.  Before init (since 1.2) it sets the start's motion, which
-        init's static equilibrium sits on; it does not prepare the run."""
-        arrays, keep, n = self._motion_arrays(z, zd, x, xd, None, "set_support_motion")
-        self._set_support_motion(operator.index(first), n, *arrays)
+        zd, longitudinal x and xd (m, m/s; n values each, None meaning
+        zeros; n None: the arrays' length).  Every other support is fixed
+        ground; no arrays (n 0) fixes them all.  Before init (since 1.2) it
+        sets the start's motion, which init's static equilibrium sits on;
+        it does not prepare the run.  float64 C-contiguous numpy arrays go
+        to C as they are; anything else is converted first.
 
-    def update_support_motion(self, first, z=None, zd=None, x=None, xd=None, n=None):
+        The argument order (first, n, z, zd, x, xd) is that of every range
+        call since 1.3; the old positional form set_support_motion(z, zd,
+        x, xd) still works (a DeprecationWarning), keywords in both."""
+        if first is not None and not _is_int(first):  # the 1.2 form (z, zd, x, xd)
+            _deprecated("set_support_motion(z, zd, x, xd)",
+                        "set_support_motion(first, n, z, zd, x, xd)")
+            first, n, z, zd, x, xd = 0, None, first, n, z, zd
+        self._motion(L.vtb_integrator_set_support_motion, "set_support_motion",
+                     0 if first is None else first, n, (z, zd, x, xd))
+
+    def update_support_motion(self, first, n=None, z=None, zd=None, x=None, xd=None):
         """As set_support_motion() for supports first .. first+n-1 only,
         leaving every other support's base motion as it was (several
-        structures under one track).  n is the arrays' length (give it
-        when all four are None, meaning zeros).  Before init it sets the
-        start's motion, which init's static equilibrium sits on.
-        Since 1.2."""
-        arrays, keep, n = self._motion_arrays(z, zd, x, xd, n, "update_support_motion")
-        self._update_support_motion(operator.index(first), n, *arrays)
+        structures under one track); n None: the arrays' length (0 without
+        arrays: nothing changes).  Before init it sets the start's motion,
+        which init's static equilibrium sits on.  float64 C-contiguous
+        arrays go to C as they are (the host's path of every step: nothing
+        allocated or converted).  Since 1.2.
+
+        The order (first, n, z, zd, x, xd) is that of every range call
+        since 1.3; 1.2's update_support_motion(first, z, zd, x, xd, n=...)
+        with z positional still works (a DeprecationWarning)."""
+        if type(n) is int and type(first) is int and first >= 0:  # the host's path
+            a = _arrays._addresses.get
+            ptrs = []
+            for v in (z, zd, x, xd):
+                if v is None:
+                    ptrs.append(None)
+                    continue
+                e = a(id(v))
+                if e is None or e[0] is not v or e[2] != n:
+                    break
+                ptrs.append(e[1])
+            else:
+                s = _update_motion(self._h, first, n, *ptrs)
+                if s != 0:
+                    self._fail(s, "vtb_integrator_update_support_motion")
+                return
+        if n is not None and not _is_int(n):  # the 1.2 form (first, z, zd, x, xd)
+            _deprecated("update_support_motion(first, z, zd, x, xd, n=...)",
+                        "update_support_motion(first, n, z, zd, x, xd)")
+            n, z, zd, x, xd = None, n, z, zd, x
+        self._motion(L.vtb_integrator_update_support_motion, "update_support_motion",
+                     first, n, (z, zd, x, xd))
 
     def _repr_extra(self):
         try:

@@ -26,11 +26,35 @@ class Status(enum.IntEnum):
     E_CALLBACK = -10
 
 
-#: Wheel index meaning "all four wheels" (in a train: every wheel) where a
-#: function accepts it.
-ALL_WHEELS = -1
-#: Car index meaning "every car of the train" (since 1.1).
-ALL_CARS = -1
+class _All:
+    """The "every wheel" / "every car" argument (ALL_WHEELS, ALL_CARS): a
+    sentinel that is not an int, so that no valid-looking index means it
+    (``wheel=-1`` is the last wheel, as in Python).  ``int(ALL_WHEELS)`` is
+    the C value, VTB_ALL_WHEELS (-1)."""
+
+    __slots__ = ("_name",)
+
+    def __init__(self, name):
+        self._name = name
+
+    def __int__(self):
+        return -1
+
+    def __repr__(self):
+        return "vtbrake." + self._name
+
+    def __reduce__(self):
+        return self._name
+
+
+#: "Every wheel" (in a train: every wheel of every car) where a function
+#: takes a wheel: the same as wheel=None.  Not an int (the C value is
+#: int(ALL_WHEELS) == VTB_ALL_WHEELS == -1); a negative int counts from the
+#: end, as Python indices do.
+ALL_WHEELS = _All("ALL_WHEELS")
+#: "Every car of the train" where a function takes a car (since 1.1): the
+#: same as car=None; int(ALL_CARS) == VTB_ALL_CARS == -1.
+ALL_CARS = _All("ALL_CARS")
 #: Wheels of one car (a train of n cars has 4 n, numbered through the train).
 NUM_WHEELS = 4
 NUM_DOF = 21
@@ -326,6 +350,90 @@ class Spectrum(enum.IntEnum):
     FRA_5 = 6
     FRA_6 = 7
     SHORT_WAVE = 8
+
+
+def document(enum_cls, docs):
+    """Append to an enum's help one line per member, "NAME  what, unit",
+    from docs {member: text} (the tables of the modules that use the keys;
+    a member without text is listed bare)."""
+    width = max(len(m.name) for m in enum_cls) + 2
+    lines = ["    %s%s" % (m.name.ljust(width), docs.get(m, "")) for m in enum_cls]
+    enum_cls.__doc__ = ((enum_cls.__doc__ or enum_cls.__name__).rstrip() +
+                        "\n\nMembers, with their units (SI):\n\n" + "\n".join(lines) + "\n")
+
+
+# The units of the brake system's keys and quantities (vtbrake.h gives
+# ranges, defaults and sources).
+document(BrakeKey, {
+    BrakeKey.HOLD_SPEED: "speed to hold, m/s (0: off)",
+    BrakeKey.HOLD_KP: "proportional gain, N m per m/s per wheel",
+    BrakeKey.HOLD_KI: "integral gain, N m per m per wheel",
+    BrakeKey.HOLD_FEEDFORWARD: "1: add the grade's torque (feed-forward); 0: not",
+    BrakeKey.HOLD_TORQUE_MAX: "largest torque asked of a wheel, N m",
+    BrakeKey.HOLD_END_TIME: "time the hold ends, s (0: never)",
+    BrakeKey.HOLD_END_DISTANCE: "travel at which the hold ends, m (0: never)",
+    BrakeKey.HOLD_SETTLE_BAND: "settling band on |v - V|, m/s",
+    BrakeKey.HOLD_SETTLE_TIME: "settling interval, s",
+    BrakeKey.WSP: "1: wheel slide protection on; 0: off",
+    BrakeKey.WSP_SLIP_ABS: "slip velocity that dumps at any speed, m/s",
+    BrakeKey.WSP_SLIP_REL: "slip that dumps in proportion to the speed, ratio",
+    BrakeKey.WSP_DECEL_SLIP: "s_low / s_dump of the deceleration criterion, ratio",
+    BrakeKey.WSP_DECEL: "wheel deceleration beyond the car body's that dumps, m/s^2",
+    BrakeKey.WSP_REACCEL: "wheel re-acceleration beyond the car body's that holds, m/s^2",
+    BrakeKey.WSP_DUMP_RATE: "dump rate, share of the demand per second, 1/s",
+    BrakeKey.WSP_REAPPLY_RATE: "reapplication rate, share of the demand per second, 1/s",
+    BrakeKey.WSP_WATCHDOG: "watchdog time, s",
+    BrakeKey.WSP_MIN_SPEED: "car body speed below which the WSP stays out, m/s",
+    BrakeKey.WSP_FILTER: "time constant of the deceleration filter, s",
+    BrakeKey.HEAT: "1: brake heat model on; 0: off",
+    BrakeKey.HEAT_DISCS: "brake discs per wheel, a whole number",
+    BrakeKey.HEAT_OUTER_RADIUS: "outer radius of a disc's friction ring, m",
+    BrakeKey.HEAT_INNER_RADIUS: "inner radius of the friction ring, m",
+    BrakeKey.HEAT_THICKNESS: "thickness of solid metal over the ring, m",
+    BrakeKey.HEAT_DENSITY: "density of the disc, kg/m^3",
+    BrakeKey.HEAT_SPECIFIC_HEAT: "specific heat of the disc, J/(kg K)",
+    BrakeKey.HEAT_SHARE: "share of the brake work entering the disc, ratio",
+    BrakeKey.HEAT_AREA_FACTOR: "convective area over the two friction faces, ratio",
+    BrakeKey.HEAT_AIR_CONDUCTIVITY: "thermal conductivity of air, W/(m K)",
+    BrakeKey.HEAT_AIR_VISCOSITY: "kinematic viscosity of air, m^2/s",
+    BrakeKey.HEAT_H_MIN: "lowest convection coefficient, W/(m^2 K)",
+    BrakeKey.HEAT_EMISSIVITY: "emissivity of the friction faces, ratio",
+    BrakeKey.HEAT_AMBIENT: "ambient temperature, K",
+    BrakeKey.HEAT_INITIAL: "disc temperature at the start, K (0: the ambient)",
+    BrakeKey.HEAT_FADE: "loss of torque per kelvin above FADE_ONSET, 1/K",
+    BrakeKey.HEAT_FADE_ONSET: "temperature where fade begins, K",
+    BrakeKey.HEAT_FADE_MIN: "smallest fade factor, ratio",
+})
+document(WheelBrakeQuantity, {
+    WheelBrakeQuantity.DEMAND: "the torque demanded of the wheel, N m",
+    WheelBrakeQuantity.WSP_FACTOR: "share of the demand the WSP lets through, 0..1",
+    WheelBrakeQuantity.WSP_STATE: "the WSP's state, a code (vtbrake.h)",
+    WheelBrakeQuantity.WSP_DUMPS: "dump phases begun, a count",
+    WheelBrakeQuantity.WSP_DUMP_TIME: "total time dumping, s",
+    WheelBrakeQuantity.WSP_LOCKED_OUT: "1 once the watchdog locked the WSP out",
+    WheelBrakeQuantity.FADE: "fade factor on the torque, 0..1",
+    WheelBrakeQuantity.DISC_TEMPERATURE: "disc temperature, K (heat on)",
+    WheelBrakeQuantity.DISC_TEMPERATURE_MAX: "highest disc temperature so far, K",
+    WheelBrakeQuantity.BRAKE_ENERGY: "work of the wheel's brake, J",
+    WheelBrakeQuantity.MEAN_TORQUE: "mean brake torque, N m",
+    WheelBrakeQuantity.HEAT_INPUT: "heat into the discs, J",
+    WheelBrakeQuantity.HEAT_STORED: "heat stored, C (T - T_start), J",
+    WheelBrakeQuantity.HEAT_CONVECTED: "heat convected, J",
+    WheelBrakeQuantity.HEAT_RADIATED: "heat radiated, J",
+    WheelBrakeQuantity.CONVECTION: "convection coefficient now, W/(m^2 K)",
+    WheelBrakeQuantity.HEAT_CAPACITY: "heat capacity of the wheel's discs, J/K",
+})
+document(CarBrakeQuantity, {
+    CarBrakeQuantity.HOLD_ACTIVE: "1 while the car's controller holds",
+    CarBrakeQuantity.HOLD_ERROR: "v - V of the car body, m/s",
+    CarBrakeQuantity.HOLD_SETTLED: "1 once settled",
+    CarBrakeQuantity.HOLD_SETTLE_TIME: "when it settled, s (-1 if not yet)",
+    CarBrakeQuantity.HOLD_ERROR_MAX: "largest |v - V| since settling, m/s",
+    CarBrakeQuantity.HOLD_TORQUE: "the controller's torque per wheel, N m",
+    CarBrakeQuantity.HOLD_FEEDFORWARD: "its feed-forward part, N m",
+    CarBrakeQuantity.HOLD_INTEGRAL: "its integral part, N m",
+    CarBrakeQuantity.GRADE_FORCE: "the grade's force on the car, N",
+})
 
 
 def resolve(enum_cls, value, what):

@@ -120,20 +120,21 @@ PROTOTYPES = {
     "vtb_integrator_support_count": (c_int, [_I, c_int_p]),
     "vtb_integrator_get_supports": (c_int, [_I, c_int, c_double_p, c_double_p,
                                             c_double_p]),
-    "vtb_integrator_set_support_motion": (c_int, [_I, c_int, c_int, c_double_p,
-                                                  c_double_p, c_double_p,
-                                                  c_double_p]),
+    # The range calls of the bridge hosts take their arrays as c_void_p: a
+    # numpy array's address goes in as an int, without a ctypes object a
+    # call (Integrator.support_forces, update_support_motion).
+    "vtb_integrator_set_support_motion": (c_int, [_I, c_int, c_int, c_void_p, c_void_p,
+                                                  c_void_p, c_void_p]),
     "vtb_integrator_set_iteration_callback": (c_int, [_I, ITERATION_CALLBACK,
                                                       c_void_p]),
     # bridge hosts, second round (1.2)
-    "vtb_integrator_get_support_range": (c_int, [_I, c_int, c_int, c_double_p,
-                                                 c_double_p, c_double_p]),
+    "vtb_integrator_get_support_range": (c_int, [_I, c_int, c_int, c_void_p, c_void_p,
+                                                 c_void_p]),
     "vtb_integrator_get_support_resultant": (c_int, [_I, c_int, c_int, c_double,
                                                      c_double_p, c_double_p,
                                                      c_double_p]),
-    "vtb_integrator_update_support_motion": (c_int, [_I, c_int, c_int, c_double_p,
-                                                     c_double_p, c_double_p,
-                                                     c_double_p]),
+    "vtb_integrator_update_support_motion": (c_int, [_I, c_int, c_int, c_void_p, c_void_p,
+                                                     c_void_p, c_void_p]),
     "vtb_integrator_advance": (c_int, [_I, c_int64, POINTER(c_int64)]),
     # random irregularity
     "vtb_spectrum_psd": (c_int, [c_int, c_double, c_double_p]),

@@ -4,7 +4,7 @@ and coupler quantity, and the KeyTable that finds a key by name.  The
 names are the attributes of Integrator, Wheel and Car, and the names that
 get(), wheel(), car(), coupler(), monitor() and history() accept."""
 
-from ._keys import (CarQuantity, CouplerQuantity, KeyTable, MonitorQuantity, Option, Quantity,
+from ._keys import (CarQuantity, CouplerQuantity, KeyTable, document, MonitorQuantity, Option, Quantity,
                     WheelQuantity)
 
 OPTIONS = [
@@ -129,3 +129,67 @@ CAR_QUANTITIES = [
      "Body centre's chainage minus the leading car's at the start, m (<= 0).", float),
 ]
 CAR_KEYS = KeyTable(CarQuantity, "car quantity", CAR_QUANTITIES)
+
+#: The unit of every quantity, by table and lower-case key name ("" for a
+#: count, a flag or a ratio); the energies (Quantity.ENERGY_*) are J.
+_UNITS = {
+    "quantity": {
+        "time": "s", "steps": "", "iterations": "", "chainage": "m", "speed": "m/s",
+        "deceleration": "m/s^2", "distance": "m", "stopped": "", "braking_distance": "m",
+        "braking_time": "s", "mean_deceleration": "m/s^2", "mean_iterations": "",
+        "gradient": "permille", "speed_at_brake": "m/s", "cars": "",
+    },
+    "wheel": {
+        "vertical_force": "N", "creep_force": "N", "creepage": "", "slip_velocity": "m/s",
+        "spin_rate": "rad/s", "locked": "", "torque": "N m", "chainage": "m", "speed": "m/s",
+        "friction": "", "locked_time": "s", "lock_events": "", "release_events": "",
+        "max_creepage": "", "max_vertical_force": "N", "max_creep_force": "N",
+        "frictional_work": "J", "target_torque": "N m", "rail_vertical": "m",
+        "rail_longitudinal": "m", "irregularity": "m", "first_lock_time": "s",
+    },
+    "car": {
+        "chainage": "m", "speed": "m/s", "deceleration": "m/s^2", "pitch": "rad", "bounce": "m",
+        "distance": "m", "brake_delay": "s", "first_wheel": "", "max_deceleration": "m/s^2",
+        "offset": "m",
+    },
+    "coupler": {
+        "force": "N", "elongation": "m", "elongation_rate": "m/s", "spring_force": "N",
+        "damper_force": "N", "max_tension": "N", "max_compression": "N",
+        "max_elongation": "m", "min_elongation": "m", "elastic_energy": "J",
+        "dissipated_energy": "J",
+    },
+    "monitor": {
+        "vertical_displacement": "m", "longitudinal_displacement": "m",
+        "vertical_velocity": "m/s", "longitudinal_velocity": "m/s",
+        "vertical_acceleration": "m/s^2", "longitudinal_acceleration": "m/s^2",
+        "chainage": "m",
+    },
+}
+
+#: Units of the records that are not keyed quantities.
+UNITS = {"q": "m | rad (by DOF: th_c, th_t, phi_k in rad)", "qd": "m/s | rad/s (by DOF)",
+         "qdd": "m/s^2 | rad/s^2 (by DOF)", "coupler_force": "N", "coupler_elongation": "m"}
+
+
+def unit(group, key):
+    """The unit of quantity key (an enum member or int) of a table:
+    "quantity", "wheel", "car", "coupler" or "monitor"; "" if unknown."""
+    name = getattr(key, "name", "").lower()
+    if group == "quantity" and name.startswith("energy_"):
+        return "J"
+    return _UNITS[group].get(name, "")
+
+
+def _with_unit(group, rows):
+    return {row[1]: "%s [%s]" % (row[2], unit(group, row[1]) or "-") for row in rows}
+
+
+document(Option, {row[1]: row[2] for row in OPTIONS})
+_QUANTITY_DOCS = {m: "energy account, J (vtbrake.h)" for _, m in ENERGY}
+_QUANTITY_DOCS.update(_with_unit("quantity", QUANTITIES))
+document(Quantity, _QUANTITY_DOCS)
+document(WheelQuantity, _with_unit("wheel", WHEEL_QUANTITIES))
+document(CarQuantity, _with_unit("car", CAR_QUANTITIES))
+document(CouplerQuantity, _with_unit("coupler", COUPLER_QUANTITIES))
+document(MonitorQuantity, {m: "rail response at the point [%s]" % unit("monitor", m)
+                           for m in MonitorQuantity})

@@ -3,16 +3,20 @@ history(), the recording of quantities along a run (private module; the
 methods are Integrator's)."""
 
 import re
+import warnings
 
 from . import _arrays
 from ._keys import NUM_DOF, NUM_WHEELS, CarQuantity, CouplerQuantity, Quantity, WheelQuantity
-from ._quantities import CAR_KEYS, COUPLER_KEYS, MONITOR_KEYS, QUANTITY_KEYS, WHEEL_KEYS
+from ._quantities import (CAR_KEYS, COUPLER_KEYS, MONITOR_KEYS, QUANTITY_KEYS, UNITS,
+                          WHEEL_KEYS, unit)
 
-_RECORD_RE = re.compile(r"^(wheel|monitor|car|coupler)(?:\[(\d+)\]|(\d+))?\.(\w+)$")
+_RECORD_RE = re.compile(r"^(wheel|monitor|car|coupler)(?:\[(-?\d+)\]|(\d+))?\.(\w+)$")
 
 
 class _Results:
     """Integrator's summary() and history() (mixed into Integrator)."""
+
+    __slots__ = ()
 
     def summary(self):
         """The run's results as a dict with the keys of the vtbrake-run
@@ -88,20 +92,30 @@ class _Results:
         return out
 
     def _reader(self, spec):
-        """(label, read(), per-row width or None) for one history spec."""
+        """(label, read(), columns or None, unit, fast) for one history
+        spec: columns the labels of a multi-column record's columns; fast
+        if it carries the ~1 kHz wheel-rail response (aliased by a
+        coarse interval)."""
         if callable(spec):
-            return getattr(spec, "__name__", repr(spec)), (lambda: spec(self)), None
+            return getattr(spec, "__name__", repr(spec)), (lambda: spec(self)), None, "", False
         if not isinstance(spec, str):
             raise TypeError("history: a quantity is a name or a callable, got %r" % (spec,))
         if spec in ("q", "qd", "qdd"):
             i = ("q", "qd", "qdd").index(spec)
-            return spec, (lambda: self.state()[i]), NUM_DOF
+            cols = ["%s[%d]" % (spec, j) for j in range(NUM_DOF)]
+            return spec, (lambda: self.state()[i]), cols, UNITS[spec], True
         m = _RECORD_RE.match(spec)
         if m is None:
             key = QUANTITY_KEYS(spec)
-            return spec, (lambda: self._get(key)), None
+            return spec, (lambda: self._get(key)), None, unit("quantity", key), False
         group, i1, i2, name = m.groups()
-        index = i1 if i1 is not None else i2
+        if i2 is not None:
+            raise ValueError(
+                "history: %r: a number glued to the name is refused since 1.3.  History takes "
+                "indices in brackets, from 0 (the API's rule): write %s[%s].%s for index %s "
+                "(what %r meant before), or %s[%d].%s for the JSON's and summary()'s "
+                "\"%s\": %s (numbers from 1)"
+                % (spec, group, i2, name, i2, spec, group, int(i2) - 1, name, group, i2))
         get, keys, count = {
             "wheel": (self._wheel, WHEEL_KEYS, NUM_WHEELS * self._n_cars),
             "car": (self._car, CAR_KEYS, self._n_cars),
@@ -109,49 +123,66 @@ class _Results:
             "monitor": (self._monitor, MONITOR_KEYS, self._n_monitor),
         }[group]
         key = keys(name)
-        if index is None:
-            return spec, (lambda: _arrays.collect(get, key, count)), count
-        k = int(index)
-        return spec, (lambda: get(k, key)), None
+        u, fast = unit(group, key), group in ("wheel", "monitor")
+        if i1 is None:
+            cols = ["%s[%d].%s" % (group, j, name) for j in range(count)]
+            return spec, (lambda: _arrays.collect(get, key, count)), cols, u, fast
+        k = self._index(int(i1), count, group)
+        return spec, (lambda: get(k, key)), None, u, fast
 
-    def history(self, quantities=("speed", "distance"), interval=1e-3, t_max=60.0):
+    def history(self, quantities=("speed", "distance"), interval=None, t_max=60.0):
         """Step until the vehicle stops or the time reaches t_max (s),
         recording quantities every ``interval`` seconds of simulated time
-        (rounded to whole steps), from the current state on.
+        (rounded to whole steps; None, the default: every step), from the
+        current state on.
 
         quantities: names of scalar quantities ("speed", "distance",
-        "energy_kinetic", ...); "wheel.<q>" for all four wheels (one row of
-        4 a sample; 4 n in a train), "wheel[k].<q>" (or "wheelk.<q>") for
-        wheel k; the same with "monitor" for the rail monitor points, "car"
-        for the cars (car quantities) and "coupler" for the couplers; "q",
-        "qd", "qdd" for the vehicle (the leading car's) state; or callables
-        f(integrator).
+        "energy_kinetic", ...); "wheel.<q>" for every wheel (one row of 4
+        a sample; 4 n in a train), "wheel[k].<q>" for wheel k (an index
+        from 0, negative from the end); the same with "monitor" for the
+        rail monitor points, "car" for the cars (car quantities) and
+        "coupler" for the couplers; "q", "qd", "qdd" for the vehicle (the
+        leading car's) state; or callables f(integrator).
 
-        Returns a dict {name: array} (numpy arrays, 2-D for the multi-column
-        ones), always including "time", and for a train of n > 1 cars
-        "coupler_force" and "coupler_elongation" (N and m, positive in
-        tension; shape (samples, n - 1)).
+        Returns a History: a dict {name: numpy array} (2-D, samples x
+        columns, for the multi-column ones), always with "time" (s), and
+        for a train of n > 1 cars "coupler_force" and "coupler_elongation"
+        (N and m, positive in tension).  h.columns(name) labels the columns
+        ("wheel[0].creepage", ..., "q[20]"), h.units[name] gives the unit,
+        and h.to_frame() the time-indexed pandas DataFrame.
+
+        An interval coarser than 0.5 ms (two samples a period of the ~1 kHz
+        wheel-rail response that the 0.2 ms step resolves) aliases the
+        wheel, monitor and state records: recording any of them so gives
+        a RuntimeWarning.
         """
         self.init()
         readers = [self._reader(q) for q in quantities]
-        if not any(label == "time" for label, _, _ in readers):
+        if not any(r[0] == "time" for r in readers):
             readers.insert(0, self._reader("time"))
         if self._n_cars > 1:
-            have = {label for label, _, _ in readers}
+            have = {r[0] for r in readers}
             for label, spec in (("coupler_force", "coupler.force"),
                                 ("coupler_elongation", "coupler.elongation")):
                 if label not in have:
                     readers.append((label,) + self._reader(spec)[1:])
         dt = self.dt
-        every = max(1, int(round(float(interval) / dt)))
-        rows = {label: [] for label, _, _ in readers}
+        every = 1 if interval is None else max(
+            1, int(round(_arrays.real(interval, "history: interval") / dt)))
+        fast = [r[0] for r in readers if r[4]]
+        if every * dt > ALIAS_INTERVAL * (1 + 1e-9) and fast:
+            warnings.warn("history: an interval of %g s aliases the ~1 kHz wheel-rail response "
+                          "in %s (record every %g s or finer, or leave interval=None: every "
+                          "step)" % (every * dt, ", ".join(fast), ALIAS_INTERVAL),
+                          RuntimeWarning, stacklevel=2)
+        rows = {r[0]: [] for r in readers}
 
         def record():
-            for label, read, _ in readers:
+            for label, read, _, _, _ in readers:
                 rows[label].append(read())
 
         record()
-        t_max = float(t_max)
+        t_max = _arrays.real(t_max, "history: t_max")
         while not self.stopped:
             t = self.time
             left = int(round((t_max - t) / dt))
@@ -160,4 +191,56 @@ class _Results:
             if self.step(min(every, left)) == 0:
                 break
             record()
-        return {label: _arrays.to_array(v) for label, v in rows.items()}
+        return History({label: _arrays.to_array(v) for label, v in rows.items()},
+                       {r[0]: r[2] for r in readers if r[2] is not None},
+                       {r[0]: r[3] for r in readers})
+
+
+#: The coarsest history interval that does not alias the wheel-rail
+#: response, s: two samples a period of ~1 kHz.
+ALIAS_INTERVAL = 5e-4
+
+
+class History(dict):
+    """What Integrator.history() returns: a dict {name: numpy array} of the
+    records ("time" always), with their labels and units.
+
+    columns(name)  the labels of a 2-D record's columns, by the API's index
+                   rule (from 0): "wheel[0].creepage" .. "wheel[3].creepage",
+                   "q[0]" .. "q[20]"; [name] for a 1-D one.
+    units          {name: unit} ("s", "m/s", "N", "" for a count or a
+                   callable's value; "m | rad" for the states, by DOF).
+    to_frame()     a pandas DataFrame indexed by time (s), one column a
+                   scalar record or a column of a 2-D one, named as
+                   columns() names them.
+    """
+
+    def __init__(self, data, columns, units):
+        super().__init__(data)
+        self._columns = columns
+        self.units = units
+
+    def columns(self, name):
+        """The column labels of record name (see the class)."""
+        if name not in self:
+            raise KeyError(name)
+        return list(self._columns.get(name, [name]))
+
+    def to_frame(self):
+        """The records as a pandas DataFrame indexed by "time" (s).  Needs
+        pandas (ImportError otherwise)."""
+        try:
+            import pandas as pd
+        except ImportError as e:
+            raise ImportError("History.to_frame() needs pandas (Debian: python3-pandas)") from e
+        cols = {}
+        for name, a in self.items():
+            if name == "time":
+                continue
+            if a.ndim == 1:
+                cols[name] = a
+            else:
+                for j, label in enumerate(self.columns(name)):
+                    cols[label] = a[:, j]
+        index = pd.Index(self["time"], name="time")
+        return pd.DataFrame(cols, index=index)

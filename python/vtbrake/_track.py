@@ -6,7 +6,7 @@ from ctypes import c_int
 from . import _arrays
 from ._calls import Call, Reader, install
 from ._handle import _Parametrised, new_handle, parametrised
-from ._keys import TrackKey, TrackKind, resolve
+from ._keys import TrackKey, TrackKind, document, resolve
 from ._lib import L
 
 _TRACK_PARAMS = [
@@ -53,11 +53,13 @@ class Track(_Parametrised):
     Sequences may be lists, tuples or numpy arrays.
     """
 
+    __slots__ = ("_length_given",)
     _key_enum = TrackKey
 
     def __init__(self, kind="circular", *, gradient=None, irregularity=None, monitors=(),
                  **params):
         super().__init__()
+        self._length_given = False
         kind = resolve(TrackKind, kind, "track kind")
         if not isinstance(kind, TrackKind):
             raise ValueError("unknown track kind %d; expected 0..2" % kind)
@@ -65,7 +67,7 @@ class Track(_Parametrised):
         try:
             self.update(**params)
             if gradient is not None:
-                if isinstance(gradient, (int, float)):
+                if _arrays.is_number(gradient):
                     self.set_gradient(gradient)
                 else:
                     x_start, permille = gradient
@@ -78,6 +80,18 @@ class Track(_Parametrised):
         except BaseException:
             self.close()
             raise
+
+    def _set(self, key, value):
+        _Parametrised._set(self, key, value)
+        if key == TrackKey.LENGTH:
+            self._length_given = True
+
+    @property
+    def length_given(self):
+        """True once the length was set (keyword, attribute or set()): a
+        Train on a circular track whose length was not given gets the
+        case model's ring (see Train)."""
+        return self._length_given
 
     @property
     def kind(self):
@@ -93,8 +107,8 @@ class Track(_Parametrised):
         applies before x_start[0], the last beyond x_start[-1].  x_start
         strictly increasing, |permille| <= 1000.  The profile is copied.
         """
-        if isinstance(permille, (int, float)):
-            permille = [permille]
+        if _arrays.is_number(permille):
+            permille = [_arrays.real(permille, "permille")]
             if x_start is None:
                 x_start = [0.0]
         n, pg, keep_g = _arrays.as_c_array(permille, "permille")
@@ -131,7 +145,7 @@ class Track(_Parametrised):
         """Add a rail monitor point at chainage x (m); returns its index (0,
         1, ...).  On the circular track the point is fixed on the ring at x
         mod length."""
-        return self._add_monitor(float(x))
+        return self._add_monitor(_arrays.real(x, "add_monitor: x"))
 
     @property
     def monitor_count(self):
@@ -150,3 +164,4 @@ install(Track, {
     "_add_monitor": Reader("vtb_track_add_monitor", c_int),
     "_monitor_count": Reader("vtb_track_monitor_count", c_int),
 })
+document(TrackKey, {key: doc for _, key, doc in _TRACK_PARAMS})

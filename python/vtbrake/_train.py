@@ -9,10 +9,28 @@ from ._coupler import Coupler
 from ._errors import make_error
 from ._handle import component
 from ._integrator import Integrator
-from ._keys import MAX_CARS, Status
+from ._keys import MAX_CARS, Status, TrackKey, TrackKind
 from ._lib import L
 from ._track import Track
 from ._vehicle import Vehicle
+
+
+def _case_layout(vehicles, track):
+    """(ring length or None, start chainage or None) that the case model
+    (tools/case.c's vtbc_resolve(), vtbrake.casefile.resolve_case) gives a
+    train of these cars on this track when neither is given; None where it
+    leaves the library's default (one car)."""
+    if len(vehicles) < 2:
+        return None, None
+    from .case import _START_CHAINAGE, _ring_for_train
+    from .casefile import _train_offset
+    full = [{"length": v.length, "lc": v.lc, "lt": v.lt} for v in vehicles]
+    train = _train_offset(full)
+    ring = None
+    if track.kind == TrackKind.CIRCULAR and not track.length_given:
+        span = full[0]["lc"] + full[0]["lt"] + full[-1]["lc"] + full[-1]["lt"] + train
+        ring = _ring_for_train(span, track.spacing)
+    return ring, _START_CHAINAGE + train
 
 
 class Train(Integrator):
@@ -27,6 +45,14 @@ class Train(Integrator):
               int n for n default Vehicles.  1..MAX_CARS (64).  Car k + 1's
               body centre starts (L_k + L_(k+1)) / 2 behind car k's, L the
               cars' Vehicle.length; start_chainage places the leading car.
+              Defaults as the case model's (vtbrake-run, case files): the
+              leading car at 50 m + the train's length, i.e. the last car's
+              body centre at 50 m, and on a circular track whose length was
+              not given (Track.length_given) the shortest ring of whole
+              support spacings that holds the wheels with 20 m to spare
+              each side (110.4 m for 3 default cars); one car: 120 m and
+              50 m, the library's defaults.  So Train(3) gives
+              vtbrake-run --cars 3's numbers.
     couplers  None (the library's default coupler everywhere), one Coupler
               (used for every joint), or a sequence of n - 1 Couplers
               (couplers[k] joins car k and car k + 1; None entries take the
@@ -48,10 +74,13 @@ class Train(Integrator):
     car_state(k); per coupler: coupler(k, q), coupler_values(q).
     """
 
+    __slots__ = ()
+
     def __init__(self, cars, track=None, contact=None, couplers=None, *, torque=None,
                  brake_delay=None, step_callback=None, iteration_callback=None, **options):
         self._init_fields()
         made = []
+        restore = None
         try:
             if isinstance(cars, (Vehicle, Coupler, str, bytes)):
                 raise TypeError("Train(): cars must be a sequence of Vehicle or a number "
@@ -81,6 +110,12 @@ class Train(Integrator):
                 joints = (c_void_p * len(couplers))(*[c._h for c in couplers])
             handles = (c_void_p * max(1, len(vehicles)))(*[v._h for v in vehicles])
             out = c_void_p()
+            ring, start = _case_layout(vehicles, track)
+            if start is not None and "start_chainage" not in options:
+                options = dict(options, start_chainage=start)
+            if ring is not None:  # the integrator copies the track: set, create, restore
+                restore = (track, track.length)
+                track._set_c(TrackKey.LENGTH, ring)
             st = L.vtb_integrator_create_train(n, handles,
                                                None if joints is None else joints,
                                                track._h, contact._h, byref(out))
@@ -93,6 +128,8 @@ class Train(Integrator):
             self._adopt(out.value)
             self._copied(vehicles, track, contact)
         finally:
+            if restore is not None:
+                restore[0]._set_c(TrackKey.LENGTH, restore[1])
             for obj in made:
                 obj.close()
         self._configure("Train()", options, torque, step_callback, iteration_callback,

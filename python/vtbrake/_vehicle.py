@@ -5,7 +5,7 @@ from ctypes import c_double
 
 from ._calls import Arrays, Reader, install
 from ._handle import _Parametrised, new_handle, parametrised
-from ._keys import NUM_DOF, VehicleKey
+from ._keys import NUM_DOF, VehicleKey, document
 from ._lib import L
 
 _VEHICLE_PARAMS = [
@@ -52,6 +52,7 @@ class Vehicle(_Parametrised):
     x_wk for wheel k = 0..3 (front to rear).
     """
 
+    __slots__ = ()
     _key_enum = VehicleKey
 
     def __init__(self, **params):
@@ -78,3 +79,4 @@ install(Vehicle, {
     "_total_mass": Reader("vtb_vehicle_total_mass", c_double),
     "_matrices": Arrays("vtb_vehicle_matrices", NUM_DOF * NUM_DOF, shape=(NUM_DOF, NUM_DOF)),
 })
+document(VehicleKey, {key: doc for _, key, doc in _VEHICLE_PARAMS})

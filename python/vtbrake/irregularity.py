@@ -41,7 +41,7 @@ def spectrum_psd(spectrum, W):
     (rad/m, finite and > 0).  W may be a number (returns a float) or a
     sequence / numpy array (returns a numpy array)."""
     sp = _spectrum(spectrum)
-    scalar = isinstance(W, (int, float))
+    scalar = _arrays.is_number(W)
     n, _, values = _arrays.as_c_array([W] if scalar else W, "W")
     out = _arrays.OutArray(n)
     s_val = c_double()
@@ -62,7 +62,8 @@ def spectrum_variance(spectrum, wavelength_min, wavelength_max):
     irregularity_generate() over the same window is its square root."""
     sp = _spectrum(spectrum)
     v = c_double()
-    s = L.vtb_spectrum_variance(sp, float(wavelength_min), float(wavelength_max), byref(v))
+    s = L.vtb_spectrum_variance(sp, _arrays.real(wavelength_min, "wavelength_min"),
+                                _arrays.real(wavelength_max, "wavelength_max"), byref(v))
     if s != 0:
         raise make_error(s, "spectrum %s, wavelengths %r .. %r m (need finite 0 < min < max)"
                          % (_name(sp), wavelength_min, wavelength_max), "vtb_spectrum_variance")
@@ -94,8 +95,10 @@ def irregularity_generate(spectrum, wavelength_min, wavelength_max, x0, dx, n, s
     if not 0 <= seed < 2**64:
         raise ValueError("irregularity_generate: seed must be in [0, 2**64), got %d" % seed)
     out = _arrays.OutArray(n)
-    s = L.vtb_irregularity_generate(sp, float(wavelength_min), float(wavelength_max),
-                                    float(x0), float(dx), n, seed, out.ptr)
+    r = _arrays.real
+    s = L.vtb_irregularity_generate(sp, r(wavelength_min, "wavelength_min"),
+                                    r(wavelength_max, "wavelength_max"), r(x0, "x0"),
+                                    r(dx, "dx"), n, seed, out.ptr)
     if s != 0:
         raise make_error(s, "spectrum %s, wavelengths %r .. %r m, x0 = %r m, dx = %r m, n = %d "
                          "(need finite 0 < min < max, dx > 0)"

@@ -41,6 +41,17 @@ loads libvtbrake itself, instead of fork()ing a process that has the library
 safe with threads around and not possible on every platform.  As with any
 spawn pool, a script that calls sweep() must guard its top level with
 ``if __name__ == "__main__":``.
+
+What spawn needs of ``function=``: the workers import it by reference
+(module and name), so it must be defined at module level in a file they
+can import -- a module on sys.path, or the main script itself when it is
+a file.  A function defined in an interactive session, a notebook or a
+script read from stdin cannot be found there: each of its cases then
+comes back with the worker's own error (``AttributeError: Can't get
+attribute 'f' on <module '__mp_main__'>``), not as a dead worker.  A
+function that cannot be pickled at all (a lambda, a closure) is a
+TypeError before any case runs.  max_workers=1 runs in this process, and
+Dask pickles the function by value (cloudpickle), so neither needs it.
 """
 
 import os
@@ -64,6 +75,59 @@ def _run_one(function, case):
         return function(**case)
     except Exception as e:  # one case's failure must not lose the others
         return _error_entry(e, case)
+
+
+_SPAWN_HINT = ("(the process pool's workers are fresh interpreters that import function= "
+               "by reference: define it at module level in a file they can import -- not in "
+               "the __main__ of an interactive session, a notebook or a script read from "
+               "stdin -- or run with max_workers=1, or on Dask, which pickles it by value)")
+
+
+def _run_pickled(blob, case):
+    """_run_one with the function pickled by the caller: a worker that
+    cannot unpickle it gives the case the worker's own exception (type and
+    message) instead of dying with it."""
+    import pickle
+    try:
+        function = pickle.loads(blob) if blob is not None else None
+    except Exception as e:
+        entry = _error_entry(e, case)
+        entry["error"] = "%s %s" % (entry["error"], _SPAWN_HINT)
+        return entry
+    return _run_one(function, case)
+
+
+def _pickled(function):
+    """The function as the pool's workers get it (None: run_case)."""
+    if function is None:
+        return None
+    import pickle
+    try:
+        return pickle.dumps(function)
+    except Exception as e:
+        raise TypeError("sweep(): function=%r cannot be pickled: %s %s"
+                        % (function, e, _SPAWN_HINT)) from e
+
+
+class _SpawnableMain:
+    """While the pool starts workers: a __main__ whose __file__ does not
+    exist (a script read from stdin has "<stdin>") is hidden from spawn,
+    which would otherwise make every worker die running that path
+    (FileNotFoundError on its stderr, WorkerDied for every case)."""
+
+    def __enter__(self):
+        main = sys.modules.get("__main__")
+        path = getattr(main, "__file__", None)
+        self.main = None
+        if isinstance(path, str) and not os.path.exists(path):
+            self.main, self.path = main, path
+            del main.__file__
+        return self
+
+    def __exit__(self, *exc):
+        if self.main is not None:
+            self.main.__file__ = self.path
+        return False
 
 
 class _Progress:
@@ -124,8 +188,10 @@ def sweep(cases, client=None, progress=False, retries=2, *, max_workers=None,
                  process as each case finishes (in the order they finish),
                  e.g. to save results of a long study as they come.
 
-    A failing case gives {"error", "error_type", "case"} in its place; see
-    the module docstring for crashed workers.
+    A failing case gives {"error", "error_type", "case"} in its place, with
+    the type name and message of the exception the worker raised (also when
+    the worker could not unpickle function=); see the module docstring for
+    crashed workers and for what spawn needs.
     """
     cases = _check_cases(cases)
     bar = _Progress(len(cases), progress, on_result)
@@ -143,7 +209,9 @@ def sweep(cases, client=None, progress=False, retries=2, *, max_workers=None,
             out.append(_run_one(function, c))
             bar.step(i, out[-1])
         return out
-    return _sweep_pool(cases, n, bar, retries, function)
+    blob = _pickled(function)
+    with _SpawnableMain():
+        return _sweep_pool(cases, n, bar, retries, blob)
 
 
 # ---------------------------------------------------------------------------
@@ -190,7 +258,7 @@ def _sweep_pool(cases, n, bar, retries, function):
     out = [None] * len(cases)
     unfinished = []
     with ProcessPoolExecutor(max_workers=n, mp_context=_context()) as pool:
-        futures = {pool.submit(_run_one, function, c): i for i, c in enumerate(cases)}
+        futures = {pool.submit(_run_pickled, function, c): i for i, c in enumerate(cases)}
         for f in as_completed(futures):
             i = futures[f]
             try:
@@ -219,7 +287,7 @@ def _rerun_alone(todo, cases, out, n, bar, retries, function):
                 i = queue.pop(0)
                 tries[i] += 1
                 ex = ProcessPoolExecutor(max_workers=1, mp_context=_context())
-                running[ex.submit(_run_one, function, cases[i])] = (i, ex)
+                running[ex.submit(_run_pickled, function, cases[i])] = (i, ex)
             done, _ = wait(list(running), return_when=FIRST_COMPLETED)
             for f in done:
                 i, ex = running.pop(f)
@@ -275,7 +343,15 @@ def to_frame(results, cases=None):
     keywords as ``case_<name>`` columns.  ``cases`` (the list given to
     sweep()) adds the keywords of every case as ``case_<name>`` columns, in
     front.  Needs pandas (ImportError otherwise).
+
+    to_frame(history) with what Integrator.history() returns gives its
+    time-indexed frame (History.to_frame()).
+
+    Index bases: the numbers in these column names are the JSON's (from 1:
+    wheel1_ is the wheel of index 0), see the package docstring.
     """
+    if hasattr(results, "to_frame") and isinstance(results, dict):  # a History
+        return results.to_frame()
     try:
         import pandas as pd
     except ImportError as e:

@@ -109,7 +109,7 @@ class CouplerHandle(unittest.TestCase):
                       re.finditer(r"\b%s(\w+)\s*=\s*(\d+)" % prefix, text)}
             self.assertEqual(header, {m.name: m.value for m in enum_cls}, prefix)
         self.assertIn("#define VTB_MAX_CARS %d" % vtbrake.MAX_CARS, text)
-        self.assertIn("#define VTB_ALL_CARS (%d)" % vtbrake.ALL_CARS, text)
+        self.assertIn("#define VTB_ALL_CARS (%d)" % int(vtbrake.ALL_CARS), text)
 
 
 class TrainApi(unittest.TestCase):
@@ -208,8 +208,10 @@ class TrainApi(unittest.TestCase):
         with self.assertRaises(VtbRangeError) as cm:
             t.car(2, "speed")
         self.assertEqual(cm.exception.errmsg, "car must be 0..1, got 2")
-        with self.assertRaisesRegex(VtbRangeError, "car must be 0..1, got -1"):
-            t.car_state(-1)
+        # negative indices count from the end, as in Python (issue 28)
+        np.testing.assert_array_equal(t.car_state(-1)[0], t.car_state(1)[0])
+        with self.assertRaisesRegex(VtbRangeError, "car index -3 is out of range for 2"):
+            t.car_state(-3)
         with self.assertRaisesRegex(VtbRangeError, "coupler must be 0..0, got 1"):
             t.coupler(1, "force")
         with self.assertRaisesRegex(VtbRangeError, "car must be 0..1 or VTB_ALL_CARS, got 5"):
