@@ -144,6 +144,12 @@ PROTOTYPES = {
                                           c_double_p]),
 }
 
+#: The functions whose double arrays are declared c_void_p (an address
+#: as an int) instead of POINTER(c_double).
+ADDRESS_ARRAYS = frozenset(("vtb_integrator_set_support_motion",
+                            "vtb_integrator_get_support_range",
+                            "vtb_integrator_update_support_motion"))
+
 #: the functions without which the package cannot work at all
 _REQUIRED = ("vtb_version_number", "vtb_version_string", "vtb_strerror")
 

@@ -69,6 +69,9 @@ class Track(_Parametrised):
             if gradient is not None:
                 if _arrays.is_number(gradient):
                     self.set_gradient(gradient)
+                elif isinstance(gradient, (str, bytes)):
+                    raise TypeError("Track(): gradient must be a real number or a pair "
+                                    "(x_start, permille) of sequences, got %r" % (gradient,))
                 else:
                     x_start, permille = gradient
                     self.set_gradient(permille, x_start)

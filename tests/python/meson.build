@@ -26,6 +26,10 @@
 #                     --case, load_case()/run_case() = the CLI for every
 #                     examples/cases/ file, every flag of both tools with
 #                     a bad value, --progress, README block, man pages
+#   python-host       issue 28: numpy numbers, negative indices, attribute
+#                     typos refused, sweep()'s worker errors, the labelled
+#                     history frame, Train = vtbrake-run, the zero-copy host
+#                     path (tracemalloc), examples/python/bridge_host.py
 #   python-sweep      vtbrake.sweep(): serial = process pool = a 2-worker
 #                     Dask LocalCluster, bit for bit; failing cases in
 #                     place; dead workers' cases rerun; the cluster leaves
@@ -64,6 +68,7 @@ if is_variable('py3') and py3.found()
     'case-file' : 240,
     'sweep' : 300,
     'bridge' : 120,
+    'host' : 300,
   }
   foreach name, timeout : py_tests
     test('python-' + name, py3,

@@ -284,7 +284,7 @@ class ReturnRule(unittest.TestCase):
         t.step(5)
         self.assert_arrays(t.state(), n=21)
         self.assert_arrays(t.car_state(1), n=21)
-        self.assert_arrays(t.supports(), n=200)
+        self.assert_arrays(t.supports(), n=t.support_count)  # the train's ring, 85.2 m
         self.assert_arrays(t.support_range(3, 4), n=4)
         self.assert_arrays(t.wheel_values("creepage"), n=8)
         self.assert_arrays(t.wheel_brake_values("mean_torque"), n=8)

@@ -179,6 +179,8 @@ class Prototypes(unittest.TestCase):
                         self.assertIs(a, _lib.STEP_CALLBACK)
                     elif want == "vtb_iteration_callback":
                         self.assertIs(a, _lib.ITERATION_CALLBACK)
+                    elif name in _lib.ADDRESS_ARRAYS and "double *" in p:
+                        self.assertIs(a, c_void_p, p)  # a numpy array's address
                     else:
                         self.assertIs(a, want, p)
                 fn = getattr(_lib.L.cdll, name)

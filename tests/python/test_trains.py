@@ -245,7 +245,7 @@ class TrainApi(unittest.TestCase):
         with self.assertRaisesRegex(VtbInvalidError, "would overlap"):
             Train([Vehicle(length=15.0), Vehicle()]).init()
         with self.assertRaisesRegex(VtbInvalidError, "too short for this train of 4 cars"):
-            Train(4).init()
+            Train(4, Track(length=120.0)).init()  # a given ring is kept
 
 
 class TrainOfOne(unittest.TestCase):
