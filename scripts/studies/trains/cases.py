@@ -117,8 +117,10 @@ def run_case(name, spec, cfg):
                                 speed=cfg["v0"])
     else:
         coupler = vtbrake.Coupler(slack=spec["slack"])
+        # the leading car at 50 m, as the published tables were run (Train's
+        # default before 1.3; since then 50 m + the train's length)
         it = vtbrake.Train(n, track, contact, couplers=coupler, torque=spec["torque"],
-                           brake_delay=spec["delay"], speed=cfg["v0"])
+                           brake_delay=spec["delay"], speed=cfg["v0"], start_chainage=50.0)
         coupler.close()
     track.close()
     contact.close()
