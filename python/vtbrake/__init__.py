@@ -110,8 +110,9 @@ Bridge hosts: the zero-copy path
 
     With fv, fl, z, zd, x, xd 1-D C-contiguous float64 numpy arrays of n
     values, these calls allocate nothing and convert nothing (an array is
-    checked once and its address kept): the binding adds about 2.5 us to
-    the exchange's C calls (bench/bench_host.py).  Other inputs are
+    checked once and its address kept): the binding adds 1.6-1.9 us to
+    the exchange's C calls made raw through ctypes (bench/bench_host.py,
+    133 supports; 9 us through 1.2's calls).  Other inputs are
     converted (a copy) as before.  examples/python/bridge_host.py is a
     worked host with a small numpy deck.
 
