@@ -1,5 +1,5 @@
 project('libvtbrake', 'c',
-  version : '1.2.0',
+  version : '1.3.0',
   license : 'MIT',
   meson_version : '>= 0.63',
   default_options : ['c_std=c11', 'warning_level=3', 'buildtype=debugoptimized',

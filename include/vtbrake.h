@@ -55,8 +55,9 @@
  *     step callback              vtb_step_callback, set_callback
  *     stepping                   step, advance, run_until_stop
  *     queries                    get, get_state, get_wheel, get_wheel_brake,
- *                                get_monitor, get_car, get_car_state,
- *                                get_car_brake, get_coupler and the counts
+ *                                get_monitor, get_rail_points, get_car,
+ *                                get_car_state, get_car_brake, get_coupler
+ *                                and the counts
  *     embedding (bridge hosts)   supports' forces and base motion,
  *                                vtb_iteration_callback
  *
@@ -85,7 +86,7 @@ extern "C" {
 /* ------------------------------------------------------------------------ */
 
 #define VTB_VERSION_MAJOR 1
-#define VTB_VERSION_MINOR 2
+#define VTB_VERSION_MINOR 3
 #define VTB_VERSION_PATCH 0
 /** MAJOR*10000 + MINOR*100 + PATCH, e.g. 10000 for 1.0.0. */
 #define VTB_VERSION_NUMBER \
@@ -961,15 +962,40 @@ enum vtb_quantity {
     VTB_Q_ENERGY_RESIDUAL = 22,   /**< the balance above; should be ~0 */
     VTB_Q_ENERGY_INITIAL_KINETIC = 23, /**< kinetic energy at the start */
     VTB_Q_SPEED_AT_BRAKE = 24,   /**< car body speed at brake application */
-    /** Work done on the rail by prescribed support-base motion
-     *  (vtb_integrator_set_support_motion), J; an input to the account:
-     *  the residual subtracts it like CREEP_WORK_ON_RAIL. */
+    /** Work done ON THE RAIL by prescribed support-base motion
+     *  (vtb_integrator_set_support_motion), J, positive when the moving
+     *  bases feed energy into the track.  The model keeps each pad a
+     *  spring and dashpot to fixed ground and moves its base through the
+     *  right-hand-side force kz1 z + cz1 zd (kx1 x + cx1 xd) on the rail;
+     *  this is the work of those forces on the rail's displacement, sum
+     *  over the steps of du . (f_old + f_new) / 2.  An input to the
+     *  account: the residual subtracts it like CREEP_WORK_ON_RAIL.  It is
+     *  NOT the work the supports do on the host's structure (that is
+     *  VTB_Q_ENERGY_INTERFACE_WORK): the two differ by the pads' own
+     *  energy change relative to the moving bases. */
     VTB_Q_ENERGY_BASE_WORK = 25,
     /** Energy dissipated by the couplers' dampers, J (0 for one car); the
      *  couplers' springs are part of ELASTIC.  The residual counts it like
      *  SUSPENSION_DAMPING. */
     VTB_Q_ENERGY_COUPLER_DAMPING = 26,
-    VTB_Q_CARS = 27 /**< number of cars */
+    VTB_Q_CARS = 27, /**< number of cars */
+    /** The work the supports' forces have done ON THE HOST'S STRUCTURE
+     *  through the base motion since init, J (since 1.3): the sum over the
+     *  supports and the steps of the force a pad passes to its base (z up,
+     *  x forward: -force_vertical and force_longitudinal of
+     *  vtb_integrator_get_supports, at the step's start and end, averaged)
+     *  times the base's displacement over the step (the z and x given to
+     *  the motion calls).  Positive when the track puts energy into the
+     *  structure (a deck deflecting under the vehicle).  A host closes its
+     *  own energy with it: the structure's kinetic and strain energy plus
+     *  what it dissipated equal this work, to the host's time
+     *  discretisation (exactly for a strongly coupled host that integrates
+     *  by the trapezoid, as Newmark's average acceleration does; a
+     *  staggered host applies forces one step old and differs by that
+     *  lag).  Not part of the residual (the track's account holds
+     *  VTB_Q_ENERGY_BASE_WORK); 0 without base motion.  Costs a step
+     *  O(the supports that moved). */
+    VTB_Q_ENERGY_INTERFACE_WORK = 30
 };
 
 /* In a train, the VTB_Q_ quantities that name "the car body" (CHAINAGE,
@@ -1070,6 +1096,18 @@ VTB_API int vtb_integrator_monitor_count(const vtb_integrator *integrator, int *
 /** A rail response (enum vtb_monitor_quantity) at monitor point index. */
 VTB_API int vtb_integrator_get_monitor(const vtb_integrator *integrator,
                                        int index, int key, double *value);
+/**
+ * A rail response (enum vtb_monitor_quantity) at n rail points at once,
+ * anywhere on the track (since 1.3): values[i] is the quantity at chainage
+ * x[i], m, as a monitor point there would report it (the same
+ * interpolation, the loaded element's own bending included); on the
+ * circular track a chainage is taken modulo the ring, on the long track one
+ * outside [0, length] is VTB_E_RANGE.  VTB_M_CHAINAGE gives x[i] back.
+ * After init; O(n) (one element search each); n == 0 reads nothing.  For
+ * many points each step, e.g. a host's deck sampled at its own nodes.
+ */
+VTB_API int vtb_integrator_get_rail_points(const vtb_integrator *integrator, int n,
+                                           const double *x, int key, double *values);
 
 /** Per-car quantities (vtb_integrator_get_car). */
 enum vtb_car_quantity {

@@ -21,7 +21,9 @@ Printed: the girder's largest midspan deflection, the pads' vertical
 forces after the vehicle has stood 5 s (stand_time), all and the
 girder's, against the vehicle's weight, the bearing's share
 of the braking force, and the host's own energy account (the work the pads
-did on the girder against its kinetic, strain and damping energy).
+did on the girder against its kinetic, strain and damping energy), and
+the library's own measure of that work (energy()["interface_work"],
+libvtbrake 1.3).
 
     PYTHONPATH=build/python python3 examples/python/bridge_host.py [--quick]
 """
@@ -135,6 +137,12 @@ def main():
     e = deck.energy()
     print("girder's energy account: pads' work %.6g J = kinetic + strain %.6g J + damping "
           "%.6g J (residual %.2e J)" % (deck.work, e, deck.damped, deck.work - e - deck.damped))
+    lib = it.energy().get("interface_work")
+    if lib is not None:  # libvtbrake 1.3
+        print("the library's interface work (energy()['interface_work']): %.6g J, %+.3f %% of "
+              "the girder's own account (the staggered exchange applies forces one step old); "
+              "its base_work, the base motion's work on the rail, is another quantity: %.6g J"
+              % (lib, 100 * (lib - deck.work) / deck.work, it.energy()["base_work"]))
     it.close()
 
 

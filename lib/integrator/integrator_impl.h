@@ -180,6 +180,16 @@ struct vtbi_track_state {
      * so that a host moving a few supports of a long track costs the step
      * O(those supports), not O(track); empty: lo > hi */
     int base_lo, base_hi, base_lo_old, base_hi_old;
+    /* the interface work (VTB_Q_ENERGY_INTERFACE_WORK): per support its
+     * base displacement set for the coming step and the last step's
+     * (z, x, z_old, x_old: base_disp, 4 a support) and the forces it passes
+     * to its base at a step's start (z up, x forward: pad_force, 2 a
+     * support: a step's end force is the next step's start force);
+     * supports sup_lo..sup_hi are those that ever moved, the only ones a
+     * step visits (empty: sup_lo > sup_hi), fresh_lo..fresh_hi those
+     * added since the last step, whose start force is still to be read */
+    double *base_disp, *pad_force;
+    int sup_lo, sup_hi, fresh_lo, fresh_hi;
 };
 
 /* Base motion of the supports given before init, z, zd, x, xd of each
@@ -226,6 +236,7 @@ struct vtbi_run {
 /* Work done and dissipated since the start, J (docs/MODEL.md section 7). */
 struct vtbi_energy {
     double brake, suspension_damping, track_damping, creep, creep_on_rail, profile, base;
+    double interface; /* the supports' work on the host's structure (not in the account) */
     double initial_total;   /* kinetic + potential + elastic at the start */
     double initial_kinetic;
 };
@@ -324,6 +335,12 @@ VTB_HIDDEN void vtbi_release_prepared(vtb_integrator *it);
  * (after prepare_track), and its static part k b into a right-hand side. */
 VTB_HIDDEN void vtbi_apply_start_base_motion(vtb_integrator *it);
 VTB_HIDDEN void vtbi_add_start_base_statics(const vtb_integrator *it, double *rhs);
+/* The interface work of a step, in its energy phase: begin while the rail
+ * and the base forces are the last step's (the supports' forces at the
+ * step's start), end once both are this step's (it adds the step's work
+ * and makes this step's base displacement the last). */
+VTB_HIDDEN void vtbi_interface_work_begin(vtb_integrator *it);
+VTB_HIDDEN void vtbi_interface_work_end(vtb_integrator *it);
 
 /* ---- point responses (integrator_response.c) ---- */
 /* Put the loads of a car's wheels (P down, F forward on the rail) into f. */

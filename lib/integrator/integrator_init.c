@@ -173,7 +173,11 @@ static int prepare_track(vtb_integrator *it)
         if (*bufs[i] == NULL) return vtb_fail(it->err, VTB_E_NOMEM, "track: out of memory");
     }
     it->tp.support_node = malloc((size_t)it->tp.fe.n_nodes * sizeof(int));
-    if (it->tp.support_node == NULL) return vtb_fail(it->err, VTB_E_NOMEM, "track: out of memory");
+    /* at most one support a node: room for the interface work's records */
+    it->ts.base_disp = calloc(4 * (size_t)it->tp.fe.n_nodes, sizeof(double));
+    it->ts.pad_force = calloc(2 * (size_t)it->tp.fe.n_nodes, sizeof(double));
+    if (it->tp.support_node == NULL || it->ts.base_disp == NULL || it->ts.pad_force == NULL)
+        return vtb_fail(it->err, VTB_E_NOMEM, "track: out of memory");
     /* the supports: free nodes on the span ends */
     for (int i = 0; i < it->tp.fe.n_nodes; i += it->tp.fe.per_span)
         if (it->tp.fe.node_dof[3 * i] >= 0) it->tp.support_node[it->tp.n_support++] = i;
@@ -350,7 +354,8 @@ void vtbi_release_prepared(vtb_integrator *it)
     vtb_fe_free(&it->tp.fe);
     double **bufs[] = {&it->ts.u,          &it->ts.ud,       &it->ts.udd,       &it->ts.rhs_hist,
                        &it->ts.rhs,        &it->ts.u_new,    &it->ts.work1,     &it->ts.work2,
-                       &it->tp.monitor_position, &it->ts.base_force, &it->ts.base_force_old};
+                       &it->tp.monitor_position, &it->ts.base_force, &it->ts.base_force_old,
+                       &it->ts.base_disp,  &it->ts.pad_force};
     for (size_t i = 0; i < sizeof bufs / sizeof bufs[0]; ++i) {
         free(*bufs[i]);
         *bufs[i] = NULL;

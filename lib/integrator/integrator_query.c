@@ -59,6 +59,7 @@ int vtb_integrator_get(const vtb_integrator *it, int key, double *value)
         v = vtbi_energy_residual(it);
         break;
     case VTB_Q_ENERGY_BASE_WORK: v = it->en.base; break;
+    case VTB_Q_ENERGY_INTERFACE_WORK: v = it->en.interface; break;
     case VTB_Q_ENERGY_INITIAL_KINETIC: v = it->en.initial_kinetic; break;
     case VTB_Q_SPEED_AT_BRAKE: v = it->run.braking ? it->run.v_brake : 0.0; break;
     case VTB_Q_ENERGY_COUPLER_DAMPING:
@@ -114,6 +115,26 @@ int vtb_integrator_get_wheel(const vtb_integrator *it, int wheel, int key, doubl
     return finite_output(it, v, "wheel quantity", key, value);
 }
 
+/* A rail response (enum vtb_monitor_quantity, not the chainage) at a
+ * located rail point, of the state of the last step. */
+static double rail_response(const vtb_integrator *it, const struct vtb_rail_point *pt, int key)
+{
+    const double *vec = key < 2 ? it->ts.u : key < 4 ? it->ts.ud : it->ts.udd;
+    double v = vtbi_dot6(pt->dof, key % 2 == 0 ? pt->nz : pt->nx, vec);
+    /* the displacement adds the own bending of the element a wheel loads
+     * (vtb_rail_point); its velocity and acceleration are not modelled
+     * (the element interior carries no inertia) */
+    if (key < 2 && it->tp.fe.element_bending)
+        for (int c = 0; c < it->n_cars; ++c)
+            for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
+                const struct wheel_state *w = &it->cars[c].vs.w[k];
+                double gz, gx;
+                vtb_fe_local_response(&it->tp.fe, &w->point, pt, &gz, &gx);
+                v += key == 0 ? -gz * w->P : gx * w->F;
+            }
+    return v;
+}
+
 int vtb_integrator_get_monitor(const vtb_integrator *it, int index, int key, double *value)
 {
     if (it == NULL) return VTB_E_NULL;
@@ -137,21 +158,37 @@ int vtb_integrator_get_monitor(const vtb_integrator *it, int index, int key, dou
         *value = 0.0;
         return VTB_OK;
     }
-    const struct vtb_rail_point *pt = &it->tp.monitor_point[index];
-    const double *vec = key < 2 ? it->ts.u : key < 4 ? it->ts.ud : it->ts.udd;
-    double v = vtbi_dot6(pt->dof, key % 2 == 0 ? pt->nz : pt->nx, vec);
-    /* the displacement adds the own bending of the element a wheel loads
-     * (vtb_rail_point); its velocity and acceleration are not modelled
-     * (the element interior carries no inertia) */
-    if (key < 2 && it->tp.fe.element_bending)
-        for (int c = 0; c < it->n_cars; ++c)
-            for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
-                const struct wheel_state *w = &it->cars[c].vs.w[k];
-                double gz, gx;
-                vtb_fe_local_response(&it->tp.fe, &w->point, pt, &gz, &gx);
-                v += key == 0 ? -gz * w->P : gx * w->F;
-            }
-    return finite_output(it, v, "monitor quantity", key, value);
+    return finite_output(it, rail_response(it, &it->tp.monitor_point[index], key),
+                         "monitor quantity", key, value);
+}
+
+int vtb_integrator_get_rail_points(const vtb_integrator *it, int n, const double *x, int key,
+                                   double *values)
+{
+    if (it == NULL) return VTB_E_NULL;
+    if (n < 0) return vtb_fail(it->err, VTB_E_INVALID, "rail points: n must be >= 0, got %d", n);
+    if (n > 0 && (x == NULL || values == NULL))
+        return vtb_fail(it->err, VTB_E_NULL, "vtb_integrator_get_rail_points: %s is NULL",
+                        x == NULL ? "x" : "values");
+    int s = vtbi_check_prepared(it);
+    if (s != VTB_OK) return s;
+    if (key < VTB_M_VERTICAL_DISPLACEMENT || key > VTB_M_CHAINAGE)
+        return vtb_fail(it->err, VTB_E_KEY, "unknown monitor quantity %d", key);
+    for (int i = 0; i < n; ++i) {
+        if (!vtb_finite(x[i]))
+            return vtb_fail(it->err, VTB_E_INVALID, "rail point %d: chainage must be finite, got %g",
+                            i, x[i]);
+        struct vtb_rail_point pt;
+        if (it->tp.has_track && vtb_fe_locate(&it->tp.fe, x[i], &pt) != 0)
+            return vtb_fail(it->err, VTB_E_RANGE,
+                            "rail point %d at chainage %g m is off the long track [0, %g] m", i,
+                            x[i], it->tp.fe.length);
+        double v = key == VTB_M_CHAINAGE ? x[i] : it->tp.has_track ? rail_response(it, &pt, key)
+                                                                    : 0.0;
+        s = finite_output(it, v, "rail point quantity", key, &values[i]);
+        if (s != VTB_OK) return s;
+    }
+    return VTB_OK;
 }
 
 int vtb_integrator_monitor_count(const vtb_integrator *it, int *n)

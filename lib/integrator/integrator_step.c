@@ -416,8 +416,24 @@ static void step_commit_track(vtb_integrator *it)
     }
     const double ar = it->tp.track->p[VTB_TRACK_AR], br = it->tp.track->p[VTB_TRACK_BR];
     const int base = it->ts.base_active || it->ts.base_active_old;
+    const int rayleigh = ar != 0.0 || br != 0.0;
+    /* the base work: both base-force vectors are zero outside the union of
+     * their spans, so only the span's increments count.  Without Rayleigh
+     * damping they are taken here, before the sweep moves u on, and the
+     * sweep keeps its fast form over the whole track: the step costs what
+     * the host moves, not the track's length (issue 28). */
+    double wb = 0.0;
+    int blo = 0, bhi = -1;
+    vtbi_interface_work_begin(it); /* nothing to do if no support ever moved */
+    if (base) {
+        blo = it->ts.base_lo < it->ts.base_lo_old ? it->ts.base_lo : it->ts.base_lo_old;
+        bhi = it->ts.base_hi > it->ts.base_hi_old ? it->ts.base_hi : it->ts.base_hi_old;
+        if (!rayleigh)
+            for (int i = blo; i <= bhi; ++i)
+                wb += (un[i] - u[i]) * 0.5 * (it->ts.base_force_old[i] + it->ts.base_force[i]);
+    }
     double damp = 0.0;
-    if (ar != 0.0 || br != 0.0 || base) {
+    if (rayleigh) {
         /* the increment and the mean velocity are wanted after the sweep */
         for (int i = 0; i < n; ++i) {
             double d = un[i] - u[i];
@@ -459,20 +475,18 @@ static void step_commit_track(vtb_integrator *it)
     if (br != 0.0) damp += br * vtb_fe_quadratic(&it->tp.fe, it->tp.fe.k, du, vb);
     it->en.track_damping += damp;
     if (base) {
-        /* both vectors are zero outside the union of their spans */
-        int lo = it->ts.base_lo < it->ts.base_lo_old ? it->ts.base_lo : it->ts.base_lo_old;
-        int hi = it->ts.base_hi > it->ts.base_hi_old ? it->ts.base_hi : it->ts.base_hi_old;
-        double wb = 0.0;
-        for (int i = lo; i <= hi; ++i)
-            wb += du[i] * 0.5 * (it->ts.base_force_old[i] + it->ts.base_force[i]);
+        if (rayleigh)
+            for (int i = blo; i <= bhi; ++i)
+                wb += du[i] * 0.5 * (it->ts.base_force_old[i] + it->ts.base_force[i]);
         it->en.base += wb;
-        if (lo <= hi)
-            memcpy(it->ts.base_force_old + lo, it->ts.base_force + lo,
-                   (size_t)(hi - lo + 1) * sizeof(double));
+        if (blo <= bhi)
+            memcpy(it->ts.base_force_old + blo, it->ts.base_force + blo,
+                   (size_t)(bhi - blo + 1) * sizeof(double));
         it->ts.base_lo_old = it->ts.base_lo;
         it->ts.base_hi_old = it->ts.base_hi;
         it->ts.base_active_old = it->ts.base_active;
     }
+    vtbi_interface_work_end(it);
 }
 
 /* ---- phase 6: commit the wheels ----------------------------------------- */

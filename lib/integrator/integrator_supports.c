@@ -241,6 +241,16 @@ static int check_motion(vtb_integrator *it, struct support_layout *L, int first,
     return VTB_OK;
 }
 
+/* Widen the span of supports whose base ever moved (the interface work). */
+static void widen_support_span(vtb_integrator *it, int j)
+{
+    if (j >= it->ts.sup_lo && j <= it->ts.sup_hi) return;
+    if (j < it->ts.fresh_lo) it->ts.fresh_lo = j;
+    if (j > it->ts.fresh_hi) it->ts.fresh_hi = j;
+    if (j < it->ts.sup_lo) it->ts.sup_lo = j;
+    if (j > it->ts.sup_hi) it->ts.sup_hi = j;
+}
+
 /* Widen the span of DOFs that may carry a base force. */
 static void widen_base_span(vtb_integrator *it, int rz, int rx)
 {
@@ -271,13 +281,17 @@ static int write_motion(vtb_integrator *it, const struct support_layout *L, int 
     const double *p = it->tp.track->p;
     const double *z = arr[0], *zd = arr[1], *x = arr[2], *xd = arr[3];
     for (int j = 0; j < n; ++j) {
-        int node = it->tp.support_node[(first + j) % it->tp.n_support];
+        int sj = (first + j) % it->tp.n_support;
+        int node = it->tp.support_node[sj];
         int rz = it->tp.fe.node_dof[3 * node], rx = it->tp.fe.node_dof[3 * node + 2];
         widen_base_span(it, rz, rx);
+        widen_support_span(it, sj);
         double bz = z ? z[j] : 0.0, bzd = zd ? zd[j] : 0.0, bx = x ? x[j] : 0.0,
                bxd = xd ? xd[j] : 0.0;
         it->ts.base_force[rz] = p[VTB_TRACK_KZ1] * bz + p[VTB_TRACK_CZ1] * bzd;
         it->ts.base_force[rx] = p[VTB_TRACK_KX1] * bx + p[VTB_TRACK_CX1] * bxd;
+        it->ts.base_disp[4 * sj] = bz;
+        it->ts.base_disp[4 * sj + 1] = bx;
     }
     if (n > 0) {
         it->ts.base_active = 1;
@@ -298,6 +312,10 @@ static void clear_motion(vtb_integrator *it)
         it->ts.base_hi = -1;
         it->ts.base_active = 0;
         it->ts.base_dirty = 1;
+        /* the supports keep their span: the step that brings them back
+         * still does work on the host */
+        for (int j = it->ts.sup_lo; j <= it->ts.sup_hi; ++j)
+            it->ts.base_disp[4 * j] = it->ts.base_disp[4 * j + 1] = 0.0;
     } else {
         if (it->bs.zx != NULL) memset(it->bs.zx, 0, 4 * (size_t)it->bs.n * sizeof(double));
         it->bs.active = 0;
@@ -341,6 +359,8 @@ void vtbi_apply_start_base_motion(vtb_integrator *it)
 {
     it->ts.base_lo = it->ts.base_lo_old = INT_MAX; /* no base force yet */
     it->ts.base_hi = it->ts.base_hi_old = -1;
+    it->ts.sup_lo = it->ts.fresh_lo = INT_MAX;
+    it->ts.sup_hi = it->ts.fresh_hi = -1;
     if (!it->bs.active || !it->tp.has_track) return;
     const double *p = it->tp.track->p;
     for (int j = 0; j < it->tp.n_support && j < it->bs.n; ++j) {
@@ -350,6 +370,10 @@ void vtbi_apply_start_base_motion(vtb_integrator *it)
         it->ts.base_force[rz] = p[VTB_TRACK_KZ1] * b[0] + p[VTB_TRACK_CZ1] * b[1];
         it->ts.base_force[rx] = p[VTB_TRACK_KX1] * b[2] + p[VTB_TRACK_CX1] * b[3];
         widen_base_span(it, rz, rx);
+        if (b[0] != 0.0 || b[2] != 0.0 || b[1] != 0.0 || b[3] != 0.0) widen_support_span(it, j);
+        /* the start's displacement is where the bases are: no work yet */
+        it->ts.base_disp[4 * j] = it->ts.base_disp[4 * j + 2] = b[0];
+        it->ts.base_disp[4 * j + 1] = it->ts.base_disp[4 * j + 3] = b[2];
     }
     it->ts.base_lo_old = it->ts.base_lo;
     it->ts.base_hi_old = it->ts.base_hi;
@@ -370,4 +394,45 @@ void vtbi_add_start_base_statics(const vtb_integrator *it, double *rhs)
         rhs[rz] += p[VTB_TRACK_KZ1] * b[0];
         rhs[rx] += p[VTB_TRACK_KX1] * b[2];
     }
+}
+
+/* ---- the interface work ---------------------------------------------------- */
+
+/* The work the supports' forces do on the host's structure through the base
+ * motion, sum over the supports that moved of the mean force on the base
+ * times the base's displacement over the step (trapezoid): the power
+ * F_base . db/dt with F_base = k (rail - base) + c (rail' - base') the
+ * force a pad passes to its base (z up, x forward).  The forces are those
+ * support_force() reports, at the step's start and at its end; a step's
+ * end force is kept as the next step's start force (nothing that enters
+ * support_force() changes between steps: a motion set for the next step
+ * is not yet used), so a step reads each support once, and the start force
+ * only of the supports that joined the span since the last step. */
+void vtbi_interface_work_begin(vtb_integrator *it)
+{
+    int hi = it->ts.fresh_hi < it->ts.sup_hi ? it->ts.fresh_hi : it->ts.sup_hi;
+    for (int j = it->ts.fresh_lo; j <= hi; ++j) {
+        double fv = 0.0, fl = 0.0;
+        (void)support_force(it, j, &fv, &fl); /* non-finite: the step fails anyway */
+        it->ts.pad_force[2 * j] = -fv;
+        it->ts.pad_force[2 * j + 1] = fl;
+    }
+    it->ts.fresh_lo = INT_MAX;
+    it->ts.fresh_hi = -1;
+}
+
+void vtbi_interface_work_end(vtb_integrator *it)
+{
+    double w = 0.0;
+    for (int j = it->ts.sup_lo; j <= it->ts.sup_hi; ++j) {
+        double fv = 0.0, fl = 0.0;
+        (void)support_force(it, j, &fv, &fl);
+        double *b = &it->ts.base_disp[4 * j], *f = &it->ts.pad_force[2 * j];
+        w += 0.5 * (f[0] - fv) * (b[0] - b[2]) + 0.5 * (f[1] + fl) * (b[1] - b[3]);
+        f[0] = -fv;
+        f[1] = fl;
+        b[2] = b[0];
+        b[3] = b[1];
+    }
+    it->en.interface += w;
 }

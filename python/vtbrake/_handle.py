@@ -15,7 +15,7 @@ from ._lib import L, errmsg
 #: listed are 1.0's.  parameters() and energy() leave out what an older
 #: 1.x library does not know.
 _SINCE = {VehicleKey.LENGTH: 10100, Quantity.ENERGY_COUPLER_DAMPING: 10100,
-          Option.STAND_TIME: 10200}
+          Option.STAND_TIME: 10200, Quantity.ENERGY_INTERFACE_WORK: 10300}
 
 
 def known(key):

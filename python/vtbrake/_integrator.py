@@ -402,7 +402,10 @@ class Integrator(_BrakeSystem, _Results, _Handle):
         """The energy account, J, as a dict: kinetic, potential, elastic,
         brake_work, suspension_damping, track_damping, creep_dissipation,
         creep_work_on_rail, profile_work, residual, initial_kinetic,
-        base_work, and (libvtbrake 1.1) coupler_damping, 0 for one car.
+        base_work, and (libvtbrake 1.1) coupler_damping, 0 for one car,
+        and (1.3) interface_work: the work the supports' forces did on a
+        host's structure through the base motion (not part of the account,
+        which holds base_work: the work of the base motion on the rail).
         In a train, the whole train's."""
         return {name: self._get(key) for name, key in ENERGY if known(key)}
 
@@ -521,6 +524,26 @@ class Integrator(_BrakeSystem, _Results, _Handle):
     def monitor_values(self, quantity="vertical_displacement"):
         """A rail response at every monitor point, as a numpy array."""
         return _arrays.collect(self._monitor, MONITOR_KEYS(quantity), self._n_monitor)
+
+    def rail_points(self, x, quantity="vertical_displacement", out=None):
+        """A rail response (name, MonitorQuantity or int key, as monitor())
+        at the chainages x (m, a sequence or 1-D array), in one C call
+        (vtb_integrator_get_rail_points, since 1.3): what a monitor point at
+        each would report.  A float64 C-contiguous x goes to C as it is;
+        out: an array of len(x) float64 values to fill (returned), else a
+        new one.  On the ring a chainage is taken modulo the ring; off the
+        long track VtbRangeError.  After init."""
+        key = MONITOR_KEYS(quantity)
+        if type(x) is not _arrays.np.ndarray or x.dtype is not _F64:
+            x = _arrays.as_c_array(x, "rail_points: x")[2]
+        n = len(x)
+        if out is None:
+            out = _arrays.np.empty(n)
+        s = L.vtb_integrator_get_rail_points(self._h, n, _address(x, n, "rail_points: x", False),
+                                             key, _address(out, n, "rail_points: out", True))
+        if s != 0:
+            self._fail(s, "vtb_integrator_get_rail_points")
+        return out
 
     def state(self):
         """(q, qd, qdd): the 21 vehicle displacements, velocities and

@@ -188,6 +188,7 @@ class Quantity(enum.IntEnum):
     ENERGY_BASE_WORK = 25
     ENERGY_COUPLER_DAMPING = 26  # since 1.1
     CARS = 27  # since 1.1
+    ENERGY_INTERFACE_WORK = 30  # since 1.3 (the supports' work on the host's structure)
 
 
 class CarQuantity(enum.IntEnum):

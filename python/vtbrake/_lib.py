@@ -136,6 +136,8 @@ PROTOTYPES = {
     "vtb_integrator_update_support_motion": (c_int, [_I, c_int, c_int, c_void_p, c_void_p,
                                                      c_void_p, c_void_p]),
     "vtb_integrator_advance": (c_int, [_I, c_int64, POINTER(c_int64)]),
+    # bridge hosts, third round (1.3)
+    "vtb_integrator_get_rail_points": (c_int, [_I, c_int, c_void_p, c_int, c_void_p]),
     # random irregularity
     "vtb_spectrum_psd": (c_int, [c_int, c_double, c_double_p]),
     "vtb_spectrum_variance": (c_int, [c_int, c_double, c_double, c_double_p]),
@@ -148,7 +150,8 @@ PROTOTYPES = {
 #: as an int) instead of POINTER(c_double).
 ADDRESS_ARRAYS = frozenset(("vtb_integrator_set_support_motion",
                             "vtb_integrator_get_support_range",
-                            "vtb_integrator_update_support_motion"))
+                            "vtb_integrator_update_support_motion",
+                            "vtb_integrator_get_rail_points"))
 
 #: the functions without which the package cannot work at all
 _REQUIRED = ("vtb_version_number", "vtb_version_string", "vtb_strerror")

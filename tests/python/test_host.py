@@ -22,6 +22,8 @@ from vtbrake import Integrator, Track, Train, VtbRangeError
 
 import vtbtest
 
+HAVE_1_3 = vtbrake.version_number() >= 10300
+
 
 class Numbers(unittest.TestCase):
     def test_numpy_scalars_and_0d_arrays(self):
@@ -287,6 +289,8 @@ class HostPath(unittest.TestCase):
 
 class BridgeExample(unittest.TestCase):
     def test_example_closes_its_energy(self):
+        """The worked host's girder closes its own energy, and the
+        library's interface work closes it too, to the staggered lag."""
         path = os.path.join(vtbtest.env_path("VTBRAKE_TEST_EXAMPLES"), "bridge_host.py")
         p = subprocess.run([vtbtest.PYTHON, path, "--quick"], capture_output=True, text=True,
                            timeout=240, env=vtbtest.python_env())
@@ -294,6 +298,59 @@ class BridgeExample(unittest.TestCase):
         self.assertIn("101 pads", p.stdout)
         res = float(p.stdout.split("residual ")[1].split(" J")[0])
         self.assertLess(abs(res), 1e-6)
+        if HAVE_1_3:
+            share = float(p.stdout.split("interface_work']): ")[1].split(" J, ")[1].split(" %")[0])
+            self.assertLess(abs(share), 1.0)
+
+
+@unittest.skipUnless(HAVE_1_3, "needs libvtbrake 1.3")
+class InterfaceWork(unittest.TestCase):
+    def test_a_rigid_body_host_closes_exactly(self):
+        """A host that moves its bases by a prescribed rigid motion
+        receives F . db: the library's interface work equals the sum over
+        the steps of the mean pad forces times the bases' displacement."""
+        it, first, n = long_host()
+        x = np.zeros(n)
+        xd = np.zeros(n)
+        z, zd = np.zeros(n), np.zeros(n)
+        fv0, fl0 = it.support_forces(first, n)
+        w_host = 0.0
+        b_old = 0.0
+        for k in range(400):
+            b = 2e-4 * np.sin(2 * np.pi * 2.0 * (k + 1) * it.dt)
+            bd = 2e-4 * 2 * np.pi * 2.0 * np.cos(2 * np.pi * 2.0 * (k + 1) * it.dt)
+            z.fill(b)
+            zd.fill(bd)
+            x.fill(0.5 * b)
+            xd.fill(0.5 * bd)
+            it.update_support_motion(first, n, z, zd, x, xd)
+            it.advance(1)
+            fv1, fl1 = it.support_forces(first, n)
+            # the force on the base: -fv up, fl forward
+            w_host += float(np.sum(0.5 * (-fv0 - fv1)) * (b - b_old)
+                            + np.sum(0.5 * (fl0 + fl1)) * 0.5 * (b - b_old))
+            fv0, fl0, b_old = fv1, fl1, b
+        w = it.energy()["interface_work"]
+        self.assertNotEqual(w, 0.0)
+        self.assertAlmostEqual(w / w_host, 1.0, delta=1e-9)
+        self.assertEqual(Integrator().init().energy()["interface_work"], 0.0)
+
+
+@unittest.skipUnless(HAVE_1_3, "needs libvtbrake 1.3")
+class RailPoints(unittest.TestCase):
+    def test_rail_points_equal_the_monitors(self):
+        xs = [31.7, 55.0, 80.2]
+        it = Integrator(track=Track(monitors=xs), speed=20.0, torque=7e3).init()
+        it.step(300)
+        for q in ("vertical_displacement", "longitudinal_velocity", "vertical_acceleration"):
+            got = it.rail_points(np.array(xs), q)
+            np.testing.assert_array_equal(got, it.monitor_values(q))
+        out = np.empty(3)
+        self.assertIs(it.rail_points(np.array(xs), out=out), out)
+        np.testing.assert_array_equal(it.rail_points(xs, "chainage"), xs)
+        long_it = Integrator(track=Track("long", length=300.0), start_chainage=100.0).init()
+        with self.assertRaises(VtbRangeError):
+            long_it.rail_points([50.0, 400.0])
 
 
 if __name__ == "__main__":

@@ -30,7 +30,7 @@ class Lookup(unittest.TestCase):
         p = child(PRINT_LIB, VTBRAKE_LIBRARY=None)
         self.assertEqual(p.returncode, 0, p.stderr)
         version, path = p.stdout.split()
-        self.assertEqual(version, "1.2.0")
+        self.assertEqual(version, "1.3.0")
         self.assertEqual(os.path.realpath(path),
                          os.path.realpath(vtbtest.env_path("VTBRAKE_TEST_BUILD_LIBRARY")))
 

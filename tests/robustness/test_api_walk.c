@@ -526,6 +526,8 @@ enum walk_msg { WM_NONE, WM_VEHICLE, WM_TRACK, WM_CONTACT, WM_IT, WM_TRAIN };
     X(integrator_get, WM_IT, G, (IT, VTB_Q_TIME, D1), "handle", "value")                           \
     X(integrator_get_wheel, WM_IT, G, (IT, 0, VTB_W_VERTICAL_FORCE, D1), "handle", "value")        \
     X(integrator_get_monitor, WM_IT, G, (IT, 0, VTB_M_CHAINAGE, D1), "handle", "value")            \
+    X(integrator_get_rail_points, WM_IT, NULL,                                                     \
+      (IT, 1, P(1, o->x), VTB_M_VERTICAL_DISPLACEMENT, P(2, o->d)), "handle", "x", "values")       \
     X(integrator_get_state, WM_IT, NULL, (IT, Q3), "handle", "[q]", "[qd]", "[qdd]")               \
     X(integrator_support_count, WM_IT, G, (IT, I1), "handle", "n")                                 \
     X(integrator_monitor_count, WM_IT, G, (IT, I1), "handle", "n")                                 \
@@ -731,6 +733,7 @@ static const struct state_row before_init[] = {
     S(integrator_get, WM_IT, VTB_E_STATE, "prepared"),
     S(integrator_get_wheel, WM_IT, VTB_E_STATE, "prepared"),
     S(integrator_get_monitor, WM_IT, VTB_E_STATE, "prepared"),
+    S(integrator_get_rail_points, WM_IT, VTB_E_STATE, "prepared"),
     S(integrator_get_state, WM_IT, VTB_E_STATE, "prepared"),
     S(integrator_get_supports, WM_IT, VTB_E_STATE, "prepared"),
     S(integrator_get_wheel_brake, WM_IT, VTB_E_STATE, "prepared"),
