@@ -1027,9 +1027,15 @@ enum vtb_wheel_quantity {
     VTB_W_CHAINAGE = 7,        /**< contact point chainage, m */
     VTB_W_SPEED = 8,           /**< wheel centre speed v, m/s */
     VTB_W_FRICTION = 9,        /**< Polach friction coefficient mu now */
+    /* The lock counters (LOCKED_TIME, LOCK_EVENTS, RELEASE_EVENTS,
+     * FIRST_LOCK_TIME) count while the car body moves faster than 5 km/h
+     * (1.389 m/s; since 1.3): a wheel held as its car comes to rest, or
+     * stands, is not a lock, nor is a lock that begins below that speed
+     * (where a wheel slide protection is out too).  VTB_W_LOCKED itself is
+     * the wheel's state at any speed. */
     VTB_W_LOCKED_TIME = 10,    /**< total time locked, s */
     VTB_W_LOCK_EVENTS = 11,    /**< number of times it locked */
-    VTB_W_RELEASE_EVENTS = 12, /**< number of times a lock was released */
+    VTB_W_RELEASE_EVENTS = 12, /**< number of times a counted lock was released */
     VTB_W_MAX_CREEPAGE = 13,
     VTB_W_MAX_VERTICAL_FORCE = 14,     /**< N */
     VTB_W_MAX_CREEP_FORCE = 15,        /**< max |F|, N */

@@ -111,7 +111,16 @@ struct wheel_state {
 struct wheel_summary {
     double locked_time, max_creepage, max_P, max_F, frictional_work, first_lock_time;
     int lock_events, release_events;
+    int lock_counted; /* the wheel's present lock began above VTBI_LOCK_COUNT_SPEED */
 };
+
+/* The car body speed above which a wheel's lock counts (lock events, locked
+ * time, first lock time, release events), m/s: 5 km/h.  Below it a held
+ * wheel is the wheel coming to rest with its car at the stop, not a slide
+ * (a wheel slide protection is switched off there too: EN 15595's 5 km/h,
+ * VTB_BRAKE_WSP_MIN_SPEED's default); the locked flag itself does not
+ * change. */
+#define VTBI_LOCK_COUNT_SPEED (5.0 / 3.6)
 
 /* What stays constant for a vehicle during a run. */
 struct vtbi_vehicle_plan {

@@ -502,8 +502,14 @@ static void step_commit_wheels(vtb_integrator *it, const struct vtbi_step *st)
             struct wheel_summary *ws = &car->vs.ws[k];
             const struct wheel_eval *e = &cs->e[k];
             const int locked = cs->locked[k] != 0;
-            if (locked && !w->locked && ws->lock_events++ == 0) ws->first_lock_time = st->t1;
-            if (!locked && w->locked) ws->release_events++;
+            /* a lock counts while the car moves (VTBI_LOCK_COUNT_SPEED) */
+            const int moving = fabs(cs->qd_new[DOF_XC]) > VTBI_LOCK_COUNT_SPEED;
+            if (locked && !w->locked && moving) {
+                ws->lock_counted = 1;
+                if (ws->lock_events++ == 0) ws->first_lock_time = st->t1;
+            }
+            if (!locked && w->locked && ws->lock_counted) ws->release_events++;
+            if (!locked) ws->lock_counted = 0;
             car->vs.P_prev[k] = w->P;
             car->vs.F_prev[k] = w->F;
             w->P = e->P;
@@ -526,7 +532,7 @@ static void step_commit_wheels(vtb_integrator *it, const struct vtbi_step *st)
                 w->rail_x = vtbi_dot6(pt->dof, pt->nx, it->ts.u) + pt->cx * e->F;
                 w->rail_slope = vtbi_dot6(pt->dof, pt->dnz, it->ts.u) - 0.5 * pt->dcz * e->P;
             }
-            if (locked) ws->locked_time += st->dt;
+            if (locked && moving) ws->locked_time += st->dt;
             if (w->creepage > ws->max_creepage) ws->max_creepage = w->creepage;
             if (w->P > ws->max_P) ws->max_P = w->P;
             if (fabs(w->F) > ws->max_F) ws->max_F = fabs(w->F);

@@ -92,10 +92,13 @@ WHEEL_QUANTITIES = [
     ("chainage", WheelQuantity.CHAINAGE, "Contact point chainage, m.", float),
     ("speed", WheelQuantity.SPEED, "Wheel centre speed v, m/s.", float),
     ("friction", WheelQuantity.FRICTION, "Polach friction coefficient mu now.", float),
-    ("locked_time", WheelQuantity.LOCKED_TIME, "Total time locked, s.", float),
-    ("lock_events", WheelQuantity.LOCK_EVENTS, "Number of times the wheel locked.", int),
+    ("locked_time", WheelQuantity.LOCKED_TIME,
+     "Total time locked while the car body moved faster than 5 km/h, s (since 1.3: a "
+     "wheel held as the car comes to rest is not locked).", float),
+    ("lock_events", WheelQuantity.LOCK_EVENTS,
+     "Number of times the wheel locked with the car body faster than 5 km/h.", int),
     ("release_events", WheelQuantity.RELEASE_EVENTS,
-     "Number of times a lock was released.", int),
+     "Number of times a counted lock was released.", int),
     ("max_creepage", WheelQuantity.MAX_CREEPAGE, "Largest creepage so far.", float),
     ("max_vertical_force", WheelQuantity.MAX_VERTICAL_FORCE, "Largest P so far, N.", float),
     ("max_creep_force", WheelQuantity.MAX_CREEP_FORCE, "Largest |F| so far, N.", float),
@@ -108,7 +111,7 @@ WHEEL_QUANTITIES = [
      "Rail axial displacement under the wheel, m.", float),
     ("irregularity", WheelQuantity.IRREGULARITY, "Irregularity under the wheel, m.", float),
     ("first_lock_time", WheelQuantity.FIRST_LOCK_TIME,
-     "Time of the first lock, s; -1 if none.", float),
+     "Time of the first counted lock, s; -1 if none.", float),
 ]
 WHEEL_KEYS = KeyTable(WheelQuantity, "wheel quantity", WHEEL_QUANTITIES)
 
