@@ -56,8 +56,9 @@
  *     step callback              vtb_step_callback, set_callback
  *     stepping                   step, advance, run_until_stop
  *     queries                    get, get_state, get_wheel, get_wheel_brake,
- *                                get_monitor, get_car, get_car_state,
- *                                get_car_brake, get_coupler and the counts
+ *                                get_monitor, get_rail_points, get_car,
+ *                                get_car_state, get_car_brake, get_coupler
+ *                                and the counts
  *     embedding (bridge hosts)   supports' forces and base motion,
  *                                vtb_iteration_callback
  *     track-bridge interaction   rail loads, solve_static, rail forces and
@@ -1031,9 +1032,17 @@ enum vtb_quantity {
     VTB_Q_ENERGY_RESIDUAL = 22,   /**< the balance above; should be ~0 */
     VTB_Q_ENERGY_INITIAL_KINETIC = 23, /**< kinetic energy at the start */
     VTB_Q_SPEED_AT_BRAKE = 24,   /**< car body speed at brake application */
-    /** Work done on the rail by prescribed support-base motion
-     *  (vtb_integrator_set_support_motion), J; an input to the account:
-     *  the residual subtracts it like CREEP_WORK_ON_RAIL. */
+    /** Work done ON THE RAIL by prescribed support-base motion
+     *  (vtb_integrator_set_support_motion), J, positive when the moving
+     *  bases feed energy into the track.  The model keeps each pad a
+     *  spring and dashpot to fixed ground and moves its base through the
+     *  right-hand-side force kz1 z + cz1 zd (kx1 x + cx1 xd) on the rail;
+     *  this is the work of those forces on the rail's displacement, sum
+     *  over the steps of du . (f_old + f_new) / 2.  An input to the
+     *  account: the residual subtracts it like CREEP_WORK_ON_RAIL.  It is
+     *  NOT the work the supports do on the host's structure (that is
+     *  VTB_Q_ENERGY_INTERFACE_WORK): the two differ by the pads' own
+     *  energy change relative to the moving bases. */
     VTB_Q_ENERGY_BASE_WORK = 25,
     /** Energy dissipated by the couplers' dampers, J (0 for one car); the
      *  couplers' springs are part of ELASTIC.  The residual counts it like
@@ -1049,7 +1058,24 @@ enum vtb_quantity {
     /** Work done on the rail by the distributed rail loads
      *  (vtb_integrator_add_rail_load), J; an input to the account like
      *  BASE_WORK. */
-    VTB_Q_ENERGY_RAIL_LOAD_WORK = 29
+    VTB_Q_ENERGY_RAIL_LOAD_WORK = 29,
+    /** The work the supports' forces have done ON THE HOST'S STRUCTURE
+     *  through the base motion since init, J (since 1.3): the sum over the
+     *  supports and the steps of the force a pad passes to its base (z up,
+     *  x forward: -force_vertical and force_longitudinal of
+     *  vtb_integrator_get_supports, at the step's start and end, averaged)
+     *  times the base's displacement over the step (the z and x given to
+     *  the motion calls).  Positive when the track puts energy into the
+     *  structure (a deck deflecting under the vehicle).  A host closes its
+     *  own energy with it: the structure's kinetic and strain energy plus
+     *  what it dissipated equal this work, to the host's time
+     *  discretisation (exactly for a strongly coupled host that integrates
+     *  by the trapezoid, as Newmark's average acceleration does; a
+     *  staggered host applies forces one step old and differs by that
+     *  lag).  Not part of the residual (the track's account holds
+     *  VTB_Q_ENERGY_BASE_WORK); 0 without base motion.  Costs a step
+     *  O(the supports that moved). */
+    VTB_Q_ENERGY_INTERFACE_WORK = 30
 };
 
 /* In a train, the VTB_Q_ quantities that name "the car body" (CHAINAGE,
@@ -1081,9 +1107,15 @@ enum vtb_wheel_quantity {
     VTB_W_CHAINAGE = 7,        /**< contact point chainage, m */
     VTB_W_SPEED = 8,           /**< wheel centre speed v, m/s */
     VTB_W_FRICTION = 9,        /**< Polach friction coefficient mu now */
+    /* The lock counters (LOCKED_TIME, LOCK_EVENTS, RELEASE_EVENTS,
+     * FIRST_LOCK_TIME) count while the car body moves faster than 5 km/h
+     * (1.389 m/s; since 1.3): a wheel held as its car comes to rest, or
+     * stands, is not a lock, nor is a lock that begins below that speed
+     * (where a wheel slide protection is out too).  VTB_W_LOCKED itself is
+     * the wheel's state at any speed. */
     VTB_W_LOCKED_TIME = 10,    /**< total time locked, s */
     VTB_W_LOCK_EVENTS = 11,    /**< number of times it locked */
-    VTB_W_RELEASE_EVENTS = 12, /**< number of times a lock was released */
+    VTB_W_RELEASE_EVENTS = 12, /**< number of times a counted lock was released */
     VTB_W_MAX_CREEPAGE = 13,
     VTB_W_MAX_VERTICAL_FORCE = 14,     /**< N */
     VTB_W_MAX_CREEP_FORCE = 15,        /**< max |F|, N */
@@ -1150,6 +1182,18 @@ VTB_API int vtb_integrator_monitor_count(const vtb_integrator *integrator, int *
 /** A rail response (enum vtb_monitor_quantity) at monitor point index. */
 VTB_API int vtb_integrator_get_monitor(const vtb_integrator *integrator,
                                        int index, int key, double *value);
+/**
+ * A rail response (enum vtb_monitor_quantity) at n rail points at once,
+ * anywhere on the track (since 1.3): values[i] is the quantity at chainage
+ * x[i], m, as a monitor point there would report it (the same
+ * interpolation, the loaded element's own bending included); on the
+ * circular track a chainage is taken modulo the ring, on the long track one
+ * outside [0, length] is VTB_E_RANGE.  VTB_M_CHAINAGE gives x[i] back.
+ * After init; O(n) (one element search each); n == 0 reads nothing.  For
+ * many points each step, e.g. a host's deck sampled at its own nodes.
+ */
+VTB_API int vtb_integrator_get_rail_points(const vtb_integrator *integrator, int n,
+                                           const double *x, int key, double *values);
 
 /** Per-car quantities (vtb_integrator_get_car). */
 enum vtb_car_quantity {

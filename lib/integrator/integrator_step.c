@@ -473,8 +473,24 @@ static void step_commit_track(vtb_integrator *it)
     }
     const double ar = it->tp.track->p[VTB_TRACK_AR], br = it->tp.track->p[VTB_TRACK_BR];
     const int base = it->ts.base_active || it->ts.base_active_old;
+    const int rayleigh = ar != 0.0 || br != 0.0;
+    /* the base work: both base-force vectors are zero outside the union of
+     * their spans, so only the span's increments count.  Without Rayleigh
+     * damping they are taken here, before the sweep moves u on, and the
+     * sweep keeps its fast form over the whole track: the step costs what
+     * the host moves, not the track's length (issue 28). */
+    double wb = 0.0;
+    int blo = 0, bhi = -1;
+    vtbi_interface_work_begin(it); /* nothing to do if no support ever moved */
+    if (base) {
+        blo = it->ts.base_lo < it->ts.base_lo_old ? it->ts.base_lo : it->ts.base_lo_old;
+        bhi = it->ts.base_hi > it->ts.base_hi_old ? it->ts.base_hi : it->ts.base_hi_old;
+        if (!rayleigh)
+            for (int i = blo; i <= bhi; ++i)
+                wb += (un[i] - u[i]) * 0.5 * (it->ts.base_force_old[i] + it->ts.base_force[i]);
+    }
     double damp = 0.0;
-    if (ar != 0.0 || br != 0.0 || base) {
+    if (rayleigh) {
         /* the increment and the mean velocity are wanted after the sweep */
         for (int i = 0; i < n; ++i) {
             double d = un[i] - u[i];
@@ -516,20 +532,18 @@ static void step_commit_track(vtb_integrator *it)
     if (br != 0.0) damp += br * vtb_fe_quadratic(&it->tp.fe, it->tp.fe.k, du, vb);
     it->en.track_damping += damp;
     if (base) {
-        /* both vectors are zero outside the union of their spans */
-        int lo = it->ts.base_lo < it->ts.base_lo_old ? it->ts.base_lo : it->ts.base_lo_old;
-        int hi = it->ts.base_hi > it->ts.base_hi_old ? it->ts.base_hi : it->ts.base_hi_old;
-        double wb = 0.0;
-        for (int i = lo; i <= hi; ++i)
-            wb += du[i] * 0.5 * (it->ts.base_force_old[i] + it->ts.base_force[i]);
+        if (rayleigh)
+            for (int i = blo; i <= bhi; ++i)
+                wb += du[i] * 0.5 * (it->ts.base_force_old[i] + it->ts.base_force[i]);
         it->en.base += wb;
-        if (lo <= hi)
-            memcpy(it->ts.base_force_old + lo, it->ts.base_force + lo,
-                   (size_t)(hi - lo + 1) * sizeof(double));
+        if (blo <= bhi)
+            memcpy(it->ts.base_force_old + blo, it->ts.base_force + blo,
+                   (size_t)(bhi - blo + 1) * sizeof(double));
         it->ts.base_lo_old = it->ts.base_lo;
         it->ts.base_hi_old = it->ts.base_hi;
         it->ts.base_active_old = it->ts.base_active;
     }
+    vtbi_interface_work_end(it);
 }
 
 /* ---- phase 6: commit the wheels ----------------------------------------- */
@@ -545,8 +559,14 @@ static void step_commit_wheels(vtb_integrator *it, const struct vtbi_step *st)
             struct wheel_summary *ws = &car->vs.ws[k];
             const struct wheel_eval *e = &cs->e[k];
             const int locked = cs->locked[k] != 0;
-            if (locked && !w->locked && ws->lock_events++ == 0) ws->first_lock_time = st->t1;
-            if (!locked && w->locked) ws->release_events++;
+            /* a lock counts while the car moves (VTBI_LOCK_COUNT_SPEED) */
+            const int moving = fabs(cs->qd_new[DOF_XC]) > VTBI_LOCK_COUNT_SPEED;
+            if (locked && !w->locked && moving) {
+                ws->lock_counted = 1;
+                if (ws->lock_events++ == 0) ws->first_lock_time = st->t1;
+            }
+            if (!locked && w->locked && ws->lock_counted) ws->release_events++;
+            if (!locked) ws->lock_counted = 0;
             car->vs.P_prev[k] = w->P;
             car->vs.F_prev[k] = w->F;
             w->P = e->P;
@@ -569,7 +589,7 @@ static void step_commit_wheels(vtb_integrator *it, const struct vtbi_step *st)
                 w->rail_x = vtbi_dot6(pt->dof, pt->nx, it->ts.u) + pt->cx * e->F;
                 w->rail_slope = vtbi_dot6(pt->dof, pt->dnz, it->ts.u) - 0.5 * pt->dcz * e->P;
             }
-            if (locked) ws->locked_time += st->dt;
+            if (locked && moving) ws->locked_time += st->dt;
             if (w->creepage > ws->max_creepage) ws->max_creepage = w->creepage;
             if (w->P > ws->max_P) ws->max_P = w->P;
             if (fabs(w->F) > ws->max_F) ws->max_F = fabs(w->F);

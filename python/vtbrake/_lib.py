@@ -127,20 +127,21 @@ PROTOTYPES = {
     "vtb_integrator_support_count": (c_int, [_I, c_int_p]),
     "vtb_integrator_get_supports": (c_int, [_I, c_int, c_double_p, c_double_p,
                                             c_double_p]),
-    "vtb_integrator_set_support_motion": (c_int, [_I, c_int, c_int, c_double_p,
-                                                  c_double_p, c_double_p,
-                                                  c_double_p]),
+    # The range calls of the bridge hosts take their arrays as c_void_p: a
+    # numpy array's address goes in as an int, without a ctypes object a
+    # call (Integrator.support_forces, update_support_motion).
+    "vtb_integrator_set_support_motion": (c_int, [_I, c_int, c_int, c_void_p, c_void_p,
+                                                  c_void_p, c_void_p]),
     "vtb_integrator_set_iteration_callback": (c_int, [_I, ITERATION_CALLBACK,
                                                       c_void_p]),
     # bridge hosts, second round (1.2)
-    "vtb_integrator_get_support_range": (c_int, [_I, c_int, c_int, c_double_p,
-                                                 c_double_p, c_double_p]),
+    "vtb_integrator_get_support_range": (c_int, [_I, c_int, c_int, c_void_p, c_void_p,
+                                                 c_void_p]),
     "vtb_integrator_get_support_resultant": (c_int, [_I, c_int, c_int, c_double,
                                                      c_double_p, c_double_p,
                                                      c_double_p]),
-    "vtb_integrator_update_support_motion": (c_int, [_I, c_int, c_int, c_double_p,
-                                                     c_double_p, c_double_p,
-                                                     c_double_p]),
+    "vtb_integrator_update_support_motion": (c_int, [_I, c_int, c_int, c_void_p, c_void_p,
+                                                     c_void_p, c_void_p]),
     "vtb_integrator_advance": (c_int, [_I, c_int64, POINTER(c_int64)]),
     # track-bridge interaction (1.3)
     "vtb_integrator_add_rail_load": (c_int, [_I, c_double, c_double, c_double, c_double,
@@ -158,6 +159,8 @@ PROTOTYPES = {
     "vtb_integrator_get_rail_envelope": (c_int, [_I, c_int, c_int, c_double_p, c_double_p]),
     "vtb_integrator_get_support_envelope": (c_int, [_I, c_int, c_int, c_double_p]),
     "vtb_integrator_reset_envelope": (c_int, [_I]),
+    # bridge hosts, third round (1.3)
+    "vtb_integrator_get_rail_points": (c_int, [_I, c_int, c_void_p, c_int, c_void_p]),
     # random irregularity
     "vtb_spectrum_psd": (c_int, [c_int, c_double, c_double_p]),
     "vtb_spectrum_variance": (c_int, [c_int, c_double, c_double, c_double_p]),
@@ -165,6 +168,13 @@ PROTOTYPES = {
                                           c_double, c_size_t, c_uint64,
                                           c_double_p]),
 }
+
+#: The functions whose double arrays are declared c_void_p (an address
+#: as an int) instead of POINTER(c_double).
+ADDRESS_ARRAYS = frozenset(("vtb_integrator_set_support_motion",
+                            "vtb_integrator_get_support_range",
+                            "vtb_integrator_update_support_motion",
+                            "vtb_integrator_get_rail_points"))
 
 #: the functions without which the package cannot work at all
 _REQUIRED = ("vtb_version_number", "vtb_version_string", "vtb_strerror")

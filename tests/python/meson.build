@@ -31,6 +31,10 @@
 #                     and round trip, bad files with key paths, the rail
 #                     block and rail_envelope.csv against closed forms,
 #                     1.2 cases without it, Python = the CLI
+#   python-host       issue 28: numpy numbers, negative indices, attribute
+#                     typos refused, sweep()'s worker errors, the labelled
+#                     history frame, Train = vtbrake-run, the zero-copy host
+#                     path (tracemalloc), examples/python/bridge_host.py
 #   python-sweep      vtbrake.sweep(): serial = process pool = a 2-worker
 #                     Dask LocalCluster, bit for bit; failing cases in
 #                     place; dead workers' cases rerun; the cluster leaves
@@ -70,6 +74,7 @@ if is_variable('py3') and py3.found()
     'sweep' : 300,
     'bridge' : 120,
     'rail-case' : 300,
+    'host' : 300,
   }
   foreach name, timeout : py_tests
     test('python-' + name, py3,
