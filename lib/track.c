@@ -6,7 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-enum value_rule { RULE_POSITIVE, RULE_NONNEGATIVE, RULE_PER_SPAN, RULE_FLAG };
+enum value_rule { RULE_POSITIVE, RULE_NONNEGATIVE, RULE_PER_SPAN, RULE_FLAG, RULE_TEMPERATURE };
 
 static const struct {
     const char *name;
@@ -27,6 +27,9 @@ static const struct {
     [VTB_TRACK_LENGTH] = {"length", 120.0, RULE_POSITIVE},
     [VTB_TRACK_ELEMENTS_PER_SPAN] = {"elements per span", 1.0, RULE_PER_SPAN},
     [VTB_TRACK_ELEMENT_BENDING] = {"element bending", 1.0, RULE_FLAG},
+    [VTB_TRACK_ALPHA] = {"alpha", 1.2e-5, RULE_NONNEGATIVE},
+    [VTB_TRACK_RAIL_TEMPERATURE_CHANGE] = {"rail temperature change", 0.0, RULE_TEMPERATURE},
+    [VTB_TRACK_FREE_ENDS] = {"free ends", 0.0, RULE_FLAG},
 };
 
 int vtb_track_create(int kind, vtb_track **out)
@@ -45,6 +48,7 @@ int vtb_track_create(int kind, vtb_track **out)
     }
     t->err = t->err_buf;
     t->kind = kind;
+    vtb_track_zones_default(&t->zones);
     for (int k = 0; k < VTB_TRACK_NKEYS; ++k) t->p[k] = track_keys[k].value;
     if (kind == VTB_TRACK_LONG) t->p[VTB_TRACK_LENGTH] = 1200.0; /* 2000 spacings */
     gx[0] = 0.0;
@@ -64,6 +68,7 @@ void vtb_track_free(vtb_track *t)
     free(t->irregularity_x);
     free(t->irregularity_r);
     free(t->monitor_x);
+    vtb_track_zones_free(&t->zones);
     free(t);
 }
 
@@ -87,7 +92,8 @@ vtb_track *vtb_track_clone(const vtb_track *t)
     c->irregularity_r = copy_array(t->irregularity_r, t->n_irregularity);
     c->monitor_x = copy_array(t->monitor_x, (size_t)t->n_monitor);
     c->cap_monitor = t->n_monitor;
-    if (c->gradient_x == NULL || c->gradient_permille == NULL ||
+    int zones_failed = vtb_track_zones_copy(&c->zones, &t->zones);
+    if (zones_failed ||c->gradient_x == NULL || c->gradient_permille == NULL ||
         (t->n_irregularity > 0 && (c->irregularity_x == NULL || c->irregularity_r == NULL)) ||
         (t->n_monitor > 0 && c->monitor_x == NULL)) {
         vtb_track_free(c);
@@ -121,6 +127,9 @@ int vtb_track_set(vtb_track *t, int key, double value)
         !(value >= 1.0 && value <= VTB_TRACK_MAX_ELEMENTS_PER_SPAN && value == floor(value)))
         return vtb_fail(t->err, VTB_E_INVALID, "track %s must be a whole number in [1, %d], got %g",
                         name, VTB_TRACK_MAX_ELEMENTS_PER_SPAN, value);
+    if (track_keys[key].rule == RULE_TEMPERATURE && (!vtb_finite(value) || fabs(value) > 200.0))
+        return vtb_fail(t->err, VTB_E_INVALID,
+                        "track %s must be finite, |dT| <= 200 K, got %g", name, value);
     if (track_keys[key].rule == RULE_FLAG && !(value == 0.0 || value == 1.0))
         return vtb_fail(t->err, VTB_E_INVALID, "track %s must be 0 or 1, got %g", name, value);
     t->p[key] = value;
@@ -312,6 +321,7 @@ void vtb_fe_free(struct vtb_fe *fe)
     free(fe->k);
     free(fe->m);
     free(fe->support_damping);
+    free(fe->support_k);
     free(fe->element_dof);
     memset(fe, 0, sizeof *fe);
 }
@@ -380,12 +390,14 @@ int vtb_fe_build(const vtb_track *t, struct vtb_fe *fe, char *err)
     fe->element_bending = t->p[VTB_TRACK_ELEMENT_BENDING] != 0.0;
     fe->EI = t->p[VTB_TRACK_E] * t->p[VTB_TRACK_I];
     fe->EA = t->p[VTB_TRACK_E] * t->p[VTB_TRACK_A];
+    fe->free_ends = !fe->periodic && t->p[VTB_TRACK_FREE_ENDS] != 0.0;
     fe->node_dof = malloc(3 * (size_t)fe->n_nodes * sizeof(int));
     if (fe->node_dof == NULL) goto nomem;
     int nd = 0;
     for (int i = 0; i < fe->n_nodes; ++i) {
         int fixed = !fe->periodic && (i == 0 || i == fe->n_nodes - 1);
-        for (int d = 0; d < 3; ++d) fe->node_dof[3 * i + d] = fixed ? -1 : nd++;
+        for (int d = 0; d < 3; ++d)
+            fe->node_dof[3 * i + d] = fixed && !(d == 2 && fe->free_ends) ? -1 : nd++;
     }
     fe->n_dof = nd;
 
@@ -398,8 +410,9 @@ int vtb_fe_build(const vtb_track *t, struct vtb_fe *fe, char *err)
     fe->k = calloc((size_t)nd * width, sizeof(double));
     fe->m = calloc((size_t)nd * width, sizeof(double));
     fe->support_damping = calloc((size_t)nd, sizeof(double));
+    fe->support_k = calloc((size_t)nd, sizeof(double));
     if (fe->row_ptr == NULL || fe->col == NULL || fe->k == NULL || fe->m == NULL ||
-        fe->support_damping == NULL)
+        fe->support_damping == NULL || fe->support_k == NULL)
         goto nomem;
     /* Every row gets exactly its candidate columns (free ones), sorted. */
     int pos = 0;
@@ -477,14 +490,19 @@ int vtb_fe_build(const vtb_track *t, struct vtb_fe *fe, char *err)
         S[13] = A[5 * 6 + 5] + A[2 * 6 + 2];
         S[14] = A[2 * 6 + 5];
     }
-    /* Discrete supports on the span ends: springs into K, dashpots aside. */
+    /* Discrete supports on the span ends: springs into K, dashpots aside;
+     * every support's axial spring the factor's (rail_law.h); a free end
+     * node is no support. */
+    const double kx = vtb_track_factor_kx(t);
     for (int i = 0; i < fe->n_nodes; i += per_span) {
         int rz = fe->node_dof[3 * i], rx = fe->node_dof[3 * i + 2];
+        if (rz < 0) continue;
         for (int s = 0; s < 2; ++s) {
             int r = s == 0 ? rz : rx;
-            if (r < 0) continue;
+            double k = s == 0 ? t->p[VTB_TRACK_KZ1] : kx;
             for (int q = fe->row_ptr[r]; q < fe->row_ptr[r + 1]; ++q)
-                if (fe->col[q] == r) fe->k[q] += s == 0 ? t->p[VTB_TRACK_KZ1] : t->p[VTB_TRACK_KX1];
+                if (fe->col[q] == r) fe->k[q] += k;
+            fe->support_k[r] = k;
             fe->support_damping[r] = s == 0 ? t->p[VTB_TRACK_CZ1] : t->p[VTB_TRACK_CX1];
         }
     }
@@ -527,6 +545,16 @@ void vtb_fe_element_product(const struct vtb_fe *fe, char which, const double *r
 {
     const double *S = which == 'm' ? fe->ms : fe->ks;
     static const double fixed[3] = {0.0, 0.0, 0.0};
+    if (fe->free_ends) { /* not 3 free DOFs a node: by the assembled CSR rows */
+        const double *A = which == 'm' ? fe->m : fe->k;
+        for (int r = 0; r < fe->n_dof; ++r) {
+            double s = which == 'm' ? 0.0 : -fe->support_k[r] * w[r];
+            for (int q = fe->row_ptr[r]; q < fe->row_ptr[r + 1]; ++q) s += A[q] * w[fe->col[q]];
+            out[r] = s;
+        }
+        out[fe->n_dof] = 0.0;
+        return;
+    }
     const int nf = fe->n_dof / 3; /* free nodes, numbered 3 DOFs after 3 */
     out[fe->n_dof] = 0.0;
     if (nf == 1) {

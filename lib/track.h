@@ -5,8 +5,9 @@
 #include <stddef.h>
 
 #include "internal.h"
+#include "track_resistance.h"
 
-#define VTB_TRACK_NKEYS 14
+#define VTB_TRACK_NKEYS 17
 #define VTB_TRACK_MAX_ELEMENTS_PER_SPAN 32
 
 struct vtb_track {
@@ -21,6 +22,8 @@ struct vtb_track {
     int n_monitor;
     int cap_monitor;
     double *monitor_x;
+    /* resistance laws and temperature zones (track_resistance.c) */
+    struct vtb_track_zones zones;
     /* err points at err_buf: getters of a const handle report through it */
     char *err;
     char err_buf[VTB_ERRMSG_SIZE];
@@ -55,6 +58,10 @@ struct vtb_fe {
     int element_bending;
     double EI, EA;
     int n_dof;     /* free DOFs */
+    /* the long track's ends free axially (VTB_TRACK_FREE_ENDS): the free
+     * DOFs are then not 3 a node, and the element products go by CSR */
+    int free_ends;
+    double *support_k; /* the supports' stiffness per free DOF (in k) */
     int *node_dof; /* 3 per node: global free index or -1 (fixed) */
     /* Stiffness and consistent mass on one pattern, CSR, both triangles. */
     int *row_ptr;
