@@ -51,6 +51,8 @@ endif
 inc = include_directories('include')
 
 subdir('lib')
+# The reference structure model, a second library on the public API.
+subdir('structure')
 
 # After `meson install`, refresh the loader's cache so that programs find
 # the new library without LD_LIBRARY_PATH (skipped under DESTDIR and when

@@ -23,6 +23,8 @@ subdir('studies')
 # Embedding in a bridge model: support forces and base motion.
 subdir('bridge')
 subdir('track_bridge')
+# The reference structure model (libvtbstruct).
+subdir('structure')
 # The Python binding (ctypes).
 subdir('python')
 # Robustness: hostile input, threads, long runs.
