@@ -33,6 +33,8 @@ struct vtbs_coupling {
     int strong;
     double strong_tol;
     int envelope_empty;
+    int (*restart)(void *);
+    void *restart_user;
     char err[VTBS_ERR_LEN];
 };
 
@@ -222,6 +224,57 @@ int vtbs_coupling_create(vtb_integrator *it, const vtb_track *track, int n,
     return VTBS_OK;
 }
 
+int vtbs_coupling_reset(vtbs_coupling *c)
+{
+    if (c == NULL) return VTBS_E_NULL;
+    for (int i = 0; i < c->n; ++i) {
+        struct cdeck *k = &c->cd[i];
+        vtbs_deck *d = k->d;
+        const size_t b = (size_t)d->n_dof * sizeof(double);
+        memset(d->q, 0, b);
+        memset(d->qd, 0, b);
+        memset(d->qdd, 0, b);
+        deck_motion(k, d->q, d->qd);
+        int rc = hand_motion(c, k);
+        if (rc != VTBS_OK) return rc;
+    }
+    return VTBS_OK;
+}
+
+int vtbs_coupling_set_restart(vtbs_coupling *c, int (*restart)(void *), void *user)
+{
+    if (c == NULL) return VTBS_E_NULL;
+    c->restart = restart;
+    c->restart_user = user;
+    return VTBS_OK;
+}
+
+int vtbs_coupling_get_motion(const vtbs_coupling *c, int deck, double *x, double *z)
+{
+    if (c == NULL) return VTBS_E_NULL;
+    if (deck < 0 || deck >= c->n) return VTBS_E_RANGE;
+    const struct cdeck *k = &c->cd[deck];
+    if (x) memcpy(x, k->bx, (size_t)k->count * sizeof(double));
+    if (z) memcpy(z, k->bz, (size_t)k->count * sizeof(double));
+    return VTBS_OK;
+}
+
+/* The track's static solve on the motion in bx, bz (restarted first if
+ * the caller asked). */
+static int track_solve(vtbs_coupling *c)
+{
+    if (c->restart != NULL) {
+        if (c->restart(c->restart_user) != 0)
+            return vtbs_fail(c->err, VTBS_E_LIBRARY, "solve_static: the restart callback failed");
+        for (int i = 0; i < c->n; ++i) {
+            int rc = hand_motion(c, &c->cd[i]);
+            if (rc != VTBS_OK) return rc;
+        }
+    }
+    int st = vtb_integrator_solve_static(c->it);
+    return st == VTB_OK ? VTBS_OK : lib_fail(c, st, "solve_static");
+}
+
 int vtbs_coupling_set_shift(vtbs_coupling *c, double kx, double kz)
 {
     if (c == NULL) return VTBS_E_NULL;
@@ -303,8 +356,8 @@ int vtbs_coupling_solve_static(vtbs_coupling *c, double tol, int max_iter, int *
         int rc = hand_motion(c, &c->cd[i]);
         if (rc != VTBS_OK) return rc;
     }
-    int st = vtb_integrator_solve_static(c->it);
-    if (st != VTB_OK) return lib_fail(c, st, "solve_static");
+    int rc0 = track_solve(c);
+    if (rc0 != VTBS_OK) return rc0;
     double delta = INFINITY;
     int iter;
     for (iter = 1; iter <= max_iter; ++iter) {
@@ -331,8 +384,8 @@ int vtbs_coupling_solve_static(vtbs_coupling *c, double tol, int max_iter, int *
             rc = hand_motion(c, k);
             if (rc != VTBS_OK) return rc;
         }
-        st = vtb_integrator_solve_static(c->it);
-        if (st != VTB_OK) return lib_fail(c, st, "solve_static");
+        rc0 = track_solve(c);
+        if (rc0 != VTBS_OK) return rc0;
         if (!isfinite(delta))
             return vtbs_fail(c->err, VTBS_E_CONVERGENCE, "solve_static: the iteration diverged");
         if (delta <= tol) break;

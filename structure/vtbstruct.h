@@ -191,6 +191,11 @@ VTBS_API int vtbs_coupling_create(vtb_integrator *integrator, const vtb_track *t
                                   vtbs_deck *const *decks, vtbs_coupling **out);
 /** Free (NULL is a no-op); removes its iteration callback if it set one. */
 VTBS_API void vtbs_coupling_free(vtbs_coupling *coupling);
+/** Every deck back to rest, undeflected (the state of a new deck), its
+ *  supports' base motion handed over: with vtb_integrator_reset before
+ *  it, the next init starts the coupled system afresh (a staged analysis
+ *  at another train position).  The envelope is kept. */
+VTBS_API int vtbs_coupling_reset(vtbs_coupling *coupling);
 /** Override the static iteration's shifts (N/m per support; > 0): use the
  *  largest elastic stiffness of any zone's law. */
 VTBS_API int vtbs_coupling_set_shift(vtbs_coupling *coupling, double kx, double kz);
@@ -213,6 +218,32 @@ VTBS_API int vtbs_coupling_set_shift(vtbs_coupling *coupling, double kx, double 
  */
 VTBS_API int vtbs_coupling_solve_static(vtbs_coupling *coupling, double tol, int max_iter,
                                         int *iterations);
+
+/**
+ * The track's plastic state and the iteration.  vtb_integrator_solve_static
+ * carries the supports' plastic slip on from the present state, so each
+ * iteration of vtbs_coupling_solve_static commits slip at an intermediate
+ * base motion, and the result depends on the iteration's path (measured:
+ * the fixed bearing's force under the deck's +35 K of UIC 774-3 E1-3 20 %
+ * above a single-step Newton solution of the same system,
+ * docs/structures.md).  A restart callback removes that: when set, the
+ * coupling calls restart(user) before every track solve of the iteration,
+ * and the callback must bring the integrator back to the state before this
+ * analysis stage (e.g. vtb_integrator_reset, the previous stage's base
+ * motion (vtbs_coupling_get_motion) given before vtb_integrator_init, the
+ * stage's rail loads added); the coupling then gives the iterate's motion
+ * and solves, so every iterate is one step from the same state, as a
+ * single Newton solve of the coupled system would be.  NULL: none (the
+ * default).  The callback returns 0, or non-zero to stop the solve
+ * (VTBS_E_LIBRARY).
+ */
+VTBS_API int vtbs_coupling_set_restart(vtbs_coupling *coupling, int (*restart)(void *user),
+                                       void *user);
+/** Deck d's supports' present base motion (what the coupling last gave),
+ *  longitudinal x and vertical z (up), count entries each
+ *  (vtbs_coupling_support_range); either may be NULL. */
+VTBS_API int vtbs_coupling_get_motion(const vtbs_coupling *coupling, int deck, double *x,
+                                      double *z);
 
 /**
  * Strong dynamic coupling (on != 0): installs an iteration callback on the

@@ -10,3 +10,19 @@ foreach name, spec : struct_tests
     dependencies : [vtb_test_dep, vtbstruct_dep, m_dep])
   test(name, exe, suite : spec[0], timeout : spec[1])
 endforeach
+
+# The UIC 774-3 test cases (a program the Python test runs and compares
+# with its own numpy FE of the same system).
+uic_cases = executable('uic_cases', 'uic_cases.c', dependencies : [vtbstruct_dep, m_dep])
+if is_variable('py3') and py3.found()
+  uic_env = environment()
+  uic_env.set('VTBS_UIC_CASES', uic_cases.full_path())
+  uic_env.set('VTBS_UIC_STEP', '50')
+  test('structure-uic-cases', py3,
+    args : ['-m', 'unittest', '-v', 'test_uic_fe'],
+    workdir : meson.current_source_dir(),
+    env : uic_env,
+    depends : [uic_cases],
+    suite : 'structure',
+    timeout : 300)
+endif
