@@ -3,6 +3,7 @@
 # the track through libvtbrake's public support calls.
 struct_tests = {
   'test_struct_statics' : [['structure', 'valgrind'], 60],
+  'test_struct_coupled' : [['structure'], 120],
 }
 foreach name, spec : struct_tests
   exe = executable(name, name + '.c',
