@@ -24,6 +24,7 @@ if is_variable('py3') and py3.found()
     workdir : meson.current_source_dir(),
     env : uic_env,
     depends : [uic_cases],
-    suite : 'structure',
+    # 'python' too: the sanitizer stage of .ci/run leaves python3 tests out
+    suite : ['structure', 'python'],
     timeout : 300)
 endif
