@@ -19,6 +19,7 @@ struct cdeck {
     struct vtbs_probe *pr;      /* each support at the rail level */
     struct vtbs_probe ends[2];  /* the deck's ends at the rail level */
     double *fv, *fl, *fv_used, *fl_used, *bx, *bz, *bxd, *bzd, *urel;
+    double *rx, *rz, *rx_old, *rz_old; /* the static iteration's residuals */
     double *Kc; /* K + B' S B, factored */
     double fx_max[VTBS_MAX_BEARINGS], fx_min[VTBS_MAX_BEARINGS];
     double end_max, rel_max;
@@ -172,7 +173,7 @@ int vtbs_coupling_create(vtb_integrator *it, const vtb_track *track, int n,
         if (k->first < 0) k->first = 0;
         int m = k->count > 0 ? k->count : 1;
         k->pr = malloc((size_t)m * sizeof *k->pr);
-        k->fv = calloc((size_t)m * 9, sizeof(double));
+        k->fv = calloc((size_t)m * 13, sizeof(double));
         k->Kc = malloc((size_t)d->n_dof * (VTBS_BW + 1) * sizeof(double));
         if (k->pr == NULL || k->fv == NULL || k->Kc == NULL) {
             rc = vtbs_fail(c->err, VTBS_E_NOMEM, "out of memory");
@@ -186,6 +187,10 @@ int vtbs_coupling_create(vtb_integrator *it, const vtb_track *track, int n,
         k->bxd = k->bz + m;
         k->bzd = k->bxd + m;
         k->urel = k->bzd + m;
+        k->rx = k->urel + m;
+        k->rz = k->rx + m;
+        k->rx_old = k->rz + m;
+        k->rz_old = k->rx_old + m;
         for (int s = 0; s < k->count; ++s) {
             double x = xs[k->first + s];
             if (x < x0) x = x0;
@@ -358,10 +363,13 @@ int vtbs_coupling_solve_static(vtbs_coupling *c, double tol, int max_iter, int *
     }
     int rc0 = track_solve(c);
     if (rc0 != VTBS_OK) return rc0;
-    double delta = INFINITY;
+    double delta = INFINITY, omega = 1.0;
     int iter;
     for (iter = 1; iter <= max_iter; ++iter) {
+        /* the fixed-point map: the decks' shifted solve under the forces
+         * of the last track solve, into rhs; its residual r = B q_new - b */
         delta = 0.0;
+        double rr = 0.0, rd = 0.0; /* r_old . (r - r_old), |r - r_old|^2 */
         for (int i = 0; i < c->n; ++i) {
             struct cdeck *k = &c->cd[i];
             vtbs_deck *d = k->d;
@@ -372,16 +380,39 @@ int vtbs_coupling_solve_static(vtbs_coupling *c, double tol, int max_iter, int *
                 vtbs_probe_load(&k->pr[s], k->fl[s] + c->sx * k->bx[s], -k->fv[s] + c->sz * k->bz[s],
                                 d->rhs);
             vtbs_band_solve(d->n_dof, k->Kc, d->rhs);
-            memcpy(d->q, d->rhs, (size_t)d->n_dof * sizeof(double));
             for (int s = 0; s < k->count; ++s) {
                 const struct vtbs_probe *p = &k->pr[s];
-                double bx = vtbs_probe_dot(p, p->cx, d->q), bz = vtbs_probe_dot(p, p->cz, d->q);
-                delta = fmax(delta, fmax(fabs(bx - k->bx[s]), fabs(bz - k->bz[s])));
-                k->bx[s] = bx;
-                k->bz[s] = bz;
-                k->bxd[s] = k->bzd[s] = 0.0;
+                k->rx[s] = vtbs_probe_dot(p, p->cx, d->rhs) - k->bx[s];
+                k->rz[s] = vtbs_probe_dot(p, p->cz, d->rhs) - k->bz[s];
+                delta = fmax(delta, fmax(fabs(k->rx[s]), fabs(k->rz[s])));
+                double ex = k->rx[s] - k->rx_old[s], ez = k->rz[s] - k->rz_old[s];
+                rr += k->rx_old[s] * ex + k->rz_old[s] * ez;
+                rd += ex * ex + ez * ez;
             }
-            rc = hand_motion(c, k);
+        }
+        /* With a restart every iterate is one track solve from the same
+         * state, so the iteration's path does not matter and Irons-Tuck
+         * (Aitken) relaxation may speed it up; without one the plain
+         * monotone iteration (omega = 1) keeps the plastic path monotone. */
+        if (c->restart != NULL && iter > 1 && rd > 0.0) {
+            omega = -omega * rr / rd;
+            omega = fmin(fmax(omega, 0.1), 10.0);
+        } else {
+            omega = 1.0;
+        }
+        for (int i = 0; i < c->n; ++i) {
+            struct cdeck *k = &c->cd[i];
+            vtbs_deck *d = k->d;
+            for (int j = 0; j < d->n_dof; ++j) d->q[j] += omega * (d->rhs[j] - d->q[j]);
+            for (int s = 0; s < k->count; ++s) {
+                const struct vtbs_probe *p = &k->pr[s];
+                k->bx[s] = vtbs_probe_dot(p, p->cx, d->q);
+                k->bz[s] = vtbs_probe_dot(p, p->cz, d->q);
+                k->bxd[s] = k->bzd[s] = 0.0;
+                k->rx_old[s] = k->rx[s];
+                k->rz_old[s] = k->rz[s];
+            }
+            int rc = hand_motion(c, k);
             if (rc != VTBS_OK) return rc;
         }
         rc0 = track_solve(c);

@@ -18,7 +18,7 @@ uic_cases = executable('uic_cases', 'uic_cases.c', dependencies : [vtbstruct_dep
 if is_variable('py3') and py3.found()
   uic_env = environment()
   uic_env.set('VTBS_UIC_CASES', uic_cases.full_path())
-  uic_env.set('VTBS_UIC_STEP', '50')
+  uic_env.set('VTBS_UIC_STEP', '30')
   test('structure-uic-cases', py3,
     args : ['-m', 'unittest', '-v', 'test_uic_fe'],
     workdir : meson.current_source_dir(),

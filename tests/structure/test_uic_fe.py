@@ -17,8 +17,7 @@ this model must agree within the standard's own acceptance, 10 %, on every
 figure of the temperature-only, braking-only and staged analyses.
 
 Environment: VTBS_UIC_CASES = the program; VTBS_UIC_STEP = train position
-step, m (50 in CI; the program's default is 10); VTBS_UIC_ALL=1 adds
-E4-6 and G1-3 (CI runs E1-3 and G4-6).
+step, m (30 in CI; the program's default is 10).
 """
 import math
 import os
@@ -315,11 +314,9 @@ class UicCases(unittest.TestCase):
     def test_E1_3(self):
         self.check_case('E1-3')
 
-    @unittest.skipUnless(os.environ.get('VTBS_UIC_ALL'), 'CI time: set VTBS_UIC_ALL=1')
     def test_E4_6(self):
         self.check_case('E4-6')
 
-    @unittest.skipUnless(os.environ.get('VTBS_UIC_ALL'), 'CI time: set VTBS_UIC_ALL=1')
     def test_G1_3(self):
         self.check_case('G1-3')
 
