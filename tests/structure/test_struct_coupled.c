@@ -9,7 +9,10 @@
  *  (h) dynamics, staggered: the same braking load ramped (2 s on a linear
  *      track, 6 s on the bilinear one) reaches the strongly coupled static
  *      answer: the mean over 1 s of hold against the static solve, 2 %.
- *      TSC_TRACE=1 prints the history every 0.1 s.
+ *      TSC_TRACE=1 prints the history every 0.1 s;
+ *  (i) strong coupling (vtbs_coupling_set_strong) against staggered: the
+ *      fixed bearing's force history under a 0.5 s ramp; the staggered
+ *      lag is first order, the difference halves with dt.
  */
 #include <math.h>
 #include <stdio.h>
@@ -194,6 +197,59 @@ static void ramp(int bilinear, double t_ramp)
     unmake(&s);
 }
 
+/* (i) strong against staggered: the linear case of (h) under a 0.5 s
+ * ramp, the fixed bearing's force at every step.  The staggered scheme
+ * lags one step, a first-order error: the largest difference from the
+ * strong history must halve with dt (0.35-0.65, as docs/bridge.md test
+ * (d) asks of the girder). */
+static double strong_difference(double dt, long iters[2], double *peak_out)
+{
+    const double t_end = 1.0;
+    const int steps = (int)lround(t_end / dt);
+    double *h[2];
+    for (int k = 0; k < 2; ++k) {
+        struct sys s;
+        make(&s, 0, 0.0, 0.0, dt);
+        MUST(vtb_integrator_add_rail_load(s.it, 60.0, 360.0, 2e4, 8e4, 0, 0.5, NULL));
+        MUST(vtb_integrator_init(s.it));
+        if (k == 1) SMUST(s.c, vtbs_coupling_set_strong(s.c, 1, 0.01));
+        h[k] = malloc((size_t)steps * sizeof(double));
+        iters[k] = 0;
+        for (int i = 0; i < steps; ++i) {
+            int64_t taken = 0;
+            SMUST(s.c, vtbs_coupling_step(s.c, &taken));
+            vtbs_deck_bearing_force(s.d, 0, &h[k][i], NULL);
+            double n_it = 0.0;
+            MUST(vtb_integrator_get(s.it, VTB_Q_ITERATIONS, &n_it));
+            iters[k] += (long)n_it;
+        }
+        unmake(&s);
+    }
+    double diff = 0.0, peak = 0.0;
+    for (int i = 0; i < steps; ++i) {
+        diff = fmax(diff, fabs(h[1][i] - h[0][i]));
+        peak = fmax(peak, fabs(h[0][i]));
+    }
+    free(h[0]);
+    free(h[1]);
+    *peak_out = peak;
+    return diff / peak;
+}
+
+static void strong(void)
+{
+    long it1[2], it2[2];
+    double p1, p2;
+    double d1 = strong_difference(1e-3, it1, &p1), d2 = strong_difference(5e-4, it2, &p2);
+    printf("     (i) dt 1e-3 s: difference %.3e of the %.1f kN peak (iterations staggered %ld, strong %ld)\n",
+           d1, 1e-3 * p1, it1[0], it1[1]);
+    printf("     (i) dt 5e-4 s: difference %.3e of the %.1f kN peak (iterations staggered %ld, strong %ld)\n",
+           d2, 1e-3 * p2, it2[0], it2[1]);
+    CHECK_TRUE("(i) strong against staggered: the difference halves with dt (ratio 0.35-0.65)",
+               d2 / d1 >= 0.35 && d2 / d1 <= 0.65);
+    printf("     (i) ratio %.3f\n", d2 / d1);
+}
+
 int main(int argc, char **argv)
 {
     check_args(argc, argv);
@@ -206,5 +262,6 @@ int main(int argc, char **argv)
      * slip, and the bearing force settles 8 % below the static answer
      * (docs/structures.md); printed on request, not a check */
     if (getenv("TSC_BILINEAR_2S")) ramp(1, 2.0);
+    strong();
     return check_summary("test_struct_coupled");
 }
