@@ -90,6 +90,25 @@ static int read_forces(vtbs_coupling *c, struct cdeck *k)
     return st == VTB_OK ? VTBS_OK : lib_fail(c, st, "get_support_range");
 }
 
+/* Deck i's static stiffness with the shifts on its supports, factored:
+ * K + B' S B. */
+static int shifted_stiffness(vtbs_coupling *c, int i)
+{
+    struct cdeck *k = &c->cd[i];
+    const vtbs_deck *d = k->d;
+    memcpy(k->Kc, d->K, (size_t)d->n_dof * (VTBS_BW + 1) * sizeof(double));
+    for (int s = 0; s < k->count; ++s) {
+        const struct vtbs_probe *p = &k->pr[s];
+        for (int a = 0; a < 6; ++a)
+            for (int b = a; b < 6; ++b)
+                vtbs_band_add(k->Kc, p->dof0 + a, p->dof0 + b,
+                              c->sx * p->cx[a] * p->cx[b] + c->sz * p->cz[a] * p->cz[b]);
+    }
+    if (vtbs_band_factor(d->n_dof, k->Kc) != 0)
+        return vtbs_fail(c->err, VTBS_E_SINGULAR, "deck %d: shifted stiffness not positive definite", i);
+    return VTBS_OK;
+}
+
 int vtbs_coupling_create(vtb_integrator *it, const vtb_track *track, int n,
                          vtbs_deck *const *decks, vtbs_coupling **out)
 {
@@ -199,19 +218,8 @@ int vtbs_coupling_create(vtb_integrator *it, const vtb_track *track, int n,
         }
         vtbs_deck_probe(d, x0, d->h, &k->ends[0]);
         vtbs_deck_probe(d, x1, d->h, &k->ends[1]);
-        /* the shifted static stiffness */
-        memcpy(k->Kc, d->K, (size_t)d->n_dof * (VTBS_BW + 1) * sizeof(double));
-        for (int s = 0; s < k->count; ++s) {
-            const struct vtbs_probe *p = &k->pr[s];
-            for (int a = 0; a < 6; ++a)
-                for (int b = a; b < 6; ++b)
-                    vtbs_band_add(k->Kc, p->dof0 + a, p->dof0 + b,
-                                  c->sx * p->cx[a] * p->cx[b] + c->sz * p->cz[a] * p->cz[b]);
-        }
-        if (vtbs_band_factor(d->n_dof, k->Kc) != 0) {
-            rc = vtbs_fail(c->err, VTBS_E_SINGULAR, "deck %d: shifted stiffness not positive definite", i);
-            break;
-        }
+        rc = shifted_stiffness(c, i);
+        if (rc != VTBS_OK) break;
         rc = vtbs_deck_newmark_setup(d, dt, beta, gamma);
         if (rc != VTBS_OK) {
             vtbs_fail(c->err, rc, "deck %d: %s", i, d->err);
@@ -254,11 +262,13 @@ int vtbs_coupling_set_restart(vtbs_coupling *c, int (*restart)(void *), void *us
     return VTBS_OK;
 }
 
+static const struct cdeck *deck_of(const vtbs_coupling *c, int deck, int *status);
+
 int vtbs_coupling_get_motion(const vtbs_coupling *c, int deck, double *x, double *z)
 {
-    if (c == NULL) return VTBS_E_NULL;
-    if (deck < 0 || deck >= c->n) return VTBS_E_RANGE;
-    const struct cdeck *k = &c->cd[deck];
+    int st;
+    const struct cdeck *k = deck_of(c, deck, &st);
+    if (k == NULL) return st;
     if (x) memcpy(x, k->bx, (size_t)k->count * sizeof(double));
     if (z) memcpy(z, k->bz, (size_t)k->count * sizeof(double));
     return VTBS_OK;
@@ -288,18 +298,8 @@ int vtbs_coupling_set_shift(vtbs_coupling *c, double kx, double kz)
     c->sx = kx;
     c->sz = kz;
     for (int i = 0; i < c->n; ++i) {
-        struct cdeck *k = &c->cd[i];
-        vtbs_deck *d = k->d;
-        memcpy(k->Kc, d->K, (size_t)d->n_dof * (VTBS_BW + 1) * sizeof(double));
-        for (int s = 0; s < k->count; ++s) {
-            const struct vtbs_probe *p = &k->pr[s];
-            for (int a = 0; a < 6; ++a)
-                for (int b = a; b < 6; ++b)
-                    vtbs_band_add(k->Kc, p->dof0 + a, p->dof0 + b,
-                                  kx * p->cx[a] * p->cx[b] + kz * p->cz[a] * p->cz[b]);
-        }
-        if (vtbs_band_factor(d->n_dof, k->Kc) != 0)
-            return vtbs_fail(c->err, VTBS_E_SINGULAR, "deck %d: shifted stiffness not positive definite", i);
+        int rc = shifted_stiffness(c, i);
+        if (rc != VTBS_OK) return rc;
     }
     return VTBS_OK;
 }
@@ -502,12 +502,19 @@ int vtbs_coupling_step(vtbs_coupling *c, int64_t *taken)
     return VTBS_OK;
 }
 
+/* Deck `deck` of c, or NULL with *status set. */
+static const struct cdeck *deck_of(const vtbs_coupling *c, int deck, int *status)
+{
+    *status = c == NULL ? VTBS_E_NULL : (deck < 0 || deck >= c->n ? VTBS_E_RANGE : VTBS_OK);
+    return *status == VTBS_OK ? &c->cd[deck] : NULL;
+}
+
 int vtbs_coupling_bearing_envelope(const vtbs_coupling *c, int deck, int bearing, double *fx_max,
                                    double *fx_min)
 {
-    if (c == NULL) return VTBS_E_NULL;
-    if (deck < 0 || deck >= c->n) return VTBS_E_RANGE;
-    const struct cdeck *k = &c->cd[deck];
+    int st;
+    const struct cdeck *k = deck_of(c, deck, &st);
+    if (k == NULL) return st;
     if (bearing < 0 || bearing >= k->d->n_bearings) return VTBS_E_RANGE;
     if (fx_max) *fx_max = k->fx_max[bearing];
     if (fx_min) *fx_min = k->fx_min[bearing];
@@ -516,18 +523,20 @@ int vtbs_coupling_bearing_envelope(const vtbs_coupling *c, int deck, int bearing
 
 int vtbs_coupling_deck_envelope(const vtbs_coupling *c, int deck, double *end_max, double *rel_max)
 {
-    if (c == NULL) return VTBS_E_NULL;
-    if (deck < 0 || deck >= c->n) return VTBS_E_RANGE;
-    if (end_max) *end_max = c->cd[deck].end_max;
-    if (rel_max) *rel_max = c->cd[deck].rel_max;
+    int st;
+    const struct cdeck *k = deck_of(c, deck, &st);
+    if (k == NULL) return st;
+    if (end_max) *end_max = k->end_max;
+    if (rel_max) *rel_max = k->rel_max;
     return VTBS_OK;
 }
 
 int vtbs_coupling_support_range(const vtbs_coupling *c, int deck, int *first, int *count)
 {
-    if (c == NULL) return VTBS_E_NULL;
-    if (deck < 0 || deck >= c->n) return VTBS_E_RANGE;
-    if (first) *first = c->cd[deck].first;
-    if (count) *count = c->cd[deck].count;
+    int st;
+    const struct cdeck *k = deck_of(c, deck, &st);
+    if (k == NULL) return st;
+    if (first) *first = k->first;
+    if (count) *count = k->count;
     return VTBS_OK;
 }

@@ -183,6 +183,34 @@ static int coupled(struct model *m)
     return iters;
 }
 
+/* The train at every position (the envelope into r): staged != 0 from the
+ * temperature state (stage 1), else from the unloaded state. */
+static void passage(struct model *m, struct restart *rr, int staged, int restart_on, int n_pos,
+                    double step, double s0, struct result *r)
+{
+    const double L = 300.0, x0 = EMB, x1 = EMB + m->span;
+    r->iters = 0;
+    rr->use_b1 = staged;
+    rr->has_load = 1;
+    for (int p = 0; p < n_pos; ++p) {
+        double head = m->reversed ? x1 - p * step : x0 + p * step;
+        rr->lb = m->reversed ? head : head - L, rr->le = m->reversed ? head + L : head;
+        if (!restart_on) {
+            if (p > 0) {
+                VMUST(m->it, vtb_integrator_reset(m->it));
+                SMUST(m->c, vtbs_coupling_reset(m->c));
+                VMUST(m->it, vtb_integrator_clear_rail_loads(m->it));
+                VMUST(m->it, vtb_integrator_init(m->it));
+                if (staged) coupled(m);
+            }
+            VMUST(m->it, vtb_integrator_add_rail_load(m->it, rr->lb, rr->le, rr->qx, rr->qz, 0, 0.0, NULL));
+        }
+        int k = coupled(m);
+        r->iters = k > r->iters ? k : r->iters;
+        take(m, s0, r, p == 0);
+    }
+}
+
 static void print(const char *name, const char *analysis, const struct result *r)
 {
     printf("case=%s analysis=%s stress_max_MPa=%.4f stress_min_MPa=%.4f bearing_kN=%.3f "
@@ -215,8 +243,7 @@ int main(int argc, char **argv)
         else if (strcmp(argv[a], "--no-restart") == 0) restart_on = 0;
     }
     const double rail_dT = getenv("UIC_RAIL_DT") ? atof(getenv("UIC_RAIL_DT")) : 50.0, s_rail = -E_STEEL * 1.2e-5 * rail_dT;
-    const double qx = m.reversed ? -2e4 : 2e4, qz = 8e4, L = 300.0;
-    const double x0 = EMB, x1 = EMB + m.span;
+    const double qx = m.reversed ? -2e4 : 2e4, qz = 8e4;
     int n_pos = (int)floor((m.span + 90.0) / step + 1e-9) + 1;
 
     /* temperature alone (and the stage 1 of the staged analysis) */
@@ -238,26 +265,7 @@ int main(int argc, char **argv)
     const struct result r_temp = rt;
     (void)r_temp;
     /* staged: from the temperature state at every position */
-    rs.iters = 0;
-    for (int p = 0; p < n_pos; ++p) {
-        double head = m.reversed ? x1 - p * step : x0 + p * step;
-        rr.lb = m.reversed ? head : head - L, rr.le = m.reversed ? head + L : head;
-        rr.use_b1 = 1;
-        rr.has_load = 1;
-        if (!restart_on) {
-            if (p > 0) {
-                VMUST(m.it, vtb_integrator_reset(m.it));
-                SMUST(m.c, vtbs_coupling_reset(m.c));
-                VMUST(m.it, vtb_integrator_clear_rail_loads(m.it));
-                VMUST(m.it, vtb_integrator_init(m.it));
-                coupled(&m);
-            }
-            VMUST(m.it, vtb_integrator_add_rail_load(m.it, rr.lb, rr.le, qx, qz, 0, 0.0, NULL));
-        }
-        int k = coupled(&m);
-        rs.iters = k > rs.iters ? k : rs.iters;
-        take(&m, s_rail, &rs, p == 0);
-    }
+    passage(&m, &rr, 1, restart_on, n_pos, step, s_rail, &rs);
     print(name, "staged", &rs);
     destroy(&m);
 
@@ -266,24 +274,7 @@ int main(int argc, char **argv)
     rr.m = &m;
     rr.use_b1 = 0;
     if (restart_on) vtbs_coupling_set_restart(m.c, restart, &rr);
-    rb.iters = 0;
-    for (int p = 0; p < n_pos; ++p) {
-        double head = m.reversed ? x1 - p * step : x0 + p * step;
-        rr.lb = m.reversed ? head : head - L, rr.le = m.reversed ? head + L : head;
-        rr.has_load = 1;
-        if (!restart_on) {
-            if (p > 0) {
-                VMUST(m.it, vtb_integrator_reset(m.it));
-                SMUST(m.c, vtbs_coupling_reset(m.c));
-                VMUST(m.it, vtb_integrator_clear_rail_loads(m.it));
-                VMUST(m.it, vtb_integrator_init(m.it));
-            }
-            VMUST(m.it, vtb_integrator_add_rail_load(m.it, rr.lb, rr.le, qx, qz, 0, 0.0, NULL));
-        }
-        int k = coupled(&m);
-        rb.iters = k > rb.iters ? k : rb.iters;
-        take(&m, 0.0, &rb, p == 0);
-    }
+    passage(&m, &rr, 0, restart_on, n_pos, step, 0.0, &rb);
     print(name, "braking", &rb);
     destroy(&m);
     free(rr.b1x);
