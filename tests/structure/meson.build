@@ -28,3 +28,14 @@ if is_variable('py3') and py3.found()
     suite : ['structure', 'python'],
     timeout : 300)
 endif
+if is_variable('py3') and py3.found()
+  ctypes_env = environment()
+  ctypes_env.set('VTBS_LIBRARY', libvtbstruct.full_path())
+  test('structure-ctypes', py3,
+    args : ['-m', 'unittest', '-v', 'test_ctypes'],
+    workdir : meson.current_source_dir(),
+    env : ctypes_env,
+    depends : [libvtbstruct],
+    suite : ['structure', 'python'],
+    timeout : 60)
+endif
