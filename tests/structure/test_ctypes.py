@@ -33,6 +33,9 @@ class Ctypes(unittest.TestCase):
         self.assertEqual(lib.vtbs_deck_create(0.0, 1, span, 1, ctypes.byref(deck)), 0)
         EI, P, a, b = 2e11, 2e5, 10.0, 20.0
         self.assertEqual(lib.vtbs_deck_set(deck, 1, EI), 0)          # VTBS_EI
+        # elements of 0.5 m put a node under the load: Hermite elements are
+        # exact at the nodes (0.6 m ones give 1.8e-6 there, interpolated)
+        self.assertEqual(lib.vtbs_deck_set(deck, 11, 0.5), 0)        # VTBS_ELEMENT_LENGTH
         self.assertEqual(lib.vtbs_deck_set(deck, 8, 1.7), -2)        # share > 1: VTBS_E_INVALID
         self.assertEqual(lib.vtbs_strerror(-2), b'invalid argument')
         kz = 5e10
