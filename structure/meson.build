@@ -17,3 +17,9 @@ install_headers('vtbstruct.h')
 vtbstruct_dep = declare_dependency(link_with : libvtbstruct,
                                    include_directories : [inc, include_directories('.')],
                                    dependencies : [vtbrake_dep])
+pkg.generate(libvtbstruct,
+  name : 'vtbstruct',
+  filebase : 'vtbstruct',
+  requires : 'vtbrake',
+  version : '0.1.0',
+  description : 'Reference bridge-deck model coupled to libvtbrake through its support calls')
