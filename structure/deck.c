@@ -547,8 +547,8 @@ int vtbs_deck_section_force(const vtbs_deck *d, double x, double *N, double *M)
     double s, l;
     if (locate(d, x, &e, &s, &l) != VTBS_OK) return VTBS_E_RANGE;
     const double *q = d->prepared ? d->q + 3 * d->el_node[e] : NULL;
-    if (q == NULL) {
-        if (N) *N = -d->ea * d->alpha * d->dT * 0.0;
+    if (q == NULL) { /* never solved: no state, no force */
+        if (N) *N = 0.0;
         if (M) *M = 0.0;
         return VTBS_OK;
     }

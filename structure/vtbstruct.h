@@ -159,8 +159,10 @@ VTBS_API int vtbs_deck_section_force(const vtbs_deck *deck, double x, double *N,
 /** The force of bearing `index` on the deck, whole structure: fx N
  *  (positive forward, +x), fz N (positive up).  Any output may be NULL. */
 VTBS_API int vtbs_deck_bearing_force(const vtbs_deck *deck, int index, double *fx, double *fz);
-/** First vertical natural frequency of the deck on its bearings, Hz
- *  (inverse iteration; prepares the deck). */
+/** The lowest natural frequency of the deck on its bearings, Hz, by
+ *  inverse iteration from a vertical half sine (prepares the deck): the
+ *  first vertical bending frequency, unless the deck's longitudinal mode on
+ *  its fixed bearings is lower (sqrt(kx / total mass) / 2 pi). */
 VTBS_API int vtbs_deck_first_frequency(vtbs_deck *deck, double *f1);
 /** The last error's message (empty if none). */
 VTBS_API const char *vtbs_deck_errmsg(const vtbs_deck *deck);

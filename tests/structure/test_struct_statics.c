@@ -14,6 +14,7 @@
  *  (e) the bearings' forces balance the loads: longitudinal loads at
  *      several levels and vertical loads, sum and moment; a deck with
  *      joints (two simply supported spans) does so span by span.
+ *  (f) the first bending frequency of a simply supported span.
  * Every datum is for the whole structure, and the share (0.5) must not
  * change any displacement or reported force: each case runs at share 0.5
  * and 1.
@@ -195,6 +196,23 @@ static void balance(double share)
     vtbs_deck_free(d);
 }
 
+/* (f) the first bending frequency of a simply supported span,
+ * pi / (2 L^2) sqrt(EI / m), with stiff bearings (its longitudinal mode on
+ * the fixed bearing is higher: sqrt(1e10 / 6e5) / 2 pi = 20.5 Hz) */
+static void frequency(double share)
+{
+    const double L = 30.0;
+    vtbs_deck *d = make(1, &L, 1, share);
+    SMUST(vtbs_deck_add_bearing(d, 0, 0, VTBS_BEARING_FIXED, 1e10, 1e15, INFINITY, NULL));
+    SMUST(vtbs_deck_add_bearing(d, 1, 0, VTBS_BEARING_SLIDING, 0.0, 1e15, INFINITY, NULL));
+    double f1 = 0.0;
+    SMUST(vtbs_deck_first_frequency(d, &f1));
+    char name[160];
+    snprintf(name, sizeof name, "(f) share %.1f: first bending frequency pi/(2 L^2) sqrt(EI/m) (Hz)", share);
+    CHECK_NEAR(name, f1, 3.14159265358979 / (2.0 * L * L) * sqrt(EI / MASS), 1e-6);
+    vtbs_deck_free(d);
+}
+
 int main(int argc, char **argv)
 {
     check_args(argc, argv);
@@ -204,6 +222,7 @@ int main(int argc, char **argv)
         continuous(share);
         temperature(share);
         balance(share);
+        frequency(share);
     }
     return check_summary("test_struct_statics");
 }
