@@ -55,15 +55,20 @@ void vtbs_band_matvec(int n, const double *a, const double *x, double *y)
     }
 }
 
+/* In-place banded Cholesky, A = U'U; -1 if A is not (numerically)
+ * positive definite. */
 int vtbs_band_factor(int n, double *a)
 {
     for (int j = 0; j < n; ++j) {
-        double d = a[j * (VTBS_BW + 1)];
+        const double a_jj = a[j * (VTBS_BW + 1)];
+        double d = a_jj;
         for (int k = 1; k <= VTBS_BW && j - k >= 0; ++k) {
             double l = a[(j - k) * (VTBS_BW + 1) + k];
             d -= l * l;
         }
-        if (!(d > 0.0) || !isfinite(d)) return -1;
+        /* a pivot lost to round-off against its own diagonal is a free
+         * mode (a beam without a fixed bearing slides), not a stiffness */
+        if (!(d > 1e-10 * a_jj) || !isfinite(d)) return -1;
         d = sqrt(d);
         a[j * (VTBS_BW + 1)] = d;
         for (int r = 1; r <= VTBS_BW && j + r < n; ++r) {

@@ -12,7 +12,9 @@
  *      TSC_TRACE=1 prints the history every 0.1 s;
  *  (i) strong coupling (vtbs_coupling_set_strong) against staggered: the
  *      fixed bearing's force history under a 0.5 s ramp; the staggered
- *      lag is first order, the difference halves with dt.
+ *      lag is first order, the difference halves with dt;
+ *  (j) the supports' assignment to decks meeting at a joint, and the
+ *      refusals.
  */
 #include <math.h>
 #include <stdio.h>
@@ -250,9 +252,76 @@ static void strong(void)
     printf("     (i) ratio %.3f\n", d2 / d1);
 }
 
+/* (j) the supports' assignment and the refusals: two decks meeting at a
+ * joint at 330 m split the supports of 300..360 m, the pad on the joint
+ * going to the deck behind; overlapping decks, a ring, a deck without a
+ * fixed bearing and bad values are refused with their codes. */
+static void api(void)
+{
+    vtb_track *t = NULL;
+    vtb_integrator *it = NULL;
+    MUST(vtb_track_create(VTB_TRACK_LONG, &t));
+    MUST(vtb_track_set(t, VTB_TRACK_LENGTH, 660.0));
+    MUST(vtb_integrator_create_train(0, NULL, NULL, t, NULL, &it));
+    const double span = 30.0;
+    vtbs_deck *d[3] = {NULL, NULL, NULL};
+    SMUST(NULL, vtbs_deck_create(300.0, 1, &span, 1, &d[0]));
+    SMUST(NULL, vtbs_deck_create(330.0, 1, &span, 1, &d[1]));
+    SMUST(NULL, vtbs_deck_create(320.0, 1, &span, 1, &d[2]));
+    for (int i = 0; i < 3; ++i) {
+        SMUST(NULL, vtbs_deck_add_bearing(d[i], 0, 0, VTBS_BEARING_FIXED, 1e9, 1e10, INFINITY, NULL));
+        SMUST(NULL, vtbs_deck_add_bearing(d[i], 1, 0, VTBS_BEARING_SLIDING, 0.0, 1e10, INFINITY, NULL));
+    }
+    vtbs_coupling *c = NULL;
+    SMUST(NULL, vtbs_coupling_create(it, t, 2, d, &c));
+    int f0, n0, f1, n1;
+    SMUST(c, vtbs_coupling_support_range(c, 0, &f0, &n0));
+    SMUST(c, vtbs_coupling_support_range(c, 1, &f1, &n1));
+    /* supports at (j + 1) 0.6 m: 300 m is j = 499, 330 m j = 549, 360 m j = 599 */
+    CHECK_INT("(j) deck 1 (300..330 m): first support 499 (on its first end)", f0, 499);
+    CHECK_INT("(j) deck 1: 51 supports, the joint's pad included", n0, 51);
+    CHECK_INT("(j) deck 2 (330..360 m): first support 550, after the joint", f1, 550);
+    CHECK_INT("(j) deck 2: 50 supports", n1, 50);
+    CHECK_INT("(j) a deck in a second coupling: VTBS_E_STATE",
+              vtbs_coupling_create(it, t, 1, &d[0], &(vtbs_coupling *){NULL}), VTBS_E_STATE);
+    vtbs_coupling_free(c);
+    vtbs_coupling *c2 = NULL;
+    vtbs_deck *ov[2] = {d[0], d[2]};
+    CHECK_INT("(j) overlapping decks: VTBS_E_INVALID", vtbs_coupling_create(it, t, 2, ov, &c2), VTBS_E_INVALID);
+    CHECK_TRUE("(j) a refused coupling is NULL", c2 == NULL);
+    vtb_track *ring = NULL;
+    vtb_integrator *rit = NULL;
+    MUST(vtb_track_create(VTB_TRACK_CIRCULAR, &ring));
+    MUST(vtb_integrator_create_train(0, NULL, NULL, ring, NULL, &rit));
+    CHECK_INT("(j) a ring: VTBS_E_INVALID", vtbs_coupling_create(rit, ring, 1, &d[0], &c2), VTBS_E_INVALID);
+    vtb_integrator_free(rit);
+    vtb_track_free(ring);
+    vtbs_deck *loose = NULL;
+    SMUST(NULL, vtbs_deck_create(0.0, 1, &span, 1, &loose));
+    SMUST(NULL, vtbs_deck_add_bearing(loose, 0, 0, VTBS_BEARING_SLIDING, 0.0, 1e10, INFINITY, NULL));
+    SMUST(NULL, vtbs_deck_add_bearing(loose, 1, 0, VTBS_BEARING_SLIDING, 0.0, 1e10, INFINITY, NULL));
+    CHECK_INT("(j) no fixed bearing: VTBS_E_SINGULAR", vtbs_deck_solve_static(loose), VTBS_E_SINGULAR);
+    printf("     (j) message: %s\n", vtbs_deck_errmsg(loose));
+    CHECK_INT("(j) share 0: VTBS_E_INVALID", vtbs_deck_set(loose, VTBS_SHARE, 0.0), VTBS_E_INVALID);
+    CHECK_INT("(j) bearing at pier 2 of 1 span: VTBS_E_RANGE",
+              vtbs_deck_add_bearing(loose, 2, 0, VTBS_BEARING_FIXED, 1e9, 1e9, INFINITY, NULL), VTBS_E_RANGE);
+    CHECK_INT("(j) load off the deck: VTBS_E_RANGE", vtbs_deck_add_load(loose, 31.0, 0, 1, 0), VTBS_E_RANGE);
+    const double two[2] = {20.0, 20.0};
+    vtbs_deck *joints = NULL;
+    SMUST(NULL, vtbs_deck_create(0.0, 2, two, 0, &joints));
+    CHECK_INT("(j) interior pier of a deck with joints needs a side: VTBS_E_INVALID",
+              vtbs_deck_add_bearing(joints, 1, 0, VTBS_BEARING_FIXED, 1e9, 1e9, INFINITY, NULL), VTBS_E_INVALID);
+    vtbs_deck_free(joints);
+    vtbs_deck_free(loose);
+    for (int i = 0; i < 3; ++i) vtbs_deck_free(d[i]);
+    vtb_integrator_free(it);
+    vtb_track_free(t);
+}
+
 int main(int argc, char **argv)
 {
     check_args(argc, argv);
+    api();
     no_resistance();
     hand_over();
     ramp(0, 2.0);
