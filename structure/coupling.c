@@ -226,6 +226,8 @@ int vtbs_coupling_create(vtb_integrator *it, const vtb_track *track, int n,
             break;
         }
         deck_motion(k, d->q, d->qd);
+        vtbs_deck_external(d);
+        vtbs_deck_energy_reset(d);
         rc = hand_motion(c, k);
     }
     free(xs);
@@ -247,6 +249,7 @@ int vtbs_coupling_reset(vtbs_coupling *c)
         memset(d->q, 0, b);
         memset(d->qd, 0, b);
         memset(d->qdd, 0, b);
+        vtbs_deck_energy_reset(d);
         deck_motion(k, d->q, d->qd);
         int rc = hand_motion(c, k);
         if (rc != VTBS_OK) return rc;
@@ -422,6 +425,7 @@ int vtbs_coupling_solve_static(vtbs_coupling *c, double tol, int max_iter, int *
         if (delta <= tol) break;
     }
     if (iterations) *iterations = iter > max_iter ? max_iter : iter;
+    for (int i = 0; i < c->n; ++i) vtbs_deck_energy_reset(c->cd[i].d);
     int rc = envelope_update(c);
     if (rc != VTBS_OK) return rc;
     if (iter > max_iter)

@@ -350,6 +350,10 @@ int vtbs_deck_prepare(vtbs_deck *d)
     d->rhs = v, v += n;
     d->w1 = v, v += n;
     d->w2 = v, v += n;
+    d->F_prev = v, v += n;
+    d->S_prev = v, v += n;
+    d->F_now = v, v += n;
+    d->S_now = v, v += n;
     int node = 0, e = 0;
     for (int s = 0; s < d->n_spans; ++s) {
         if (s == 0 || !d->continuous) {
@@ -648,7 +652,9 @@ void vtbs_deck_trial(vtbs_deck *d)
 {
     const int n = d->n_dof;
     double *r = d->rhs, *w1 = d->w1, *w2 = d->w2;
+    memcpy(d->S_now, r, (size_t)n * sizeof(double));
     for (int i = 0; i < n; ++i) r[i] += d->f_ext[i];
+    memcpy(d->F_now, r, (size_t)n * sizeof(double));
     for (int i = 0; i < n; ++i) w1[i] = d->a0 * d->q[i] + d->a2 * d->qd[i] + d->a3 * d->qdd[i];
     vtbs_band_matvec(n, d->M, w1, w2);
     for (int i = 0; i < n; ++i) r[i] += w2[i];
@@ -665,8 +671,64 @@ void vtbs_deck_trial(vtbs_deck *d)
     }
 }
 
+/* 1/2 v'Mv + 1/2 q'Kq of the state (q, v); w1, w2 scratch. */
+static double deck_energy(vtbs_deck *d, const double *q, const double *v)
+{
+    const int n = d->n_dof;
+    double e = 0.0;
+    vtbs_band_matvec(n, d->M, v, d->w1);
+    for (int i = 0; i < n; ++i) e += 0.5 * v[i] * d->w1[i];
+    vtbs_band_matvec(n, d->K, q, d->w1);
+    for (int i = 0; i < n; ++i) e += 0.5 * q[i] * d->w1[i];
+    return e;
+}
+
+/* The account starts now, the state taken as in equilibrium with the
+ * load K q (a static solve's, or rest). */
+void vtbs_deck_energy_reset(vtbs_deck *d)
+{
+    const int n = d->n_dof;
+    vtbs_band_matvec(n, d->K, d->q, d->F_prev);
+    for (int i = 0; i < n; ++i) d->S_prev[i] = d->F_prev[i] - d->f_ext[i];
+    d->e_start = deck_energy(d, d->q, d->qd);
+    d->e_damp = d->e_work = d->e_support = 0.0;
+}
+
+int vtbs_deck_energy(vtbs_deck *d, double *energy, double *dissipated, double *work,
+                     double *support_work, double *residual)
+{
+    if (d == NULL) return VTBS_E_NULL;
+    double e = d->prepared ? deck_energy(d, d->q, d->qd) : 0.0;
+    if (energy) *energy = e;
+    if (dissipated) *dissipated = d->e_damp;
+    if (work) *work = d->e_work;
+    if (support_work) *support_work = d->e_support;
+    if (residual) *residual = e - d->e_start + d->e_damp - d->e_work;
+    return VTBS_OK;
+}
+
 void vtbs_deck_commit(vtbs_deck *d)
 {
+    /* Newmark's average acceleration closes the account exactly:
+     * dE + dt v_m' C v_m = dq' (F_n + F_n+1) / 2, v_m the mean velocity */
+    const int n = d->n_dof;
+    double dw = 0.0, ds = 0.0;
+    for (int i = 0; i < n; ++i) {
+        double dq = d->tq[i] - d->q[i];
+        dw += 0.5 * dq * (d->F_prev[i] + d->F_now[i]);
+        ds += 0.5 * dq * (d->S_prev[i] + d->S_now[i]);
+        d->w2[i] = 0.5 * (d->qd[i] + d->tqd[i]);
+    }
+    vtbs_band_matvec(n, d->M, d->w2, d->w1);
+    double dd = 0.0;
+    for (int i = 0; i < n; ++i) dd += d->ray_a * d->w2[i] * d->w1[i];
+    vtbs_band_matvec(n, d->K, d->w2, d->w1);
+    for (int i = 0; i < n; ++i) dd += d->ray_b * d->w2[i] * d->w1[i];
+    d->e_damp += d->dt * dd;
+    d->e_work += dw;
+    d->e_support += ds;
+    memcpy(d->F_prev, d->F_now, (size_t)n * sizeof(double));
+    memcpy(d->S_prev, d->S_now, (size_t)n * sizeof(double));
     const size_t b = (size_t)d->n_dof * sizeof(double);
     memcpy(d->q, d->tq, b);
     memcpy(d->qd, d->tqd, b);

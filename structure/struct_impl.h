@@ -8,7 +8,7 @@
 
 #define VTBS_ERR_LEN 512
 #define VTBS_BW 5   /* half-bandwidth: two nodes of 3 DOFs an element */
-#define VTBS_NVEC 10
+#define VTBS_NVEC 14
 
 struct vtbs_bearing {
     int pier, side, span, kind, node;
@@ -50,6 +50,10 @@ struct vtbs_deck {
     double dt, gamma, a0, a1, a2, a3, a4, a5;
     double *vec;
     double *q, *qd, *qdd, *tq, *tqd, *tqdd, *f_ext, *rhs, *w1, *w2;
+    /* energy: the loads of the last committed step (all, supports only)
+     * and of the trial; the account since its reset */
+    double *F_prev, *S_prev, *F_now, *S_now;
+    double e_start, e_damp, e_work, e_support;
     char err[VTBS_ERR_LEN];
 };
 
@@ -71,5 +75,6 @@ void vtbs_deck_external(vtbs_deck *d);
 int vtbs_deck_newmark_setup(vtbs_deck *d, double dt, double beta, double gamma);
 void vtbs_deck_trial(vtbs_deck *d);
 void vtbs_deck_commit(vtbs_deck *d);
+void vtbs_deck_energy_reset(vtbs_deck *d);
 
 #endif

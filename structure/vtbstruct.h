@@ -164,6 +164,23 @@ VTBS_API int vtbs_deck_bearing_force(const vtbs_deck *deck, int index, double *f
  *  first vertical bending frequency, unless the deck's longitudinal mode on
  *  its fixed bearings is lower (sqrt(kx / total mass) / 2 pi). */
 VTBS_API int vtbs_deck_first_frequency(vtbs_deck *deck, double *f1);
+/**
+ * The deck's energy account in a coupled run, J, of the MODEL (the share:
+ * one rail's part, as libvtbrake's energies are): energy = 1/2 v'Mv +
+ * 1/2 q'Kq now (bearings included); dissipated by its Rayleigh damping;
+ * work of every load on it (supports, point loads, temperature) and of the
+ * supports' forces alone; residual = energy - energy at the start +
+ * dissipated - work, which Newmark's average acceleration keeps at
+ * round-off.  The account starts at vtbs_coupling_create,
+ * vtbs_coupling_solve_static and vtbs_coupling_reset (the state then taken
+ * as in equilibrium).  Any output may be NULL.  The coupled system's
+ * balance is not this residual plus libvtbrake's: libvtbrake counts the
+ * pads' energy from fixed ground (1/2 k u^2) and VTB_Q_ENERGY_BASE_WORK as
+ * the base's force terms' work on the rail's absolute displacement, so the
+ * two accounts meet only with the pads' k u b terms (docs/structures.md).
+ */
+VTBS_API int vtbs_deck_energy(vtbs_deck *deck, double *energy, double *dissipated, double *work,
+                              double *support_work, double *residual);
 /** The last error's message (empty if none). */
 VTBS_API const char *vtbs_deck_errmsg(const vtbs_deck *deck);
 

@@ -13,6 +13,14 @@
  *  (i) strong coupling (vtbs_coupling_set_strong) against staggered: the
  *      fixed bearing's force history under a 0.5 s ramp; the staggered
  *      lag is first order, the difference halves with dt;
+ *  (k) in (h): the deck's energy account closes (Newmark's average
+ *      acceleration: round-off), and libvtbrake's with the deck's motion
+ *      as base motion.  Not checked: the coupled system's sum, because
+ *      libvtbrake's BASE_WORK is the work of the base's force terms
+ *      (k b + c db) on the rail's absolute displacement, with the pads'
+ *      energy measured from fixed ground (1/2 k u^2), so BASE_WORK plus the
+ *      supports' work on the deck is not the interface's error
+ *      (docs/structures.md);
  *  (j) the supports' assignment to decks meeting at a joint, and the
  *      refusals.
  */
@@ -193,6 +201,19 @@ static void ramp(int bilinear, double t_ramp)
                sum_fx / n, fx_static, 0.02);
     CHECK_NEAR("(h) ramped braking, staggered: mean deck end displacement = static (m)", sum_u / n,
                u_static, 0.02);
+    /* (k) the energy of the coupled system */
+    double e_deck, d_deck, w_deck, ws, r_deck, r_lib, w_base, w_load;
+    SMUST(s.c, vtbs_deck_energy(s.d, &e_deck, &d_deck, &w_deck, &ws, &r_deck));
+    MUST(vtb_integrator_get(s.it, VTB_Q_ENERGY_RESIDUAL, &r_lib));
+    MUST(vtb_integrator_get(s.it, VTB_Q_ENERGY_BASE_WORK, &w_base));
+    MUST(vtb_integrator_get(s.it, VTB_Q_ENERGY_RAIL_LOAD_WORK, &w_load));
+    printf("     (k) deck: energy %.6g J, damping %.6g J, work %.6g J (supports %.6g J), residual %.3g J\n",
+           e_deck, d_deck, w_deck, ws, r_deck);
+    printf("     (k) track: rail load work %.6g J, base work %.6g J, residual %.3g J; interface "
+           "base + support work %.3g J\n", w_load, w_base, r_lib, w_base + ws);
+    CHECK_ABS("(k) the deck's account closes (residual / its support work)", r_deck / ws, 0.0, 1e-8);
+    CHECK_ABS("(k) libvtbrake's account closes with the base motion (residual / rail load work)",
+              r_lib / w_load, 0.0, 1e-6);
     double e_max, r_max;
     SMUST(s.c, vtbs_coupling_deck_envelope(s.c, 0, &e_max, &r_max));
     printf("     (h) dynamic envelope: deck end %.4f mm, rail-deck %.4f mm\n", 1e3 * e_max, 1e3 * r_max);
