@@ -798,16 +798,12 @@ class Integrator(_BrakeSystem, _Results, _Handle):
             u_rel = self.support_envelope()
             u_p = self.support_slip_range()[1]
         xs = self.support_range(0, self.support_count, forces=False)[0]
-        imax, imin, jmax = 0, 0, 0
-        for i in range(1, len(x)):  # the first node that has it, as the CLI
-            if smax[i] > smax[imax]:
-                imax = i
-            if smin[i] < smin[imin]:
-                imin = i
-        for j in range(1, len(u_rel)):
-            if u_rel[j] > u_rel[jmax]:
-                jmax = j
         nodes, supports = len(x) > 0, len(u_rel) > 0
+        # argmax/argmin give the first node that has it, as the CLI
+        np = _arrays.np
+        imax = int(np.argmax(smax)) if nodes else 0
+        imin = int(np.argmin(smin)) if nodes else 0
+        jmax = int(np.argmax(u_rel)) if supports else 0
         at_support = float(xs[jmax]) if supports else 0.0
         if self._track_kind == TrackKind.CIRCULAR:  # where on the ring, as the nodes
             at_support = math.fmod(at_support, self._track_length)
