@@ -770,7 +770,8 @@ enum vtb_option {
      *  takes no step (libvtbrake 1.1).  > 0: at that moment the train
      *  starts to STAND, and the run counts as stopped (VTB_Q_STOPPED)
      *  only after it has stood for this long.  While it stands, every
-     *  wheel is held: its spin and longitudinal motion are at rest (a
+     *  wheel is held (with VTB_OPT_STAND_HOLD_AT_REST = 1, each from
+     *  the step it has come to rest): its spin and longitudinal motion are at rest (a
      *  parking or holding brake, whatever the brake torque), and the
      *  longitudinal contact force is the reaction that the wheel's
      *  equilibrium needs (on a grade, the car's share of m g sin(theta)),
@@ -792,7 +793,26 @@ enum vtb_option {
      *  apart from the per-car part (VTB_VEHICLE_DAVIS_C).  Added to the
      *  leading car's C (and multiplied by the tunnel factor with it); the
      *  half vehicle takes half.  Can change during a run. */
-    VTB_OPT_DAVIS_LEAD_C = 11
+    VTB_OPT_DAVIS_LEAD_C = 11,
+    /** How the wheels pass to held when the train starts to stand
+     *  (VTB_OPT_STAND_TIME > 0), a switch (since 1.3), 0 or 1 (0).
+     *  0: every wheel is held from the step the train starts to stand, as
+     *  in 1.2, whatever it still does; at the default stop speed a wheel
+     *  still turning is stopped in one step, which puts a spike of about a
+     *  millisecond into the longitudinal contact and support forces
+     *  (docs/bridge.md section 10).  1: each wheel stays on the Polach law,
+     *  with the brake lock complementarity, until it has come to rest
+     *  itself, and is held from then on while the train stands: at rest
+     *  means that in the step its rim speed Rw omega is zero (the brake
+     *  holds the spin) or at most 1e-4 m/s in magnitude, and its
+     *  longitudinal speed changes sign or ends the step at most 1e-4 m/s
+     *  in magnitude.  The step in which a wheel comes to rest is solved
+     *  with it held.  The passage is then continuous: the force steps by
+     *  what holding a wheel at 1e-4 m/s takes, not by a wheel's speed at
+     *  the stop speed.  The braking distance and time stay those of the
+     *  moment standing began.  No effect without VTB_OPT_STAND_TIME or
+     *  with the rigid contact law.  Only before the run is prepared. */
+    VTB_OPT_STAND_HOLD_AT_REST = 12
 };
 
 /** Set an option (enum vtb_option).  Only TOLERANCE, MAX_ITERATIONS,

@@ -78,7 +78,7 @@
 #define GREEN_WV 20
 #define GREEN_WX 40
 
-enum { OPT_COUNT = 12 };
+enum { OPT_COUNT = 13 };
 
 /* Newmark-beta constants of the incremental form (dt, beta, gamma). */
 struct vtbi_newmark {
@@ -106,6 +106,9 @@ struct wheel_state {
     double y;            /* Hertz compression, m */
     double rail_z, rail_x, rail_slope, irregularity, irregularity_slope;
     int locked;
+    /* VTB_OPT_STAND_HOLD_AT_REST: the wheel has come to rest while the
+     * train stands and is held from then on */
+    int at_rest;
     struct vtb_rail_point point; /* rail point under the wheel */
 };
 
@@ -414,6 +417,10 @@ struct wheel_eval {
 /* cs->locked[k]: 0 rolling, 1 the brake holds the spin, WHEEL_HELD the
  * train stands (VTB_OPT_STAND_TIME): spin and longitudinal motion held. */
 #define WHEEL_HELD 2
+
+/* VTB_OPT_STAND_HOLD_AT_REST: the rim and longitudinal speed, m/s, at or
+ * below which a wheel counts as at rest (vtbrake.h) */
+#define VTBI_REST_SPEED 1e-4
 
 /* What the phases of one step share for one car. */
 struct vtbi_car_step {

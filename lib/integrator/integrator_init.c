@@ -333,6 +333,7 @@ static void initial_car_state(vtb_integrator *it, struct vtbi_car *car, const do
     for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
         struct wheel_state *w = &car->vs.w[k];
         w->locked = 0;
+        w->at_rest = 0;
         w->slip = 0.0;
         w->creepage = 0.0;
         w->mu = it->contact_p[VTB_CONTACT_MU0];

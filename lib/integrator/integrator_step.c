@@ -582,6 +582,7 @@ static void step_commit_wheels(vtb_integrator *it, const struct vtbi_step *st)
             w->mu = e->mu;
             w->torque = cs->tau_new[k];
             w->locked = locked;
+            if (cs->locked[k] == WHEEL_HELD) w->at_rest = 1; /* VTB_OPT_STAND_HOLD_AT_REST */
             w->irregularity = e->r;
             w->irregularity_slope = e->r_slope;
             if (it->tp.has_track) {

@@ -425,14 +425,51 @@ static double holding_force(const struct vtbi_car *car, int k, const double *dq_
     return f;
 }
 
+/* Static friction while the train stands: a held wheel whose holding
+ * force exceeds mu0 P slides (locked, the Polach law) for this step.
+ * Back-substitutes the body DOFs into dq_full first; marks each wheel it
+ * releases in slid unless NULL; returns whether any was. */
+static int release_sliding(const vtb_integrator *it, const struct vtbi_car *car, const double *H,
+                           const double *dqw, const double *torque, int *locked,
+                           const struct wheel_eval *e, double *dq_full, int *slid)
+{
+    int changed = 0;
+    back_substitute(car, H, dqw, locked, e, torque, dq_full);
+    for (int k = 0; k < VTB_CAR_WHEELS; ++k)
+        if (locked[k] == WHEEL_HELD &&
+            fabs(holding_force(car, k, dq_full)) > it->contact_p[VTB_CONTACT_MU0] * e[k].P) {
+            locked[k] = 1;
+            changed = 1;
+            if (slid != NULL) slid[k] = 1;
+        }
+    return changed;
+}
+
+/* VTB_OPT_STAND_HOLD_AT_REST: whether wheel k, not held, has come to rest
+ * in the step solved by dqw: its spin held by the brake or its rim speed
+ * at most VTBI_REST_SPEED, and its longitudinal speed changing sign or
+ * ending at most VTBI_REST_SPEED. */
+static int wheel_at_rest(const vtb_integrator *it, const struct vtbi_car *car, const int *locked,
+                         int k, const double *dqw)
+{
+    int gp = DOF_PHI(k), gx = DOF_XW(k);
+    double om = vtbi_newmark_velocity(&it->nm, dqw[3 * k + 1], car->vs.qd[gp], car->vs.qdd[gp]);
+    double v = vtbi_newmark_velocity(&it->nm, dqw[3 * k + 2], car->vs.qd[gx], car->vs.qdd[gx]);
+    int spin = locked[k] || fabs(car->vp.veh[VTB_VEHICLE_RW] * om) <= VTBI_REST_SPEED;
+    return spin && (fabs(v) <= VTBI_REST_SPEED || v * car->vs.qd[gx] <= 0.0);
+}
+
 /* Solve a car for one rail view, with brake lock complementarity: a
  * rolling wheel whose spin would reverse locks; a locked wheel whose creep
  * torque exceeds the brake torque is released.  While the train stands
  * (VTB_OPT_STAND_TIME) every wheel is held instead (WHEEL_HELD: spin and
  * longitudinal speed zero) and its creep force is the holding force,
  * unless that exceeds mu0 P: then the wheel slides (spin locked, the
- * Polach law) for this step.  Reads the iterate's rail view, torques and
- * coupler pull from cs; writes dq, e and locked there. */
+ * Polach law) for this step.  With VTB_OPT_STAND_HOLD_AT_REST a wheel is
+ * held only from the step it has come to rest (wheel_at_rest; its
+ * at_rest flag after that step), and until then solved as while braking.
+ * Reads the iterate's rail view, torques and coupler pull from cs; writes
+ * dq, e and locked there. */
 int vtbi_solve_vehicle(vtb_integrator *it, struct vtbi_car *car, struct vtbi_car_step *cs,
                        double t1, int warm)
 {
@@ -455,9 +492,13 @@ int vtbi_solve_vehicle(vtb_integrator *it, struct vtbi_car *car, struct vtbi_car
         gw = cs->gw;
     }
     double dqw[NW];
-    const int hold = it->run.standing && it->law == VTB_CONTACT_POLACH;
-    for (int k = 0; k < VTB_CAR_WHEELS; ++k) locked[k] = hold ? WHEEL_HELD : car->vs.w[k].locked;
+    const int standing = it->run.standing && it->law == VTB_CONTACT_POLACH;
+    const int at_rest = standing && it->opt[VTB_OPT_STAND_HOLD_AT_REST] != 0.0;
+    const int hold = standing && !at_rest;
+    for (int k = 0; k < VTB_CAR_WHEELS; ++k)
+        locked[k] = hold || (at_rest && car->vs.w[k].at_rest) ? WHEEL_HELD : car->vs.w[k].locked;
     int flipped[VTB_CAR_WHEELS] = {0};
+    int rested[VTB_CAR_WHEELS] = {0}; /* at_rest: held or slid once in this solve */
     for (int pass = 0; pass < LOCK_PASSES; ++pass) {
         /* start from the last vehicle/track pass if there is one, else from
          * the constant-acceleration predictor */
@@ -471,19 +512,12 @@ int vtbi_solve_vehicle(vtb_integrator *it, struct vtbi_car *car, struct vtbi_car
         if (s != VTB_OK) return s;
         if (it->law != VTB_CONTACT_POLACH) break;
         int changed = 0;
-        if (hold) { /* static friction: a wheel held beyond mu0 P slides */
-            back_substitute(car, H, dqw, locked, e, torque, dq_full);
-            for (int k = 0; k < VTB_CAR_WHEELS; ++k)
-                if (locked[k] == WHEEL_HELD && fabs(holding_force(car, k, dq_full)) >
-                                                   it->contact_p[VTB_CONTACT_MU0] * e[k].P) {
-                    locked[k] = 1;
-                    changed = 1;
-                }
-            if (!changed) break;
+        if (hold) {
+            if (!release_sliding(it, car, H, dqw, torque, locked, e, dq_full, NULL)) break;
             continue;
         }
         for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
-            if (flipped[k]) continue;
+            if (flipped[k] || locked[k] == WHEEL_HELD) continue;
             int gp = DOF_PHI(k);
             double om =
                 vtbi_newmark_velocity(&it->nm, dqw[3 * k + 1], car->vs.qd[gp], car->vs.qdd[gp]);
@@ -494,6 +528,20 @@ int vtbi_solve_vehicle(vtb_integrator *it, struct vtbi_car *car, struct vtbi_car
                 locked[k] = 0;
                 flipped[k] = changed = 1;
             }
+        }
+        /* the lock pattern holds: who came to rest, and whether a held wheel
+         * slides (not on the last pass, whose solution is the step's) */
+        const int settle = at_rest && !changed && pass < LOCK_PASSES - 1;
+        if (settle)
+            for (int k = 0; k < VTB_CAR_WHEELS; ++k)
+                if (!rested[k] && locked[k] != WHEEL_HELD && wheel_at_rest(it, car, locked, k, dqw)) {
+                    locked[k] = WHEEL_HELD;
+                    rested[k] = changed = 1;
+                }
+        if (settle && !changed) {
+            /* a slid wheel stays sliding for the rest of this solve */
+            changed = release_sliding(it, car, H, dqw, torque, locked, e, dq_full, rested);
+            for (int k = 0; k < VTB_CAR_WHEELS; ++k) flipped[k] |= rested[k] && locked[k] == 1;
         }
         if (!changed) break;
     }

@@ -20,7 +20,7 @@ _SINCE = {VehicleKey.LENGTH: 10100, Quantity.ENERGY_COUPLER_DAMPING: 10100,
           Quantity.ENERGY_PLASTIC_WORK: 10300, Quantity.ENERGY_RAIL_LOAD_WORK: 10300,
           Quantity.ENERGY_INTERFACE_WORK: 10300, Quantity.ENERGY_RESISTANCE_WORK: 10300,
           VehicleKey.DAVIS_A: 10300, VehicleKey.DAVIS_B: 10300, VehicleKey.DAVIS_C: 10300,
-          Option.DAVIS_LEAD_C: 10300}
+          Option.DAVIS_LEAD_C: 10300, Option.STAND_HOLD_AT_REST: 10300}
 
 
 def known(key):

@@ -33,6 +33,12 @@ OPTIONS = [
      "The leading car's extra aerodynamic term (the train's nose and tail), "
      "N s^2/m^2 per whole car (0), added to its davis_c; the half vehicle takes half.  "
      "Can change during a run; since 1.3."),
+    ("stand_hold_at_rest", Option.STAND_HOLD_AT_REST,
+     "How the wheels pass to held when the train starts to stand, a switch (0): "
+     "0, every wheel is held at once; 1, each wheel stays on the Polach law until its "
+     "rim and longitudinal speed have come to rest (at most 1e-4 m/s, or a change of "
+     "sign), then is held: no spike in the contact and support forces at the stop "
+     "(docs/bridge.md section 10).  Only before the run is prepared; since 1.3."),
 ]
 OPTION_KEYS = KeyTable(Option, "option", OPTIONS, extra={"speed": Option.SPEED})
 

@@ -225,6 +225,7 @@ static const struct keyrule option_rules[] = {
      EX(1e7, -1e7, 1.0000001e7, -1.0000001e7)},
     {VTB_OPT_STAND_TIME, "stand_time", R_RANGE, 0.0, 1e9, 0, 0, EX(0.0, 1e9, -1e-9, 1.0000001e9)},
     {VTB_OPT_DAVIS_LEAD_C, "davis_lead_c", R_NONNEG, 0, 0, 0, 0, 0, {0}},
+    {VTB_OPT_STAND_HOLD_AT_REST, "stand_hold_at_rest", R_BOOL, 0, 0, 0, 0, EX(0.5, 1.0, 2.0)},
 };
 /* the brake system's keys (vtb_integrator_set_brake, since 1.1), restated
  * from vtbrake.h; the inner radius's open upper end 2 is its predecessor */
@@ -1288,7 +1289,7 @@ static void walk_integrator(void)
                       k == VTB_OPT_STOP_SPEED || k == VTB_OPT_DAVIS_LEAD_C;
         int docfrozen = k == VTB_OPT_DT || k == VTB_OPT_BETA || k == VTB_OPT_GAMMA ||
                         k == VTB_OPT_SPEED || k == VTB_OPT_START_CHAINAGE ||
-                        k == VTB_OPT_STAND_TIME;
+                        k == VTB_OPT_STAND_TIME || k == VTB_OPT_STAND_HOLD_AT_REST;
         double cur = NAN;
         vtb_integrator_get_option(it, k, &cur);
         int st = vtb_integrator_set_option(it, k, cur);

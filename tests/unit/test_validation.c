@@ -205,6 +205,7 @@ static const struct keyspec option_keys[] = {
     {VTB_OPT_START_CHAINAGE, "start_chainage", NB(1.1e7, -1.1e7), -100.0},
     {VTB_OPT_STAND_TIME, "stand_time", NB(-1.0, 1.1e9), 5.0},
     {VTB_OPT_DAVIS_LEAD_C, "davis_lead_c", NB(-1.0, -1e-3), 4.0},
+    {VTB_OPT_STAND_HOLD_AT_REST, "stand_hold_at_rest", NB(0.5, 2.0, -1.0), 1.0},
 };
 
 /* the brake system's keys (vtb_integrator_set_brake, since 1.1) */
