@@ -14,6 +14,8 @@ bridge_tests = {
   'test_bridge_range' : [['bridge', 'valgrind'], 300],
   'test_bridge_deflected_start' : [['bridge'], 300],
   'test_bridge_stand' : [['bridge'], 300],
+  # the passage to standstill, VTB_OPT_STAND_HOLD_AT_REST (issue 28 item 10)
+  'test_bridge_stop_hold' : [['bridge'], 300],
   # what the base work and the interface work are, with their signs (issue 23)
   'test_base_work' : [['bridge'], 120],
 }
