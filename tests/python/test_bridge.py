@@ -89,6 +89,37 @@ class Motion(unittest.TestCase):
         self.assertAlmostEqual(F / (vtbrake.Vehicle().total_mass * 9.81 * 0.02), 1.0, delta=2e-3)
         self.assertEqual(Integrator(speed=0.0).init().advance(10), 0)  # without: stopped
 
+    def test_stand_hold_at_rest(self):
+        """stand_hold_at_rest=1 (VTB_OPT_STAND_HOLD_AT_REST, since 1.3): a switch
+        in the key tables, only before init; a stop from 20 km/h at 7 kN m puts
+        no spike above the braking force on the ground (off: +13.4 kN), and
+        the wheels end held."""
+        info = vtbrake.key_info(vtbrake.Option.STAND_HOLD_AT_REST)
+        self.assertEqual((info.name, info.default, info.min, info.max),
+                         ("stand_hold_at_rest", 0.0, 0.0, 1.0))
+        self.assertIn(vtbrake.KeyFlag.SWITCH, info.flags)
+        self.assertNotIn(vtbrake.KeyFlag.RUNTIME, info.flags)
+
+        def peak_above_braking(at_rest):
+            it = Integrator(speed=20.0 / 3.6, torque=7000.0, stand_time=0.3,
+                            stand_hold_at_rest=at_rest).init()
+            self.assertEqual(it.get_option("stand_hold_at_rest"), at_rest)
+            n = it.support_count
+            fv, fl = np.empty(n), np.empty(n)
+            braking, after = [], []
+            while not it.stopped:
+                it.step(1)
+                it.support_forces(0, n, out=(fv, fl))
+                v = it.get("speed")
+                (braking if 2.0 < v < 4.0 else after if v < 0.5 else []).append(fl.sum())
+            self.assertEqual([it.wheel(k, "speed") for k in range(4)], [0.0] * 4)
+            with self.assertRaises(vtbrake.VtbError):
+                it.set_option("stand_hold_at_rest", 1 - at_rest)
+            return max(after) - np.median(braking)
+
+        self.assertGreater(peak_above_braking(0), 10e3)
+        self.assertLess(peak_above_braking(1), 100.0)
+
     def test_advance(self):
         it = Integrator(speed=1.0, torque=7e3)
         self.assertEqual(it.advance(10), 10)
