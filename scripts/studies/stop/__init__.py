@@ -20,8 +20,11 @@ for each case, the braking value before the stop and the extremes after it:
 - the default at dt = 1e-4 s (an artefact of the switch depends on the
   step);
 - for scale, a step release of the brake while rolling (torque to 0 at
-  1 m/s): the braking force goes, the wheels roll free.
+  1 m/s): the braking force goes, the wheels roll free;
+- the continuous passage, VTB_OPT_STAND_HOLD_AT_REST = 1, at the default
+  stop speed and at dt = 1e-4 s: each wheel stays on the Polach law until
+  it has come to rest (1e-4 m/s) and is held from then on.
 
 Writes summary.csv (one row a case) into --out, the figure if asked, and
-prints the table.  Needs numpy (matplotlib for the figure).  About 20 s.
+prints the table.  Needs numpy (matplotlib for the figure).  About 5 s.
 """

@@ -13,13 +13,19 @@ CASES = [
     ("switch at 1e-4 m/s", {"stop_speed": 1e-4}),
     ("default, dt 1e-4 s", {"dt": 1e-4}),
     ("step release at 1 m/s", {"release_at": 1.0}),
+    ("hold at rest, switch at 0.01 m/s", {"hold_at_rest": 1}),
+    ("hold at rest, dt 1e-4 s", {"hold_at_rest": 1, "dt": 1e-4}),
 ]
 
 
-def run_case(vtbrake, np, kmh=20.0, torque=7000.0, stand=2.0, release_at=None, stop_speed=None, dt=None):
+def run_case(vtbrake, np, kmh=20.0, torque=7000.0, stand=2.0, release_at=None, stop_speed=None, dt=None,
+             hold_at_rest=0):
     """One run: arrays t, car body speed, sum of support fl, max pad fv; and
-    the index of the event (the step the wheels are held, or the release)."""
+    the index of the event (the step the train starts to stand, or the
+    release).  hold_at_rest: VTB_OPT_STAND_HOLD_AT_REST."""
     opts = dict(speed=kmh / 3.6, torque=torque, stand_time=0.0 if release_at else stand)
+    if hold_at_rest:
+        opts["stand_hold_at_rest"] = hold_at_rest
     if stop_speed is not None:
         opts["stop_speed"] = stop_speed
     if dt is not None:
@@ -99,8 +105,10 @@ def main(argv=None):
         from ..common import plt, save
         fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 6))
         for row, tt, fl in results:
-            a1.plot(tt, fl / 1e3, label=row["case"], lw=1)
-            a2.plot(tt * 1e3, fl / 1e3, label=row["case"], lw=1)
+            # the continuous passage (VTB_OPT_STAND_HOLD_AT_REST) dashed
+            style = dict(ls="--", lw=1.6) if row["case"].startswith("hold at rest") else dict(lw=1)
+            a1.plot(tt, fl / 1e3, label=row["case"], **style)
+            a2.plot(tt * 1e3, fl / 1e3, label=row["case"], **style)
         a1.set_xlim(-0.1, 0.6)
         a2.set_xlim(-0.5, 5.0)
         a1.set_xlabel("time from the event, s")
