@@ -118,31 +118,35 @@ int main(void)
 
     /* a bridge host's 1.2 calls each step (the range read, the resultant,
      * the range update, advance), a deflected start given before init, and
-     * the vehicle braking to a stop and then standing (VTB_OPT_STAND_TIME) */
-    c = paper_case();
-    c.speed = 2.0;
-    it = build_case(&c);
-    MUST(vtb_integrator_set_option(it, VTB_OPT_STAND_TIME, 1.0));
-    double zb[40], fv[40], fl[40], rv, rl, rm;
-    for (int j = 0; j < 40; ++j) zb[j] = -1e-4 * (double)(j % 7);
-    MUST(vtb_integrator_update_support_motion(it, 60, 40, zb, NULL, NULL, NULL));
-    MUST(vtb_integrator_init(it));
-    MUST(vtb_integrator_step(it, 10));
-    before = allocations;
-    int64_t taken = 1, total = 0;
-    while (taken == 1) {
-        MUST(vtb_integrator_get_support_range(it, 60, 40, NULL, fv, fl));
-        MUST(vtb_integrator_get_support_resultant(it, 60, 40, 40.0, &rv, &rl, &rm));
+     * the vehicle braking to a stop and then standing (VTB_OPT_STAND_TIME),
+     * its wheels held at once or each once at rest (VTB_OPT_STAND_HOLD_AT_REST) */
+    for (int at_rest = 0; at_rest <= 1; ++at_rest) {
+        c = paper_case();
+        c.speed = 2.0;
+        it = build_case(&c);
+        MUST(vtb_integrator_set_option(it, VTB_OPT_STAND_TIME, 1.0));
+        MUST(vtb_integrator_set_option(it, VTB_OPT_STAND_HOLD_AT_REST, at_rest));
+        double zb[40], fv[40], fl[40], rv, rl, rm;
+        for (int j = 0; j < 40; ++j) zb[j] = -1e-4 * (double)(j % 7);
         MUST(vtb_integrator_update_support_motion(it, 60, 40, zb, NULL, NULL, NULL));
-        MUST(vtb_integrator_advance(it, 1, &taken));
-        total += taken;
+        MUST(vtb_integrator_init(it));
+        MUST(vtb_integrator_step(it, 10));
+        before = allocations;
+        int64_t taken = 1, total = 0;
+        while (taken == 1) {
+            MUST(vtb_integrator_get_support_range(it, 60, 40, NULL, fv, fl));
+            MUST(vtb_integrator_get_support_resultant(it, 60, 40, 40.0, &rv, &rl, &rm));
+            MUST(vtb_integrator_update_support_motion(it, 60, 40, zb, NULL, NULL, NULL));
+            MUST(vtb_integrator_advance(it, 1, &taken));
+            total += taken;
+        }
+        during = allocations - before;
+        check(during == 0 && total > 5000,
+              "a host's range calls through a stop and 1 s of standing (stand_hold_at_rest %d): "
+              "%lld steps made %ld allocations",
+              at_rest, (long long)total, during);
+        vtb_integrator_free(it);
     }
-    during = allocations - before;
-    check(during == 0 && total > 5000,
-          "a host's range calls through a stop and 1 s of standing: %lld steps made %ld "
-          "allocations",
-          (long long)total, during);
-    vtb_integrator_free(it);
 
     /* track-bridge interaction (1.3): a bilinear track with a ballastless
      * zone and a warm zone, the codes' braking load moving with a braking
