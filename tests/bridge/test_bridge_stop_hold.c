@@ -201,11 +201,8 @@ static void on_a_grade(void)
           "40 per mille, option on: the wheels have come to rest and are held, they do not move "
           "over the last 2.5 s of 3 s standing (%.3g m)",
           moved);
-    vtb_vehicle *v = NULL;
-    MUST(vtb_vehicle_create(&v));
-    double m = 0.0;
-    MUST(vtb_vehicle_total_mass(v, &m));
-    vtb_vehicle_free(v);
+    double m = 0.0, Jw, Rw;
+    vehicle_constants(&m, &Jw, &Rw);
     CHECK_NEAR("40 per mille, option on: the held wheels carry m g i / 1000 (N)", F,
                m * 9.81 * 40.0 / 1000.0, 1e-3);
     vtb_integrator_free(it);
