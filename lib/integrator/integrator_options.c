@@ -29,8 +29,9 @@ static const struct vtbi_key_info option_table[OPT_COUNT] = {
     [VTB_OPT_STAND_TIME] = {"stand_time", 0.0, 0.0, 1e9, 0, 0, 0, 0, "in [0, 1e9] s", "s"},
     [VTB_OPT_DAVIS_LEAD_C] = {"davis_lead_c", 0.0, 0.0, INFINITY, 0, 0, 0, 1,
                               ">= 0 N s^2/m^2", "N s^2/m^2"},
-    [VTB_OPT_STAND_HOLD_AT_REST] = {"stand_hold_at_rest", 0.0, 0.0, 1.0, 0, 0, 1, 0, "0 or 1",
-                                    "1"},
+    /* a switch: whole, 0 or 1, no unit (as VTBI_SWITCH, but a non-finite
+     * value gets the options' "must be finite" in any state) */
+    [VTB_OPT_STAND_HOLD_AT_REST] = {"stand_hold_at_rest", 0.0, 0.0, 1.0, 0, 0, 1, 0, "0 or 1", ""},
 };
 
 void vtbi_default_options(double *opt)
