@@ -534,7 +534,8 @@ int vtbi_solve_vehicle(vtb_integrator *it, struct vtbi_car *car, struct vtbi_car
         const int settle = at_rest && !changed && pass < LOCK_PASSES - 1;
         if (settle)
             for (int k = 0; k < VTB_CAR_WHEELS; ++k)
-                if (!rested[k] && locked[k] != WHEEL_HELD && wheel_at_rest(it, car, locked, k, dqw)) {
+                if (!rested[k] && locked[k] != WHEEL_HELD &&
+                    wheel_at_rest(it, car, locked, k, dqw)) {
                     locked[k] = WHEEL_HELD;
                     rested[k] = changed = 1;
                 }
