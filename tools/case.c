@@ -177,12 +177,7 @@ void vtbc_set_cars(struct vtb_case *c, int n)
 
 /* ---- JSON in ------------------------------------------------------------ */
 
-struct reader {
-    char *err;
-    size_t n_err;
-};
-
-static int fail(struct reader *r, const char *path, const char *fmt, ...)
+int vtbc_fail(struct vtbc_reader *r, const char *path, const char *fmt, ...)
 {
     char msg[512];
     va_list ap;
@@ -207,14 +202,14 @@ static const char *type_name(const json_t *v)
     }
 }
 
-static int want(struct reader *r, const char *path, const json_t *v, json_type t, const char *what)
+static int want(struct vtbc_reader *r, const char *path, const json_t *v, json_type t, const char *what)
 {
     int ok = json_typeof(v) == t || (t == JSON_REAL && json_is_number(v));
-    if (!ok) return fail(r, path, "must be %s, got %s", what, type_name(v));
+    if (!ok) return vtbc_fail(r, path, "must be %s, got %s", what, type_name(v));
     return 0;
 }
 
-static int number(struct reader *r, const char *path, const json_t *v, double *out)
+static int number(struct vtbc_reader *r, const char *path, const json_t *v, double *out)
 {
     if (json_is_boolean(v)) { /* the on/off keys (wsp, heat, ...) */
         *out = json_is_true(v) ? 1.0 : 0.0;
@@ -225,7 +220,7 @@ static int number(struct reader *r, const char *path, const json_t *v, double *o
     return 0;
 }
 
-static int choice(struct reader *r, const char *path, const json_t *v, const char *const *names,
+static int choice(struct vtbc_reader *r, const char *path, const json_t *v, const char *const *names,
                   int n, int *out)
 {
     if (want(r, path, v, JSON_STRING, "a string") != 0) return -1;
@@ -238,15 +233,15 @@ static int choice(struct reader *r, const char *path, const json_t *v, const cha
     char list[256] = "";
     for (int k = 0; k < n; ++k)
         snprintf(list + strlen(list), sizeof list - strlen(list), "%s%s", k ? ", " : "", names[k]);
-    return fail(r, path, "must be one of %s, got \"%s\"", list, s);
+    return vtbc_fail(r, path, "must be one of %s, got \"%s\"", list, s);
 }
 
-static int unknown(struct reader *r, const char *path, const char *const *keys, int n)
+static int unknown(struct vtbc_reader *r, const char *path, const char *const *keys, int n)
 {
     char list[1024] = "";
     for (int k = 0; k < n; ++k)
         snprintf(list + strlen(list), sizeof list - strlen(list), "%s%s", k ? ", " : "", keys[k]);
-    return fail(r, path, "unknown key (known here: %s)", list);
+    return vtbc_fail(r, path, "unknown key (known here: %s)", list);
 }
 
 int vtbc_key_index(const char *key, const char *const *keys, int n)
@@ -257,10 +252,11 @@ int vtbc_key_index(const char *key, const char *const *keys, int n)
 }
 
 /* The keys of object o at `path`, each one of keys[0..n-1] (else an
- * "unknown key"), handed to fn(r, its path, its index, its value, dst). */
-typedef int (*key_reader)(struct reader *r, const char *path, int j, const json_t *v,
+ * "unknown key"), handed to fn(r, its path, its index, its value, dst)
+ * (fn NULL: only checked). */
+typedef int (*key_reader)(struct vtbc_reader *r, const char *path, int j, const json_t *v,
                           void *dst);
-static int read_keys(struct reader *r, const char *path, const json_t *o,
+static int read_keys(struct vtbc_reader *r, const char *path, const json_t *o,
                      const char *const *keys, int n, key_reader fn, void *dst)
 {
     if (want(r, path, o, JSON_OBJECT, "an object") != 0) return -1;
@@ -272,9 +268,34 @@ static int read_keys(struct reader *r, const char *path, const json_t *o,
         snprintf(p, sizeof p, "%s.%s", path, key);
         int j = vtbc_key_index(key, keys, n);
         if (j < 0) return unknown(r, p, keys, n);
-        if (fn(r, p, j, v, dst) != 0) return -1;
+        if (fn != NULL && fn(r, p, j, v, dst) != 0) return -1;
     }
     return 0;
+}
+
+int vtbc_read_number(struct vtbc_reader *r, const char *path, const void *v, double *out)
+{
+    return number(r, path, v, out);
+}
+
+int vtbc_read_bool(struct vtbc_reader *r, const char *path, const void *v, int *out)
+{
+    if (!json_is_boolean((const json_t *)v))
+        return vtbc_fail(r, path, "must be true or false, got %s", type_name(v));
+    *out = json_is_true((const json_t *)v);
+    return 0;
+}
+
+int vtbc_read_choice(struct vtbc_reader *r, const char *path, const void *v,
+                     const char *const *names, int n, int *out)
+{
+    return choice(r, path, v, names, n, out);
+}
+
+int vtbc_read_object(struct vtbc_reader *r, const char *path, const void *o,
+                     const char *const *keys, int n)
+{
+    return read_keys(r, path, o, keys, n, NULL, NULL);
 }
 
 struct numbers_dst {
@@ -282,7 +303,7 @@ struct numbers_dst {
     int n, nullable_key;
 };
 
-static int number_key(struct reader *r, const char *path, int j, const json_t *v, void *dst)
+static int number_key(struct vtbc_reader *r, const char *path, int j, const json_t *v, void *dst)
 {
     struct numbers_dst *d = dst;
     if (j >= d->n) return 0; /* an extra key: the caller reads it */
@@ -295,7 +316,7 @@ static int number_key(struct reader *r, const char *path, int j, const json_t *v
 
 /* An object of numeric keys into values[]; `extra` keys are skipped here
  * (the caller reads them). */
-static int read_numbers(struct reader *r, const char *path, const json_t *obj,
+static int read_numbers(struct vtbc_reader *r, const char *path, const json_t *obj,
                         const char *const *keys, int n, double *values, const char *const *extra,
                         int n_extra, int nullable_key)
 {
@@ -307,18 +328,18 @@ static int read_numbers(struct reader *r, const char *path, const json_t *obj,
     return read_keys(r, path, obj, all, m, number_key, &d);
 }
 
-static int read_vehicle(struct reader *r, const char *path, const json_t *obj, double *values)
+static int read_vehicle(struct vtbc_reader *r, const char *path, const json_t *obj, double *values)
 {
     return read_numbers(r, path, obj, KEYS(VTB_KEYS_VEHICLE), values, NULL, 0, -1);
 }
 
-static int read_cars(struct reader *r, struct vtb_case *c, const json_t *cars,
+static int read_cars(struct vtbc_reader *r, struct vtb_case *c, const json_t *cars,
                      const double *base)
 {
     if (want(r, "cars", cars, JSON_ARRAY, "an array of cars") != 0) return -1;
     size_t n = json_array_size(cars);
     if (n > VTB_MAX_CARS)
-        return fail(r, "cars", "must hold 0..%d cars, got %zu", VTB_MAX_CARS, n);
+        return vtbc_fail(r, "cars", "must hold 0..%d cars, got %zu", VTB_MAX_CARS, n);
     struct vtbc_car first = c->car[0];
     for (size_t k = 0; k < n; ++k) {
         char p[64];
@@ -348,13 +369,13 @@ static int read_cars(struct reader *r, struct vtb_case *c, const json_t *cars,
     return 0;
 }
 
-static int read_couplers(struct reader *r, struct vtb_case *c, const json_t *a)
+static int read_couplers(struct vtbc_reader *r, struct vtb_case *c, const json_t *a)
 {
     if (want(r, "couplers", a, JSON_ARRAY, "an array of couplers") != 0) return -1;
     size_t n = json_array_size(a);
     size_t need = c->n_cars > 0 ? (size_t)c->n_cars - 1 : 0;
     if (n != need && n != 1)
-        return fail(r, "couplers", "%zu coupler%s for %d car%s: give %zu (or 1 for all)", n,
+        return vtbc_fail(r, "couplers", "%zu coupler%s for %d car%s: give %zu (or 1 for all)", n,
                     n == 1 ? "" : "s", c->n_cars, c->n_cars == 1 ? "" : "s", need);
     double one[VTBC_MAX_KEYS], proto[VTBC_MAX_KEYS]; /* proto: what a coupler starts from */
     memcpy(proto, c->coupler[0], sizeof proto);
@@ -375,22 +396,22 @@ static int read_couplers(struct reader *r, struct vtb_case *c, const json_t *a)
     return 0;
 }
 
-/* The size of an array at `path` of at most `max` objects (`what`: "zones")
- * into *n.  Returns 0 or -1 with a message. */
-static int array_size(struct reader *r, const char *path, const json_t *a, size_t max,
-                      const char *what, size_t *n)
+int vtbc_read_array(struct vtbc_reader *r, const char *path, const void *a, size_t lo,
+                    size_t hi, const char *what, size_t *n)
 {
     char type[64];
     snprintf(type, sizeof type, "an array of %s", what);
     if (want(r, path, a, JSON_ARRAY, type) != 0) return -1;
     *n = json_array_size(a);
-    if (*n > max) return fail(r, path, "at most %zu %s, got %zu", max, what, *n);
+    if (lo == 0 && *n > hi) return vtbc_fail(r, path, "at most %zu %s, got %zu", hi, what, *n);
+    if (*n < lo || *n > hi)
+        return vtbc_fail(r, path, "must hold %zu..%zu %s, got %zu", lo, hi, what, *n);
     return 0;
 }
 
 static const char *const resistance_keys[] = {"law", "u0", "unloaded", "loaded"};
 
-static int resistance_key(struct reader *r, const char *path, int j, const json_t *v, void *dst)
+static int resistance_key(struct vtbc_reader *r, const char *path, int j, const json_t *v, void *dst)
 {
     struct vtbc_resistance *res = dst;
     if (j == 0) return choice(r, path, v, resistance_law_names, 2, &res->law);
@@ -399,7 +420,7 @@ static int resistance_key(struct reader *r, const char *path, int j, const json_
 }
 
 /* A resistance object over *res: the keys given replace its values. */
-static int read_resistance(struct reader *r, const char *path, const json_t *o,
+static int read_resistance(struct vtbc_reader *r, const char *path, const json_t *o,
                            struct vtbc_resistance *res)
 {
     return read_keys(r, path, o, resistance_keys, 4, resistance_key, res);
@@ -414,7 +435,7 @@ struct ranged {
 static const char *const zone_keys[] = {"x_begin", "x_end", "resistance",
                                         "rail_temperature_change"};
 
-static int zone_key(struct reader *r, const char *path, int j, const json_t *v, void *dst)
+static int zone_key(struct vtbc_reader *r, const char *path, int j, const json_t *v, void *dst)
 {
     struct ranged *g = dst;
     struct vtbc_zone *z = g->item;
@@ -431,7 +452,7 @@ static int zone_key(struct reader *r, const char *path, int j, const json_t *v, 
 
 static const char *const load_keys[] = {"x_begin", "x_end", "qx", "qz", "moving", "ramp"};
 
-static int load_key(struct reader *r, const char *path, int j, const json_t *v, void *dst)
+static int load_key(struct vtbc_reader *r, const char *path, int j, const json_t *v, void *dst)
 {
     struct ranged *g = dst;
     struct vtbc_load *l = g->item;
@@ -440,10 +461,10 @@ static int load_key(struct reader *r, const char *path, int j, const json_t *v, 
     if (j == 4) {
         double moving = 0.0;
         if (!json_is_boolean(v) && !json_is_number(v))
-            return fail(r, path, "must be true or false, got %s", type_name(v));
+            return vtbc_fail(r, path, "must be true or false, got %s", type_name(v));
         if (number(r, path, v, &moving) != 0) return -1;
         if (moving != 0.0 && moving != 1.0)
-            return fail(r, path, "must be true or false (or 1/0), got %.17g", moving);
+            return vtbc_fail(r, path, "must be true or false (or 1/0), got %.17g", moving);
         l->moving = moving != 0.0;
         return 0;
     }
@@ -453,11 +474,11 @@ static int load_key(struct reader *r, const char *path, int j, const json_t *v, 
 
 /* An array of zones or loads: element k of `size` bytes at items + k size,
  * cleared (then `proto` copied over it if not NULL) and read by fn. */
-static int read_ranged(struct reader *r, const char *path, const json_t *a, size_t max,
+static int read_ranged(struct vtbc_reader *r, const char *path, const json_t *a, size_t max,
                        const char *what, const char *const *keys, int n_keys, key_reader fn,
                        void *items, size_t size, const void *proto, size_t *n)
 {
-    if (array_size(r, path, a, max, what, n) != 0) return -1;
+    if (vtbc_read_array(r, path, a, 0, max, what, n) != 0) return -1;
     for (size_t k = 0; k < *n; ++k) {
         char p[64];
         snprintf(p, sizeof p, "%s[%zu]", path, k);
@@ -465,7 +486,7 @@ static int read_ranged(struct reader *r, const char *path, const json_t *a, size
         memset(g.item, 0, size);
         if (proto != NULL) memcpy(g.item, proto, size);
         if (read_keys(r, p, json_array_get(a, k), keys, n_keys, fn, &g) != 0) return -1;
-        if (!g.have_begin || !g.have_end) return fail(r, p, "needs x_begin and x_end (m)");
+        if (!g.have_begin || !g.have_end) return vtbc_fail(r, p, "needs x_begin and x_end (m)");
     }
     return 0;
 }
@@ -474,7 +495,7 @@ static int read_ranged(struct reader *r, const char *path, const json_t *a, size
  * 1 unless given. */
 static const char *const tunnel_keys[] = {"x_begin", "x_end", "factor"};
 
-static int tunnel_key(struct reader *r, const char *path, int j, const json_t *v, void *dst)
+static int tunnel_key(struct vtbc_reader *r, const char *path, int j, const json_t *v, void *dst)
 {
     struct ranged *g = dst;
     struct vtbc_tunnel *t = g->item;
@@ -484,7 +505,7 @@ static int tunnel_key(struct reader *r, const char *path, int j, const json_t *v
     return number(r, path, v, x[j]);
 }
 
-static int read_tunnels(struct reader *r, struct vtb_case *c, const json_t *a)
+static int read_tunnels(struct vtbc_reader *r, struct vtb_case *c, const json_t *a)
 {
     const struct vtbc_tunnel proto = {0.0, 0.0, 1.0};
     size_t n;
@@ -496,7 +517,7 @@ static int read_tunnels(struct reader *r, struct vtb_case *c, const json_t *a)
 }
 
 /* track.zones: each zone's resistance starts from the track's. */
-static int read_zones(struct reader *r, struct vtb_case *c, const json_t *a)
+static int read_zones(struct vtbc_reader *r, struct vtb_case *c, const json_t *a)
 {
     struct vtbc_zone proto;
     memset(&proto, 0, sizeof proto);
@@ -509,14 +530,14 @@ static int read_zones(struct reader *r, struct vtb_case *c, const json_t *a)
         if (!c->zone[k].has_resistance && !c->zone[k].has_temperature) {
             char p[64];
             snprintf(p, sizeof p, "track.zones[%zu]", k);
-            return fail(r, p, "give resistance, rail_temperature_change or both");
+            return vtbc_fail(r, p, "give resistance, rail_temperature_change or both");
         }
     c->n_zones = (int)n;
     return 0;
 }
 
 /* loads: x_begin and x_end required, qx, qz 0, moving false, ramp 0. */
-static int read_loads(struct reader *r, struct vtb_case *c, const json_t *a)
+static int read_loads(struct vtbc_reader *r, struct vtb_case *c, const json_t *a)
 {
     size_t n;
     if (read_ranged(r, "loads", a, VTBC_MAX_LOADS, "loads", load_keys, 6, load_key, c->load,
@@ -526,7 +547,7 @@ static int read_loads(struct reader *r, struct vtb_case *c, const json_t *a)
     return 0;
 }
 
-static int read_track(struct reader *r, struct vtb_case *c, const json_t *o)
+static int read_track(struct vtbc_reader *r, struct vtb_case *c, const json_t *o)
 {
     static const char *const extra[] = {"kind",       "gradient", "irregularity", "monitors",
                                         "resistance", "zones",    "tunnels"};
@@ -555,14 +576,14 @@ static int read_track(struct reader *r, struct vtb_case *c, const json_t *o)
                 return -1;
             size_t n = json_array_size(v);
             if (n < 1 || n > VTBC_MAX_SEGMENTS)
-                return fail(r, "track.gradient", "must hold 1..%d segments, got %zu",
+                return vtbc_fail(r, "track.gradient", "must hold 1..%d segments, got %zu",
                             VTBC_MAX_SEGMENTS, n);
             for (size_t k = 0; k < n; ++k) {
                 char p[64];
                 snprintf(p, sizeof p, "track.gradient[%zu]", k);
                 const json_t *s = json_array_get(v, k);
                 if (!json_is_array(s) || json_array_size(s) != 2)
-                    return fail(r, p, "must be [chainage m, gradient per mille], got %s",
+                    return vtbc_fail(r, p, "must be [chainage m, gradient per mille], got %s",
                                 type_name(s));
                 if (number(r, p, json_array_get(s, 0), &c->segment_x[k]) != 0 ||
                     number(r, p, json_array_get(s, 1), &c->segment_permille[k]) != 0)
@@ -586,23 +607,21 @@ static int read_track(struct reader *r, struct vtb_case *c, const json_t *o)
                 if (want(r, p, x, JSON_STRING, "a string") != 0) return -1;
                 int sp = vtbc_spectrum_parse(json_string_value(x));
                 if (sp == -2)
-                    return fail(r, p,
+                    return vtbc_fail(r, p,
                                 "must be none, german-low, german-high or fra-1..fra-6, got "
                                 "\"%s\"",
                                 json_string_value(x));
                 c->spectrum = sp;
             } else if (j == 1) {
-                if (!json_is_boolean(x))
-                    return fail(r, p, "must be true or false, got %s", type_name(x));
-                c->short_wave = json_is_true(x);
+                if (vtbc_read_bool(r, p, x, &c->short_wave) != 0) return -1;
             } else if (j == 2) {
                 if (number(r, p, x, &c->seed) != 0) return -1;
                 if (!(c->seed >= 0 && c->seed == floor(c->seed) && c->seed <= 9e15))
-                    return fail(r, p, "must be a whole number >= 0, got %.17g", c->seed);
+                    return vtbc_fail(r, p, "must be a whole number >= 0, got %.17g", c->seed);
             } else {
                 if (number(r, p, x, &c->profile_length) != 0) return -1;
                 if (!(c->profile_length > 0.0) || c->profile_length > 1e6)
-                    return fail(r, p, "must be in (0, 1e6] m, got %.17g", c->profile_length);
+                    return vtbc_fail(r, p, "must be in (0, 1e6] m, got %.17g", c->profile_length);
             }
         }
     }
@@ -610,7 +629,7 @@ static int read_track(struct reader *r, struct vtb_case *c, const json_t *o)
         if (want(r, "track.monitors", v, JSON_ARRAY, "an array of chainages") != 0) return -1;
         size_t n = json_array_size(v);
         if (n > VTBC_MAX_MONITORS)
-            return fail(r, "track.monitors", "at most %d monitors, got %zu", VTBC_MAX_MONITORS, n);
+            return vtbc_fail(r, "track.monitors", "at most %d monitors, got %zu", VTBC_MAX_MONITORS, n);
         for (size_t k = 0; k < n; ++k) {
             char p[64];
             snprintf(p, sizeof p, "track.monitors[%zu]", k);
@@ -621,7 +640,7 @@ static int read_track(struct reader *r, struct vtb_case *c, const json_t *o)
     return 0;
 }
 
-static int read_contact(struct reader *r, struct vtb_case *c, const json_t *o)
+static int read_contact(struct vtbc_reader *r, struct vtb_case *c, const json_t *o)
 {
     static const char *const extra[] = {"law", "surface"};
     if (want(r, "contact", o, JSON_OBJECT, "an object") != 0) return -1;
@@ -629,7 +648,7 @@ static int read_contact(struct reader *r, struct vtb_case *c, const json_t *o)
     if ((v = json_object_get(o, "surface")) != NULL) { /* the preset first, keys over it */
         int surface;
         if (choice(r, "contact.surface", v, surface_names, 2, &surface) != 0) return -1;
-        if (vtbc_set_surface(c, surface) != 0) return fail(r, "contact.surface", "refused");
+        if (vtbc_set_surface(c, surface) != 0) return vtbc_fail(r, "contact.surface", "refused");
     }
     if ((v = json_object_get(o, "law")) != NULL &&
         choice(r, "contact.law", v, law_names, 2, &c->law) != 0)
@@ -637,7 +656,7 @@ static int read_contact(struct reader *r, struct vtb_case *c, const json_t *o)
     return read_numbers(r, "contact", o, KEYS(VTB_KEYS_CONTACT), c->contact, extra, 2, -1);
 }
 
-static int read_run(struct reader *r, struct vtb_case *c, const json_t *o)
+static int read_run(struct vtbc_reader *r, struct vtb_case *c, const json_t *o)
 {
     static const char *const keys[] = {"t_max", "distance_max", "sample_rate", "out", "mode"};
     if (want(r, "run", o, JSON_OBJECT, "an object") != 0) return -1;
@@ -659,19 +678,19 @@ static int read_run(struct reader *r, struct vtb_case *c, const json_t *o)
         } else {
             if (want(r, p, v, JSON_STRING, "a directory name or null") != 0) return -1;
             if (json_string_length(v) >= sizeof c->out || json_string_length(v) == 0)
-                return fail(r, p, "must be 1..%zu characters", sizeof c->out - 1);
+                return vtbc_fail(r, p, "must be 1..%zu characters", sizeof c->out - 1);
             snprintf(c->out, sizeof c->out, "%s", json_string_value(v));
         }
     }
-    if (!(c->sample_rate > 0.0)) return fail(r, "run.sample_rate", "must be > 0 Hz");
-    if (!(c->t_max >= 0.0)) return fail(r, "run.t_max", "must be >= 0 s");
-    if (!(c->distance_max >= 0.0)) return fail(r, "run.distance_max", "must be >= 0 m");
+    if (!(c->sample_rate > 0.0)) return vtbc_fail(r, "run.sample_rate", "must be > 0 Hz");
+    if (!(c->t_max >= 0.0)) return vtbc_fail(r, "run.t_max", "must be >= 0 s");
+    if (!(c->distance_max >= 0.0)) return vtbc_fail(r, "run.distance_max", "must be >= 0 m");
     return 0;
 }
 
 int vtbc_from_json(struct vtb_case *c, const char *text, size_t length, char *err, size_t n_err)
 {
-    struct reader r = {err, n_err};
+    struct vtbc_reader r = {err, n_err};
     json_error_t je;
     json_t *root = json_loadb(text, length, JSON_REJECT_DUPLICATES | JSON_DECODE_INT_AS_REAL, &je);
     if (root == NULL) {
@@ -680,7 +699,7 @@ int vtbc_from_json(struct vtb_case *c, const char *text, size_t length, char *er
     }
     int rc = 0;
     if (!json_is_object(root)) {
-        rc = fail(&r, "(top level)", "must be an object, got %s", type_name(root));
+        rc = vtbc_fail(&r, "(top level)", "must be an object, got %s", type_name(root));
         goto done;
     }
     static const char *const top[] = {"vehicle", "cars",  "couplers", "track", "contact",
@@ -698,7 +717,7 @@ int vtbc_from_json(struct vtb_case *c, const char *text, size_t length, char *er
     if ((v = json_object_get(root, "format")) != NULL &&
         (!json_is_string(v) || (strcmp(json_string_value(v), VTBC_FORMAT) != 0 &&
                               strcmp(json_string_value(v), VTBC_FORMAT_RESOLVED) != 0))) {
-        rc = fail(&r, "format", "must be \"%s\"", VTBC_FORMAT);
+        rc = vtbc_fail(&r, "format", "must be \"%s\"", VTBC_FORMAT);
         goto done;
     }
     double base[VTBC_MAX_KEYS];

@@ -211,6 +211,36 @@ void vtbc_say(char *err, size_t n, const char *fmt, ...);
 /* The index of key in keys[0..n-1], or -1. */
 int vtbc_key_index(const char *key, const char *const *keys, int n);
 
+/* The case file's readers (case.c), shared by case_structures.c so that a
+ * bad value reads alike in every block: each takes the value's key path
+ * ("structures[0].bearings[1].kx") and a jansson json_t (as const void *:
+ * this header does not need jansson), and returns 0, or -1 with
+ * "path: why" in r->err. */
+struct vtbc_reader {
+    char *err;
+    size_t n_err;
+};
+/* "path: message" into r->err; returns -1. */
+#if defined(__GNUC__)
+__attribute__((format(printf, 3, 4)))
+#endif
+int vtbc_fail(struct vtbc_reader *r, const char *path, const char *fmt, ...);
+/* A number ("must be a number, got a string"); true/false read as 1/0. */
+int vtbc_read_number(struct vtbc_reader *r, const char *path, const void *v, double *out);
+/* true or false into *out (1/0). */
+int vtbc_read_bool(struct vtbc_reader *r, const char *path, const void *v, int *out);
+/* A string, one of names[0..n-1]: its index into *out. */
+int vtbc_read_choice(struct vtbc_reader *r, const char *path, const void *v,
+                     const char *const *names, int n, int *out);
+/* An object whose every key is one of keys[0..n-1] ("path.key: unknown
+ * key (known here: ...)"); the caller reads the values. */
+int vtbc_read_object(struct vtbc_reader *r, const char *path, const void *o,
+                     const char *const *keys, int n);
+/* An array of lo..hi elements (`what`: "bearings", for the messages); its
+ * size into *n. */
+int vtbc_read_array(struct vtbc_reader *r, const char *path, const void *a, size_t lo,
+                    size_t hi, const char *what, size_t *n);
+
 /* The names of the spectra as the case file and the CLI spell them. */
 const char *vtbc_spectrum_name(int spectrum);
 int vtbc_spectrum_parse(const char *name); /* -1 none, -2 unknown */

@@ -11,7 +11,6 @@
 #include <errno.h>
 #include <jansson.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -60,134 +59,101 @@ static void deck_defaults(double *v)
     vtbs_deck_free(d);
 }
 
-struct in {
-    char *err;
-    size_t n_err;
-};
+/* The deck's readers are the case file's (case.c, case.h: vtbc_read_*),
+ * so that a bad value or an unknown key reads as one in any other block. */
 
-static int bad(struct in *r, const char *path, const char *fmt, ...)
-{
-    char msg[512];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(msg, sizeof msg, fmt, ap);
-    va_end(ap);
-    vtbc_say(r->err, r->n_err, "%s: %s", path, msg);
-    return -1;
-}
-
-/* Every key of object o at path one of keys[0..n-1]. */
-static int known_keys(struct in *r, const char *path, const json_t *o, const char *const *keys,
-                      int n, const char *const *more, int n_more)
-{
-    if (!json_is_object(o)) return bad(r, path, "must be an object");
-    const char *key;
-    json_t *v;
-    json_object_foreach((json_t *)o, key, v)
-    {
-        if (vtbc_key_index(key, keys, n) >= 0 || vtbc_key_index(key, more, n_more) >= 0) continue;
-        char list[512] = "";
-        for (int k = 0; k < n + n_more; ++k)
-            snprintf(list + strlen(list), sizeof list - strlen(list), "%s%s", k ? ", " : "",
-                     k < n ? keys[k] : more[k - n]);
-        return bad(r, path, "unknown key \"%s\" (known here: %s)", key, list);
-    }
-    return 0;
-}
-
-static int num(struct in *r, const char *path, const json_t *v, double *out)
-{
-    if (!json_is_number(v)) return bad(r, path, "must be a number");
-    *out = json_number_value(v);
-    if (!isfinite(*out)) return bad(r, path, "must be finite");
-    return 0;
-}
-
-static int integer(struct in *r, const char *path, const json_t *v, int lo, int hi, int *out)
+/* A whole number in lo..hi into *out. */
+static int integer(struct vtbc_reader *r, const char *path, const json_t *v, int lo, int hi,
+                   int *out)
 {
     double x;
-    if (num(r, path, v, &x) != 0) return -1;
+    if (vtbc_read_number(r, path, v, &x) != 0) return -1;
     if (x != floor(x) || x < lo || x > hi)
-        return bad(r, path, "must be an integer in %d..%d, got %.17g", lo, hi, x);
+        return vtbc_fail(r, path, "must be a whole number in %d..%d, got %.17g", lo, hi, x);
     *out = (int)x;
     return 0;
 }
 
-static int read_bearing(struct in *r, const char *path, const json_t *o, int n_spans,
+static int read_bearing(struct vtbc_reader *r, const char *path, const json_t *o, int n_spans,
                         struct vtbc_bearing *b)
 {
-    if (known_keys(r, path, o, bearing_keys, 6, NULL, 0) != 0) return -1;
+    if (vtbc_read_object(r, path, o, bearing_keys, 6) != 0) return -1;
     char p[192];
     const json_t *v;
     b->side = 0;
     b->kx = b->kz = NAN;
     b->pier_kx = INFINITY;
     snprintf(p, sizeof p, "%s.at", path);
-    if ((v = json_object_get(o, "at")) == NULL) return bad(r, path, "needs \"at\" (pier index 0..%d)", n_spans);
+    if ((v = json_object_get(o, "at")) == NULL)
+        return vtbc_fail(r, path, "needs at (pier index 0..%d)", n_spans);
     if (integer(r, p, v, 0, n_spans, &b->pier) != 0) return -1;
     snprintf(p, sizeof p, "%s.kind", path);
-    if ((v = json_object_get(o, "kind")) == NULL) return bad(r, path, "needs \"kind\" (\"fixed\" or \"sliding\")");
-    const char *k = json_is_string(v) ? json_string_value(v) : NULL;
-    if (k == NULL || (b->kind = vtbc_key_index(k, bearing_kind_names, 2)) < 0)
-        return bad(r, p, "must be \"fixed\" or \"sliding\"");
+    if ((v = json_object_get(o, "kind")) == NULL)
+        return vtbc_fail(r, path, "needs kind (fixed or sliding)");
+    if (vtbc_read_choice(r, p, v, bearing_kind_names, 2, &b->kind) != 0) return -1;
     snprintf(p, sizeof p, "%s.kx", path);
-    if ((v = json_object_get(o, "kx")) != NULL && num(r, p, v, &b->kx) != 0) return -1;
-    if (b->kind == VTBS_BEARING_FIXED && v == NULL) return bad(r, path, "a fixed bearing needs \"kx\" (N/m)");
+    if ((v = json_object_get(o, "kx")) != NULL && vtbc_read_number(r, p, v, &b->kx) != 0)
+        return -1;
+    if (b->kind == VTBS_BEARING_FIXED && v == NULL)
+        return vtbc_fail(r, path, "a fixed bearing needs kx (N/m)");
     if (b->kind == VTBS_BEARING_SLIDING && v == NULL) b->kx = 0.0;
     snprintf(p, sizeof p, "%s.kz", path);
-    if ((v = json_object_get(o, "kz")) == NULL) return bad(r, path, "needs \"kz\" (N/m)");
-    if (num(r, p, v, &b->kz) != 0) return -1;
+    if ((v = json_object_get(o, "kz")) == NULL) return vtbc_fail(r, path, "needs kz (N/m)");
+    if (vtbc_read_number(r, p, v, &b->kz) != 0) return -1;
     snprintf(p, sizeof p, "%s.pier_kx", path);
     if ((v = json_object_get(o, "pier_kx")) != NULL && !json_is_null(v) &&
-        num(r, p, v, &b->pier_kx) != 0)
+        vtbc_read_number(r, p, v, &b->pier_kx) != 0)
         return -1;
     snprintf(p, sizeof p, "%s.side", path);
     if ((v = json_object_get(o, "side")) != NULL && integer(r, p, v, -1, 1, &b->side) != 0) return -1;
     return 0;
 }
 
-static int read_deck(struct in *r, const char *path, const json_t *o, struct vtbc_deck *d)
+static int read_deck(struct vtbc_reader *r, const char *path, const json_t *o, struct vtbc_deck *d)
 {
-    if (known_keys(r, path, o, deck_value_keys, VTBC_N_DECK_KEYS, deck_extra_keys, N_DECK_EXTRA) != 0)
-        return -1;
+    const char *keys[VTBC_N_DECK_KEYS + N_DECK_EXTRA];
+    for (int k = 0; k < VTBC_N_DECK_KEYS; ++k) keys[k] = deck_value_keys[k];
+    for (int k = 0; k < N_DECK_EXTRA; ++k) keys[VTBC_N_DECK_KEYS + k] = deck_extra_keys[k];
+    if (vtbc_read_object(r, path, o, keys, VTBC_N_DECK_KEYS + N_DECK_EXTRA) != 0) return -1;
+    static const char *const kinds[] = {"deck"};
     char p[128];
     const json_t *v;
+    int kind;
+    size_t n;
     snprintf(p, sizeof p, "%s.kind", path);
-    if ((v = json_object_get(o, "kind")) == NULL) return bad(r, path, "needs \"kind\": \"deck\"");
-    if (!json_is_string(v) || strcmp(json_string_value(v), "deck") != 0)
-        return bad(r, p, "must be \"deck\" (the only kind of structure)");
+    if ((v = json_object_get(o, "kind")) == NULL) return vtbc_fail(r, path, "needs kind: \"deck\"");
+    if (vtbc_read_choice(r, p, v, kinds, 1, &kind) != 0) return -1;
     snprintf(p, sizeof p, "%s.x_begin", path);
-    if ((v = json_object_get(o, "x_begin")) == NULL) return bad(r, path, "needs \"x_begin\" (m)");
-    if (num(r, p, v, &d->x_begin) != 0) return -1;
+    if ((v = json_object_get(o, "x_begin")) == NULL) return vtbc_fail(r, path, "needs x_begin (m)");
+    if (vtbc_read_number(r, p, v, &d->x_begin) != 0) return -1;
     snprintf(p, sizeof p, "%s.spans", path);
-    if ((v = json_object_get(o, "spans")) == NULL) return bad(r, path, "needs \"spans\" (m, an array)");
-    if (!json_is_array(v) || json_array_size(v) < 1 || json_array_size(v) > VTBS_MAX_SPANS)
-        return bad(r, p, "must be an array of 1..%d span lengths (m)", VTBS_MAX_SPANS);
-    d->n_spans = (int)json_array_size(v);
+    if ((v = json_object_get(o, "spans")) == NULL)
+        return vtbc_fail(r, path, "needs spans (m, an array)");
+    if (vtbc_read_array(r, p, v, 1, VTBS_MAX_SPANS, "span lengths (m)", &n) != 0) return -1;
+    d->n_spans = (int)n;
     for (int k = 0; k < d->n_spans; ++k) {
         char q[160];
         snprintf(q, sizeof q, "%s[%d]", p, k);
-        if (num(r, q, json_array_get(v, (size_t)k), &d->span[k]) != 0) return -1;
-        if (!(d->span[k] > 0.0)) return bad(r, q, "must be > 0 m");
+        if (vtbc_read_number(r, q, json_array_get(v, (size_t)k), &d->span[k]) != 0) return -1;
+        if (!(d->span[k] > 0.0)) return vtbc_fail(r, q, "must be > 0 m");
     }
     d->continuous = 1;
     snprintf(p, sizeof p, "%s.continuous", path);
-    if ((v = json_object_get(o, "continuous")) != NULL) {
-        if (!json_is_boolean(v)) return bad(r, p, "must be true or false");
-        d->continuous = json_is_true(v);
-    }
+    if ((v = json_object_get(o, "continuous")) != NULL &&
+        vtbc_read_bool(r, p, v, &d->continuous) != 0)
+        return -1;
     deck_defaults(d->value);
     for (int k = 0; k < VTBC_N_DECK_KEYS; ++k) {
         snprintf(p, sizeof p, "%s.%s", path, deck_value_keys[k]);
-        if ((v = json_object_get(o, deck_value_keys[k])) != NULL && num(r, p, v, &d->value[k]) != 0)
+        if ((v = json_object_get(o, deck_value_keys[k])) != NULL &&
+            vtbc_read_number(r, p, v, &d->value[k]) != 0)
             return -1;
     }
     snprintf(p, sizeof p, "%s.bearings", path);
     if ((v = json_object_get(o, "bearings")) == NULL)
-        return bad(r, path, "needs \"bearings\" ([{\"at\", \"kind\", \"kx\", \"kz\"}, ...])");
-    if (!json_is_array(v) || json_array_size(v) < 1 || json_array_size(v) > VTBS_MAX_BEARINGS)
-        return bad(r, p, "must be an array of 1..%d bearings", VTBS_MAX_BEARINGS);
-    d->n_bearings = (int)json_array_size(v);
+        return vtbc_fail(r, path, "needs bearings ([{\"at\", \"kind\", \"kx\", \"kz\"}, ...])");
+    if (vtbc_read_array(r, p, v, 1, VTBS_MAX_BEARINGS, "bearings", &n) != 0) return -1;
+    d->n_bearings = (int)n;
     for (int k = 0; k < d->n_bearings; ++k) {
         char q[160];
         snprintf(q, sizeof q, "%s[%d]", p, k);
@@ -197,49 +163,50 @@ static int read_deck(struct in *r, const char *path, const json_t *o, struct vtb
     return 0;
 }
 
-static int read_staged(struct in *r, struct vtbc_structures *s, const json_t *o)
+static int read_staged(struct vtbc_reader *r, struct vtbc_structures *s, const json_t *o)
 {
-    if (known_keys(r, "staged", o, staged_keys, 3, NULL, 0) != 0) return -1;
+    if (vtbc_read_object(r, "staged", o, staged_keys, 3) != 0) return -1;
     s->staged = 1;
     s->n_shifts = 1;
     s->shift[0] = 0.0;
     const json_t *v;
     if ((v = json_object_get(o, "tolerance")) != NULL) {
-        if (num(r, "staged.tolerance", v, &s->tolerance) != 0) return -1;
-        if (!(s->tolerance > 0.0)) return bad(r, "staged.tolerance", "must be > 0 m");
+        if (vtbc_read_number(r, "staged.tolerance", v, &s->tolerance) != 0) return -1;
+        if (!(s->tolerance > 0.0)) return vtbc_fail(r, "staged.tolerance", "must be > 0 m");
     }
     if ((v = json_object_get(o, "max_iterations")) != NULL &&
         integer(r, "staged.max_iterations", v, 1, 1000000, &s->max_iterations) != 0)
         return -1;
     if ((v = json_object_get(o, "load_shifts")) == NULL) return 0;
     if (json_is_array(v)) {
-        size_t n = json_array_size(v);
-        if (n < 1 || n > VTBC_MAX_SHIFTS)
-            return bad(r, "staged.load_shifts", "must hold 1..%d shifts (m)", VTBC_MAX_SHIFTS);
+        size_t n;
+        if (vtbc_read_array(r, "staged.load_shifts", v, 1, VTBC_MAX_SHIFTS, "shifts (m)", &n) != 0)
+            return -1;
         for (size_t k = 0; k < n; ++k) {
             char q[64];
             snprintf(q, sizeof q, "staged.load_shifts[%zu]", k);
-            if (num(r, q, json_array_get(v, k), &s->shift[k]) != 0) return -1;
+            if (vtbc_read_number(r, q, json_array_get(v, k), &s->shift[k]) != 0) return -1;
         }
         s->n_shifts = (int)n;
         return 0;
     }
     if (!json_is_object(v))
-        return bad(r, "staged.load_shifts", "must be an array of shifts (m) or {\"from\", \"to\", \"step\"}");
-    if (known_keys(r, "staged.load_shifts", v, shift_keys, 3, NULL, 0) != 0) return -1;
+        return vtbc_fail(r, "staged.load_shifts",
+                         "must be an array of shifts (m) or {\"from\", \"to\", \"step\"}");
+    if (vtbc_read_object(r, "staged.load_shifts", v, shift_keys, 3) != 0) return -1;
     double x[3];
     for (int k = 0; k < 3; ++k) {
         char q[64];
         snprintf(q, sizeof q, "staged.load_shifts.%s", shift_keys[k]);
         const json_t *e = json_object_get(v, shift_keys[k]);
-        if (e == NULL) return bad(r, "staged.load_shifts", "needs \"from\", \"to\" and \"step\" (m)");
-        if (num(r, q, e, &x[k]) != 0) return -1;
+        if (e == NULL) return vtbc_fail(r, "staged.load_shifts", "needs from, to and step (m)");
+        if (vtbc_read_number(r, q, e, &x[k]) != 0) return -1;
     }
-    if (!(x[2] > 0.0)) return bad(r, "staged.load_shifts.step", "must be > 0 m");
-    if (x[1] < x[0]) return bad(r, "staged.load_shifts.to", "must be >= from");
+    if (!(x[2] > 0.0)) return vtbc_fail(r, "staged.load_shifts.step", "must be > 0 m");
+    if (x[1] < x[0]) return vtbc_fail(r, "staged.load_shifts.to", "must be >= from");
     double n = floor((x[1] - x[0]) / x[2] + 1e-9) + 1.0;
     if (n > VTBC_MAX_SHIFTS)
-        return bad(r, "staged.load_shifts", "%.0f shifts, at most %d", n, VTBC_MAX_SHIFTS);
+        return vtbc_fail(r, "staged.load_shifts", "%.0f shifts, at most %d", n, VTBC_MAX_SHIFTS);
     s->n_shifts = (int)n;
     for (int k = 0; k < s->n_shifts; ++k) s->shift[k] = x[0] + k * x[2];
     return 0;
@@ -248,12 +215,12 @@ static int read_staged(struct in *r, struct vtbc_structures *s, const json_t *o)
 int vtbc_structures_from_json(struct vtbc_structures *s, const void *structures,
                               const void *staged, char *err, size_t n_err)
 {
-    struct in r = {err, n_err};
+    struct vtbc_reader r = {err, n_err};
     const json_t *a = structures;
     if (a != NULL) {
-        if (!json_is_array(a) || json_array_size(a) > VTBC_MAX_DECKS)
-            return bad(&r, "structures", "must be an array of at most %d decks", VTBC_MAX_DECKS);
-        s->n = (int)json_array_size(a);
+        size_t n;
+        if (vtbc_read_array(&r, "structures", a, 0, VTBC_MAX_DECKS, "decks", &n) != 0) return -1;
+        s->n = (int)n;
         for (int k = 0; k < s->n; ++k) {
             char p[64];
             snprintf(p, sizeof p, "structures[%d]", k);

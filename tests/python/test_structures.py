@@ -54,7 +54,7 @@ class Structures(vtbtest.ToolTest):
         with self.assertRaises(ValueError) as cm:
             vtbrake.run_case(c)
         self.assertEqual(str(cm.exception),
-                         'structures[0].bearings[0].kind: must be "fixed" or "sliding"')
+                         'structures[0].bearings[0].kind: must be one of fixed, sliding, got "roller"')
 
     def test_example_plots_the_envelope(self):
         example = os.path.join(HERE, "..", "..", "examples", "python", "bridge_envelope.py")
