@@ -44,6 +44,7 @@ struct result {
     char error[256];
     double distance, time, deceleration;
     double run_time, travelled; /* the run's end: VTB_Q_TIME, VTB_Q_DISTANCE */
+    double resistance_work;     /* VTB_Q_ENERGY_RESISTANCE_WORK, J (the whole train's) */
     int stopped;
     struct wheel_result *wheel; /* 4 a car, n_cars cars */
 };
@@ -52,6 +53,7 @@ struct sweep {
     const struct vtb_case *base;
     int n_wheels; /* 4 a car of the base case */
     int wet;
+    int resistance; /* the base case has a running resistance (vtbc_uses_resistance()) */
     int n_cases;
     struct result *results;
     pthread_mutex_t lock;
@@ -80,7 +82,9 @@ static void usage(FILE *f)
           "  --help              this text\n"
           "\nEach case runs as vtbrake-run runs it: to the stop, run.t_max or\n"
           "run.distance_max.  The table shows every wheel of every car (md: \"car c\n"
-          "wheel w\" for a train; csv: w1..w4N numbered through the train).\n"
+          "wheel w\" for a train; csv: w1..w4N numbered through the train); a case\n"
+          "with a running resistance (Davis keys) adds its work, J (md: \"resistance\n"
+          "work (J)\"; csv: resistance_work_J, last).\n"
           "Exit status: 0 success; 2 invalid input (an unknown flag, a missing or bad\n"
           "value, a bad case file: nothing is run); 1 a case that failed (its row says\n"
           "why).\n",
@@ -156,6 +160,7 @@ static void run_case(const struct sweep *sw, struct result *r)
         vtb_integrator_get(it, VTB_Q_STOPPED, &stopped);
         vtb_integrator_get(it, VTB_Q_TIME, &r->run_time);
         vtb_integrator_get(it, VTB_Q_DISTANCE, &r->travelled);
+        vtb_integrator_get(it, VTB_Q_ENERGY_RESISTANCE_WORK, &r->resistance_work);
         r->stopped = stopped != 0.0;
         for (int k = 0; k < sw->n_wheels; ++k) {
             struct wheel_result *w = &r->wheel[k];
@@ -212,17 +217,20 @@ static void print_md(const struct sweep *sw)
 {
     const int train = sw->n_wheels > VTB_NUM_WHEELS;
     printf("| T (kN m) | grade (per mille) | distance (m) | time (s) | mean decel (m/s^2) |");
+    if (sw->resistance) printf(" resistance work (J) |"); /* issue 26: only with it on */
     for (int k = 0; k < sw->n_wheels; ++k) {
         if (train) printf(" car %d wheel %d |", k / VTB_NUM_WHEELS + 1, k % VTB_NUM_WHEELS + 1);
         else printf(" wheel %d |", k + 1);
     }
     printf("\n|---:|---:|---:|---:|---:|");
+    if (sw->resistance) printf("---:|");
     for (int k = 0; k < sw->n_wheels; ++k) printf("---|");
     printf("\n");
     for (int i = 0; i < sw->n_cases; ++i) {
         const struct result *r = &sw->results[i];
         if (r->status != VTB_OK) {
-            printf("| %g | %g | error: %s |||", r->torque, r->gradient, r->error);
+            printf("| %g | %g | error: %s |||%s", r->torque, r->gradient, r->error,
+                   sw->resistance ? "|" : "");
             for (int k = 0; k < sw->n_wheels; ++k) printf("|");
             printf("\n");
             continue;
@@ -233,6 +241,7 @@ static void print_md(const struct sweep *sw)
         else /* no braking distance nor time (vtbrake-run's null) */
             printf("| %g | %g | no stop (%.1f m in %.2f s) | - | %.3f |", r->torque, r->gradient,
                    r->travelled, r->run_time, r->deceleration);
+        if (sw->resistance) printf(" %.1f |", r->resistance_work);
         for (int k = 0; k < sw->n_wheels; ++k) {
             const struct wheel_result *w = &r->wheel[k];
             if (w->lock_events == 0) printf(" rolls |");
@@ -254,7 +263,7 @@ static void print_csv(const struct sweep *sw)
         printf(",w%d_first_lock_s,w%d_locked_time_s,w%d_lock_events,w%d_release_events,"
                "w%d_max_creepage,w%d_frictional_work_J",
                k, k, k, k, k, k);
-    printf(",time_s,distance_m\n");
+    printf(",time_s,distance_m%s\n", sw->resistance ? ",resistance_work_J" : "");
     for (int i = 0; i < sw->n_cases; ++i) {
         const struct result *r = &sw->results[i];
         printf("%g,%g,%s,%d,%d,", r->torque, r->gradient, sw->wet ? "wet" : "dry", r->status,
@@ -268,7 +277,9 @@ static void print_csv(const struct sweep *sw)
             printf(",%.5f,%.5f,%d,%d,%.6g,%.6g", w->first_lock, w->locked_time, w->lock_events,
                    w->release_events, w->max_creepage, w->frictional_work);
         }
-        printf(",%.4f,%.3f\n", r->run_time, r->travelled);
+        printf(",%.4f,%.3f", r->run_time, r->travelled);
+        if (sw->resistance) printf(",%.1f", r->resistance_work); /* vtbrake-run's resistance_energy_J */
+        printf("\n");
     }
 }
 
@@ -435,6 +446,7 @@ int main(int argc, char **argv)
     if (rc != 0) return rc;
     sw.base = &base;
     sw.wet = base.surface == VTB_SURFACE_WET;
+    sw.resistance = vtbc_uses_resistance(&base);
     sw.progress = progress >= 0 ? progress : isatty(STDERR_FILENO);
     clock_gettime(CLOCK_MONOTONIC, &sw.start);
     sw.last = sw.start;

@@ -58,6 +58,39 @@ class CaseRun(vtbtest.ToolTest):
         one = self.run_tool(self.sweep, "--speed-kmh", 30, "--torques", "5").stdout.splitlines()
         self.assertTrue(one[0].endswith("| wheel 1 | wheel 2 | wheel 3 | wheel 4 |"))
 
+    def test_sweep_shows_the_running_resistance(self):
+        # issue 26: a swept case with Davis keys has the resistance's work,
+        # vtbrake-run's resistance_energy_J; without them the table is as it was
+        davis = {"davis_a": 924.51, "davis_b": 6.487, "davis_c": 0.6523}
+        for name, case in (("one", {"vehicle": davis}),
+                           ("train", {"cars": [{}, {"vehicle": {"davis_a": 500.0}}]}),
+                           ("lead", {"integrator": {"davis_lead_c": 3.4788}})):
+            case = dict(case, integrator=dict(case.get("integrator", {}), speed=20.0),
+                        run={"t_max": 3.0})
+            path = self.write_json("davis-%s.json" % name, case)
+            with self.subTest(case=name):
+                rows = self.run_tool(self.sweep, "--case", path, "--torques", "5,9", "--format",
+                                     "csv").stdout.splitlines()
+                head = rows[0].split(",")
+                self.assertEqual(head[-3:], ["time_s", "distance_m", "resistance_work_J"])
+                for line, torque in zip(rows[1:], (5, 9)):
+                    row = dict(zip(head, line.split(",")))
+                    run = json.loads(self.run_tool(self.cli, "--case", path, "--torque-knm",
+                                                   torque).stdout)
+                    self.assertGreater(run["resistance_energy_J"], 0.0)
+                    self.assertEqual(row["resistance_work_J"], "%.1f" % run["resistance_energy_J"])
+                md = self.run_tool(self.sweep, "--case", path, "--torques", "9").stdout
+                lines = md.splitlines()
+                self.assertIn("| mean decel (m/s^2) | resistance work (J) |", lines[0])
+                self.assertEqual(lines[1].count("|"), lines[0].count("|"))
+                self.assertIn(" %.1f |" % run["resistance_energy_J"], lines[2])
+                self.assertEqual(lines[2].count("|"), lines[0].count("|"))
+        # no resistance: no column
+        path = self.write_json("no-davis.json", {"integrator": {"speed": 20.0}, "run": {"t_max": 3.0}})
+        csv = self.run_tool(self.sweep, "--case", path, "--torques", "5", "--format", "csv").stdout
+        self.assertNotIn("resistance", csv)
+        self.assertNotIn("resistance", self.run_tool(self.sweep, "--case", path).stdout)
+
     def test_no_stop_no_braking_distance(self):
         text = self.run_tool(self.cli, "--tmax", 1).stdout
         self.assertIn('"braking_distance_m": null,', text)
