@@ -11,6 +11,8 @@
 #include "case.h"
 #include "vtbcase.h"
 
+_Static_assert(VTBCS_E_OUTPUT == VTBC_E_OUTPUT, "vtbcase.h's output status is case.h's");
+
 struct vtbcs_session {
     struct vtb_case given;    /* the defaults and the case file, then the flags */
     struct vtb_case resolved; /* after vtbcs_resolve() */
@@ -226,6 +228,7 @@ int vtbcs_info(const vtbcs_session *s, int what)
     case 1: return c->static_mode;
     case 2: return c->n_cars;
     case 3: return vtbc_uses_resistance(c);
+    case 4: return c->out[0] != '\0';
     default: return -1;
     }
 }

@@ -66,17 +66,21 @@ VTBCS_API int vtbcs_build(vtbcs_session *s, vtb_integrator **out, char *err, siz
 VTBCS_API void *vtbcs_component(const vtbcs_session *s, int what, int k);
 /* Run a built integrator as vtbrake-run runs it (vtbc_run(): static solve,
  * or steps to the stop, run.t_max or run.distance_max; run.out histories).
- * Returns VTB_OK or the failure's status (err: "what: message");
- * *wall: the run's wall time, s. */
+ * Returns VTB_OK or the failure's status (err: "what: message"), or
+ * VTBCS_E_OUTPUT for a run.out that cannot be written (err: vtbrake-run's
+ * "cannot write to DIR: why"); *wall: the run's wall time, s. */
+#define VTBCS_E_OUTPUT (-100) /* case.h's VTBC_E_OUTPUT */
 VTBCS_API int vtbcs_run(const vtbcs_session *s, vtb_integrator *it, double *wall, char *err,
                         size_t n_err);
 /* vtbrake-run's JSON summary of a run (vtbc_summary()) as malloc'd text
- * (vtbcs_string_free()), NULL on failure. */
+ * (vtbcs_string_free()), NULL on failure (errno says why for a file of
+ * run.out that cannot be written: the "rail" block's rail_envelope.csv). */
 VTBCS_API char *vtbcs_summary(const vtbcs_session *s, const vtb_integrator *it, double wall);
 /* Facts of the resolved case: 0 whether the summary has the "rail" block
  * (vtbc_uses_rail()), 1 whether run.mode is static, 2 the number of cars,
  * 3 whether it has a running resistance (the summary's
- * resistance_energy_J). */
+ * resistance_energy_J), 4 whether run.out is set (then vtbcs_run() writes
+ * the CSV histories and vtbcs_summary() rail_envelope.csv there). */
 VTBCS_API int vtbcs_info(const vtbcs_session *s, int what);
 
 #endif

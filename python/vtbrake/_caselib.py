@@ -18,6 +18,7 @@ from ._errors import VtbInvalidError, make_error
 from ._lib import L
 
 _ERR = 2048
+_E_OUTPUT = -100  # vtbcase.h's VTBCS_E_OUTPUT: a file of run.out not written
 _lib = None
 _why = None
 
@@ -68,7 +69,7 @@ def lib():
             tried.append("%s (no such file)" % path)
             continue
         try:
-            cdll = ctypes.CDLL(path)
+            cdll = ctypes.CDLL(path, use_errno=True)
         except OSError as e:
             tried.append("%s (%s)" % (path, e))
             continue
@@ -101,7 +102,7 @@ def _text(ptr):
 
 
 def _bytes(s):
-    return os.fsencode(s) if isinstance(s, os.PathLike) else str(s).encode("utf-8")
+    return os.fsencode(s) if isinstance(s, (bytes, os.PathLike)) else str(s).encode("utf-8")
 
 
 class Session:
@@ -166,7 +167,7 @@ class Session:
 
     def info(self, what):
         """0: the summary has "rail"; 1: run.mode static; 2: the cars;
-        3: a running resistance (resistance_energy_J)."""
+        3: a running resistance (resistance_energy_J); 4: run.out set."""
         return self._c.vtbcs_info(self._s, what)
 
     def build(self):
@@ -199,19 +200,29 @@ class Session:
         return it
 
     def run(self, it):
-        """Run a built integrator as vtbrake-run does; its wall time, s.
-        A run that fails raises the library's VtbError of that status."""
+        """Run a built integrator as vtbrake-run does (with run.out, its CSV
+        histories there); its wall time, s.  A run that fails raises the
+        library's VtbError of that status; a run.out that cannot be written,
+        OSError with vtbrake-run's line ("cannot write to DIR: why")."""
         wall = c_double(0.0)
         st = self._c.vtbcs_run(self._s, it._h, byref(wall), self._err, _ERR)
         it._wall = wall.value
+        if st == _E_OUTPUT:
+            raise OSError(self._err.value.decode("utf-8", "replace"))
         if st != 0:
             raise make_error(st, L.vtb_integrator_errmsg(it._h).decode("utf-8", "replace"),
                              "vtbrake-run's run loop")
         return wall.value
 
     def summary_json(self, it, wall):
-        """vtbrake-run's JSON summary text of a run (the CLI's formats)."""
+        """vtbrake-run's JSON summary text of a run (the CLI's formats);
+        with run.out, the files the summary writes there (rail_envelope.csv
+        of a case with the "rail" block)."""
+        ctypes.set_errno(0)
         text = _text(self._c.vtbcs_summary(self._s, it._h, wall))
         if text is None:
+            e = ctypes.get_errno()
+            if e and self.info(4):
+                raise OSError(e, "cannot write into the run.out directory: %s" % os.strerror(e))
             raise RuntimeError("vtbrake case library: cannot write the summary")
         return text

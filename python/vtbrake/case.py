@@ -39,8 +39,10 @@ short_wave             "on"/"off" or a bool (off)
 seed                   seed of the random profile, a whole number >= 0 (1)
 profile_length         length of line the profile covers, m (3000)
 gradient_profile       "x0:i0,x1:i1,..." or [(x0, i0), (x1, i1), ...] (None)
-sample_rate            sampling rate of the --out histories, Hz; accepted and
-                       checked (> 0) as the CLI does (run_case writes none)
+sample_rate            sampling rate of the out histories, Hz (1000)
+out                    a directory: run_case writes there what vtbrake-run
+                       --out writes (the CSV histories, rail_envelope.csv);
+                       None: nothing (not a keyword of setup_case)
 cars                   number of cars, 1..64 (1)
 car_torques_knm        "T1,T2,..." or a sequence, one a car (None)
 coupler_stiffness      N/m (None: the library's default)
@@ -106,14 +108,11 @@ CASE_DEFAULTS = {
 
 _ON_OFF = ("short_wave", "wsp", "heat")
 _WORDS = ("surface", "contact", "track", "irregularity", "mode", "out")
-# not keywords of run_case (it writes no CSV histories)
-_NOT_KEYWORDS = ("out",)
 
 
 def _keywords():
     from ._caselib import flag_names
-    names = [n.replace("-", "_") for n in flag_names()]
-    return [n for n in names if n not in _NOT_KEYWORDS]
+    return [n.replace("-", "_") for n in flag_names()]
 
 
 def _flag_value(name, v):
@@ -144,33 +143,37 @@ def _flag_value(name, v):
         if name == "irregularity":
             return v.replace("_", "-").lower()
         return v
+    if name == "out" and isinstance(v, os.PathLike):
+        return os.fspath(v)
     if name in _WORDS:
         raise ValueError("%s must be a string, got %r" % (name, v))
     raise TypeError("%s must be a number, got %r" % (name, v))
 
 
-def _given(case):
-    """The keywords given (not None), '-' as '_'; TypeError for unknown ones."""
+def _given(case, caller="run_case"):
+    """The keywords given (not None), '-' as '_'; TypeError for unknown ones
+    (and for out, but to run_case())."""
     given = {}
     for k, v in case.items():
         given[k.replace("-", "_") if isinstance(k, str) else k] = v
     known = _keywords()
     unknown = [k for k in given if k not in known]
     if unknown:
-        hint = ""
-        if "out" in unknown:
-            hint = " (run_case writes no CSV histories: use Integrator.history() on setup_case())"
-        raise TypeError("run_case() got unexpected keyword argument%s %s%s; the keywords are "
+        raise TypeError("%s() got unexpected keyword argument%s %s; the keywords are "
                         "vtbrake-run's long flags with - as _: %s"
-                        % ("s" if len(unknown) > 1 else "", ", ".join(repr(k) for k in unknown),
-                           hint, ", ".join(known)))
+                        % (caller, "s" if len(unknown) > 1 else "",
+                           ", ".join(repr(k) for k in unknown), ", ".join(known)))
+    if caller == "setup_case" and given.get("out") is not None:
+        raise TypeError("setup_case() got the keyword 'out': the Integrator it returns runs "
+                        "as its caller runs it (use Integrator.history()); run_case(out=DIR) "
+                        "writes vtbrake-run --out's files")
     return {k: v for k, v in given.items() if v is not None}
 
 
-def _session(case):
+def _session(case, caller="run_case"):
     """A resolved case-library Session of flag keywords."""
     from ._caselib import Session
-    given = _given(case)
+    given = _given(case, caller)
     s = Session()
     try:
         flag = None
@@ -236,7 +239,7 @@ def setup_case(**case):
     from .casefile import is_case_file, setup_case_file
     if is_case_file(case):
         return setup_case_file(case)
-    with _session(case) as s:
+    with _session(case, "setup_case") as s:
         return s.build()
 
 
@@ -257,24 +260,34 @@ def run_case(*case_file, **case):
     The keywords may also be a case-file dict's keys (``run_case(**case)``
     with ``case = vtbrake.load_case(path)``): it runs as run_case(case).
 
+    ``out=DIR`` (with keywords, or beside a case: ``run_case(case,
+    out=DIR)``, as --out over run.out) writes into DIR what ``vtbrake-run
+    --out DIR`` writes, the same files byte for byte: run.csv, wheels.csv,
+    rail.csv with a monitor, couplers.csv for a train, brakes.csv with the
+    brake system on, rail_envelope.csv with the "rail" object (and, for a
+    case with bridge decks, vtbrake-run's own files).  A directory that
+    cannot be written raises OSError.
+
     The case model, the composition and the run loop are vtbrake-run's
     (libvtbcase.so); ImportError when the package was built without it."""
     from .casefile import is_case_file, load_case, run_case_file, run_session
     if case_file:
-        if len(case_file) > 1 or case:
-            raise TypeError("run_case() takes either one case (a case-file dict or a path) or "
-                            "keyword arguments")
+        out = case.get("out")
+        if len(case_file) > 1 or set(case) - {"out"}:
+            raise TypeError("run_case() takes either one case (a case-file dict or a path) and "
+                            "out=, or keyword arguments")
         from . import structures
         c = case_file[0]
         if isinstance(c, (str, os.PathLike)):
             c = load_case(c)
         if structures.uses_structures(c):  # bridge decks (issue 25): vtbrake-run runs them
-            return structures.run(c)
+            return structures.run(c, out=out)
         if not isinstance(c, dict):
             raise TypeError("run_case(): a case is a dict in the case-file format or a path, "
                             "got %r" % (type(c).__name__,))
-        return run_case_file(c)
+        return run_case_file(c, out=out)
     if is_case_file(case):  # run_case(**load_case(path)): the case file's keys
-        return run_case_file(case)
+        case = dict(case)
+        return run_case_file(case, out=case.pop("out", None))
     with _session(case) as s:
         return run_session(s)

@@ -89,14 +89,17 @@ def print_case(case, resolved=False):
         return s.print(resolved)
 
 
-def _session(case, name=None):
-    """A resolved Session of a case dict (any part of the format)."""
+def _session(case, name=None, out=None):
+    """A resolved Session of a case dict (any part of the format); out: a
+    directory, as --out over the file."""
     if not isinstance(case, dict):
         raise TypeError("a case is a dict in the case-file format, got %r"
                         % (type(case).__name__,))
     s = Session()
     try:
         s.load_json(json.dumps(case), name)
+        if out is not None:
+            s.flag("out", os.fspath(out))
         s.resolve()
     except BaseException:
         s.close()
@@ -134,20 +137,25 @@ def _resistance_summary(s, on):
     return s
 
 
-def run_case_file(case):
+def run_case_file(case, out=None):
     """Run a case dict as vtbrake-run runs it (the same run loop: static
-    solve, or steps to the stop, run.t_max or run.distance_max; run.out's
-    CSV histories when set) and return the summary with the keys and values
-    of its JSON, at full precision: with the track-bridge keys in use its
-    "rail" object, a case without a vehicle the track alone's keys."""
-    with _session(case) as s:
+    solve, or steps to the stop, run.t_max or run.distance_max) and return
+    the summary with the keys and values of its JSON, at full precision:
+    with the track-bridge keys in use its "rail" object, a case without a
+    vehicle the track alone's keys.  With run.out, or ``out`` (a directory,
+    as vtbrake-run --out over the file), the files vtbrake-run writes there:
+    the CSV histories and, with the "rail" object, rail_envelope.csv."""
+    with _session(case, out=out) as s:
         return run_session(s)
 
 
 def run_session(s):
-    """Build, run and summarise a resolved case-library Session."""
+    """Build, run and summarise a resolved case-library Session (with
+    run.out, writing there what vtbrake-run writes)."""
     with s.build() as it:
         wall = s.run(it)
+        if s.info(4):  # the files of the CLI's summary (rail_envelope.csv)
+            s.summary_json(it, wall)
         out = _resistance_summary(it.summary(resistance=True), s.info(3))
         if s.info(0):
             rail = it.rail_summary(bool(s.info(1)))

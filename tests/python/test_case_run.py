@@ -91,6 +91,52 @@ class CaseRun(vtbtest.ToolTest):
         self.assertNotIn("resistance", csv)
         self.assertNotIn("resistance", self.run_tool(self.sweep, "--case", path).stdout)
 
+    def same_files(self, cli_dir, py_dir, names):
+        self.assertEqual(sorted(os.listdir(cli_dir)), sorted(names))
+        self.assertEqual(sorted(os.listdir(py_dir)), sorted(names))
+        for name in names:
+            with open(os.path.join(cli_dir, name), "rb") as a, \
+                    open(os.path.join(py_dir, name), "rb") as b:
+                self.assertEqual(a.read(), b.read(), name)
+
+    def test_run_case_out_writes_what_the_cli_writes(self):
+        # run_case(..., out=DIR) writes vtbrake-run --out DIR's files, byte for byte
+        d = lambda name: os.path.join(self.tmp.name, name)
+        # flag keywords: a train with a monitor and the brake system on
+        self.run_tool(self.cli, "--speed-kmh", 60, "--tmax", 0.3, "--cars", 2, "--monitor", 30,
+                      "--wsp", "on", "--out", d("cli-flags"))
+        s = vtbrake.run_case(speed_kmh=60, tmax=0.3, cars=2, monitor=30, wsp=True,
+                             out=d("py-flags"))
+        self.assertEqual(s["cars"], 2)
+        self.same_files(d("cli-flags"), d("py-flags"),
+                        ["run.csv", "wheels.csv", "rail.csv", "couplers.csv", "brakes.csv"])
+        # a case file with the "rail" block: rail_envelope.csv too, from out=
+        # (as --out over the file) or from the file's run.out
+        case = {"track": {"resistance": {"law": "bilinear", "u0": 0.002, "unloaded": 20000.0,
+                                         "loaded": 60000.0}},
+                "integrator": {"speed": 20.0}, "run": {"t_max": 0.2}}
+        path = self.write_json("rail-out.json", case)
+        self.run_tool(self.cli, "--case", path, "--out", d("cli-rail"))
+        files = ["run.csv", "wheels.csv", "rail_envelope.csv"]
+        s = vtbrake.run_case(case, out=d("py-rail"))
+        self.assertIn("rail", s)
+        self.same_files(d("cli-rail"), d("py-rail"), files)
+        vtbrake.run_case(dict(case, run=dict(case["run"], out=d("py-rail-file"))))
+        self.same_files(d("cli-rail"), d("py-rail-file"), files)
+        vtbrake.run_case(path, out=d("py-rail-path"))
+        self.same_files(d("cli-rail"), d("py-rail-path"), files)
+        # a directory that cannot be made: OSError with the CLI's line
+        with open(d("a-file"), "w"):
+            pass
+        p = self.run_tool(self.cli, "--tmax", 0.01, "--out", d("a-file/x"), status=1)
+        with self.assertRaises(OSError) as cm:
+            vtbrake.run_case(tmax=0.01, out=d("a-file/x"))
+        self.assertIn(str(cm.exception), p.stderr)
+        # setup_case() runs as its caller runs it: no out
+        with self.assertRaises(TypeError) as cm:
+            vtbrake.setup_case(tmax=0.01, out=d("setup"))
+        self.assertIn("run_case(out=DIR)", str(cm.exception))
+
     def test_no_stop_no_braking_distance(self):
         text = self.run_tool(self.cli, "--tmax", 1).stdout
         self.assertIn('"braking_distance_m": null,', text)

@@ -135,8 +135,8 @@ class RunCaseErrors(unittest.TestCase):
         self.assertIn("'torque'", msg)
         self.assertIn("'gradient'", msg)
         self.assertNotIn("'speed_kmh',", msg.split(";")[0])
-        with self.assertRaises(TypeError) as cm:
-            vtbrake.run_case(out="/tmp/x")
+        with self.assertRaises(TypeError) as cm:  # run_case(out=) writes; setup_case() does not
+            vtbrake.setup_case(out="/tmp/x")
         self.assertIn("'out'", str(cm.exception))
 
     def test_flag_keywords_are_not_a_case_file(self):
