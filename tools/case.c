@@ -791,17 +791,14 @@ int vtbc_load_file(struct vtb_case *c, const char *path, char *err, size_t n_err
 /* ---- resolution --------------------------------------------------------- */
 
 /* Leading car's body centre minus the last car's at the start, m. */
-static double train_offset(const struct vtb_case *c)
+static double train_offset(int n, const double *length)
 {
-    if (c->n_cars < 2) return 0.0; /* one car, or the track alone */
+    if (n < 2) return 0.0; /* one car, or the track alone */
     int same = 1;
-    for (int k = 1; k < c->n_cars; ++k)
-        same &= c->car[k].vehicle[VTB_VEHICLE_LENGTH] == c->car[0].vehicle[VTB_VEHICLE_LENGTH];
-    if (same) return (double)(c->n_cars - 1) * c->car[0].vehicle[VTB_VEHICLE_LENGTH];
+    for (int k = 1; k < n; ++k) same &= length[k] == length[0];
+    if (same) return (double)(n - 1) * length[0];
     double d = 0.0;
-    for (int k = 1; k < c->n_cars; ++k)
-        d += 0.5 * (c->car[k - 1].vehicle[VTB_VEHICLE_LENGTH] +
-                    c->car[k].vehicle[VTB_VEHICLE_LENGTH]);
+    for (int k = 1; k < n; ++k) d += 0.5 * (length[k - 1] + length[k]);
     return d;
 }
 
@@ -820,21 +817,42 @@ static double ring_for_train(double span, double spacing)
     return n * spacing;
 }
 
+void vtbc_train_layout(int n, const double *length, const double *lc, const double *lt,
+                       double spacing, double *offset, double *start, double *ring)
+{
+    const int last = n > 0 ? n - 1 : 0; /* no car: car 0 stands for the train it lacks */
+    const double train = train_offset(n, length);
+    const double span = lc[0] + lt[0] + lc[last] + lt[last] + train;
+    if (offset != NULL) *offset = train;
+    if (start != NULL) *start = VTBC_START_CHAINAGE + train;
+    if (ring != NULL) *ring = n > 1 ? ring_for_train(span, spacing) : NAN;
+}
+
+/* vtbc_train_layout() of a case's cars. */
+static void case_layout(const struct vtb_case *c, double *offset, double *start, double *ring)
+{
+    double length[VTB_MAX_CARS], lc[VTB_MAX_CARS], lt[VTB_MAX_CARS];
+    for (int k = 0; k < (c->n_cars > 0 ? c->n_cars : 1); ++k) {
+        length[k] = c->car[k].vehicle[VTB_VEHICLE_LENGTH];
+        lc[k] = c->car[k].vehicle[VTB_VEHICLE_LC];
+        lt[k] = c->car[k].vehicle[VTB_VEHICLE_LT];
+    }
+    vtbc_train_layout(c->n_cars, length, lc, lt, c->track[VTB_TRACK_SPACING], offset, start,
+                      ring);
+}
+
 int vtbc_resolve(struct vtb_case *c, char *err, size_t n_err)
 {
     /* no car: car[0] (the case's vehicle) stands for the train it lacks */
-    const struct vtbc_car *front = &c->car[0], *last = &c->car[c->n_cars > 0 ? c->n_cars - 1 : 0];
-    const double train = train_offset(c);
-    const double span = front->vehicle[VTB_VEHICLE_LC] + front->vehicle[VTB_VEHICLE_LT] +
-                        last->vehicle[VTB_VEHICLE_LC] + last->vehicle[VTB_VEHICLE_LT] + train;
+    const struct vtbc_car *front = &c->car[0];
+    double train, start_default, ring;
+    case_layout(c, &train, &start_default, &ring);
     if (isnan(c->track[VTB_TRACK_LENGTH])) {
-        double length = c->track_kind == VTB_TRACK_LONG ? 1200.0 : 120.0;
-        if (c->track_kind == VTB_TRACK_CIRCULAR && c->n_cars > 1)
-            length = ring_for_train(span, c->track[VTB_TRACK_SPACING]);
-        c->track[VTB_TRACK_LENGTH] = length;
+        double length_default = c->track_kind == VTB_TRACK_LONG ? 1200.0 : 120.0;
+        if (c->track_kind == VTB_TRACK_CIRCULAR && c->n_cars > 1) length_default = ring;
+        c->track[VTB_TRACK_LENGTH] = length_default;
     }
-    if (isnan(c->option[VTB_OPT_START_CHAINAGE]))
-        c->option[VTB_OPT_START_CHAINAGE] = VTBC_START_CHAINAGE + train;
+    if (isnan(c->option[VTB_OPT_START_CHAINAGE])) c->option[VTB_OPT_START_CHAINAGE] = start_default;
     if (c->n_cars == 0 && c->track_kind == VTB_TRACK_RIGID) {
         vtbc_say(err, n_err, "cars: no vehicle (cars: []) needs a circular or long track, not rigid");
         return -1;
@@ -1328,7 +1346,8 @@ int vtbc_build(const struct vtb_case *c, struct vtbc_handles *h, char *path, siz
         msg = vtb_track_errmsg(h->track);
         REFUSE(s, "track.gradient");
     }
-    const double train = train_offset(c);
+    double train;
+    case_layout(c, &train, NULL, NULL);
     if (c->spectrum >= 0 || c->short_wave) {
         size_t n = 0;
         double *px = NULL, *pr = NULL;

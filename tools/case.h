@@ -138,6 +138,16 @@ int vtbc_load_file(struct vtb_case *c, const char *path, char *err, size_t n_err
 /* Fill in the values left to the train (track length, start chainage).
  * Returns 0, or -1 with a message in err. */
 int vtbc_resolve(struct vtb_case *c, char *err, size_t n_err);
+/* The layout vtbc_resolve() gives a train of n cars (car k: body length
+ * length[k], lc[k], lt[k] as the vehicle keys; n 0, the track alone: car
+ * 0's values stand for it) on support spacing `spacing`: *offset the
+ * leading car's body centre minus the last car's, m; *start the leading
+ * car's start chainage, VTBC_START_CHAINAGE + offset (the last car's body
+ * centre at 50 m); *ring the shortest ring of whole spacings holding the
+ * wheels with the library's 20 m margin each side (n > 1; NaN for fewer).
+ * Any output may be NULL.  Python's Train() takes its defaults from here. */
+void vtbc_train_layout(int n, const double *length, const double *lc, const double *lt,
+                       double spacing, double *offset, double *start, double *ring);
 /* The case file's "format"; a resolved case (VTBC_PRINT_RESOLVED) says
  * in it that it is not for editing.  Both read back. */
 #define VTBC_FORMAT "vtbrake-case 1"

@@ -219,6 +219,16 @@ char *vtbcs_summary(const vtbcs_session *s, const vtb_integrator *it, double wal
     return text;
 }
 
+int vtbcs_train_layout(int n, const double *length, const double *lc, const double *lt,
+                       double spacing, double *start, double *ring)
+{
+    if (n < 0 || n > VTB_MAX_CARS || length == NULL || lc == NULL || lt == NULL ||
+        start == NULL || ring == NULL)
+        return 1;
+    vtbc_train_layout(n, length, lc, lt, spacing, NULL, start, ring);
+    return 0;
+}
+
 int vtbcs_info(const vtbcs_session *s, int what)
 {
     if (s == NULL) return -1;

@@ -82,5 +82,13 @@ VTBCS_API char *vtbcs_summary(const vtbcs_session *s, const vtb_integrator *it, 
  * resistance_energy_J), 4 whether run.out is set (then vtbcs_run() writes
  * the CSV histories and vtbcs_summary() rail_envelope.csv there). */
 VTBCS_API int vtbcs_info(const vtbcs_session *s, int what);
+/* The layout the case model gives a train of n cars, 0..VTB_MAX_CARS (car
+ * k: length[k], lc[k], lt[k], the vehicle keys), on support spacing
+ * `spacing` when neither is given (vtbc_train_layout(), case.h): *start the
+ * leading car's start chainage, *ring the circular track's length (NaN for
+ * fewer than 2 cars: the library's 120 m).  Python's Train() defaults.
+ * Returns 0, or 1 for a bad n or a NULL pointer. */
+VTBCS_API int vtbcs_train_layout(int n, const double *length, const double *lc,
+                                 const double *lt, double spacing, double *start, double *ring);
 
 #endif

@@ -39,6 +39,9 @@ _PROTOTYPES = {
     "vtbcs_run": (c_int, [c_void_p, c_void_p, POINTER(c_double), c_char_p, c_size_t]),
     "vtbcs_summary": (c_void_p, [c_void_p, c_void_p, c_double]),
     "vtbcs_info": (c_int, [c_void_p, c_int]),
+    "vtbcs_train_layout": (c_int, [c_int, POINTER(c_double), POINTER(c_double),
+                                   POINTER(c_double), c_double, POINTER(c_double),
+                                   POINTER(c_double)]),
 }
 
 
@@ -90,6 +93,20 @@ def flag_names():
     """vtbrake-run's case flags, long names without "--" ("speed-kmh")."""
     c = lib()
     return [c.vtbcs_flag_name(k).decode() for k in range(c.vtbcs_flag_count())]
+
+
+def train_layout(length, lc, lt, spacing):
+    """(start chainage, ring length or None) that the case model gives a
+    train of these cars (their length, lc, lt; front to rear) on support
+    spacing `spacing` when neither is given (tools/case.c's
+    vtbc_train_layout(): what vtbrake-run --cars N resolves).  The ring is
+    None for fewer than 2 cars (the library's 120 m)."""
+    n = len(length)
+    arrays = [(c_double * max(1, n))(*[float(x) for x in a]) for a in (length, lc, lt)]
+    start, ring = c_double(), c_double()
+    if lib().vtbcs_train_layout(n, *arrays, float(spacing), byref(start), byref(ring)) != 0:
+        raise ValueError("a train has 0..64 cars, got %d" % n)
+    return start.value, None if ring.value != ring.value else ring.value
 
 
 def _text(ptr):

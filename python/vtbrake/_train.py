@@ -1,7 +1,6 @@
 """Train: the integrator of n cars joined by couplers (private module;
 re-exported by :mod:`vtbrake`)."""
 
-import math
 import operator
 from ctypes import byref, c_void_p
 
@@ -16,50 +15,31 @@ from ._track import Track
 from ._vehicle import Vehicle
 
 
-_START_CHAINAGE = 50.0   # VTBC_START_CHAINAGE of tools/case.h
-_RING_MARGIN = 20.0      # the ring's margin each side of tools/case.c
-
-
-def _ring_for_train(span, spacing):
-    """tools/case.c's ring_for_train(), the same arithmetic."""
-    need = span + 2.0 * _RING_MARGIN
-    n = float(math.ceil(need / spacing))
-    if (n - 1.0) * spacing >= need:
-        n -= 1.0
-    while n * spacing < need:
-        n += 1.0
-    return n * spacing
-
-
-def _train_offset(full):
-    """tools/case.c's train_offset(): the leading car's body centre minus
-    the last car's at the start, m."""
-    if len(full) < 2:
-        return 0.0
-    lengths = [v["length"] for v in full]
-    if all(x == lengths[0] for x in lengths):
-        return float(len(full) - 1) * lengths[0]
-    d = 0.0
-    for k in range(1, len(full)):
-        d += 0.5 * (lengths[k - 1] + lengths[k])
-    return d
-
-
-def _case_layout(vehicles, track):
+def _case_layout(vehicles, track, options):
     """(ring length or None, start chainage or None) that the case model
-    (tools/case.c's vtbc_resolve()) gives a train of these cars on this
-    track when neither is given; None where it leaves the library's default
-    (one car).  Kept here, not asked of libvtbcase: Train() works without
-    the tools."""
+    (tools/case.c's vtbc_train_layout(), as vtbrake-run --cars N resolves
+    it) gives a train of these cars on this track, where neither is given:
+    None where it is given or the case model leaves the library's default
+    (one car; the ring of a track whose length was given or that is not
+    circular).  Asked of the case library (libvtbcase.so), so that the rule
+    exists once; a package without the tools raises ImportError when a
+    train needs it."""
     if len(vehicles) < 2:
         return None, None
-    full = [{"length": v.length, "lc": v.lc, "lt": v.lt} for v in vehicles]
-    train = _train_offset(full)
-    ring = None
-    if track.kind == TrackKind.CIRCULAR and not track.length_given:
-        span = full[0]["lc"] + full[0]["lt"] + full[-1]["lc"] + full[-1]["lt"] + train
-        ring = _ring_for_train(span, track.spacing)
-    return ring, _START_CHAINAGE + train
+    need_ring = track.kind == TrackKind.CIRCULAR and not track.length_given
+    need_start = "start_chainage" not in options
+    if not (need_ring or need_start):
+        return None, None
+    try:
+        from ._caselib import train_layout
+        start, ring = train_layout([v.length for v in vehicles], [v.lc for v in vehicles],
+                                   [v.lt for v in vehicles], track.spacing)
+    except ImportError as e:
+        raise ImportError("Train(): a train's default layout (its start chainage, the ring's "
+                          "length) is the case model's, in the case library, which this "
+                          "package lacks: give start_chainage= and a Track with its length, "
+                          "or build with the tools (%s)" % (e,)) from None
+    return (ring if need_ring else None), (start if need_start else None)
 
 
 class Train(Integrator):
@@ -85,7 +65,9 @@ class Train(Integrator):
               support spacings that holds the wheels with 20 m to spare
               each side (110.4 m for 3 default cars); one car: 120 m and
               50 m, the library's defaults.  So Train(3) gives
-              vtbrake-run --cars 3's numbers.
+              vtbrake-run --cars 3's numbers.  The rule is the case
+              library's (libvtbcase.so): a package built without the
+              tools needs start_chainage and a track length for a train.
     couplers  None (the library's default coupler everywhere), one Coupler
               (used for every joint), or a sequence of n - 1 Couplers
               (couplers[k] joins car k and car k + 1; None entries take the
@@ -143,8 +125,8 @@ class Train(Integrator):
                 joints = (c_void_p * len(couplers))(*[c._h for c in couplers])
             handles = (c_void_p * max(1, len(vehicles)))(*[v._h for v in vehicles])
             out = c_void_p()
-            ring, start = _case_layout(vehicles, track)
-            if start is not None and "start_chainage" not in options:
+            ring, start = _case_layout(vehicles, track, options)
+            if start is not None:
                 options = dict(options, start_chainage=start)
             if ring is not None:  # the integrator copies the track: set, create, restore
                 restore = (track, track.length)

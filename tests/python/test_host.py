@@ -172,6 +172,55 @@ class TrainDefaults(unittest.TestCase):
         self.assertEqual(json.loads(p.stdout)["couplers"][0]["max_tension_N"],
                          float("%.1f" % s["couplers"][0]["max_tension_N"]))
 
+    def cli_layout(self, *args):
+        cli = vtbtest.env_path("VTBRAKE_TEST_RUN")
+        p = subprocess.run([cli, "--print-case=resolved"] + [str(a) for a in args],
+                           capture_output=True, text=True, timeout=120)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        c = json.loads(p.stdout)
+        return c["track"]["length"], c["integrator"]["start_chainage"]
+
+    def test_train_layout_is_the_clis(self):
+        # one rule (the case library's vtbc_train_layout()): Train(n)'s ring
+        # and start equal vtbrake-run --cars n's resolved case, to the bit
+        for n in (1, 2, 4, 8):
+            with self.subTest(cars=n):
+                t = Train(n)
+                self.assertEqual((t.track_parameters()["length"], t.start_chainage),
+                                 self.cli_layout("--cars", n))
+        # cars of other lengths, a ring of another spacing, a long track (start only)
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "mixed.json")
+            with open(path, "w") as f:
+                json.dump({"cars": [{}, {"vehicle": {"length": 30.0, "lc": 10.0}}, {}],
+                           "track": {"spacing": 0.65}}, f)
+            t = Train([vtbrake.Vehicle(), vtbrake.Vehicle(length=30.0, lc=10.0),
+                       vtbrake.Vehicle()], track=Track(spacing=0.65))
+            self.assertEqual((t.track_parameters()["length"], t.start_chainage),
+                             self.cli_layout("--case", path))
+        t = Train(4, track=Track("long"))
+        self.assertEqual((t.track_parameters()["length"], t.start_chainage),
+                         self.cli_layout("--cars", 4, "--track", "long"))
+
+    def test_train_layout_without_the_case_library(self):
+        # a package without the tools: a train that needs the case model's
+        # layout says so; one given its start and ring runs
+        code = ("import vtbrake\n"
+                "t = vtbrake.Train(2, track=vtbrake.Track(length=120.0), start_chainage=75.0)\n"
+                "print('given', t.start_chainage, t.track_parameters()['length'])\n"
+                "print('one car', vtbrake.Train(1).start_chainage)\n"
+                "try:\n    vtbrake.Train(2)\n"
+                "except ImportError as e:\n    print('ImportError', e)\n")
+        with tempfile.TemporaryDirectory() as tmp:
+            env = dict(os.environ, VTBRAKE_CASE_LIBRARY=os.path.join(tmp, "none.so"))
+            p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                               env=env, timeout=120)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertIn("given 75.0 120.0", p.stdout)
+        self.assertIn("one car 50.0", p.stdout)
+        self.assertIn("ImportError Train(): a train's default layout", p.stdout)
+        self.assertIn("start_chainage=", p.stdout)
+
     def test_given_values_are_kept(self):
         tr = Track(length=120.0)
         t = Train(3, track=tr, start_chainage=60.0)
