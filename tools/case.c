@@ -202,7 +202,8 @@ static const char *type_name(const json_t *v)
     }
 }
 
-static int want(struct vtbc_reader *r, const char *path, const json_t *v, json_type t, const char *what)
+static int want(struct vtbc_reader *r, const char *path, const json_t *v, json_type t,
+                const char *what)
 {
     int ok = json_typeof(v) == t || (t == JSON_REAL && json_is_number(v));
     if (!ok) return vtbc_fail(r, path, "must be %s, got %s", what, type_name(v));
@@ -220,8 +221,8 @@ static int number(struct vtbc_reader *r, const char *path, const json_t *v, doub
     return 0;
 }
 
-static int choice(struct vtbc_reader *r, const char *path, const json_t *v, const char *const *names,
-                  int n, int *out)
+static int choice(struct vtbc_reader *r, const char *path, const json_t *v,
+                  const char *const *names, int n, int *out)
 {
     if (want(r, path, v, JSON_STRING, "a string") != 0) return -1;
     const char *s = json_string_value(v);
@@ -411,7 +412,8 @@ int vtbc_read_array(struct vtbc_reader *r, const char *path, const void *a, size
 
 static const char *const resistance_keys[] = {"law", "u0", "unloaded", "loaded"};
 
-static int resistance_key(struct vtbc_reader *r, const char *path, int j, const json_t *v, void *dst)
+static int resistance_key(struct vtbc_reader *r, const char *path, int j, const json_t *v,
+                          void *dst)
 {
     struct vtbc_resistance *res = dst;
     if (j == 0) return choice(r, path, v, resistance_law_names, 2, &res->law);
@@ -629,7 +631,8 @@ static int read_track(struct vtbc_reader *r, struct vtb_case *c, const json_t *o
         if (want(r, "track.monitors", v, JSON_ARRAY, "an array of chainages") != 0) return -1;
         size_t n = json_array_size(v);
         if (n > VTBC_MAX_MONITORS)
-            return vtbc_fail(r, "track.monitors", "at most %d monitors, got %zu", VTBC_MAX_MONITORS, n);
+            return vtbc_fail(r, "track.monitors", "at most %d monitors, got %zu", VTBC_MAX_MONITORS,
+                             n);
         for (size_t k = 0; k < n; ++k) {
             char p[64];
             snprintf(p, sizeof p, "track.monitors[%zu]", k);

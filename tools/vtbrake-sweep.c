@@ -278,7 +278,8 @@ static void print_csv(const struct sweep *sw)
                    w->release_events, w->max_creepage, w->frictional_work);
         }
         printf(",%.4f,%.3f", r->run_time, r->travelled);
-        if (sw->resistance) printf(",%.1f", r->resistance_work); /* vtbrake-run's resistance_energy_J */
+        if (sw->resistance) /* as vtbrake-run's resistance_energy_J */
+            printf(",%.1f", r->resistance_work);
         printf("\n");
     }
 }
