@@ -155,13 +155,34 @@ class _Progress:
             self.on_result(index, result)
 
 
+def _out_dir(case):
+    """The directory a case writes its histories to (flag keyword out=, or a
+    case file's run.out), as an absolute path; None when it writes none."""
+    out = case.get("out")
+    run = case.get("run")
+    if out is None and isinstance(run, dict):
+        out = run.get("out")
+    if out is None:
+        return None
+    return os.path.abspath(os.fspath(out))
+
+
 def _check_cases(cases):
     cases = list(cases)
+    writers = {}
     for i, c in enumerate(cases):
         if not isinstance(c, dict):
             raise TypeError("sweep(): case %d is not a dict (run_case() keywords or a "
                             "case-file dict): %r"
                             % (i, c))
+        out = _out_dir(c)
+        if out is not None:
+            if out in writers:
+                # the second would overwrite the first's CSV files, silently
+                raise ValueError("sweep(): cases %d and %d both write their histories "
+                                 "to %s (out / run.out): give each case its own directory"
+                                 % (writers[out], i, out))
+            writers[out] = i
     return cases
 
 
@@ -190,6 +211,9 @@ def sweep(cases, client=None, progress=False, retries=2, *, max_workers=None,
     on_result    None, or a callable on_result(index, result) called in this
                  process as each case finishes (in the order they finish),
                  e.g. to save results of a long study as they come.
+
+    Cases that write histories (out= or run.out) must name different
+    directories (ValueError otherwise, before any case runs).
 
     A failing case gives {"error", "error_type", "case"} in its place, with
     the type name and message of the exception the worker raised (also when

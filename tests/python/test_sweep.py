@@ -287,6 +287,16 @@ class ToFrame(unittest.TestCase):
         self.assertEqual(df["coupler1_max_compression_N"][0],
                          s["couplers"][0]["max_compression_N"])
 
+    def test_one_out_directory_a_case(self):
+        # two cases writing into one directory would overwrite each other's
+        # CSV files: refused before anything runs, whichever way out is given
+        with self.assertRaisesRegex(ValueError, r"cases 0 and 2 both write"):
+            vtbrake.sweep([dict(tmax=0.1, out="d"), dict(tmax=0.1, out="e"),
+                           dict(tmax=0.1, out=os.path.join(".", "d"))], max_workers=1)
+        with self.assertRaisesRegex(ValueError, r"cases 0 and 1 both write"):
+            vtbrake.sweep([dict(tmax=0.1, out="d"), {"run": {"tmax": 0.1, "out": "d"}}],
+                          max_workers=1)
+
     def test_length_mismatch(self):
         with self.assertRaises(ValueError):
             vtbrake.to_frame([{}], [{}, {}])
