@@ -11,6 +11,8 @@
 #include "case.h"
 #include "vtbcase.h"
 
+_Static_assert(VTBCS_E_OUTPUT == VTBC_E_OUTPUT, "vtbcase.h's output status is case.h's");
+
 struct vtbcs_session {
     struct vtb_case given;    /* the defaults and the case file, then the flags */
     struct vtb_case resolved; /* after vtbcs_resolve() */
@@ -217,6 +219,16 @@ char *vtbcs_summary(const vtbcs_session *s, const vtb_integrator *it, double wal
     return text;
 }
 
+int vtbcs_train_layout(int n, const double *length, const double *lc, const double *lt,
+                       double spacing, double *start, double *ring)
+{
+    if (n < 0 || n > VTB_MAX_CARS || length == NULL || lc == NULL || lt == NULL ||
+        start == NULL || ring == NULL)
+        return 1;
+    vtbc_train_layout(n, length, lc, lt, spacing, NULL, start, ring);
+    return 0;
+}
+
 int vtbcs_info(const vtbcs_session *s, int what)
 {
     if (s == NULL) return -1;
@@ -226,6 +238,7 @@ int vtbcs_info(const vtbcs_session *s, int what)
     case 1: return c->static_mode;
     case 2: return c->n_cars;
     case 3: return vtbc_uses_resistance(c);
+    case 4: return c->out[0] != '\0';
     default: return -1;
     }
 }
