@@ -771,7 +771,8 @@ enum vtb_option {
      *  starts to STAND, and the run counts as stopped (VTB_Q_STOPPED)
      *  only after it has stood for this long.  While it stands, every
      *  wheel is held (with VTB_OPT_STAND_HOLD_AT_REST = 1, each from
-     *  the step it has come to rest): its spin and longitudinal motion are at rest (a
+     *  the step it has come to rest): its spin and longitudinal motion
+     *  are at rest (a
      *  parking or holding brake, whatever the brake torque), and the
      *  longitudinal contact force is the reaction that the wheel's
      *  equilibrium needs (on a grade, the car's share of m g sin(theta)),
@@ -809,7 +810,10 @@ enum vtb_option {
      *  in magnitude.  The step in which a wheel comes to rest is solved
      *  with it held.  The passage is then continuous: the force steps by
      *  what holding a wheel at 1e-4 m/s takes, not by a wheel's speed at
-     *  the stop speed.  The braking distance and time stay those of the
+     *  the stop speed.  A wheel that never comes to rest (one that keeps
+     *  sliding faster than 1e-4 m/s, e.g. on a grade steeper than its
+     *  adhesion holds) stays on the Polach law while the train stands.
+     *  The braking distance and time stay those of the
      *  moment standing began.  No effect without VTB_OPT_STAND_TIME or
      *  with the rigid contact law.  Only before the run is prepared. */
     VTB_OPT_STAND_HOLD_AT_REST = 12
