@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "integrator_impl.h"
+#include "pair.h"
 
 /* ---- preparing ------------------------------------------------------------ */
 
@@ -529,9 +530,48 @@ static inline int sweep_one(vtb_integrator *it, int l, double tol, int *n_change
     return 1;
 }
 
+#if VTB_HAVE_PAIR
+/* clip() lane by lane: the same comparisons, so the same results (NaN
+ * and signed zeros included) for a limit fm >= 0.  SSE2's min and max
+ * return their second operand unless the first compares less (greater):
+ * min(fm, f) is f > fm ? fm : f, max(-fm, x) is x < -fm ? -fm : x. */
+static inline vtb_pair pair_clip(vtb_pair f, vtb_pair fm)
+{
+#if defined(__SSE2__)
+    return (vtb_pair)_mm_max_pd((__m128d)-fm, _mm_min_pd((__m128d)fm, (__m128d)f));
+#else
+    return vtb_pair_select(f > fm, fm, vtb_pair_select(f < -fm, -fm, f));
+#endif
+}
+
+/* The lanes set in a mask as bits 0 and 1. */
+static inline int pair_bits(vtb_mask m)
+{
+#if defined(__SSE2__)
+    return _mm_movemask_pd((__m128d)m);
+#else
+    return (m[0] != 0) | (m[1] != 0) << 1;
+#endif
+}
+
+/* The lanes where !(a <= b) (NaN included) as bits 0 and 1. */
+static inline int pair_bits_not_le(vtb_pair a, vtb_pair b)
+{
+#if defined(__SSE2__)
+    return _mm_movemask_pd(_mm_cmpnle_pd((__m128d)a, (__m128d)b));
+#else
+    return 3 & ~pair_bits(a <= b);
+#endif
+}
+
+/* Bits 0 and 1 as two flag bytes. */
+static const unsigned char flag_bytes[4][2] = {{0, 0}, {1, 0}, {0, 1}, {1, 1}};
+#endif
+
 /* sweep_one over the law supports l0..l1 where every support is one, at
  * the fixed stride of their axial DOFs: the loop the compiler can keep
- * tight (the same arithmetic, the same order). */
+ * tight, two supports at a time where pairs exist (the same arithmetic
+ * lane by lane, the changes listed in the same order). */
 static void sweep_stride(vtb_integrator *it, int l0, int l1, double tol, int *n_changed)
 {
     struct vtbi_rail *rl = &it->rl;
@@ -543,7 +583,29 @@ static void sweep_stride(vtb_integrator *it, int l0, int l1, double tol, int *n_
     unsigned char *restrict slip = rl->slip;
     int *restrict changed = rl->changed;
     int nc = *n_changed;
-    for (int l = l0; l <= l1; ++l) {
+    int l = l0;
+#if VTB_HAVE_PAIR
+    const vtb_pair kf2 = {kf, kf}, tol2 = {tol, tol};
+    const vtb_mask no_sign = {INT64_MAX, INT64_MAX};
+    for (; l < l1; l += 2) {
+        const double *p = ux + (size_t)l * st;
+        vtb_pair urel = (vtb_pair){p[0], p[st]} - vtb_pair_load(bx + l);
+        vtb_pair ft = vtb_pair_load(kc + l) * (urel - vtb_pair_load(up + l));
+        vtb_pair fc = pair_clip(ft, vtb_pair_load(fmc + l));
+        memcpy(slip + l, flag_bytes[pair_bits(ft != fc)], 2);
+        vtb_pair gn = kf2 * urel - fc, d = gn - vtb_pair_load(g + l);
+        /* !(fabs(d) <= tol): the lanes that changed */
+        int c = pair_bits_not_le((vtb_pair)((vtb_mask)d & no_sign), tol2);
+        if (c == 0) continue;
+        for (int k = 0; k < 2; ++k)
+            if (c >> k & 1) {
+                g[l + k] = gn[k];
+                dg[nc] = d[k];
+                changed[nc++] = l + k;
+            }
+    }
+#endif
+    for (; l <= l1; ++l) {
         double urel = ux[(size_t)l * st] - bx[l];
         double ft = kc[l] * (urel - up[l]), fm = fmc[l];
         double fc = ft > fm ? fm : (ft < -fm ? -fm : ft);
