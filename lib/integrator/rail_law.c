@@ -721,13 +721,20 @@ void vtbi_rail_commit(vtb_integrator *it)
         /* fixed bases: only the slipping supports' slip moves */
         const unsigned char *restrict slip = rl->slip; /* (kept from the stores) */
         const int nl = rl->n_law;
-        for (int l = 0; l < nl; ++l) {
-            if (!slip[l]) continue;
-            double f_old = committed_force(it, l), f, up;
-            if (!return_map(rl, l, un[rl->law_dof[l]] - rl->b_old[l], &f, &up)) continue;
-            rl->slipped[l] = 1;
-            wp += 0.5 * (f_old + f) * (up - rl->up[l]);
-            rl->up[l] = up;
+        for (int l0 = 0; l0 < nl; l0 += 8) {
+            /* eight flags at a time: mostly none is set */
+            const int l1 = l0 + 8 < nl ? l0 + 8 : nl;
+            uint64_t w8 = 1;
+            if (l1 - l0 == 8) memcpy(&w8, slip + l0, sizeof w8);
+            if (w8 == 0) continue;
+            for (int l = l0; l < l1; ++l) {
+                if (!slip[l]) continue;
+                double f_old = committed_force(it, l), f, up;
+                if (!return_map(rl, l, un[rl->law_dof[l]] - rl->b_old[l], &f, &up)) continue;
+                rl->slipped[l] = 1;
+                wp += 0.5 * (f_old + f) * (up - rl->up[l]);
+                rl->up[l] = up;
+            }
         }
     }
     /* a force that fell at the step's start: the step's trapezoid on the
