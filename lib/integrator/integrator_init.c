@@ -466,6 +466,7 @@ int vtb_integrator_init(vtb_integrator *it)
         memcpy(rl->rl_f_old, rl->rl_f, (size_t)it->tp.fe.n_dof * sizeof(double));
         rl->rl_lo_old = rl->rl_lo;
         rl->rl_hi_old = rl->rl_hi;
+        rl->lumped_old = rl->lumped;
         memcpy(rl->base_x_old, rl->base_x, (size_t)it->tp.n_support * sizeof(double));
         vtbi_rail_envelope_start(it);
     }

@@ -769,6 +769,9 @@ void vtbi_rail_commit(vtb_integrator *it)
         rl->rl_hi_old = rl->rl_hi;
         rl->rl_lo = lo_older;
         rl->rl_hi = hi_older;
+        struct vtbi_lumped lumped_older = rl->lumped_old;
+        rl->lumped_old = rl->lumped;
+        rl->lumped = lumped_older;
     }
     if (it->ts.base_active || it->ts.base_active_old) {
         int lo = it->ts.base_lo < it->ts.base_lo_old ? it->ts.base_lo : it->ts.base_lo_old;

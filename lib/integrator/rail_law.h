@@ -42,6 +42,15 @@ struct vtbi_rail_load {
     int moving;
 };
 
+/* What a vector of rail loads holds when it is one load's lumping by the
+ * wholly covered elements' fast path on the long track (rail_loads.c):
+ * those elements f0..f1 and the halves hz, hx each gives its end nodes
+ * (valid 0: anything else). */
+struct vtbi_lumped {
+    int valid, f0, f1;
+    double hz, hx;
+};
+
 struct vtbi_rail {
     int active;      /* anything of section 11 in use: the envelope runs */
     int envelope_on; /* the envelope is kept (active, or the host reset it) */
@@ -109,6 +118,7 @@ struct vtbi_rail {
      * zero outside lo..hi */
     double *rl_f, *rl_f_old;
     int rl_lo, rl_hi, rl_lo_old, rl_hi_old;
+    struct vtbi_lumped lumped, lumped_old; /* what rl_f and rl_f_old hold */
     /* the supports (indices, unwrapped on the ring) the last sweep changed */
     int sweep_lo, sweep_hi;
     /* the loaded ranges of the last step (flags kept by their edges) */

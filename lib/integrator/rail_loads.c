@@ -137,44 +137,43 @@ int vtbi_loaded_ranges(const vtb_integrator *it, double t, int ramp_off, double 
     return n;
 }
 
-/* Add q times the covered length of each element over the positions
- * [a, b] (0 <= a < b <= length) to the nodes' DOFs `d` (0 z, 2 x). */
-static void lump(vtb_integrator *it, double a, double b, double qz, double qx)
+/* The elements a load over the positions [a, b] (0 <= a < b <= length)
+ * touches, e0..e1, those it covers wholly, f0..f1, and whether these go
+ * by the fast path (the 3-DOFs-a-node layout, away from the long track's
+ * fixed end nodes). */
+struct cover {
+    int e0, e1, f0, f1, fast;
+};
+
+static struct cover cover_of(const struct vtb_fe *fe, double a, double b)
+{
+    const double l = fe->l;
+    struct cover c;
+    c.e0 = (int)floor(a / l);
+    c.e1 = (int)floor(b / l);
+    if (c.e0 < 0) c.e0 = 0;
+    if (c.e1 >= fe->n_elements) c.e1 = fe->n_elements - 1;
+    c.f0 = (int)ceil(a / l);
+    c.f1 = (int)floor(b / l) - 1;
+    if (c.f0 < c.e0) c.f0 = c.e0;
+    if (c.f1 > c.e1) c.f1 = c.e1;
+    c.fast = !fe->free_ends && c.f0 <= c.f1 &&
+             (fe->periodic || (c.f0 >= 1 && c.f1 <= fe->n_elements - 2));
+    return c;
+}
+
+/* The elements of c the fast path leaves, the partly covered ones: q
+ * times the shape functions' integrals over the covered part to their
+ * nodes' DOFs (z, x). */
+static void lump_partial(vtb_integrator *it, const struct cover *c, double a, double b, double qz,
+                         double qx)
 {
     struct vtbi_rail *rl = &it->rl;
     const struct vtb_fe *fe = &it->tp.fe;
     const double l = fe->l;
-    int e0 = (int)floor(a / l), e1 = (int)floor(b / l);
-    if (e0 < 0) e0 = 0;
-    if (e1 >= fe->n_elements) e1 = fe->n_elements - 1;
-    /* the elements wholly covered, on the 3-DOFs-a-node layout: half the
-     * element's load to each end node, straight into the vectors */
-    int f0 = (int)ceil(a / l), f1 = (int)floor(b / l) - 1; /* elements f0..f1 covered */
-    if (f0 < e0) f0 = e0;
-    if (f1 > e1) f1 = e1;
-    const int fast = !fe->free_ends && f0 <= f1 && (fe->periodic || (f0 >= 1 && f1 <= fe->n_elements - 2));
-    if (fast) {
-        const int first = fe->periodic ? 0 : 1, n = fe->n_dof;
-        const double hz = -0.5 * l * qz, hx = 0.5 * l * qx;
-        for (int e = f0; e <= f1; ++e) {
-            int r0 = 3 * (e - first), r1 = r0 + 3;
-            if (r1 >= n) r1 -= n; /* the ring's last element */
-            rl->rl_f[r0] += hz;
-            rl->rl_f[r0 + 2] += hx;
-            rl->rl_f[r1] += hz;
-            rl->rl_f[r1 + 2] += hx;
-        }
-        int lo = 3 * (f0 - first), hi = 3 * (f1 + 1 - first) + 2;
-        if (hi >= n) { /* wrapped onto node 0 */
-            lo = 0;
-            hi = n - 1;
-        }
-        if (lo < rl->rl_lo) rl->rl_lo = lo;
-        if (hi > rl->rl_hi) rl->rl_hi = hi;
-    }
-    for (int e = e0; e <= e1; ++e) {
-        if (fast && e == f0) e = f1 + 1; /* done above */
-        if (e > e1) break;
+    for (int e = c->e0; e <= c->e1; ++e) {
+        if (c->fast && e == c->f0) e = c->f1 + 1; /* the fast path's */
+        if (e > c->e1) break;
         double p0 = fmax(a, e * l), p1 = fmin(b, (e + 1) * l);
         if (!(p1 > p0)) continue;
         /* the linear shape functions' integrals over the covered part */
@@ -183,14 +182,14 @@ static void lump(vtb_integrator *it, double a, double b, double qz, double qx)
         int nodes[2] = {e, (e + 1) % fe->n_nodes};
         for (int q = 0; q < 2; ++q) {
             int rz = fe->node_dof[3 * nodes[q]], rx = fe->node_dof[3 * nodes[q] + 2];
-            double c = q == 0 ? wa : wb;
+            double w = q == 0 ? wa : wb;
             if (rz >= 0 && qz != 0.0) {
-                rl->rl_f[rz] -= c * qz;
+                rl->rl_f[rz] -= w * qz;
                 if (rz < rl->rl_lo) rl->rl_lo = rz;
                 if (rz > rl->rl_hi) rl->rl_hi = rz;
             }
             if (rx >= 0 && qx != 0.0) {
-                rl->rl_f[rx] += c * qx;
+                rl->rl_f[rx] += w * qx;
                 if (rx < rl->rl_lo) rl->rl_lo = rx;
                 if (rx > rl->rl_hi) rl->rl_hi = rx;
             }
@@ -198,15 +197,113 @@ static void lump(vtb_integrator *it, double a, double b, double qz, double qx)
     }
 }
 
+/* Add q times the covered length of each element over the positions
+ * [a, b] (0 <= a < b <= length) to the nodes' DOFs (z, x); the cover
+ * into *cov. */
+static void lump(vtb_integrator *it, double a, double b, double qz, double qx, struct cover *cov)
+{
+    struct vtbi_rail *rl = &it->rl;
+    const struct vtb_fe *fe = &it->tp.fe;
+    const double l = fe->l;
+    const struct cover c = cover_of(fe, a, b);
+    *cov = c;
+    if (c.fast) {
+        /* the elements wholly covered, on the 3-DOFs-a-node layout: half
+         * the element's load to each end node, straight into the vector */
+        const int first = fe->periodic ? 0 : 1, n = fe->n_dof;
+        const double hz = -0.5 * l * qz, hx = 0.5 * l * qx;
+        for (int e = c.f0; e <= c.f1; ++e) {
+            int r0 = 3 * (e - first), r1 = r0 + 3;
+            if (r1 >= n) r1 -= n; /* the ring's last element */
+            rl->rl_f[r0] += hz;
+            rl->rl_f[r0 + 2] += hx;
+            rl->rl_f[r1] += hz;
+            rl->rl_f[r1 + 2] += hx;
+        }
+        int lo = 3 * (c.f0 - first), hi = 3 * (c.f1 + 1 - first) + 2;
+        if (hi >= n) { /* wrapped onto node 0 */
+            lo = 0;
+            hi = n - 1;
+        }
+        if (lo < rl->rl_lo) rl->rl_lo = lo;
+        if (hi > rl->rl_hi) rl->rl_hi = hi;
+    }
+    lump_partial(it, &c, a, b, qz, qx);
+}
+
+/* One load over [a, b] on the long track where rl_f holds one load's
+ * fast lumping with the same halves (rl->lumped) whose wholly covered
+ * elements overlap the new ones: the entries where the two differ are
+ * written, the rest kept, so that rl_f is what clearing it and lump()
+ * give, bit for bit (an inner node of both holds 0 + h + h, its rotation
+ * 0).  Returns 0 (nothing written) where this does not apply. */
+static int relump(vtb_integrator *it, double a, double b, double qz, double qx)
+{
+    struct vtbi_rail *rl = &it->rl;
+    const struct vtb_fe *fe = &it->tp.fe;
+    const struct vtbi_lumped *m = &rl->lumped;
+    const double l = fe->l, hz = -0.5 * l * qz, hx = 0.5 * l * qx;
+    if (!m->valid || fe->periodic || memcmp(&hz, &m->hz, sizeof hz) != 0 ||
+        memcmp(&hx, &m->hx, sizeof hx) != 0)
+        return 0;
+    const struct cover c = cover_of(fe, a, b);
+    /* the nodes inner to both (a node n is inner to f0..f1 if f0 < n <= f1) */
+    const int i0 = (c.f0 > m->f0 ? c.f0 : m->f0) + 1, i1 = c.f1 < m->f1 ? c.f1 : m->f1;
+    if (!c.fast || i0 > i1) return 0;
+    /* node n's DOFs are 3 (n - 1) .. 3 (n - 1) + 2 (the long track's end
+     * node 0 has none) */
+    const int d0 = 3 * (i0 - 1), d1 = 3 * (i1 - 1) + 2;
+    if (rl->rl_lo < d0) memset(rl->rl_f + rl->rl_lo, 0, (size_t)(d0 - rl->rl_lo) * sizeof(double));
+    if (rl->rl_hi > d1) memset(rl->rl_f + d1 + 1, 0, (size_t)(rl->rl_hi - d1) * sizeof(double));
+    /* inner nodes of the new cover only (zero now): 0 + h + h */
+    for (int n = c.f0 + 1; n <= c.f1; ++n) {
+        if (n == i0) n = i1 + 1;
+        if (n > c.f1) break;
+        double *f = rl->rl_f + 3 * (n - 1);
+        f[0] = (0.0 + hz) + hz;
+        f[2] = (0.0 + hx) + hx;
+    }
+    /* the cover's end nodes (zero now): the fast path's one half each */
+    double *f = rl->rl_f + 3 * (c.f0 - 1);
+    f[0] += hz;
+    f[2] += hx;
+    f = rl->rl_f + 3 * c.f1;
+    f[0] += hz;
+    f[2] += hx;
+    rl->rl_lo = 3 * (c.f0 - 1);
+    rl->rl_hi = 3 * c.f1 + 2;
+    lump_partial(it, &c, a, b, qz, qx);
+    rl->lumped.f0 = c.f0;
+    rl->lumped.f1 = c.f1;
+    return 1;
+}
+
 void vtbi_rail_loads_at(vtb_integrator *it, double t, int ramp_off)
 {
     struct vtbi_rail *rl = &it->rl;
     const struct vtb_fe *fe = &it->tp.fe;
     if (rl->rl_f == NULL) return;
+    int n_on = 0;
+    for (int k = 0; k < it->n_loads; ++k) n_on += ramp_factor(&it->loads[k], t, ramp_off) != 0.0;
+    if (n_on == 1 && !fe->periodic) {
+        /* one load on the long track (the codes' braking load moving with
+         * the train): mostly only its ends' nodes change */
+        for (int k = 0; k < it->n_loads; ++k) {
+            const struct vtbi_rail_load *L = &it->loads[k];
+            double r = ramp_factor(L, t, ramp_off);
+            if (r == 0.0) continue;
+            double a, b;
+            load_range(it, L, &a, &b);
+            a = fmax(a, 0.0);
+            b = fmin(b, fe->length);
+            if (a < b && relump(it, a, b, 0.5 * L->qz * r, 0.5 * L->qx * r)) return;
+        }
+    }
     if (rl->rl_lo <= rl->rl_hi)
         memset(rl->rl_f + rl->rl_lo, 0, (size_t)(rl->rl_hi - rl->rl_lo + 1) * sizeof(double));
     rl->rl_lo = fe->n_dof;
     rl->rl_hi = -1;
+    rl->lumped.valid = 0;
     for (int k = 0; k < it->n_loads; ++k) {
         const struct vtbi_rail_load *L = &it->loads[k];
         double r = ramp_factor(L, t, ramp_off);
@@ -214,20 +311,26 @@ void vtbi_rail_loads_at(vtb_integrator *it, double t, int ramp_off)
         /* one rail: half the load per metre of track */
         double qz = 0.5 * L->qz * r, qx = 0.5 * L->qx * r;
         double a, b;
+        struct cover c;
         load_range(it, L, &a, &b);
         if (!fe->periodic) {
             a = fmax(a, 0.0);
             b = fmin(b, fe->length);
-            if (a < b) lump(it, a, b, qz, qx);
+            if (a < b) {
+                lump(it, a, b, qz, qx, &c);
+                /* what relump() can start from next time */
+                rl->lumped = (struct vtbi_lumped){n_on == 1 && c.fast, c.f0, c.f1,
+                                                  -0.5 * fe->l * qz, 0.5 * fe->l * qx};
+            }
             continue;
         }
         double len = b - a, s = fmod(a, fe->length);
         if (s < 0.0) s += fe->length;
         if (s + len <= fe->length) {
-            lump(it, s, s + len, qz, qx);
+            lump(it, s, s + len, qz, qx, &c);
         } else {
-            lump(it, s, fe->length, qz, qx);
-            lump(it, 0.0, s + len - fe->length, qz, qx);
+            lump(it, s, fe->length, qz, qx, &c);
+            lump(it, 0.0, s + len - fe->length, qz, qx, &c);
         }
     }
 }

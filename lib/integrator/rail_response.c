@@ -252,6 +252,7 @@ int vtb_integrator_solve_static(vtb_integrator *it)
     memcpy(rl->rl_f_old, rl->rl_f, bytes);
     rl->rl_lo_old = rl->rl_lo;
     rl->rl_hi_old = rl->rl_hi;
+    rl->lumped_old = rl->lumped;
     it->en.plastic += work;
     it->en.initial_total += vtbi_energy_residual(it) - before;
     it->ts.base_dirty = 1;
