@@ -276,7 +276,16 @@ void vtbi_rail_add_corrections(const vtb_integrator *it, double *rhs)
     if (rl->law_stride > 0) {
         double *restrict r = rhs + rl->law_dof[0];
         const size_t st = (size_t)rl->law_stride;
-        for (int l = 0; l < rl->n_law; ++l) r[l * st] += g[l];
+        int l = 0;
+#if VTB_HAVE_PAIR
+        for (; l + 1 < rl->n_law; l += 2) { /* two at a time, each the same sum */
+            double *p = r + (size_t)l * st;
+            vtb_pair s = (vtb_pair){p[0], p[st]} + vtb_pair_load(g + l);
+            p[0] = s[0];
+            p[st] = s[1];
+        }
+#endif
+        for (; l < rl->n_law; ++l) r[l * st] += g[l];
         return;
     }
     for (int l = 0; l < rl->n_law; ++l) rhs[rl->law_dof[l]] += g[l];
