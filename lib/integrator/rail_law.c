@@ -122,6 +122,19 @@ static int prepare_axial(vtb_integrator *it)
         for (int i = 0; i < rows; ++i)
             if (it->tp.dof_type[br[i]] != 2) rl->ax_block = -1;
     }
+    rl->ax_reach = -1;
+    if (rl->ax_block >= 0) {
+        /* each law support's row in the band, and how far a response
+         * reaches there: its sweeps shrink it by the decay each row */
+        const int *br = vtb_spd_block_rows(it->tp.solver, rl->ax_block);
+        int *row_of = zalloc((size_t)fe->n_dof, sizeof(int));
+        if (row_of == NULL) return vtb_fail(it->err, VTB_E_NOMEM, "track: out of memory");
+        for (int i = 0; i < rows; ++i) row_of[br[i]] = i;
+        for (int l = 0; l < rl->n_law; ++l) rl->law_row[l] = row_of[rl->law_dof[l]];
+        free(row_of);
+        const double decay = vtb_spd_block_decay(it->tp.solver, rl->ax_block);
+        if (decay < 0.99) rl->ax_reach = decay > 0.0 ? (int)ceil(log(1e-17) / log(decay)) : 1;
+    }
     return VTB_OK;
 }
 
@@ -155,6 +168,7 @@ int vtbi_rail_prepare(vtb_integrator *it)
     rl->law_support = zalloc(nl, sizeof(int));
     rl->law_dof = zalloc(nl, sizeof(int));
     rl->law_local = zalloc(nl, sizeof(int));
+    rl->law_row = zalloc(nl, sizeof(int));
     double **arrs[] = {&rl->ke_u, &rl->ke_l, &rl->fm_u,  &rl->fm_l,  &rl->up, &rl->kc,
                        &rl->fmc,  &rl->ikc,  &rl->g,     &rl->g_old, &rl->b_old,
                        &rl->g_older, &rl->dg};
@@ -172,6 +186,7 @@ int vtbi_rail_prepare(vtb_integrator *it)
     rl->undo_up = zalloc(nl, sizeof(double));
     rl->undo_g = zalloc(nl, sizeof(double));
     if (rl->law_support == NULL || rl->law_dof == NULL || rl->law_local == NULL ||
+        rl->law_row == NULL ||
         rl->loaded == NULL || rl->slip == NULL || rl->slipped == NULL || rl->jump_law == NULL ||
         rl->jump_df == NULL || rl->changed == NULL || rl->undo_law == NULL ||
         rl->undo_up == NULL || rl->undo_g == NULL)
@@ -248,7 +263,7 @@ void vtbi_rail_release(vtb_integrator *it)
                     rl->g_old,     rl->b_old,   rl->loaded, rl->dT,         rl->th_dof,
                     rl->g_older,   rl->dg,      rl->changed, rl->sup_dof,
                     rl->th_f,      rl->rl_f,    rl->rl_f_old, rl->smax,     rl->smin,
-                    rl->urel_max,  rl->ax_dof,  rl->ax_work, rl->ax_d, rl->undo_law, rl->undo_up,
+                    rl->urel_max,  rl->ax_dof,  rl->ax_work, rl->ax_d, rl->law_row, rl->undo_law, rl->undo_up,
                     rl->undo_g};
     for (size_t a = 0; a < sizeof ptrs / sizeof ptrs[0]; ++a) free(ptrs[a]);
     vtb_spd_free(rl->static_solver);
@@ -691,8 +706,19 @@ int vtbi_rail_sweep(vtb_integrator *it, int all)
         /* the changes' response on the axial band alone: the bending DOFs
          * do not move */
         double *restrict d = rl->ax_d;
-        for (int q = 0; q < nc; ++q) d[rl->law_dof[rl->changed[q]]] = rl->dg[q];
-        vtb_spd_solve_block_add(it->tp.solver, rl->ax_block, d, it->ts.u_new);
+        int r0 = rl->n_ax, r1 = -1;
+        for (int q = 0; q < nc; ++q) {
+            const int l = rl->changed[q], r = rl->law_row[l];
+            d[rl->law_dof[l]] = rl->dg[q];
+            r0 = r < r0 ? r : r0;
+            r1 = r > r1 ? r : r1;
+        }
+        /* over the rows the changes' responses reach above round-off */
+        if (rl->ax_reach >= 0)
+            vtb_spd_solve_block_add_near(it->tp.solver, rl->ax_block, d, it->ts.u_new, r0, r1,
+                                         rl->ax_reach);
+        else
+            vtb_spd_solve_block_add(it->tp.solver, rl->ax_block, d, it->ts.u_new);
         for (int q = 0; q < nc; ++q) d[rl->law_dof[rl->changed[q]]] = 0.0;
         return 1;
     }

@@ -138,6 +138,11 @@ struct vtbi_rail {
      * corrections' changes */
     int ax_block;
     double *ax_d;
+    /* the rows of ax_block beyond which a response has decayed below
+     * round-off (the band's decay^ax_reach <= 1e-17), or -1: the whole
+     * band; and each law support's row in it */
+    int ax_reach;
+    int *law_row;
     int static_iterations; /* Newton iterations of the last static solve */
 };
 

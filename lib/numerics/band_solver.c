@@ -2,6 +2,7 @@
  * and a sweep for each half-bandwidth 0..VTB_BAND_MAX. */
 #include "band_solver.h"
 
+#include <math.h>
 #include <stdlib.h>
 
 void vtb_band_free(struct vtb_band *s)
@@ -154,5 +155,48 @@ void vtb_band_solve_block_add(const struct vtb_band *sp, int blk, const double *
             if (i + 1 + k < rows) acc -= f[k] * w[i + 1 + k];
         w[i] = acc;
         x[perm[i]] += acc;
+    }
+}
+
+double vtb_band_block_decay(const struct vtb_band *sp, int blk)
+{
+    const int rows = sp->block_start[blk + 1] - sp->block_start[blk];
+    if (sp->block_bw[blk] != 1) return 1.0;
+    const double *fwd = sp->band_fwd + sp->band_off[blk];
+    double r = 0.0;
+    for (int i = 1; i < rows; ++i) r = fmax(r, fabs(fwd[i]));
+    return r;
+}
+
+void vtb_band_solve_block_add_near(const struct vtb_band *sp, int blk, const double *b, double *x,
+                                   int r0, int r1, int w)
+{
+    const int start = sp->block_start[blk], rows = sp->block_start[blk + 1] - start;
+    if (sp->block_bw[blk] != 1 || r0 < 0 || r1 < r0 || r1 >= rows) {
+        vtb_band_solve_block_add(sp, blk, b, x);
+        return;
+    }
+    const int *restrict perm = sp->perm + start;
+    const double *restrict dinv = sp->dinv + start;
+    const double *restrict fwd = sp->band_fwd + sp->band_off[blk],
+                           *restrict bwd = sp->band_bwd + sp->band_off[blk];
+    double *restrict wk = sp->work + start;
+    const int last = r1 + w < rows - 1 ? r1 + w : rows - 1, first = r0 - w > 0 ? r0 - w : 0;
+    /* rows before r0: y = +0 (b +0 there), so row r0 is b - fwd * 0 */
+    double y = r0 > 0 ? b[perm[r0]] - fwd[r0] * 0.0 : b[perm[0]];
+    wk[r0] = y;
+    for (int i = r0 + 1; i <= last; ++i) {
+        y = b[perm[i]] - fwd[i] * y;
+        wk[i] = y;
+    }
+    double z = wk[last] * dinv[last];
+    x[perm[last]] += z;
+    for (int i = last - 1; i >= r0; --i) {
+        z = wk[i] * dinv[i] - bwd[i] * z;
+        x[perm[i]] += z;
+    }
+    for (int i = r0 - 1; i >= first; --i) { /* the forward sweep's +0 there */
+        z = 0.0 * dinv[i] - bwd[i] * z;
+        x[perm[i]] += z;
     }
 }

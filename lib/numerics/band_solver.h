@@ -66,6 +66,20 @@ VTB_HIDDEN void vtb_band_solve(const struct vtb_band *band, const struct vtb_ban
 VTB_HIDDEN void vtb_band_solve_block_add(const struct vtb_band *band, int blk, const double *b,
                                          double *x);
 
+/* vtb_band_solve_block_add where b is +0 outside the block's rows
+ * r0..r1 (0 <= r0 <= r1 < the block's rows) and a response decays below
+ * round-off within w rows (the rail's axial band, whose stored point
+ * responses are cut at that width): on a tridiagonal block the forward
+ * sweep runs from row r0 (before it the whole sweep's values are +0,
+ * the same arithmetic) to r1 + w, the backward one from there to r0 - w,
+ * and x is untouched beyond; other blocks are solved whole. */
+/* A tridiagonal block's decay: the largest |L[i][i-1]|, the factor by
+ * which each row of its sweeps at least shrinks a response beyond the
+ * right-hand side's rows (1 for other blocks). */
+VTB_HIDDEN double vtb_band_block_decay(const struct vtb_band *band, int blk);
+VTB_HIDDEN void vtb_band_solve_block_add_near(const struct vtb_band *band, int blk,
+                                              const double *b, double *x, int r0, int r1, int w);
+
 /* ---- the sweeps, for VTB_BAND_PAIR_SOLVER and band_solver.c ---- */
 
 #if defined(__GNUC__)

@@ -349,6 +349,17 @@ void vtb_spd_solve_block_add(const vtb_spd *s, int blk, const double *b, double 
     vtb_band_solve_block_add(&s->band, blk, b, x);
 }
 
+double vtb_spd_block_decay(const vtb_spd *s, int blk)
+{
+    return vtb_band_block_decay(&s->band, blk);
+}
+
+void vtb_spd_solve_block_add_near(const vtb_spd *s, int blk, const double *b, double *x, int r0,
+                                  int r1, int w)
+{
+    vtb_band_solve_block_add_near(&s->band, blk, b, x, r0, r1, w);
+}
+
 size_t vtb_spd_factor_nnz(const vtb_spd *s)
 {
     const int *count = s->L->nz;

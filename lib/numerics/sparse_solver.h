@@ -79,6 +79,16 @@ VTB_HIDDEN const int *vtb_spd_block_rows(const vtb_spd *s, int blk);
  * other rows of x untouched; b is only read, x must not alias it. */
 VTB_HIDDEN void vtb_spd_solve_block_add(const vtb_spd *s, int blk, const double *b, double *x);
 
+/* Block blk's decay (vtb_band_block_decay; 1 if the solves do not run
+ * over bands). */
+VTB_HIDDEN double vtb_spd_block_decay(const vtb_spd *s, int blk);
+
+/* vtb_spd_solve_block_add with b +0 outside the block's rows r0..r1 (its
+ * order, vtb_spd_block_rows) and the responses cut w rows beyond them
+ * (vtb_band_solve_block_add_near: a tridiagonal block's). */
+VTB_HIDDEN void vtb_spd_solve_block_add_near(const vtb_spd *s, int blk, const double *b, double *x,
+                                             int r0, int r1, int w);
+
 /* Number of nonzeros in the factor L (diagonal included). */
 VTB_HIDDEN size_t vtb_spd_factor_nnz(const vtb_spd *s);
 

@@ -146,6 +146,52 @@ static void compare(const char *what, const struct system *sy, const int *perm,
         check(same, "%s: the block's solve adds the full solve's rows, bit for bit", what);
         check(written == rows, "%s: the block's solve adds to its %d rows alone (%d)", what, rows,
               written);
+        /* the same with b in a few rows only, the responses cut where
+         * they have decayed below round-off (vtb_spd_solve_block_add_near):
+         * the rows near b agree with the whole block's solve to round-off,
+         * those beyond are left, and the whole solve's values there are
+         * below round-off of its largest */
+        const double decay = blk >= 0 ? vtb_spd_block_decay(ord, blk) : 1.0;
+        if (blk >= 0 && decay < 0.99) {
+            const int w = decay > 0.0 ? (int)ceil(log(1e-17) / log(decay)) : 1;
+            const int r0 = rows / 3, r1 = r0 + 7;
+            double *bb = calloc((size_t)n, sizeof(double)), *xw = malloc((size_t)n * sizeof(double));
+            for (int k = r0; k <= r1; ++k) bb[br[k]] = uniform_pm1(&rng_state) * 1e4;
+            for (int i = 0; i < n; ++i) x[i] = xw[i] = 0.0;
+            vtb_spd_solve_block_add(ord, blk, bb, x);
+            vtb_spd_solve_block_add_near(ord, blk, bb, xw, r0, r1, w);
+            double xmax = 0.0, near_diff = 0.0, far_max = 0.0;
+            int far_written = 0;
+            for (int k = 0; k < rows; ++k) xmax = fmax(xmax, fabs(x[br[k]]));
+            for (int k = 0; k < rows; ++k) {
+                if (k >= r0 - w && k <= r1 + w) {
+                    near_diff = fmax(near_diff, fabs(xw[br[k]] - x[br[k]]));
+                } else {
+                    far_max = fmax(far_max, fabs(x[br[k]]));
+                    far_written += xw[br[k]] != 0.0;
+                }
+            }
+            check(near_diff <= 1e-15 * xmax,
+                  "%s: the block's solve near b (decay %.3g, %d rows each side) = the whole "
+                  "block's to %.3g of its largest",
+                  what, decay, w, near_diff / xmax);
+            check(far_written == 0 && far_max <= 1e-16 * xmax,
+                  "%s: beyond them x is left (%d written), the whole solve's values there %.3g "
+                  "of its largest",
+                  what, far_written, far_max / xmax);
+            free(bb);
+            free(xw);
+        } else if (blk >= 0) {
+            /* not a tridiagonal band: the whole block, bit for bit */
+            double *xw = malloc((size_t)n * sizeof(double));
+            for (int i = 0; i < n; ++i) x[i] = xw[i] = -7.0;
+            vtb_spd_solve_block_add(ord, blk, b, x);
+            vtb_spd_solve_block_add_near(ord, blk, b, xw, 0, rows - 1, 3);
+            check(memcmp(x, xw, (size_t)n * sizeof(double)) == 0,
+                  "%s: a block that is no tridiagonal band is solved whole (decay %g)", what,
+                  decay);
+            free(xw);
+        }
     } else {
         check(blk < 0, "%s: no band blocks: vtb_spd_block_of gives -1 (%d)", what, blk);
     }
