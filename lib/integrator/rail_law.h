@@ -17,7 +17,8 @@
  * trial, clipped to +-f_max).  g is iterated on the axial DOFs alone (they
  * do not couple with bending) by the stored axial point responses where
  * a sweep's changes are few and away from a free end, else by a solve of
- * the factor's axial band alone (a full solve if it has none), a fixed
+ * the factor's axial band alone over the rows their responses reach above
+ * round-off (a full solve if it has none), a fixed
  * point whose contraction is about |k - k_fac| g_x (g_x the axial
  * point compliance, ~1.6e-10 m/N at dt 2e-4: ~1e-2), until no support's g
  * changes by more than k_fac * VTBI_LAW_TOLERANCE.
