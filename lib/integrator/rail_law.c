@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "integrator_impl.h"
+#include "pair.h"
 
 /* ---- preparing ------------------------------------------------------------ */
 
@@ -121,6 +122,19 @@ static int prepare_axial(vtb_integrator *it)
         for (int i = 0; i < rows; ++i)
             if (it->tp.dof_type[br[i]] != 2) rl->ax_block = -1;
     }
+    rl->ax_reach = -1;
+    if (rl->ax_block >= 0) {
+        /* each law support's row in the band, and how far a response
+         * reaches there: its sweeps shrink it by the decay each row */
+        const int *br = vtb_spd_block_rows(it->tp.solver, rl->ax_block);
+        int *row_of = zalloc((size_t)fe->n_dof, sizeof(int));
+        if (row_of == NULL) return vtb_fail(it->err, VTB_E_NOMEM, "track: out of memory");
+        for (int i = 0; i < rows; ++i) row_of[br[i]] = i;
+        for (int l = 0; l < rl->n_law; ++l) rl->law_row[l] = row_of[rl->law_dof[l]];
+        free(row_of);
+        const double decay = vtb_spd_block_decay(it->tp.solver, rl->ax_block);
+        if (decay < 0.99) rl->ax_reach = decay > 0.0 ? (int)ceil(log(1e-17) / log(decay)) : 1;
+    }
     return VTB_OK;
 }
 
@@ -154,6 +168,7 @@ int vtbi_rail_prepare(vtb_integrator *it)
     rl->law_support = zalloc(nl, sizeof(int));
     rl->law_dof = zalloc(nl, sizeof(int));
     rl->law_local = zalloc(nl, sizeof(int));
+    rl->law_row = zalloc(nl, sizeof(int));
     double **arrs[] = {&rl->ke_u, &rl->ke_l, &rl->fm_u,  &rl->fm_l,  &rl->up, &rl->kc,
                        &rl->fmc,  &rl->ikc,  &rl->g,     &rl->g_old, &rl->b_old,
                        &rl->g_older, &rl->dg};
@@ -171,6 +186,7 @@ int vtbi_rail_prepare(vtb_integrator *it)
     rl->undo_up = zalloc(nl, sizeof(double));
     rl->undo_g = zalloc(nl, sizeof(double));
     if (rl->law_support == NULL || rl->law_dof == NULL || rl->law_local == NULL ||
+        rl->law_row == NULL ||
         rl->loaded == NULL || rl->slip == NULL || rl->slipped == NULL || rl->jump_law == NULL ||
         rl->jump_df == NULL || rl->changed == NULL || rl->undo_law == NULL ||
         rl->undo_up == NULL || rl->undo_g == NULL)
@@ -247,7 +263,7 @@ void vtbi_rail_release(vtb_integrator *it)
                     rl->g_old,     rl->b_old,   rl->loaded, rl->dT,         rl->th_dof,
                     rl->g_older,   rl->dg,      rl->changed, rl->sup_dof,
                     rl->th_f,      rl->rl_f,    rl->rl_f_old, rl->smax,     rl->smin,
-                    rl->urel_max,  rl->ax_dof,  rl->ax_work, rl->ax_d, rl->undo_law, rl->undo_up,
+                    rl->urel_max,  rl->ax_dof,  rl->ax_work, rl->ax_d, rl->law_row, rl->undo_law, rl->undo_up,
                     rl->undo_g};
     for (size_t a = 0; a < sizeof ptrs / sizeof ptrs[0]; ++a) free(ptrs[a]);
     vtb_spd_free(rl->static_solver);
@@ -275,7 +291,16 @@ void vtbi_rail_add_corrections(const vtb_integrator *it, double *rhs)
     if (rl->law_stride > 0) {
         double *restrict r = rhs + rl->law_dof[0];
         const size_t st = (size_t)rl->law_stride;
-        for (int l = 0; l < rl->n_law; ++l) r[l * st] += g[l];
+        int l = 0;
+#if VTB_HAVE_PAIR
+        for (; l + 1 < rl->n_law; l += 2) { /* two at a time, each the same sum */
+            double *p = r + (size_t)l * st;
+            vtb_pair s = (vtb_pair){p[0], p[st]} + vtb_pair_load(g + l);
+            p[0] = s[0];
+            p[st] = s[1];
+        }
+#endif
+        for (; l < rl->n_law; ++l) r[l * st] += g[l];
         return;
     }
     for (int l = 0; l < rl->n_law; ++l) rhs[rl->law_dof[l]] += g[l];
@@ -529,9 +554,48 @@ static inline int sweep_one(vtb_integrator *it, int l, double tol, int *n_change
     return 1;
 }
 
+#if VTB_HAVE_PAIR
+/* clip() lane by lane: the same comparisons, so the same results (NaN
+ * and signed zeros included) for a limit fm >= 0.  SSE2's min and max
+ * return their second operand unless the first compares less (greater):
+ * min(fm, f) is f > fm ? fm : f, max(-fm, x) is x < -fm ? -fm : x. */
+static inline vtb_pair pair_clip(vtb_pair f, vtb_pair fm)
+{
+#if defined(__SSE2__)
+    return (vtb_pair)_mm_max_pd((__m128d)-fm, _mm_min_pd((__m128d)fm, (__m128d)f));
+#else
+    return vtb_pair_select(f > fm, fm, vtb_pair_select(f < -fm, -fm, f));
+#endif
+}
+
+/* The lanes set in a mask as bits 0 and 1. */
+static inline int pair_bits(vtb_mask m)
+{
+#if defined(__SSE2__)
+    return _mm_movemask_pd((__m128d)m);
+#else
+    return (m[0] != 0) | (m[1] != 0) << 1;
+#endif
+}
+
+/* The lanes where !(a <= b) (NaN included) as bits 0 and 1. */
+static inline int pair_bits_not_le(vtb_pair a, vtb_pair b)
+{
+#if defined(__SSE2__)
+    return _mm_movemask_pd(_mm_cmpnle_pd((__m128d)a, (__m128d)b));
+#else
+    return 3 & ~pair_bits(a <= b);
+#endif
+}
+
+/* Bits 0 and 1 as two flag bytes. */
+static const unsigned char flag_bytes[4][2] = {{0, 0}, {1, 0}, {0, 1}, {1, 1}};
+#endif
+
 /* sweep_one over the law supports l0..l1 where every support is one, at
  * the fixed stride of their axial DOFs: the loop the compiler can keep
- * tight (the same arithmetic, the same order). */
+ * tight, two supports at a time where pairs exist (the same arithmetic
+ * lane by lane, the changes listed in the same order). */
 static void sweep_stride(vtb_integrator *it, int l0, int l1, double tol, int *n_changed)
 {
     struct vtbi_rail *rl = &it->rl;
@@ -543,7 +607,29 @@ static void sweep_stride(vtb_integrator *it, int l0, int l1, double tol, int *n_
     unsigned char *restrict slip = rl->slip;
     int *restrict changed = rl->changed;
     int nc = *n_changed;
-    for (int l = l0; l <= l1; ++l) {
+    int l = l0;
+#if VTB_HAVE_PAIR
+    const vtb_pair kf2 = {kf, kf}, tol2 = {tol, tol};
+    const vtb_mask no_sign = {INT64_MAX, INT64_MAX};
+    for (; l < l1; l += 2) {
+        const double *p = ux + (size_t)l * st;
+        vtb_pair urel = (vtb_pair){p[0], p[st]} - vtb_pair_load(bx + l);
+        vtb_pair ft = vtb_pair_load(kc + l) * (urel - vtb_pair_load(up + l));
+        vtb_pair fc = pair_clip(ft, vtb_pair_load(fmc + l));
+        memcpy(slip + l, flag_bytes[pair_bits(ft != fc)], 2);
+        vtb_pair gn = kf2 * urel - fc, d = gn - vtb_pair_load(g + l);
+        /* !(fabs(d) <= tol): the lanes that changed */
+        int c = pair_bits_not_le((vtb_pair)((vtb_mask)d & no_sign), tol2);
+        if (c == 0) continue;
+        for (int k = 0; k < 2; ++k)
+            if (c >> k & 1) {
+                g[l + k] = gn[k];
+                dg[nc] = d[k];
+                changed[nc++] = l + k;
+            }
+    }
+#endif
+    for (; l <= l1; ++l) {
         double urel = ux[(size_t)l * st] - bx[l];
         double ft = kc[l] * (urel - up[l]), fm = fmc[l];
         double fc = ft > fm ? fm : (ft < -fm ? -fm : ft);
@@ -620,8 +706,19 @@ int vtbi_rail_sweep(vtb_integrator *it, int all)
         /* the changes' response on the axial band alone: the bending DOFs
          * do not move */
         double *restrict d = rl->ax_d;
-        for (int q = 0; q < nc; ++q) d[rl->law_dof[rl->changed[q]]] = rl->dg[q];
-        vtb_spd_solve_block_add(it->tp.solver, rl->ax_block, d, it->ts.u_new);
+        int r0 = rl->n_ax, r1 = -1;
+        for (int q = 0; q < nc; ++q) {
+            const int l = rl->changed[q], r = rl->law_row[l];
+            d[rl->law_dof[l]] = rl->dg[q];
+            r0 = r < r0 ? r : r0;
+            r1 = r > r1 ? r : r1;
+        }
+        /* over the rows the changes' responses reach above round-off */
+        if (rl->ax_reach >= 0)
+            vtb_spd_solve_block_add_near(it->tp.solver, rl->ax_block, d, it->ts.u_new, r0, r1,
+                                         rl->ax_reach);
+        else
+            vtb_spd_solve_block_add(it->tp.solver, rl->ax_block, d, it->ts.u_new);
         for (int q = 0; q < nc; ++q) d[rl->law_dof[rl->changed[q]]] = 0.0;
         return 1;
     }
@@ -659,13 +756,20 @@ void vtbi_rail_commit(vtb_integrator *it)
         /* fixed bases: only the slipping supports' slip moves */
         const unsigned char *restrict slip = rl->slip; /* (kept from the stores) */
         const int nl = rl->n_law;
-        for (int l = 0; l < nl; ++l) {
-            if (!slip[l]) continue;
-            double f_old = committed_force(it, l), f, up;
-            if (!return_map(rl, l, un[rl->law_dof[l]] - rl->b_old[l], &f, &up)) continue;
-            rl->slipped[l] = 1;
-            wp += 0.5 * (f_old + f) * (up - rl->up[l]);
-            rl->up[l] = up;
+        for (int l0 = 0; l0 < nl; l0 += 8) {
+            /* eight flags at a time: mostly none is set */
+            const int l1 = l0 + 8 < nl ? l0 + 8 : nl;
+            uint64_t w8 = 1;
+            if (l1 - l0 == 8) memcpy(&w8, slip + l0, sizeof w8);
+            if (w8 == 0) continue;
+            for (int l = l0; l < l1; ++l) {
+                if (!slip[l]) continue;
+                double f_old = committed_force(it, l), f, up;
+                if (!return_map(rl, l, un[rl->law_dof[l]] - rl->b_old[l], &f, &up)) continue;
+                rl->slipped[l] = 1;
+                wp += 0.5 * (f_old + f) * (up - rl->up[l]);
+                rl->up[l] = up;
+            }
         }
     }
     /* a force that fell at the step's start: the step's trapezoid on the
@@ -700,6 +804,9 @@ void vtbi_rail_commit(vtb_integrator *it)
         rl->rl_hi_old = rl->rl_hi;
         rl->rl_lo = lo_older;
         rl->rl_hi = hi_older;
+        struct vtbi_lumped lumped_older = rl->lumped_old;
+        rl->lumped_old = rl->lumped;
+        rl->lumped = lumped_older;
     }
     if (it->ts.base_active || it->ts.base_active_old) {
         int lo = it->ts.base_lo < it->ts.base_lo_old ? it->ts.base_lo : it->ts.base_lo_old;
