@@ -68,12 +68,14 @@ static int prepare_thermal(vtb_integrator *it)
     }
     rl->uniform_dT = 1;
     rl->th_energy = 0.0;
+    rl->th_const = 1;
     for (int e = 0; e < fe->n_elements; ++e) {
         double dT = vtb_track_dT_at(&t->zones, dT0, (e + 0.5) * fe->l);
         rl->dT[e] = dT;
         if (dT != rl->dT[0]) rl->uniform_dT = 0;
         double F = fe->EA * alpha * dT;
         rl->th_el[e] = F;
+        if (memcmp(&rl->th_el[e], &rl->th_el[0], sizeof F) != 0) rl->th_const = 0;
         rl->th_energy += 0.5 * F * alpha * dT * fe->l;
         int a = fe->node_dof[3 * e + 2], b = fe->node_dof[3 * ((e + 1) % fe->n_nodes) + 2];
         if (a >= 0) f[a] -= F;
@@ -844,6 +846,83 @@ double vtbi_rail_support_correction(const vtb_integrator *it, int j)
 
 /* ---- the envelope ------------------------------------------------------------ */
 
+/* |u_rel| of supports j0..j1 into their running maximum (or afresh). */
+static void envelope_urel(struct vtbi_rail *rl, const double *restrict u, int j0, int j1,
+                          int restart)
+{
+    const int *restrict sd = rl->sup_dof;
+    const double *restrict bx = rl->base_x_old;
+    double *restrict um = rl->urel_max;
+    if (restart) {
+        for (int j = j0; j <= j1; ++j) um[j] = fabs(u[sd[j]] - bx[j]);
+    } else if (rl->sup_stride > 0) { /* the supports' axial DOFs at a fixed stride */
+        const double *restrict ux = u + sd[0];
+        const size_t st = (size_t)rl->sup_stride;
+        for (int j = j0; j <= j1; ++j) {
+            double a = fabs(ux[(size_t)j * st] - bx[j]);
+            um[j] = a > um[j] ? a : um[j];
+        }
+    } else {
+        for (int j = j0; j <= j1; ++j) {
+            double a = fabs(u[sd[j]] - bx[j]);
+            um[j] = a > um[j] ? a : um[j];
+        }
+    }
+}
+
+#if defined(__SSE2__)
+/* The running envelope's update at the interior nodes i0..i1 of the track
+ * whose node i has its axial DOF at ux[3 i]: the element forces computed
+ * where they are used, two nodes at a time, not stored (the same
+ * arithmetic as the separate passes: Ne = c (ux[3e+3] - ux[3e]) - th, the
+ * node's stress (Ne[i-1] + Ne[i]) / 2A, SSE2's max and min as the
+ * comparisons); with a support at every node of the range (support j at
+ * node n0 + j), its |u_rel| in the same pass, u read once.  ne_left is
+ * Ne[i0 - 1]; a constant thermal force (th_const) is not loaded. */
+static void envelope_fused(struct vtbi_rail *rl, const double *restrict ux, int i0, int i1,
+                           double c, double half_inv_a, double ne_left, int n0)
+{
+    const double *restrict th = rl->th_el;
+    double *restrict smax = rl->smax, *restrict smin = rl->smin;
+    /* support j = i - n0 (n0 <= i0) */
+    double *restrict um = n0 >= 0 ? rl->urel_max + (i0 - n0) : NULL;
+    const double *restrict bx = n0 >= 0 ? rl->base_x_old + (i0 - n0) : NULL;
+    const __m128d c2 = _mm_set1_pd(c), h2 = _mm_set1_pd(half_inv_a),
+                  t2 = _mm_set1_pd(rl->th_el[i0]), sign = _mm_set1_pd(-0.0);
+    __m128d prev_x = _mm_set_pd(ux[3 * (size_t)i0], 0.0), prev_n = _mm_set_pd(ne_left, 0.0);
+    int i = i0;
+    for (; i + 1 <= i1; i += 2) {
+        const double *p = ux + 3 * (size_t)i;
+        __m128d r = _mm_set_pd(p[6], p[3]);          /* ux at nodes i + 1, i + 2 */
+        __m128d l = _mm_shuffle_pd(prev_x, r, 1);     /* ux at nodes i, i + 1 */
+        __m128d t = rl->th_const ? t2 : _mm_loadu_pd(th + i);
+        __m128d n = _mm_sub_pd(_mm_mul_pd(c2, _mm_sub_pd(r, l)), t); /* Ne[i], Ne[i + 1] */
+        __m128d nl = _mm_shuffle_pd(prev_n, n, 1);                    /* Ne[i - 1], Ne[i] */
+        __m128d sg = _mm_mul_pd(_mm_add_pd(nl, n), h2);
+        _mm_storeu_pd(smax + i, _mm_max_pd(sg, _mm_loadu_pd(smax + i)));
+        _mm_storeu_pd(smin + i, _mm_min_pd(sg, _mm_loadu_pd(smin + i)));
+        if (um != NULL) {
+            __m128d a = _mm_andnot_pd(sign, _mm_sub_pd(l, _mm_loadu_pd(bx + (i - i0))));
+            _mm_storeu_pd(um + (i - i0), _mm_max_pd(a, _mm_loadu_pd(um + (i - i0))));
+        }
+        prev_x = r;
+        prev_n = n;
+    }
+    if (i <= i1) { /* the last node of an odd count */
+        double xl = _mm_cvtsd_f64(_mm_unpackhi_pd(prev_x, prev_x)),
+               nlft = _mm_cvtsd_f64(_mm_unpackhi_pd(prev_n, prev_n));
+        double ne = c * (ux[3 * (size_t)i + 3] - xl) - th[i];
+        double sg = (nlft + ne) * half_inv_a;
+        smax[i] = sg > smax[i] ? sg : smax[i];
+        smin[i] = sg < smin[i] ? sg : smin[i];
+        if (um != NULL) {
+            double a = fabs(xl - bx[i - i0]);
+            um[i - i0] = a > um[i - i0] ? a : um[i - i0];
+        }
+    }
+}
+#endif
+
 static void envelope_take(vtb_integrator *it, int restart)
 {
     struct vtbi_rail *rl = &it->rl;
@@ -853,7 +932,51 @@ static void envelope_take(vtb_integrator *it, int restart)
     const double *restrict th = rl->th_el;
     double *restrict Ne = rl->Ne, *restrict smax = rl->smax, *restrict smin = rl->smin;
     const double c = fe->EA / fe->l, half_inv_a = 0.5 / rl->A;
-    const int ne = fe->n_elements, nn = fe->n_nodes;
+    const int ne = fe->n_elements, nn = fe->n_nodes, ns = it->tp.n_support;
+#if defined(__SSE2__)
+    if (!restart && !fe->free_ends && ne >= 8) {
+        /* 3 free DOFs a node: node i's axial DOF is 3 (i - first) + 2, the
+         * long track's end nodes fixed; elements e0..e1 - 1 by that stride,
+         * the nodes between two of them (i0..i1) fused */
+        const int first = fe->periodic ? 0 : 1, e0 = first, e1 = fe->periodic ? ne - 1 : ne - 2;
+        const double *restrict ux = u + 2 - 3 * first;
+        const int i0 = e0 + 1, i1 = e1 - 1;
+        for (int e = 0; e < e0; ++e) Ne[e] = c * (u[ed[6 * e + 5]] - u[ed[6 * e + 2]]) - th[e];
+        for (int e = e1; e < ne; ++e) Ne[e] = c * (u[ed[6 * e + 5]] - u[ed[6 * e + 2]]) - th[e];
+        Ne[e0] = c * (ux[3 * e0 + 3] - ux[3 * e0]) - th[e0];
+        Ne[e1 - 1] = c * (ux[3 * e1] - ux[3 * e1 - 3]) - th[e1 - 1];
+        const double first_left = fe->periodic ? Ne[ne - 1] : Ne[0];
+        const double s0 = (first_left + Ne[0]) * half_inv_a,
+                     s_last = (Ne[ne - 1] + (fe->periodic ? Ne[0] : Ne[ne - 1])) * half_inv_a;
+        smax[0] = fmax(smax[0], s0);
+        smin[0] = fmin(smin[0], s0);
+        for (int k = 0; k < 2; ++k) /* the nodes next to the other elements */
+            for (int i = k ? e1 : 1; i <= (k ? ne - 1 : e0); ++i) {
+                double sg = (Ne[i - 1] + Ne[i]) * half_inv_a;
+                smax[i] = sg > smax[i] ? sg : smax[i];
+                smin[i] = sg < smin[i] ? sg : smin[i];
+            }
+        if (!fe->periodic) {
+            smax[nn - 1] = fmax(smax[nn - 1], s_last);
+            smin[nn - 1] = fmin(smin[nn - 1], s_last);
+        }
+        /* support j at node n0 + j where the supports' axial DOFs run at
+         * the nodes' stride and cover i0..i1 */
+        int n0 = -1;
+        if (rl->sup_stride == 3 && ns > 0 && rl->sup_dof[0] >= 2 && (rl->sup_dof[0] - 2) % 3 == 0) {
+            int n = (rl->sup_dof[0] - 2) / 3 + first;
+            if (n <= i0 && i1 <= n + ns - 1) n0 = n;
+        }
+        envelope_fused(rl, ux, i0, i1, c, half_inv_a, Ne[e0], n0);
+        if (n0 >= 0) {
+            envelope_urel(rl, u, 0, i0 - n0 - 1, 0);
+            envelope_urel(rl, u, i1 - n0 + 1, ns - 1, 0);
+        } else {
+            envelope_urel(rl, u, 0, ns - 1, 0);
+        }
+        return;
+    }
+#endif
     if (fe->free_ends) {
         for (int e = 0; e < ne; ++e) Ne[e] = c * (u[ed[6 * e + 5]] - u[ed[6 * e + 2]]) - th[e];
     } else {
@@ -886,25 +1009,7 @@ static void envelope_take(vtb_integrator *it, int restart)
             smin[nn - 1] = fmin(smin[nn - 1], s_last);
         }
     }
-    const int *restrict sd = rl->sup_dof;
-    const double *restrict bx = rl->base_x_old;
-    double *restrict um = rl->urel_max;
-    const int ns = it->tp.n_support;
-    if (restart) {
-        for (int j = 0; j < ns; ++j) um[j] = fabs(u[sd[j]] - bx[j]);
-    } else if (rl->sup_stride > 0) { /* the supports' axial DOFs at a fixed stride */
-        const double *restrict ux = u + sd[0];
-        const size_t st = (size_t)rl->sup_stride;
-        for (int j = 0; j < ns; ++j) {
-            double a = fabs(ux[(size_t)j * st] - bx[j]);
-            um[j] = a > um[j] ? a : um[j];
-        }
-    } else {
-        for (int j = 0; j < ns; ++j) {
-            double a = fabs(u[sd[j]] - bx[j]);
-            um[j] = a > um[j] ? a : um[j];
-        }
-    }
+    envelope_urel(rl, u, 0, ns - 1, restart);
 }
 
 void vtbi_rail_envelope_update(vtb_integrator *it)

@@ -115,6 +115,7 @@ struct vtbi_rail {
     double *th_f;
     double th_energy;
     int uniform_dT; /* every element has the same dT */
+    int th_const;   /* every th_el the same bits (the envelope need not load it) */
     /* rail loads' nodal forces per free DOF now and at the last step,
      * zero outside lo..hi */
     double *rl_f, *rl_f_old;
