@@ -870,6 +870,36 @@ static void envelope_urel(struct vtbi_rail *rl, const double *restrict u, int j0
     }
 }
 
+/* The running max and min of the stress at nodes i0..i1 (node i between
+ * elements i - 1 and i), and at the end nodes (the long track's ends: one
+ * element; the ring's node 0 between the last element and the first). */
+static void envelope_nodes(struct vtbi_rail *rl, const double *restrict Ne, int i0, int i1,
+                           double half_inv_a)
+{
+    double *restrict smax = rl->smax, *restrict smin = rl->smin;
+    for (int i = i0; i <= i1; ++i) {
+        double sg = (Ne[i - 1] + Ne[i]) * half_inv_a;
+        smax[i] = sg > smax[i] ? sg : smax[i];
+        smin[i] = sg < smin[i] ? sg : smin[i];
+    }
+}
+
+static void envelope_ends(struct vtbi_rail *rl, const struct vtb_fe *fe, const double *Ne,
+                          double half_inv_a)
+{
+    const int ne = fe->n_elements, nn = fe->n_nodes;
+    double *restrict smax = rl->smax, *restrict smin = rl->smin;
+    const double first_left = fe->periodic ? Ne[ne - 1] : Ne[0];
+    const double s0 = (first_left + Ne[0]) * half_inv_a;
+    smax[0] = fmax(smax[0], s0);
+    smin[0] = fmin(smin[0], s0);
+    if (!fe->periodic) {
+        const double s_last = (Ne[ne - 1] + Ne[ne - 1]) * half_inv_a;
+        smax[nn - 1] = fmax(smax[nn - 1], s_last);
+        smin[nn - 1] = fmin(smin[nn - 1], s_last);
+    }
+}
+
 #if defined(__SSE2__)
 /* The running envelope's update at the interior nodes i0..i1 of the track
  * whose node i has its axial DOF at ux[3 i]: the element forces computed
@@ -945,21 +975,9 @@ static void envelope_take(vtb_integrator *it, int restart)
         for (int e = e1; e < ne; ++e) Ne[e] = c * (u[ed[6 * e + 5]] - u[ed[6 * e + 2]]) - th[e];
         Ne[e0] = c * (ux[3 * e0 + 3] - ux[3 * e0]) - th[e0];
         Ne[e1 - 1] = c * (ux[3 * e1] - ux[3 * e1 - 3]) - th[e1 - 1];
-        const double first_left = fe->periodic ? Ne[ne - 1] : Ne[0];
-        const double s0 = (first_left + Ne[0]) * half_inv_a,
-                     s_last = (Ne[ne - 1] + (fe->periodic ? Ne[0] : Ne[ne - 1])) * half_inv_a;
-        smax[0] = fmax(smax[0], s0);
-        smin[0] = fmin(smin[0], s0);
-        for (int k = 0; k < 2; ++k) /* the nodes next to the other elements */
-            for (int i = k ? e1 : 1; i <= (k ? ne - 1 : e0); ++i) {
-                double sg = (Ne[i - 1] + Ne[i]) * half_inv_a;
-                smax[i] = sg > smax[i] ? sg : smax[i];
-                smin[i] = sg < smin[i] ? sg : smin[i];
-            }
-        if (!fe->periodic) {
-            smax[nn - 1] = fmax(smax[nn - 1], s_last);
-            smin[nn - 1] = fmin(smin[nn - 1], s_last);
-        }
+        envelope_ends(rl, fe, Ne, half_inv_a);
+        envelope_nodes(rl, Ne, 1, e0, half_inv_a); /* next to the other elements */
+        envelope_nodes(rl, Ne, e1, ne - 1, half_inv_a);
         /* support j at node n0 + j where the supports' axial DOFs run at
          * the nodes' stride and cover i0..i1 */
         int n0 = -1;
@@ -989,25 +1007,14 @@ static void envelope_take(vtb_integrator *it, int restart)
         for (int e = e1; e < ne; ++e) Ne[e] = c * (u[ed[6 * e + 5]] - u[ed[6 * e + 2]]) - th[e];
     }
     /* node i between elements i - 1 and i (the long track's ends: one) */
-    const double first_left = fe->periodic ? Ne[ne - 1] : Ne[0];
-    const double s0 = (first_left + Ne[0]) * half_inv_a,
-                 s_last = (Ne[ne - 1] + (fe->periodic ? Ne[0] : Ne[ne - 1])) * half_inv_a;
     if (restart) {
-        smax[0] = smin[0] = s0;
+        const double first_left = fe->periodic ? Ne[ne - 1] : Ne[0];
+        smax[0] = smin[0] = (first_left + Ne[0]) * half_inv_a;
         for (int i = 1; i < ne; ++i) smax[i] = smin[i] = (Ne[i - 1] + Ne[i]) * half_inv_a;
-        if (!fe->periodic) smax[nn - 1] = smin[nn - 1] = s_last;
+        if (!fe->periodic) smax[nn - 1] = smin[nn - 1] = (Ne[ne - 1] + Ne[ne - 1]) * half_inv_a;
     } else {
-        smax[0] = fmax(smax[0], s0);
-        smin[0] = fmin(smin[0], s0);
-        for (int i = 1; i < ne; ++i) {
-            double sg = (Ne[i - 1] + Ne[i]) * half_inv_a;
-            smax[i] = sg > smax[i] ? sg : smax[i];
-            smin[i] = sg < smin[i] ? sg : smin[i];
-        }
-        if (!fe->periodic) {
-            smax[nn - 1] = fmax(smax[nn - 1], s_last);
-            smin[nn - 1] = fmin(smin[nn - 1], s_last);
-        }
+        envelope_ends(rl, fe, Ne, half_inv_a);
+        envelope_nodes(rl, Ne, 1, ne - 1, half_inv_a);
     }
     envelope_urel(rl, u, 0, ns - 1, restart);
 }
