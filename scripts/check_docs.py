@@ -50,7 +50,8 @@ and date, beside the command that measures them.
 Exits 1 when a figure drifted (printing file:line, documented, measured, the
 command), 2 when a marker is malformed or a command fails, 0 otherwise; the
 last line is "check_docs: N figures, M output blocks and K page checks from C
-commands in F files: ...".
+commands in F files: ...", after one line per file with its counts (and,
+with --times, each command's wall time).
 """
 
 import argparse
@@ -198,6 +199,7 @@ def main(argv=None):
     ap.add_argument("--only", default="", help="check only the figures of these commands (comma-separated)")
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
                     help="commands run at once (os.cpu_count())")
+    ap.add_argument("--times", action="store_true", help="print each command's wall time, slowest first")
     ap.add_argument("--timeout", type=float, default=300.0, help="seconds a command may take (300)")
     ap.add_argument("files", nargs="*")
     args = ap.parse_args(argv)
@@ -241,6 +243,7 @@ def main(argv=None):
         return 2
 
     cache, drifted, failed, nfig, nout, nok = {}, 0, 0, 0, 0, 0
+    per_file = {}  # path -> [figures, output blocks, page checks]
     used = sorted({mk.name for mk in markers})
     t_start = time.monotonic()
     from concurrent.futures import ThreadPoolExecutor
@@ -263,6 +266,7 @@ def main(argv=None):
             nums = NUM_RE.findall(mk.text)
             documented = nums[:k] if mk.text.startswith("\0") else nums[-k:]
             nfig += k
+            per_file.setdefault(mk.path, [0, 0, 0])[0] += k
             if not m:
                 drifted += 1
                 print(f"{mk.where()}: documented {' / '.join(documented)}, measured: /{mk.arg}/ "
@@ -281,8 +285,10 @@ def main(argv=None):
                     print(f"{mk.where()}: documented {d}, measured {v:.12g}  ({mk.name}: {commands[mk.name][0]})")
         elif mk.kind == "ok":
             nok += 1  # the command succeeded (a failure is reported above)
+            per_file.setdefault(mk.path, [0, 0, 0])[2] += 1
         else:
             nout += 1
+            per_file.setdefault(mk.path, [0, 0, 0])[1] += 1
             skip = re.compile(mk.arg) if mk.arg else None
 
             def keep(lines):
@@ -302,6 +308,12 @@ def main(argv=None):
                                                  lineterm="", n=0):
                     print("  " + line)
     nfiles = len({mk.path for mk in markers})
+    for path in sorted(per_file, key=lambda p: os.path.relpath(p, ROOT)):
+        f, o, k = per_file[path]
+        print(f"  {os.path.relpath(path, ROOT):24s} {f:4d} figures, {o} output blocks, {k} page checks")
+    if args.times:
+        for name in sorted(used, key=lambda n: -cache[n][3]):
+            print(f"  {cache[name][3]:6.1f} s  {name}")
     print(f"check_docs: {nfig} figures, {nout} output blocks and {nok} page checks from {len(used)} commands in "
           f"{nfiles} files: {drifted} drifted, {failed} commands failed "
           f"({time.monotonic() - t_start:.0f} s)")
