@@ -200,9 +200,9 @@ static void energy_of_a_stop(void)
     const double wr = get(it, VTB_Q_ENERGY_RESISTANCE_WORK), wb = get(it, VTB_Q_ENERGY_BRAKE_WORK);
     const double res = get(it, VTB_Q_ENERGY_RESIDUAL), e0 = get(it, VTB_Q_ENERGY_INITIAL_KINETIC);
     printf("     paper stop with resistance: %.2f m, %.3f s; brake work %.6g J, resistance work "
-           "%.6g J (%.2f %% of the initial kinetic energy), residual %.3g J\n",
+           "%.6g J (%.2f %% of the initial kinetic energy, %.6g J), residual %.3g J\n",
            get(it, VTB_Q_BRAKING_DISTANCE), get(it, VTB_Q_BRAKING_TIME), wb, wr, 100.0 * wr / e0,
-           res);
+           e0, res);
     CHECK_TRUE("the paper's stop with resistance stops", get(it, VTB_Q_STOPPED) == 1.0);
     CHECK_ABS("... energy residual / initial kinetic energy", res / e0, 0.0, 1e-6);
     CHECK_RATIO("... resistance work = integral of R v dt (the test's own trapezoid)", wr, w,
