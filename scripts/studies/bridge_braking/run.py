@@ -145,6 +145,85 @@ def _columns(path):
     return {k: [float(r[k]) if r[k] != "" else float("nan") for r in rows] for k in rows[0]}
 
 
+TABLE_COLUMNS = ["run", "braking_distance_m", "bearing_kN", "bearing_ratio", "stress_max_MPa",
+                 "stress_max_ratio", "stress_min_MPa", "stress_min_ratio", "relative_mm",
+                 "relative_ratio", "deck_end_mm", "deck_end_ratio", "supports_at_slip_limit"]
+FIGURES = ["bearing", "stress_max", "stress_min", "relative", "deck_end"]
+
+
+def table(rows, header):
+    """The results table of docs/track-bridge.md (and summary.md), as lines."""
+    idx = [header.index(c) for c in TABLE_COLUMNS]
+    return (["| " + " | ".join(TABLE_COLUMNS) + " |", "|" + "---|" * len(TABLE_COLUMNS)] +
+            ["| " + " | ".join(str(r[i]) for i in idx) + " |" for r in rows])
+
+
+def check_page(out, page):
+    """The page's table against OUT/summary.csv and summary.md, then the
+    figures the page's prose derives from the CSV: 0 when both tables are
+    the CSV's, 1 otherwise."""
+    with open(os.path.join(out, "summary.csv"), newline="") as f:
+        header, *rows = list(csv.reader(f))
+    want = table(rows, header)
+    with open(os.path.join(out, "summary.md")) as f:
+        md = f.read().rstrip("\n").split("\n")
+    with open(page) as f:
+        lines = f.read().split("\n")
+    start = lines.index(want[0]) if want[0] in lines else -1
+    got = lines[start:start + len(want)] if start >= 0 else []
+    bad = 0
+    for what, have in (("summary.md", md), (page, got)):
+        if have != want:
+            bad += 1
+            print("%s: the results table is not summary.csv's; first difference:" % what)
+            for w, h in zip(want + [""] * len(have), have + ["(missing)"] * len(want)):
+                if w != h:
+                    print("  csv:  " + w + "\n  page: " + h)
+                    break
+    R = [dict(zip(header, r)) for r in rows]
+    runs = [r for r in R if not r["run"].startswith("code-")]
+    code = {r["bridge"]: r for r in R if r["run"].startswith("code-")}
+    print("runs: %d, the code model on %d bridges" % (len(runs), len(code)))
+    ratios = []
+    for fig in FIGURES:
+        v = [float(r[fig + "_ratio"]) for r in runs]
+        ratios += v
+        print("%s_ratio: %.3f-%.3f" % (fig, min(v), max(v)))
+    print("safe side by a factor %.1f-%.1f" % (1 / max(ratios), 1 / min(ratios)))
+    for b in sorted(code):
+        v = [float(r["bearing_ratio"]) for r in runs if r["bridge"] == b]
+        d = [float(r["deck_end_mm"]) for r in runs if r["bridge"] == b]
+        print("bridge %s: bearing_ratio %.3f-%.3f, deck_end_mm %.4f-%.4f, code relative_mm %s"
+              % (b, min(v), max(v), min(d), max(d), code[b]["relative_mm"]))
+    # the train's braking per metre against the code's 20 kN/m
+    import vtbrake
+    veh = vtbrake.Vehicle()
+    rw = veh.rw
+    veh.close()
+    q = 8 * 4 * 7000.0 / rw / 200.0
+    print("7 kN m: %.1f kN a wheel, %.2f kN/m of one rail, %.2f kN/m of track, code / train %.2f, "
+          "train / code %.3f" % (7.0 / rw, q / 1e3, 2 * q / 1e3, 20e3 / (2 * q), 2 * q / 20e3))
+
+    cols = ["bearing_kN", "stress_max_MPa", "stress_min_MPa", "relative_mm", "deck_end_mm"]
+
+    def rel(a, b):
+        return max(abs(float(a[c]) - float(b[c])) / abs(float(b[c])) for c in cols)
+
+    by = {r["run"]: r for r in runs}
+    for brake in ("service", "emergency"):
+        v = [rel(by["%s-300-%s-stop-%s" % (b, brake, g)], by["%s-200-%s-stop-%s" % (b, brake, g)])
+             for b in code for g in ("flat", "down20")]
+        print("stops from 300 against 200 km/h, %s: at most %.2f %%" % (brake, 100 * max(v)))
+    v = [rel(by["%s-%d-%s-stop-down20" % (b, k, br)], by["%s-%d-%s-stop-flat" % (b, k, br)])
+         for b in code for k in (300, 200) for br in ("service", "emergency")]
+    print("stops, 20 per mille against flat: at most %.2f %%" % (100 * max(v)))
+    print("largest bearing force of a run: %s kN (%s, ratio %s), its stress_max %s MPa"
+          % tuple(max(((r["bearing_kN"], r["run"], r["bearing_ratio"], r["stress_max_MPa"])
+                       for r in runs), key=lambda t: abs(float(t[0])))))
+    print("studies bridge-braking --check-page: %s" % ("tables differ" if bad else "tables as in the CSV"))
+    return 1 if bad else 0
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="studies bridge-braking", description=STUDY_DOC.split("\n\n")[0])
     ap.add_argument("--build", default="build")
@@ -154,7 +233,15 @@ def main(argv=None):
     ap.add_argument("--list", action="store_true", help="print the run names and stop")
     ap.add_argument("--summarize", action="store_true",
                     help="run nothing: the summary and figures of the runs already done")
+    ap.add_argument("--check-page", metavar="PAGE",
+                    help="run nothing: PAGE's results table must be OUT/summary.csv's (as "
+                         "summary.md writes it), and print the figures PAGE derives from the "
+                         "CSV (scripts/check_docs.py runs it on docs/track-bridge.md)")
     a = ap.parse_args(argv)
+    if a.check_page:
+        from ..cli import use_build_package
+        use_build_package(a.build, "studies bridge-braking")
+        return check_page(a.out, a.check_page)
     keys = cases.all_runs()
     if a.list:
         for k in keys:
@@ -226,14 +313,8 @@ def main(argv=None):
     for r in rows:
         print(",".join(str(x) for x in r))
     # the table of docs/track-bridge.md
-    cols = ["run", "braking_distance_m", "bearing_kN", "bearing_ratio", "stress_max_MPa",
-            "stress_max_ratio", "stress_min_MPa", "stress_min_ratio", "relative_mm",
-            "relative_ratio", "deck_end_mm", "deck_end_ratio", "supports_at_slip_limit"]
-    idx = [header.index(c) for c in cols]
     with open(os.path.join(a.out, "summary.md"), "w") as fh:
-        fh.write("| " + " | ".join(cols) + " |\n|" + "---|" * len(cols) + "\n")
-        for r in rows:
-            fh.write("| " + " | ".join(str(r[i]) for i in idx) + " |\n")
+        fh.write("\n".join(table(rows, header)) + "\n")
     plots(a.out, code, results)
     print("summary: %s; figures: %s" % (os.path.join(a.out, "summary.csv"),
                                         os.path.join(a.out, "bridge_*.png")))
