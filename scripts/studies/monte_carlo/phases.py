@@ -106,6 +106,90 @@ def case_key(c):
     return json.dumps(c, sort_keys=True)
 
 
+def seeds_frame(df):
+    """The columns of seeds.csv (those the report uses), of a to_frame() frame."""
+    keep = ["case_torque_knm", "case_irregularity", "case_seed", "braking_distance_m",
+            "braking_time_s", "mean_deceleration_ms2", "steps", "mean_iterations",
+            "energy_residual_rel", "wall_time_s"]
+    keep += [c for c in df.columns if c.startswith("rail_")]
+    keep += ["wheel%d_%s" % (k, f) for k in (1, 2, 3, 4)
+             for f in ("max_vertical_force_N", "max_longitudinal_force_N", "max_creepage",
+                       "locked_time_s", "lock_events", "release_events", "first_lock_time_s")]
+    return df[[c for c in keep if c in df.columns]]
+
+
+#: the cases the check phase reruns: seed 1 at 7 kN m and at 9 kN m (a few
+#: seconds each)
+CHECK_CASES = 2
+
+
+def check_cases():
+    return [c for c in mc_cases(1, 1) if "seed" in c][:CHECK_CASES]
+
+
+def _rows(frame):
+    import io
+    buf = io.StringIO()
+    seeds_frame(frame).to_csv(buf, index=False, float_format="%.10g")
+    return buf.getvalue()
+
+
+def _differences(fresh, committed):
+    """{seed label: [(column, committed, fresh)]} of the rows of fresh
+    against the same cases' rows in committed (every column but the wall time)."""
+    key = ("case_torque_knm", "case_irregularity", "case_seed")
+    out = {}
+    for row in fresh:
+        old = [r for r in committed if all(r.get(k) == row[k] for k in key)]
+        label = "seed %s at %s kN m" % (row["case_seed"], row["case_torque_knm"])
+        out[label] = [(k, old[0].get(k) if old else "(no row)", row[k])
+                      for k in row if k != "wall_time_s" and (not old or old[0].get(k) != row[k])]
+    return out
+
+
+def phase_check(args, vtbrake):
+    """Reruns seed 1 at 7 and at 9 kN m in this process (no cluster, a few
+    seconds each) and compares every column but the wall time, as seeds.csv
+    writes them (%.10g), with <out>/rerun.csv, the same cases' rows as the
+    code gave them when rerun.csv was written (by the mc phase, from its
+    runs, or by --write-rerun): exits 1 on a difference, so a drift of the
+    code shows (scripts/check_docs.py runs it).  It also says whether
+    seeds.csv itself has those rows (the study is deterministic per seed: a
+    difference there means seeds.csv is from older code), and prints a few
+    of the figures both give."""
+    cases = check_cases()
+    text = _rows(vtbrake.to_frame([peaks_case(**c) for c in cases], cases))
+    fresh = list(csv.DictReader(text.splitlines()))
+    path = os.path.join(args.out, "rerun.csv")
+    if args.write_rerun:
+        with open(path, "w") as f:
+            f.write(text)
+        print("wrote %s" % path)
+    with open(path, newline="") as f:
+        bad = _differences(fresh, list(csv.DictReader(f)))
+    with open(os.path.join(args.out, "seeds.csv"), newline="") as f:
+        seeds = list(csv.DictReader(f))
+    stale = _differences(fresh, seeds)
+    key = ("case_torque_knm", "case_irregularity", "case_seed")
+    for row in fresh:
+        label = "seed %s at %s kN m" % (row["case_seed"], row["case_torque_knm"])
+        old = [r for r in seeds if all(r.get(k) == row[k] for k in key)]
+        print("%s: %s rerun.csv; seeds.csv %s" % (
+            label, "differs from" if bad[label] else "as in",
+            "as the code gives it" if not stale[label] else
+            "from older code, %d of %d columns differ" % (len(stale[label]), len(row) - 1)))
+        for k, was, now in bad[label]:
+            print("  %s: rerun.csv %s, rerun %s" % (k, was, now))
+        for k in ("braking_distance_m", "wheel1_max_vertical_force_N", "rail_peak_long_acc_m_s2",
+                  "wheel4_lock_events"):
+            print("  %s: rerun %s, seeds.csv %s" % (k, row[k], old[0].get(k) if old else "-"))
+    n_bad = sum(1 for v in bad.values() if v)
+    print("monte-carlo check: %d of %d rerun seeds as in rerun.csv, %d as in seeds.csv"
+          % (len(fresh) - n_bad, len(fresh), sum(1 for v in stale.values() if not v)))
+    if n_bad:
+        sys.exit(1)
+
+
 def phase_mc(args, vtbrake):
     """Runs the cases not yet in <work>/mc_results.jsonl (one JSON result a
     line, appended as each case finishes: an interrupted run resumes), then
@@ -144,15 +228,11 @@ def phase_mc(args, vtbrake):
         print("  ", e)
     df = vtbrake.to_frame(res, cases)
     df.to_csv(os.path.join(args.work, "mc_results.csv"), index=False)
-    keep = ["case_torque_knm", "case_irregularity", "case_seed", "braking_distance_m",
-            "braking_time_s", "mean_deceleration_ms2", "steps", "mean_iterations",
-            "energy_residual_rel", "wall_time_s"]
-    keep += [c for c in df.columns if c.startswith("rail_")]
-    keep += ["wheel%d_%s" % (k, f) for k in (1, 2, 3, 4)
-             for f in ("max_vertical_force_N", "max_longitudinal_force_N", "max_creepage",
-                       "locked_time_s", "lock_events", "release_events", "first_lock_time_s")]
-    df[[c for c in keep if c in df.columns]].to_csv(os.path.join(args.out, "seeds.csv"),
-                                                    index=False, float_format="%.10g")
+    seeds_frame(df).to_csv(os.path.join(args.out, "seeds.csv"), index=False, float_format="%.10g")
+    # the check phase's reference: the same cases' rows, as these runs gave them
+    check = check_cases()
+    with open(os.path.join(args.out, "rerun.csv"), "w") as f:
+        f.write(_rows(vtbrake.to_frame([done[case_key(c)] for c in check], check)))
     if todo:
         runs = load_timing(args.out).get("mc_runs", [])
         runs.append({"cases": len(todo), "wall_s": wall, "workers": args.workers,

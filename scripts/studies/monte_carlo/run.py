@@ -8,7 +8,7 @@ import time
 
 from . import __doc__ as STUDY_DOC
 from . import case
-from .phases import QUICK, THRESHOLD_KNM, phase_grid, phase_mc, phase_timing
+from .phases import QUICK, THRESHOLD_KNM, phase_check, phase_grid, phase_mc, phase_timing
 from .report import phase_report
 
 #: the source tree (scripts/studies/monte_carlo/ is three folders below it)
@@ -56,7 +56,11 @@ def main(argv=None):
                          % THRESHOLD_KNM)
     ap.add_argument("--timing-seeds", type=int, default=16,
                     help="cases of the serial / pool / cluster timing (16)")
-    ap.add_argument("--phase", default="all", help="mc,timing,grid,report or all")
+    ap.add_argument("--phase", default="all",
+                    help="mc,timing,grid,report or all; check alone reruns seed 1 at 7 and "
+                         "9 kN m and compares them with <out>/rerun.csv (seconds)")
+    ap.add_argument("--write-rerun", action="store_true",
+                    help="with --phase check: write <out>/rerun.csv from the rerun first")
     ap.add_argument("--quick", action="store_true",
                     help="a smoke test: 1 s runs, a grid of 4 cases (write to another --out)")
     args = ap.parse_args(argv)
@@ -70,5 +74,5 @@ def main(argv=None):
     for p in phases:
         t0 = time.perf_counter()
         {"mc": phase_mc, "timing": phase_timing, "grid": phase_grid,
-         "report": phase_report}[p](args, vtbrake)
+         "report": phase_report, "check": phase_check}[p](args, vtbrake)
         print("phase %s: %.0f s" % (p, time.perf_counter() - t0), flush=True)
