@@ -7,7 +7,7 @@ check.  ``vtbrake.load_case`` and ``vtbrake.run_case`` call this for such a
 case; it can be used directly too::
 
     s = vtbrake.structures.run("examples/cases/uic-774-3/e1-3.json", out="e13")
-    s["structures"][0]["bearings"][0]["force_max_kN"]      # 914.427
+    s["structures"][0]["bearings"][0]["force_max_kN"]      # docs/cases.md, "Output"
     env = vtbrake.structures.read_envelope("e13")         # the rail's stress along x
 
 The program: ``$VTBRAKE_RUN`` if set, else the ``vtbrake-run`` beside this
