@@ -604,8 +604,8 @@ VTB_API int vtb_spectrum_variance(int spectrum, double wavelength_min,
  * (0, 1e9], x0 and the last chainage (m) within +-1e12, n >= 1.  Samples are exact
  * values of r(x) for any dx, but to interpolate them (as
  * vtb_track_set_irregularity() does, linearly) take dx <= wavelength_min/10.
- * Cost: about a nanosecond per harmonic and sample, e.g. 2 km at 0.05 m of
- * GERMAN_LOW over 1-80 m (810 harmonics) in some 30 ms.  Allocates a few
+ * Cost: linear in harmonics times samples (docs/irregularity.md section 4;
+ * tests/irregularity/test_irr_rms prints the time).  Allocates a few
  * arrays the size of the harmonic count: VTB_E_NOMEM if that fails.
  */
 VTB_API int vtb_irregularity_generate(int spectrum, double wavelength_min,
@@ -1162,8 +1162,8 @@ enum vtb_quantity {
      *  the rail following, gives kz1 Z^2 / 2 (plus cz1 Z^2 / T for a ramp
      *  over T) a support, positive both ways, while the real pads are not
      *  strained and the interface work is ~0 (tests/bridge/test_base_work).
-     *  examples/bridge, braking onto its span: base work 201 J, interface
-     *  work +43 J. */
+     *  examples/bridge prints both for its stop on a span (docs/bridge.md
+     *  section 5, checked by scripts/check_docs.py). */
     VTB_Q_ENERGY_BASE_WORK = 25,
     /** Energy dissipated by the couplers' dampers, J (0 for one car); the
      *  couplers' springs are part of ELASTIC.  The residual counts it like

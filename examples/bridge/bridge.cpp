@@ -383,11 +383,13 @@ int main(int argc, char **argv)
     MUST(vtb_track_add_monitor(trk, mid, &mon_mid)); /* rail at midspan */
 
     /* Where braking starts: the car body is to stop at midspan, so start
-     * it the predicted braking distance before.  From 80 km/h that is
-     * about 105 m: the vehicle runs onto the span at about 40 km/h and
-     * brakes on it for its last 4-5 s, with all four wheels on the span at
-     * the stop.  (From 185 km/h the stop takes some 570 m, so a vehicle
-     * braking at full speed crosses a 32 m span in well under a second.)
+     * it the predicted braking distance before (the program prints it and
+     * the stop: docs/bridge.md section 5, whose copy of the printout
+     * scripts/check_docs.py checks): the vehicle runs onto the span slowly
+     * and brakes on it for its last seconds, with all four wheels on the
+     * span at the stop.  (From 185 km/h the stop is the paper case's, some
+     * 570 m, README.md, so a vehicle braking at full speed crosses a 32 m
+     * span in well under a second.)
      * Predicted mean deceleration with every wheel rolling (MODEL.md 9):
      * (4 T / Rw) / (M + 4 Jw / Rw^2). */
     double M, Rw, Jw;
