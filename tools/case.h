@@ -138,6 +138,16 @@ int vtbc_load_file(struct vtb_case *c, const char *path, char *err, size_t n_err
 /* Fill in the values left to the train (track length, start chainage).
  * Returns 0, or -1 with a message in err. */
 int vtbc_resolve(struct vtb_case *c, char *err, size_t n_err);
+/* The layout vtbc_resolve() gives a train of n cars (car k: body length
+ * length[k], lc[k], lt[k] as the vehicle keys; n 0, the track alone: car
+ * 0's values stand for it) on support spacing `spacing`: *offset the
+ * leading car's body centre minus the last car's, m; *start the leading
+ * car's start chainage, VTBC_START_CHAINAGE + offset (the last car's body
+ * centre at 50 m); *ring the shortest ring of whole spacings holding the
+ * wheels with the library's 20 m margin each side (n > 1; NaN for fewer).
+ * Any output may be NULL.  Python's Train() takes its defaults from here. */
+void vtbc_train_layout(int n, const double *length, const double *lc, const double *lt,
+                       double spacing, double *offset, double *start, double *ring);
 /* The case file's "format"; a resolved case (VTBC_PRINT_RESOLVED) says
  * in it that it is not for editing.  Both read back. */
 #define VTBC_FORMAT "vtbrake-case 1"
@@ -210,6 +220,36 @@ __attribute__((format(printf, 3, 4)))
 void vtbc_say(char *err, size_t n, const char *fmt, ...);
 /* The index of key in keys[0..n-1], or -1. */
 int vtbc_key_index(const char *key, const char *const *keys, int n);
+
+/* The case file's readers (case.c), shared by case_structures.c so that a
+ * bad value reads alike in every block: each takes the value's key path
+ * ("structures[0].bearings[1].kx") and a jansson json_t (as const void *:
+ * this header does not need jansson), and returns 0, or -1 with
+ * "path: why" in r->err. */
+struct vtbc_reader {
+    char *err;
+    size_t n_err;
+};
+/* "path: message" into r->err; returns -1. */
+#if defined(__GNUC__)
+__attribute__((format(printf, 3, 4)))
+#endif
+int vtbc_fail(struct vtbc_reader *r, const char *path, const char *fmt, ...);
+/* A number ("must be a number, got a string"); true/false read as 1/0. */
+int vtbc_read_number(struct vtbc_reader *r, const char *path, const void *v, double *out);
+/* true or false into *out (1/0). */
+int vtbc_read_bool(struct vtbc_reader *r, const char *path, const void *v, int *out);
+/* A string, one of names[0..n-1]: its index into *out. */
+int vtbc_read_choice(struct vtbc_reader *r, const char *path, const void *v,
+                     const char *const *names, int n, int *out);
+/* An object whose every key is one of keys[0..n-1] ("path.key: unknown
+ * key (known here: ...)"); the caller reads the values. */
+int vtbc_read_object(struct vtbc_reader *r, const char *path, const void *o,
+                     const char *const *keys, int n);
+/* An array of lo..hi elements (`what`: "bearings", for the messages); its
+ * size into *n. */
+int vtbc_read_array(struct vtbc_reader *r, const char *path, const void *a, size_t lo,
+                    size_t hi, const char *what, size_t *n);
 
 /* The names of the spectra as the case file and the CLI spell them. */
 const char *vtbc_spectrum_name(int spectrum);

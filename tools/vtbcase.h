@@ -66,17 +66,29 @@ VTBCS_API int vtbcs_build(vtbcs_session *s, vtb_integrator **out, char *err, siz
 VTBCS_API void *vtbcs_component(const vtbcs_session *s, int what, int k);
 /* Run a built integrator as vtbrake-run runs it (vtbc_run(): static solve,
  * or steps to the stop, run.t_max or run.distance_max; run.out histories).
- * Returns VTB_OK or the failure's status (err: "what: message");
- * *wall: the run's wall time, s. */
+ * Returns VTB_OK or the failure's status (err: "what: message"), or
+ * VTBCS_E_OUTPUT for a run.out that cannot be written (err: vtbrake-run's
+ * "cannot write to DIR: why"); *wall: the run's wall time, s. */
+#define VTBCS_E_OUTPUT (-100) /* case.h's VTBC_E_OUTPUT */
 VTBCS_API int vtbcs_run(const vtbcs_session *s, vtb_integrator *it, double *wall, char *err,
                         size_t n_err);
 /* vtbrake-run's JSON summary of a run (vtbc_summary()) as malloc'd text
- * (vtbcs_string_free()), NULL on failure. */
+ * (vtbcs_string_free()), NULL on failure (errno says why for a file of
+ * run.out that cannot be written: the "rail" block's rail_envelope.csv). */
 VTBCS_API char *vtbcs_summary(const vtbcs_session *s, const vtb_integrator *it, double wall);
 /* Facts of the resolved case: 0 whether the summary has the "rail" block
  * (vtbc_uses_rail()), 1 whether run.mode is static, 2 the number of cars,
  * 3 whether it has a running resistance (the summary's
- * resistance_energy_J). */
+ * resistance_energy_J), 4 whether run.out is set (then vtbcs_run() writes
+ * the CSV histories and vtbcs_summary() rail_envelope.csv there). */
 VTBCS_API int vtbcs_info(const vtbcs_session *s, int what);
+/* The layout the case model gives a train of n cars, 0..VTB_MAX_CARS (car
+ * k: length[k], lc[k], lt[k], the vehicle keys), on support spacing
+ * `spacing` when neither is given (vtbc_train_layout(), case.h): *start the
+ * leading car's start chainage, *ring the circular track's length (NaN for
+ * fewer than 2 cars: the library's 120 m).  Python's Train() defaults.
+ * Returns 0, or 1 for a bad n or a NULL pointer. */
+VTBCS_API int vtbcs_train_layout(int n, const double *length, const double *lc,
+                                 const double *lt, double spacing, double *start, double *ring);
 
 #endif
