@@ -11,9 +11,12 @@
 #   3. the stop study's figure: docs/stop.png (its table in docs/bridge.md
 #      is an <!-- out --> block: step 5 says if it moved);
 #   with --all also
-#   4. the downhill study (docs/downhill/: summary.csv and the figures) and
-#      the Monte Carlo study (docs/monte-carlo/: about 40 minutes on 2
-#      cores), whose pages are written by hand around those CSVs;
+#   4. the downhill study (docs/downhill/: summary.csv and the figures),
+#      the resistance study (docs/resistance/) and the Monte Carlo study
+#      (docs/monte-carlo/, rerun.csv included: about 40 minutes on 2
+#      cores), whose pages are written by hand around those CSVs (the
+#      bridge-braking study, hours, is not rerun here: docs/track-bridge.md
+#      says how);
 #   5. scripts/check_docs.py --build build: every figure that carries a
 #      marker in README.md, NEWS and docs/*.md against the command that
 #      prints it (the hand-written pages: it prints file:line, documented and
@@ -53,8 +56,9 @@ echo "== 2. the trains study (docs/trains.md)"
 echo "== 3. the stop study's figure (docs/stop.png)"
 "$py" -m studies stop --build "$builddir" --figure docs/stop.png
 if [ "$all" -eq 1 ]; then
-    echo "== 4. the downhill and Monte Carlo studies (docs/downhill/, docs/monte-carlo/)"
+    echo "== 4. the downhill, resistance and Monte Carlo studies (docs/downhill/, docs/resistance/, docs/monte-carlo/)"
     "$py" -m studies downhill --build "$builddir" --out docs/downhill
+    "$py" -m studies resistance --build "$builddir" --out docs/resistance
     "$py" -m studies monte-carlo --build "$builddir" --out docs/monte-carlo
 fi
 if [ "$check" -eq 1 ]; then
