@@ -458,6 +458,20 @@ void vtbi_rail_begin(vtb_integrator *it, double t1)
     const double *restrict g0 = rl->g_old, *restrict g1 = rl->g_older;
     for (int l = 0; l < rl->n_law; ++l) g[l] = 2.0 * g0[l] - g1[l];
     vtbi_rail_update_loaded(it, t1, 0);
+    /* every base x +0 (the sweeps and the envelope need not read them):
+     * looked at again when the bases changed */
+    if (it->ts.base_active || it->ts.base_active_old) {
+        rl->bx_zero = 0;
+    } else if (!rl->bx_zero || it->ts.base_dirty) {
+        int zero = 1;
+        for (int j = 0; j < it->tp.n_support && zero; ++j) {
+            uint64_t a, b;
+            memcpy(&a, rl->base_x + j, sizeof a);
+            memcpy(&b, rl->base_x_old + j, sizeof b);
+            zero = (a | b) == 0;
+        }
+        rl->bx_zero = zero;
+    }
 }
 
 static void loaded_flags(vtb_integrator *it, double t1, int ramp_off, int fresh);
@@ -598,7 +612,9 @@ static const unsigned char flag_bytes[4][2] = {{0, 0}, {1, 0}, {0, 1}, {1, 1}};
  * the fixed stride of their axial DOFs: the loop the compiler can keep
  * tight, two supports at a time where pairs exist (the same arithmetic
  * lane by lane, the changes listed in the same order). */
-static void sweep_stride(vtb_integrator *it, int l0, int l1, double tol, int *n_changed)
+/* (zero_bx: every base_x is +0, not read: u - +0 is u, bit for bit) */
+static inline __attribute__((always_inline)) void
+sweep_stride_body(vtb_integrator *it, int l0, int l1, double tol, int *n_changed, int zero_bx)
 {
     struct vtbi_rail *rl = &it->rl;
     const size_t st = (size_t)rl->law_stride;
@@ -615,7 +631,8 @@ static void sweep_stride(vtb_integrator *it, int l0, int l1, double tol, int *n_
     const vtb_mask no_sign = {INT64_MAX, INT64_MAX};
     for (; l < l1; l += 2) {
         const double *p = ux + (size_t)l * st;
-        vtb_pair urel = (vtb_pair){p[0], p[st]} - vtb_pair_load(bx + l);
+        vtb_pair urel = (vtb_pair){p[0], p[st]};
+        if (!zero_bx) urel -= vtb_pair_load(bx + l);
         vtb_pair ft = vtb_pair_load(kc + l) * (urel - vtb_pair_load(up + l));
         vtb_pair fc = pair_clip(ft, vtb_pair_load(fmc + l));
         memcpy(slip + l, flag_bytes[pair_bits(ft != fc)], 2);
@@ -632,7 +649,7 @@ static void sweep_stride(vtb_integrator *it, int l0, int l1, double tol, int *n_
     }
 #endif
     for (; l <= l1; ++l) {
-        double urel = ux[(size_t)l * st] - bx[l];
+        double urel = zero_bx ? ux[(size_t)l * st] : ux[(size_t)l * st] - bx[l];
         double ft = kc[l] * (urel - up[l]), fm = fmc[l];
         double fc = ft > fm ? fm : (ft < -fm ? -fm : ft);
         slip[l] = ft != fc;
@@ -644,6 +661,14 @@ static void sweep_stride(vtb_integrator *it, int l0, int l1, double tol, int *n_
         }
     }
     *n_changed = nc;
+}
+
+static void sweep_stride(vtb_integrator *it, int l0, int l1, double tol, int *n_changed)
+{
+    if (it->rl.bx_zero)
+        sweep_stride_body(it, l0, l1, tol, n_changed, 1);
+    else
+        sweep_stride_body(it, l0, l1, tol, n_changed, 0);
 }
 
 int vtbi_rail_sweep(vtb_integrator *it, int all)
@@ -909,8 +934,9 @@ static void envelope_ends(struct vtbi_rail *rl, const struct vtb_fe *fe, const d
  * comparisons); with a support at every node of the range (support j at
  * node n0 + j), its |u_rel| in the same pass, u read once.  ne_left is
  * Ne[i0 - 1]; a constant thermal force (th_const) is not loaded. */
-static void envelope_fused(struct vtbi_rail *rl, const double *restrict ux, int i0, int i1,
-                           double c, double half_inv_a, double ne_left, int n0)
+static inline __attribute__((always_inline)) void
+envelope_fused_body(struct vtbi_rail *rl, const double *restrict ux, int i0, int i1, double c,
+                    double half_inv_a, double ne_left, int n0, int zero_bx)
 {
     const double *restrict th = rl->th_el;
     double *restrict smax = rl->smax, *restrict smin = rl->smin;
@@ -932,7 +958,7 @@ static void envelope_fused(struct vtbi_rail *rl, const double *restrict ux, int 
         _mm_storeu_pd(smax + i, _mm_max_pd(sg, _mm_loadu_pd(smax + i)));
         _mm_storeu_pd(smin + i, _mm_min_pd(sg, _mm_loadu_pd(smin + i)));
         if (um != NULL) {
-            __m128d a = _mm_andnot_pd(sign, _mm_sub_pd(l, _mm_loadu_pd(bx + (i - i0))));
+            __m128d a = _mm_andnot_pd(sign, zero_bx ? l : _mm_sub_pd(l, _mm_loadu_pd(bx + (i - i0))));
             _mm_storeu_pd(um + (i - i0), _mm_max_pd(a, _mm_loadu_pd(um + (i - i0))));
         }
         prev_x = r;
@@ -946,10 +972,20 @@ static void envelope_fused(struct vtbi_rail *rl, const double *restrict ux, int 
         smax[i] = sg > smax[i] ? sg : smax[i];
         smin[i] = sg < smin[i] ? sg : smin[i];
         if (um != NULL) {
-            double a = fabs(xl - bx[i - i0]);
+            double a = fabs(zero_bx ? xl : xl - bx[i - i0]);
             um[i - i0] = a > um[i - i0] ? a : um[i - i0];
         }
     }
+}
+
+/* (zero_bx: every base_x_old is +0, not read) */
+static void envelope_fused(struct vtbi_rail *rl, const double *restrict ux, int i0, int i1,
+                           double c, double half_inv_a, double ne_left, int n0, int zero_bx)
+{
+    if (zero_bx)
+        envelope_fused_body(rl, ux, i0, i1, c, half_inv_a, ne_left, n0, 1);
+    else
+        envelope_fused_body(rl, ux, i0, i1, c, half_inv_a, ne_left, n0, 0);
 }
 #endif
 
@@ -985,7 +1021,9 @@ static void envelope_take(vtb_integrator *it, int restart)
             int n = (rl->sup_dof[0] - 2) / 3 + first;
             if (n <= i0 && i1 <= n + ns - 1) n0 = n;
         }
-        envelope_fused(rl, ux, i0, i1, c, half_inv_a, Ne[e0], n0);
+        /* the bases +0 as the last begin found them, and not moved since */
+        const int zero_bx = rl->bx_zero && !it->ts.base_active && !it->ts.base_active_old;
+        envelope_fused(rl, ux, i0, i1, c, half_inv_a, Ne[e0], n0, zero_bx);
         if (n0 >= 0) {
             envelope_urel(rl, u, 0, i0 - n0 - 1, 0);
             envelope_urel(rl, u, i1 - n0 + 1, ns - 1, 0);

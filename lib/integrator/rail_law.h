@@ -104,6 +104,7 @@ struct vtbi_rail {
     /* base displacements of every support: the iterate's and the
      * committed state's */
     double *base_x, *base_z, *base_x_old;
+    int bx_zero; /* every base_x and base_x_old +0 (found at a step's begin) */
     /* temperature: dT per element, the equivalent nodal forces
      * EA alpha dT (constant, a sparse list) and the constant of the
      * thermal strain energy */
