@@ -104,6 +104,7 @@ struct vtbi_rail {
     /* base displacements of every support: the iterate's and the
      * committed state's */
     double *base_x, *base_z, *base_x_old;
+    int bx_zero; /* every base_x and base_x_old +0 (found at a step's begin) */
     /* temperature: dT per element, the equivalent nodal forces
      * EA alpha dT (constant, a sparse list) and the constant of the
      * thermal strain energy */
@@ -115,6 +116,7 @@ struct vtbi_rail {
     double *th_f;
     double th_energy;
     int uniform_dT; /* every element has the same dT */
+    int th_const;   /* every th_el the same bits (the envelope need not load it) */
     /* rail loads' nodal forces per free DOF now and at the last step,
      * zero outside lo..hi */
     double *rl_f, *rl_f_old;
