@@ -77,6 +77,13 @@
  * decay length), so beyond these windows it is below round-off. */
 #define GREEN_WV 20
 #define GREEN_WX 40
+/* The contact-force predictor reads the rail under a wheel from the
+ * track's right-hand side through the stored responses out to where
+ * every response falls below this share of the loaded node's own (the
+ * predictor's window, green_wp; 9 spans for the default rail): a
+ * prediction needs to be good to well below the iteration's tolerance,
+ * not to round-off. */
+#define GREEN_PREDICT_REL 1e-9
 
 enum { OPT_COUNT = 12 };
 
@@ -166,6 +173,7 @@ struct vtbi_track_plan {
      * green_x[phase * (2 wx + 1) + o], o the node offset + w. */
     int green_ok;
     int green_wv, green_wx; /* half-widths in nodes */
+    int green_wp;           /* the contact-force predictor's (GREEN_PREDICT_REL) */
     double *green_zt;
     double *green_x;
     int *dof_node, *dof_type;
@@ -374,6 +382,13 @@ VTB_HIDDEN void vtbi_interface_work_end(vtb_integrator *it);
 VTB_HIDDEN void vtbi_add_wheel_loads(const struct vtb_rail_point *pt, const double *P,
                                      const double *F, double *f);
 VTB_HIDDEN int vtbi_prepare_point_responses(vtb_integrator *it);
+/* The nodal rail at point pt under the loads f, read through the stored
+ * responses in the predictor's window (green_wp): *z = nz . K_eff^-1 f,
+ * and the point's own compliance *g = nz' K_eff^-1 nz.  Returns 0, or -1
+ * where no responses are stored or the window reaches a long track's
+ * ends. */
+VTB_HIDDEN int vtbi_rail_point_response(const vtb_integrator *it, const struct vtb_rail_point *pt,
+                                        const double *f, double *z, double *g);
 /* Whether every wheel load, as carried and as wanted now, can be moved
  * by the stored point responses. */
 VTB_HIDDEN int vtbi_point_loads_local(const vtb_integrator *it);
@@ -437,6 +452,11 @@ struct vtbi_car_step {
     double qd_new[ND], qdd_new[ND];
     double tau_new[VTB_CAR_WHEELS];
 };
+
+/* Hertz through the rail's compliance for a car's wheels: the loads P
+ * with P = kH y^1.5, y = D - gz P (integrator_wheels.c). */
+VTB_HIDDEN void vtbi_hertz_with_compliance(double kH, const double *gz, const double *D,
+                                           double *P);
 
 /* Solve a car for one rail view (see integrator_wheels.c). */
 VTB_HIDDEN int vtbi_solve_vehicle(vtb_integrator *it, struct vtbi_car *car,

@@ -4,6 +4,7 @@
  * second and later vehicle/track passes of a step update the rail without
  * a solve (exact to round-off on a uniform track).
  */
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -68,7 +69,100 @@ int vtbi_prepare_point_responses(vtb_integrator *it)
             }
         }
     }
+    /* the predictor's window: out to the last offset where a response of
+     * any phase and load reaches GREEN_PREDICT_REL of the node's own */
+    it->tp.green_wp = 0;
+    if (it->tp.green_ok) {
+        const int lv = 2 * wv + 1;
+        for (int p = 0; p < ps; ++p)
+            for (int d = 0; d < 2; ++d) {
+                const double *g = it->tp.green_zt + (size_t)((p * 2 + d) * lv) * 2;
+                const double own = fabs(g[2 * wv + d]);
+                for (int o = -wv; o <= wv; ++o) {
+                    int a = o < 0 ? -o : o;
+                    if (a > it->tp.green_wp && (fabs(g[2 * (o + wv)]) > GREEN_PREDICT_REL * own ||
+                                                fabs(g[2 * (o + wv) + 1]) > GREEN_PREDICT_REL * own))
+                        it->tp.green_wp = a;
+                }
+            }
+    }
     return VTB_OK;
+}
+
+int vtbi_rail_point_response(const vtb_integrator *it, const struct vtb_rail_point *pt,
+                             const double *f, double *z, double *g)
+{
+    const struct vtb_fe *fe = &it->tp.fe;
+    const int nn = fe->n_nodes, ps = fe->per_span, wv = it->tp.green_wv, lv = 2 * wv + 1;
+    const int w = it->tp.green_wp;
+    if (!it->tp.green_ok) return -1;
+    const int n0 = pt->element, n1 = n0 + 1 == nn ? 0 : n0 + 1;
+    if (!fe->periodic && (n0 - w < 1 || n1 + w > nn - 2)) return -1;
+    /* responses to a unit z (t[i][0]) and rotation (t[i][1]) load at the
+     * element's node i, centred; K_eff is symmetric, so they are also the
+     * rows of its inverse: the nodal solution there is their product with
+     * f over the window.  One sweep over the nodes n0 - w .. n1 + w sums
+     * each node's z and rotation loads in their own lanes (acc[node][load],
+     * a pair where there are pairs, the same roundings either way). */
+    const double *t[2][2];
+    t[0][0] = it->tp.green_zt + (size_t)(((n0 % ps) * 2) * lv + wv) * 2;
+    t[0][1] = t[0][0] + (size_t)lv * 2;
+    t[1][0] = it->tp.green_zt + (size_t)(((n1 % ps) * 2) * lv + wv) * 2;
+    t[1][1] = t[1][0] + (size_t)lv * 2;
+    double acc[2][2][2];
+    int j = n0 - w;
+    if (j < 0) j += nn;
+#if VTB_HAVE_PAIR
+    vtb_pair a00 = {0.0, 0.0}, a01 = a00, a10 = a00, a11 = a00;
+    vtb_pair fj = vtb_pair_load(f + fe->node_dof[3 * j]);
+    a00 += vtb_pair_load(t[0][0] - 2 * w) * fj; /* node n0 alone at -w */
+    a01 += vtb_pair_load(t[0][1] - 2 * w) * fj;
+    for (int o = 1 - w; o <= w; ++o) {
+        if (++j == nn) j = 0;
+        fj = vtb_pair_load(f + fe->node_dof[3 * j]);
+        a00 += vtb_pair_load(t[0][0] + 2 * o) * fj;
+        a01 += vtb_pair_load(t[0][1] + 2 * o) * fj;
+        a10 += vtb_pair_load(t[1][0] + 2 * o - 2) * fj;
+        a11 += vtb_pair_load(t[1][1] + 2 * o - 2) * fj;
+    }
+    if (++j == nn) j = 0;
+    fj = vtb_pair_load(f + fe->node_dof[3 * j]);
+    a10 += vtb_pair_load(t[1][0] + 2 * w) * fj; /* node n1 alone at +w */
+    a11 += vtb_pair_load(t[1][1] + 2 * w) * fj;
+    vtb_pair_store(acc[0][0], a00);
+    vtb_pair_store(acc[0][1], a01);
+    vtb_pair_store(acc[1][0], a10);
+    vtb_pair_store(acc[1][1], a11);
+#else
+    for (int i = 0; i < 2; ++i)
+        for (int d = 0; d < 2; ++d) acc[i][d][0] = acc[i][d][1] = 0.0;
+    for (int o = -w; o <= w + 1; ++o) {
+        const double *fj = f + fe->node_dof[3 * j];
+        for (int i = 0; i < 2; ++i) {
+            if (o - i < -w || o - i > w) continue; /* node i at offset o - i */
+            for (int d = 0; d < 2; ++d) {
+                acc[i][d][0] += t[i][d][2 * (o - i)] * fj[0];
+                acc[i][d][1] += t[i][d][2 * (o - i) + 1] * fj[1];
+            }
+        }
+        if (++j == nn) j = 0;
+    }
+#endif
+    /* the point's nodal weights on the z and rotation DOFs of n0, n1 */
+    const double wt[2][2] = {{pt->nz[0], pt->nz[1]}, {pt->nz[3], pt->nz[4]}};
+    double zs = 0.0, gs = 0.0;
+    for (int i = 0; i < 2; ++i) {
+        zs += wt[i][0] * (acc[i][0][0] + acc[i][0][1]) + wt[i][1] * (acc[i][1][0] + acc[i][1][1]);
+        /* node k of the element sits at offset k - i from node i */
+        for (int k = 0; k < 2; ++k) {
+            const int o = 2 * (k - i);
+            gs += wt[i][0] * (t[i][0][o] * wt[k][0] + t[i][0][o + 1] * wt[k][1]) +
+                  wt[i][1] * (t[i][1][o] * wt[k][0] + t[i][1][o + 1] * wt[k][1]);
+        }
+    }
+    *z = zs;
+    *g = gs;
+    return 0;
 }
 
 /* Whether a point load on free DOF r can be added by its stored response:

@@ -170,9 +170,8 @@ static int step_begin(vtb_integrator *it, struct vtbi_step *st)
         const struct vtbi_car *car = &it->cars[c];
         struct vtbi_car_step *cs = &it->car_steps[c];
         for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
-            /* Linear extrapolation.  The contact force rings by ~100 N at
-             * the wheel-rail resonance (~1 kHz, a few steps a period),
-             * which no extrapolation follows; a quadratic one does worse. */
+            /* Linear extrapolation: the rail's first load, which the
+             * first pass's predictor (predict_contact_loads) corrects */
             double P = 2.0 * car->vs.w[k].P - car->vs.P_prev[k];
             cs->rv.P_guess[k] = P > 0.0 ? P : 0.0;
             cs->F_guess[k] = 2.0 * car->vs.w[k].F - car->vs.F_prev[k];
@@ -236,6 +235,57 @@ static int settle_track_laws(vtb_integrator *it, const struct vtbi_step *st)
     }
 }
 
+/* The first pass's contact loads, predicted through the rail's
+ * response.  The contact force rings by ~100 N at the wheel-rail
+ * resonance (~1 kHz, a few steps a period), which no extrapolation from
+ * past steps follows (a linear one misses by 100 N in about two steps in
+ * three, a quadratic one does worse).  The ringing is the rail's: its
+ * part under the wheel is light and its motion in a step is the track
+ * solve's, not the past's.  So the rail under each wheel is read from the
+ * right-hand side that the solve is about to take (the extrapolated loads
+ * on it), through the stored responses: the nodal rail z and the point's
+ * compliance g; with the wheel at its constant-acceleration prediction
+ * and the irregularity there, Hertz through g + cz gives the load the
+ * wheel takes against that rail, and the rail is loaded with it instead.
+ * The wheels' own motion in a step is slow (their mass is heavy), so
+ * this is within ~1 N of the pass's result, and the pass's test (no
+ * contact force changed by more than the tolerance) is met in one pass
+ * almost always.  The creep forces keep their extrapolation (they ring
+ * little).  Wheels whose window reaches a long track's ends, or beyond
+ * the irregularity profile, keep theirs too. */
+static void predict_contact_loads(vtb_integrator *it, double dt)
+{
+    const double kH = it->contact_p[VTB_CONTACT_KH];
+    const double zero[VTB_CAR_WHEELS] = {0.0};
+    for (int c = 0; c < it->n_cars; ++c) {
+        struct vtbi_car *car = &it->cars[c];
+        struct vtbi_car_step *cs = &it->car_steps[c];
+        double D[VTB_CAR_WHEELS], g[VTB_CAR_WHEELS], P[VTB_CAR_WHEELS], dP[VTB_CAR_WHEELS];
+        int ok[VTB_CAR_WHEELS];
+        for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
+            const struct vtb_rail_point *pt = &cs->pts[k];
+            double zr, gn, r, rs;
+            ok[k] = vtbi_rail_point_response(it, pt, it->ts.rhs, &zr, &gn) == 0 &&
+                    vtb_irregularity_at(it->tp.track, cs->rv.x_at[k], &car->vs.hint_irr[k], &r,
+                                        &rs) == 0;
+            D[k] = 0.0;
+            g[k] = 1.0;
+            if (!ok[k]) continue;
+            const int iz = DOF_ZW(k);
+            const double zw = car->vs.q[iz] + dt * car->vs.qd[iz] + 0.5 * dt * dt * car->vs.qdd[iz];
+            /* the rail top under load P: zr + gn (P_guess - P) - cz P */
+            D[k] = zr + gn * cs->rv.P_guess[k] + r - zw;
+            g[k] = gn + pt->cz;
+        }
+        vtbi_hertz_with_compliance(kH, g, D, P);
+        for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
+            dP[k] = ok[k] ? P[k] - cs->rv.P_guess[k] : 0.0;
+            cs->rv.P_guess[k] += dP[k];
+        }
+        vtbi_add_wheel_loads(cs->pts, dP, zero, it->ts.rhs);
+    }
+}
+
 /* Load the rail with the iterate's contact forces and read the rail under
  * the wheels: a full solve on the first pass (and after a base-motion
  * change), else the change of load by stored point responses. */
@@ -260,6 +310,7 @@ static int load_track(vtb_integrator *it, struct vtbi_step *st, int iter)
     }
     if (iter == 1 || it->ts.base_dirty || !vtbi_point_loads_local(it)) {
         track_rhs(it, 0);
+        if (iter == 1) predict_contact_loads(it, st->dt);
         if (vtb_spd_solve(it->tp.solver, it->ts.rhs, it->ts.u_new) != VTB_OK)
             return vtb_fail(it->err, VTB_E_SOLVER, "track solve failed at t = %g s", st->t1);
         it->ts.base_dirty = 0;

@@ -505,3 +505,9 @@ int vtbi_solve_vehicle(vtb_integrator *it, struct vtbi_car *car, struct vtbi_car
             e[k].F = holding_force(car, k, dq_full);
     return VTB_OK;
 }
+
+void vtbi_hertz_with_compliance(double kH, const double *gz, const double *D, double *P)
+{
+    double dP_dD[VTB_CAR_WHEELS], y[VTB_CAR_WHEELS];
+    hertz_with_compliance(kH, gz, D, P, dP_dD, y);
+}
