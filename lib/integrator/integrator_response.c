@@ -85,8 +85,41 @@ int vtbi_prepare_point_responses(vtb_integrator *it)
                         it->tp.green_wp = a;
                 }
             }
+        /* each node's sweep reaches one node beyond its window */
+        if (it->tp.green_wp > wv - 1) it->tp.green_wp = wv - 1;
     }
     return VTB_OK;
+}
+
+/* acc[k][d] += the lanes of t[k][d][o2 + 2 i + l] f[3 i + l] over m nodes
+ * i (l the node's z and rotation), summed in the run first. */
+static inline void window_run(const double *restrict f, const double *t[2][2], int o2,
+                              int m, double acc[2][2][2])
+{
+#if VTB_HAVE_PAIR
+    vtb_pair a00 = {0.0, 0.0}, a01 = a00, a10 = a00, a11 = a00;
+    const double *t00 = t[0][0] + o2, *t01 = t[0][1] + o2, *t10 = t[1][0] + o2,
+                 *t11 = t[1][1] + o2;
+    for (int i = 0; i < m; ++i) {
+        const vtb_pair fj = vtb_pair_load(f + 3 * i);
+        a00 += vtb_pair_load(t00 + 2 * i) * fj;
+        a01 += vtb_pair_load(t01 + 2 * i) * fj;
+        a10 += vtb_pair_load(t10 + 2 * i) * fj;
+        a11 += vtb_pair_load(t11 + 2 * i) * fj;
+    }
+    vtb_pair_store(acc[0][0], vtb_pair_load(acc[0][0]) + a00);
+    vtb_pair_store(acc[0][1], vtb_pair_load(acc[0][1]) + a01);
+    vtb_pair_store(acc[1][0], vtb_pair_load(acc[1][0]) + a10);
+    vtb_pair_store(acc[1][1], vtb_pair_load(acc[1][1]) + a11);
+#else
+    for (int k = 0; k < 2; ++k)
+        for (int d = 0; d < 2; ++d)
+            for (int l = 0; l < 2; ++l) {
+                double sum = 0.0;
+                for (int i = 0; i < m; ++i) sum += t[k][d][o2 + 2 * i + l] * f[3 * i + l];
+                acc[k][d][l] += sum;
+            }
+#endif
 }
 
 int vtbi_rail_point_response(const vtb_integrator *it, const struct vtb_rail_point *pt,
@@ -101,61 +134,38 @@ int vtbi_rail_point_response(const vtb_integrator *it, const struct vtb_rail_poi
     /* responses to a unit z (t[i][0]) and rotation (t[i][1]) load at the
      * element's node i, centred; K_eff is symmetric, so they are also the
      * rows of its inverse: the nodal solution there is their product with
-     * f over the window.  One sweep over the nodes n0 - w .. n1 + w sums
-     * each node's z and rotation loads in their own lanes (acc[node][load],
-     * a pair where there are pairs, the same roundings either way). */
+     * f over the window.  One sweep over the nodes n0 - w .. n1 + w, each
+     * node's z and rotation loads summed in their own lanes (acc[node][load],
+     * a pair where there are pairs, the same roundings either way); each
+     * node's window takes the other's end node too (green_wp < green_wv),
+     * in runs of DOFs that do not wrap round the ring. */
     const double *t[2][2];
     t[0][0] = it->tp.green_zt + (size_t)(((n0 % ps) * 2) * lv + wv) * 2;
     t[0][1] = t[0][0] + (size_t)lv * 2;
-    t[1][0] = it->tp.green_zt + (size_t)(((n1 % ps) * 2) * lv + wv) * 2;
+    t[1][0] = it->tp.green_zt + (size_t)(((n1 % ps) * 2) * lv + wv) * 2 - 2;
     t[1][1] = t[1][0] + (size_t)lv * 2;
-    double acc[2][2][2];
+    const int n = fe->n_dof;
     int j = n0 - w;
     if (j < 0) j += nn;
-#if VTB_HAVE_PAIR
-    vtb_pair a00 = {0.0, 0.0}, a01 = a00, a10 = a00, a11 = a00;
-    vtb_pair fj = vtb_pair_load(f + fe->node_dof[3 * j]);
-    a00 += vtb_pair_load(t[0][0] - 2 * w) * fj; /* node n0 alone at -w */
-    a01 += vtb_pair_load(t[0][1] - 2 * w) * fj;
-    for (int o = 1 - w; o <= w; ++o) {
-        if (++j == nn) j = 0;
-        fj = vtb_pair_load(f + fe->node_dof[3 * j]);
-        a00 += vtb_pair_load(t[0][0] + 2 * o) * fj;
-        a01 += vtb_pair_load(t[0][1] + 2 * o) * fj;
-        a10 += vtb_pair_load(t[1][0] + 2 * o - 2) * fj;
-        a11 += vtb_pair_load(t[1][1] + 2 * o - 2) * fj;
+    int r = fe->node_dof[3 * j];
+    double acc[2][2][2] = {{{0.0}}};
+    for (int o = -w; o <= w + 1;) {
+        int m = (n - r + 2) / 3; /* nodes from r before the wrap */
+        if (m > w + 2 - o) m = w + 2 - o;
+        window_run(f + r, t, 2 * o, m, acc);
+        o += m;
+        r += 3 * m;
+        if (r >= n) r -= n;
     }
-    if (++j == nn) j = 0;
-    fj = vtb_pair_load(f + fe->node_dof[3 * j]);
-    a10 += vtb_pair_load(t[1][0] + 2 * w) * fj; /* node n1 alone at +w */
-    a11 += vtb_pair_load(t[1][1] + 2 * w) * fj;
-    vtb_pair_store(acc[0][0], a00);
-    vtb_pair_store(acc[0][1], a01);
-    vtb_pair_store(acc[1][0], a10);
-    vtb_pair_store(acc[1][1], a11);
-#else
-    for (int i = 0; i < 2; ++i)
-        for (int d = 0; d < 2; ++d) acc[i][d][0] = acc[i][d][1] = 0.0;
-    for (int o = -w; o <= w + 1; ++o) {
-        const double *fj = f + fe->node_dof[3 * j];
-        for (int i = 0; i < 2; ++i) {
-            if (o - i < -w || o - i > w) continue; /* node i at offset o - i */
-            for (int d = 0; d < 2; ++d) {
-                acc[i][d][0] += t[i][d][2 * (o - i)] * fj[0];
-                acc[i][d][1] += t[i][d][2 * (o - i) + 1] * fj[1];
-            }
-        }
-        if (++j == nn) j = 0;
-    }
-#endif
     /* the point's nodal weights on the z and rotation DOFs of n0, n1 */
     const double wt[2][2] = {{pt->nz[0], pt->nz[1]}, {pt->nz[3], pt->nz[4]}};
     double zs = 0.0, gs = 0.0;
     for (int i = 0; i < 2; ++i) {
         zs += wt[i][0] * (acc[i][0][0] + acc[i][0][1]) + wt[i][1] * (acc[i][1][0] + acc[i][1][1]);
-        /* node k of the element sits at offset k - i from node i */
+        /* node k of the element sits at offset k - i from node i (t[1]
+         * is held one node back) */
         for (int k = 0; k < 2; ++k) {
-            const int o = 2 * (k - i);
+            const int o = 2 * (k - i) + 2 * i;
             gs += wt[i][0] * (t[i][0][o] * wt[k][0] + t[i][0][o + 1] * wt[k][1]) +
                   wt[i][1] * (t[i][1][o] * wt[k][0] + t[i][1][o + 1] * wt[k][1]);
         }
