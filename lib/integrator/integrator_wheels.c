@@ -460,13 +460,25 @@ int vtbi_solve_vehicle(vtb_integrator *it, struct vtbi_car *car, struct vtbi_car
     int flipped[VTB_CAR_WHEELS] = {0};
     for (int pass = 0; pass < LOCK_PASSES; ++pass) {
         /* start from the last vehicle/track pass if there is one, else from
-         * the constant-acceleration predictor */
+         * the constant-acceleration predictor; a wheel's vertical DOF from
+         * Newmark's own increment (average acceleration), its acceleration
+         * at the step's end changed by the change of its contact load from
+         * the last step's to the one the rail is loaded with: the wheel
+         * rings with the rail, so the constant-acceleration guess is
+         * ~3e-10 m off, and the Newton then takes a second Jacobian */
         double dt = it->opt[VTB_OPT_DT];
         for (int a = 0; a < NW; ++a) {
             int g = NB + a;
             dqw[a] = warm && pass == 0 ? dq_full[g]
                                        : dt * car->vs.qd[g] + 0.5 * dt * dt * car->vs.qdd[g];
         }
+        if (!(warm && pass == 0))
+            for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
+                const int g = DOF_ZW(k);
+                const double a1 = car->vs.qdd[g] + (rv->P_guess[k] - car->vs.w[k].P) /
+                                                       car->vp.mass_diag[g];
+                dqw[g - NB] = dt * car->vs.qd[g] + 0.25 * dt * dt * (car->vs.qdd[g] + a1);
+            }
         int s = newton_wheels(it, car, gw, rv, locked, torque, t1, dqw, e);
         if (s != VTB_OK) return s;
         if (it->law != VTB_CONTACT_POLACH) break;
