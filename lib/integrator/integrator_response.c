@@ -2,7 +2,9 @@
  * How loads reach the track: wheel loads into a right-hand side, the
  * track's point compliance, and the stored point responses that let the
  * second and later vehicle/track passes of a step update the rail without
- * a solve (exact to round-off on a uniform track).
+ * a solve (exact to round-off on a uniform track), and that let the first
+ * pass's contact-force predictor read the rail under a wheel from the
+ * right-hand side before the solve.
  */
 #include <math.h>
 #include <stdlib.h>

@@ -12,16 +12,18 @@
  *  1. begin: the host's step callback, this step's torques (the targets
  *     times the ramp), the vehicles' and the track's Newmark history (one
  *     sparse mass product), the brake controllers' torques
- *     (integrator_brake.c), and the predictor of the contact and coupler
- *     forces and of the wheel positions;
+ *     (integrator_brake.c), and the extrapolation of the contact and
+ *     coupler forces and of the wheel positions;
  *  2. couple: the vehicle/track iteration.  The contact loads of the
  *     current guess are put on the rail, the track is solved, and each
  *     vehicle is solved by Newton against that rail (integrator_wheels.c)
  *     and the couplers' guessed forces.  The vehicle solve sees the rail
  *     through a point compliance (the rail under a wheel yields by g_z per
- *     newton of extra load), so the fixed-point iteration between the two
- *     converges in one or two passes; it stops when no contact or coupler
- *     force changes by more than the tolerance;
+ *     newton of extra load), and the first pass loads the rail with contact
+ *     forces predicted through the rail's response (predict_contact_loads),
+ *     so the fixed-point iteration between the two converges in one pass
+ *     almost always; it stops when no contact or coupler force changes by
+ *     more than the tolerance;
  *  3. check: the new vehicle velocities and accelerations, the acting
  *     torques, and a finite check before anything is overwritten;
  *  4. account: the vehicles' works of the step (integrator_energy.c) and
