@@ -333,6 +333,7 @@ static void initial_car_state(vtb_integrator *it, struct vtbi_car *car, const do
     for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
         struct wheel_state *w = &car->vs.w[k];
         w->locked = 0;
+        w->at_rest = 0;
         w->slip = 0.0;
         w->creepage = 0.0;
         w->mu = it->contact_p[VTB_CONTACT_MU0];
@@ -466,6 +467,7 @@ int vtb_integrator_init(vtb_integrator *it)
         memcpy(rl->rl_f_old, rl->rl_f, (size_t)it->tp.fe.n_dof * sizeof(double));
         rl->rl_lo_old = rl->rl_lo;
         rl->rl_hi_old = rl->rl_hi;
+        rl->lumped_old = rl->lumped;
         memcpy(rl->base_x_old, rl->base_x, (size_t)it->tp.n_support * sizeof(double));
         vtbi_rail_envelope_start(it);
     }

@@ -17,7 +17,8 @@
  * trial, clipped to +-f_max).  g is iterated on the axial DOFs alone (they
  * do not couple with bending) by the stored axial point responses where
  * a sweep's changes are few and away from a free end, else by a solve of
- * the factor's axial band alone (a full solve if it has none), a fixed
+ * the factor's axial band alone over the rows their responses reach above
+ * round-off (a full solve if it has none), a fixed
  * point whose contraction is about |k - k_fac| g_x (g_x the axial
  * point compliance, ~1.6e-10 m/N at dt 2e-4: ~1e-2), until no support's g
  * changes by more than k_fac * VTBI_LAW_TOLERANCE.
@@ -40,6 +41,15 @@
 struct vtbi_rail_load {
     double x0, x1, qx, qz, ramp;
     int moving;
+};
+
+/* What a vector of rail loads holds when it is one load's lumping by the
+ * wholly covered elements' fast path on the long track (rail_loads.c):
+ * those elements f0..f1 and the halves hz, hx each gives its end nodes
+ * (valid 0: anything else). */
+struct vtbi_lumped {
+    int valid, f0, f1;
+    double hz, hx;
 };
 
 struct vtbi_rail {
@@ -109,6 +119,7 @@ struct vtbi_rail {
      * zero outside lo..hi */
     double *rl_f, *rl_f_old;
     int rl_lo, rl_hi, rl_lo_old, rl_hi_old;
+    struct vtbi_lumped lumped, lumped_old; /* what rl_f and rl_f_old hold */
     /* the supports (indices, unwrapped on the ring) the last sweep changed */
     int sweep_lo, sweep_hi;
     /* the loaded ranges of the last step (flags kept by their edges) */
@@ -128,6 +139,11 @@ struct vtbi_rail {
      * corrections' changes */
     int ax_block;
     double *ax_d;
+    /* the rows of ax_block beyond which a response has decayed below
+     * round-off (the band's decay^ax_reach <= 1e-17), or -1: the whole
+     * band; and each law support's row in it */
+    int ax_reach;
+    int *law_row;
     int static_iterations; /* Newton iterations of the last static solve */
 };
 
