@@ -753,7 +753,12 @@ enum vtb_option {
     VTB_OPT_BETA = 1,      /**< Newmark beta (0.25) */
     VTB_OPT_GAMMA = 2,     /**< Newmark gamma (0.5) */
     /** Vehicle/track iteration tolerance, N (100): a step has converged
-     *  when no contact force (vertical or creep) changed by more. */
+     *  when no contact force (vertical or creep) changed by more.  The
+     *  rail then takes the creep forces of the accepted iterate exactly
+     *  (since 1.3: the longitudinal support forces balance the creep
+     *  forces and the rail's inertia whatever the tolerance); an
+     *  iteration callback's last call saw the rail before that last
+     *  change, below the tolerance. */
     VTB_OPT_TOLERANCE = 3,
     VTB_OPT_MAX_ITERATIONS = 4, /**< vehicle/track iterations a step (50) */
     VTB_OPT_STOP_SPEED = 5,     /**< car body speed that ends a stop, m/s (0.01) */

@@ -347,6 +347,52 @@ static int load_track(vtb_integrator *it, struct vtbi_step *st, int iter)
     return VTB_OK;
 }
 
+/* The rail under the accepted pass's own creep forces.  A pass is
+ * accepted when the forces the vehicles computed differ from those the
+ * rail was solved with by less than the tolerance.  The first pass's
+ * predictor predicts the vertical loads within ~1 N, not the creep forces:
+ * those the rail takes are extrapolated from past steps and miss the
+ * wheels' by ~20 N on an irregular track, so the rail's longitudinal
+ * motion, light and quick, would follow the extrapolation (its low-passed
+ * acceleration on study 6's irregular track 2.73 m/s^2 at 100 N against
+ * 2.509 converged) and its support forces would miss the creep forces.
+ * So the change to the wheels' creep forces goes onto the rail where it
+ * was loaded, through the stored axial responses (the creep force loads
+ * only the axial DOFs, which couple with no bending DOF in the factor),
+ * or a full solve where those do not reach.  The vehicles are not solved
+ * again: their forces rest on the rail they were solved against. */
+static int load_track_with_accepted_creep(vtb_integrator *it, const struct vtbi_step *st)
+{
+    const int nn = it->tp.fe.n_nodes;
+    int local = 1;
+    for (int c = 0; c < it->n_cars && local; ++c) {
+        const struct vtbi_car_step *cs = &it->car_steps[c];
+        for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
+            const int e = cs->pts_loaded[k].element;
+            if (!vtbi_axial_load_local(it, e) || !vtbi_axial_load_local(it, e + 1 == nn ? 0 : e + 1))
+                local = 0;
+        }
+    }
+    for (int c = 0; c < it->n_cars; ++c) {
+        struct vtbi_car_step *cs = &it->car_steps[c];
+        for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
+            const struct vtb_rail_point *pt = &cs->pts_loaded[k];
+            const double dF = cs->F_guess[k] - cs->F_loaded[k];
+            cs->F_loaded[k] = cs->F_guess[k];
+            if (!local || dF == 0.0) continue;
+            const int e = pt->element;
+            vtbi_add_axial_load(it, e, dF * pt->nx[2], it->ts.u_new);
+            vtbi_add_axial_load(it, e + 1 == nn ? 0 : e + 1, dF * pt->nx[5], it->ts.u_new);
+        }
+    }
+    if (!local) {
+        track_rhs(it, 1);
+        if (vtb_spd_solve(it->tp.solver, it->ts.rhs, it->ts.u_new) != VTB_OK)
+            return vtb_fail(it->err, VTB_E_SOLVER, "track solve failed at t = %g s", st->t1);
+    }
+    return VTB_OK;
+}
+
 /* The couplers' law at the cars' new iterate; returns the largest change
  * of a coupler force from the one the cars were solved with, and makes
  * the new forces the next pass's. */
@@ -432,6 +478,10 @@ static int step_couple(vtb_integrator *it, struct vtbi_step *st)
                                       "iterations at t = %g s",
                                       st->tol, st->max_iter, st->t1));
     st->iter = iter > st->max_iter ? st->max_iter : iter;
+    if (it->tp.has_track) {
+        int s = load_track_with_accepted_creep(it, st);
+        if (s != VTB_OK) return step_fail(it, s);
+    }
     if (it->rl.n_law > 0 && it->iteration_callback == NULL) return settle_track_laws(it, st);
     return VTB_OK;
 }
