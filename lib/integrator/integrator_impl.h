@@ -399,6 +399,8 @@ VTB_HIDDEN int vtbi_point_loads_local(const vtb_integrator *it);
  * response, and adding value times it to u. */
 VTB_HIDDEN int vtbi_axial_load_local(const vtb_integrator *it, int node);
 VTB_HIDDEN void vtbi_add_axial_load(vtb_integrator *it, int node, double value, double *u);
+VTB_HIDDEN void vtbi_add_axial_element_load(vtb_integrator *it, int e, double a, double b,
+                                            double *u);
 /* Move a car's wheel loads from what u_new carries to the iterate's. */
 VTB_HIDDEN void vtbi_update_track_incrementally(vtb_integrator *it,
                                                 const struct vtbi_car_step *cs);

@@ -380,9 +380,8 @@ static int load_track_with_accepted_creep(vtb_integrator *it, const struct vtbi_
             const double dF = cs->F_guess[k] - cs->F_loaded[k];
             cs->F_loaded[k] = cs->F_guess[k];
             if (!local || dF == 0.0) continue;
-            const int e = pt->element;
-            vtbi_add_axial_load(it, e, dF * pt->nx[2], it->ts.u_new);
-            vtbi_add_axial_load(it, e + 1 == nn ? 0 : e + 1, dF * pt->nx[5], it->ts.u_new);
+            vtbi_add_axial_element_load(it, pt->element, dF * pt->nx[2], dF * pt->nx[5],
+                                        it->ts.u_new);
         }
     }
     if (!local) {

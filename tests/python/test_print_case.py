@@ -60,8 +60,12 @@ class PrintCase(vtbtest.ToolTest):
                 by_file = self.run_json("--case", path)
                 by_flag = self.run_json(*(base + flags))
                 self.assertEqual(by_file, by_flag)
-                # and it is a different run from the printed case's
-                self.assertNotEqual(by_file, self.run_json(*base))
+                # and it is a different case from the printed one, and, but for
+                # the long track (whose 0.3 s summary equals the ring's to the
+                # printed digit, as it should), a different run
+                self.assertNotEqual(self.resolved("--case", path), self.resolved(*base))
+                if flags != ("--track", "long"):
+                    self.assertNotEqual(by_file, self.run_json(*base))
                 # the resolved view of both is the same case
                 self.assertEqual(self.resolved("--case", path), self.resolved(*(base + flags)))
 
