@@ -2,8 +2,11 @@
  * How loads reach the track: wheel loads into a right-hand side, the
  * track's point compliance, and the stored point responses that let the
  * second and later vehicle/track passes of a step update the rail without
- * a solve (exact to round-off on a uniform track).
+ * a solve (exact to round-off on a uniform track), and that let the first
+ * pass's contact-force predictor read the rail under a wheel from the
+ * right-hand side before the solve.
  */
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -68,7 +71,110 @@ int vtbi_prepare_point_responses(vtb_integrator *it)
             }
         }
     }
+    /* the predictor's window: out to the last offset where a response of
+     * any phase and load reaches GREEN_PREDICT_REL of the node's own */
+    it->tp.green_wp = 0;
+    if (it->tp.green_ok) {
+        const int lv = 2 * wv + 1;
+        for (int p = 0; p < ps; ++p)
+            for (int d = 0; d < 2; ++d) {
+                const double *g = it->tp.green_zt + (size_t)((p * 2 + d) * lv) * 2;
+                const double own = fabs(g[2 * wv + d]);
+                for (int o = -wv; o <= wv; ++o) {
+                    int a = o < 0 ? -o : o;
+                    if (a > it->tp.green_wp && (fabs(g[2 * (o + wv)]) > GREEN_PREDICT_REL * own ||
+                                                fabs(g[2 * (o + wv) + 1]) > GREEN_PREDICT_REL * own))
+                        it->tp.green_wp = a;
+                }
+            }
+        /* each node's sweep reaches one node beyond its window */
+        if (it->tp.green_wp > wv - 1) it->tp.green_wp = wv - 1;
+    }
     return VTB_OK;
+}
+
+/* acc[k][d] += the lanes of t[k][d][o2 + 2 i + l] f[3 i + l] over m nodes
+ * i (l the node's z and rotation), summed in the run first. */
+static inline void window_run(const double *restrict f, const double *t[2][2], int o2,
+                              int m, double acc[2][2][2])
+{
+#if VTB_HAVE_PAIR
+    vtb_pair a00 = {0.0, 0.0}, a01 = a00, a10 = a00, a11 = a00;
+    const double *t00 = t[0][0] + o2, *t01 = t[0][1] + o2, *t10 = t[1][0] + o2,
+                 *t11 = t[1][1] + o2;
+    for (int i = 0; i < m; ++i) {
+        const vtb_pair fj = vtb_pair_load(f + 3 * i);
+        a00 += vtb_pair_load(t00 + 2 * i) * fj;
+        a01 += vtb_pair_load(t01 + 2 * i) * fj;
+        a10 += vtb_pair_load(t10 + 2 * i) * fj;
+        a11 += vtb_pair_load(t11 + 2 * i) * fj;
+    }
+    vtb_pair_store(acc[0][0], vtb_pair_load(acc[0][0]) + a00);
+    vtb_pair_store(acc[0][1], vtb_pair_load(acc[0][1]) + a01);
+    vtb_pair_store(acc[1][0], vtb_pair_load(acc[1][0]) + a10);
+    vtb_pair_store(acc[1][1], vtb_pair_load(acc[1][1]) + a11);
+#else
+    for (int k = 0; k < 2; ++k)
+        for (int d = 0; d < 2; ++d)
+            for (int l = 0; l < 2; ++l) {
+                double sum = 0.0;
+                for (int i = 0; i < m; ++i) sum += t[k][d][o2 + 2 * i + l] * f[3 * i + l];
+                acc[k][d][l] += sum;
+            }
+#endif
+}
+
+int vtbi_rail_point_response(const vtb_integrator *it, const struct vtb_rail_point *pt,
+                             const double *f, double *z, double *g)
+{
+    const struct vtb_fe *fe = &it->tp.fe;
+    const int nn = fe->n_nodes, ps = fe->per_span, wv = it->tp.green_wv, lv = 2 * wv + 1;
+    const int w = it->tp.green_wp;
+    if (!it->tp.green_ok) return -1;
+    const int n0 = pt->element, n1 = n0 + 1 == nn ? 0 : n0 + 1;
+    if (!fe->periodic && (n0 - w < 1 || n1 + w > nn - 2)) return -1;
+    /* responses to a unit z (t[i][0]) and rotation (t[i][1]) load at the
+     * element's node i, centred; K_eff is symmetric, so they are also the
+     * rows of its inverse: the nodal solution there is their product with
+     * f over the window.  One sweep over the nodes n0 - w .. n1 + w, each
+     * node's z and rotation loads summed in their own lanes (acc[node][load],
+     * a pair where there are pairs, the same roundings either way); each
+     * node's window takes the other's end node too (green_wp < green_wv),
+     * in runs of DOFs that do not wrap round the ring. */
+    const double *t[2][2];
+    t[0][0] = it->tp.green_zt + (size_t)(((n0 % ps) * 2) * lv + wv) * 2;
+    t[0][1] = t[0][0] + (size_t)lv * 2;
+    t[1][0] = it->tp.green_zt + (size_t)(((n1 % ps) * 2) * lv + wv) * 2 - 2;
+    t[1][1] = t[1][0] + (size_t)lv * 2;
+    const int n = fe->n_dof;
+    int j = n0 - w;
+    if (j < 0) j += nn;
+    int r = fe->node_dof[3 * j];
+    double acc[2][2][2] = {{{0.0}}};
+    for (int o = -w; o <= w + 1;) {
+        int m = (n - r + 2) / 3; /* nodes from r before the wrap */
+        if (m > w + 2 - o) m = w + 2 - o;
+        window_run(f + r, t, 2 * o, m, acc);
+        o += m;
+        r += 3 * m;
+        if (r >= n) r -= n;
+    }
+    /* the point's nodal weights on the z and rotation DOFs of n0, n1 */
+    const double wt[2][2] = {{pt->nz[0], pt->nz[1]}, {pt->nz[3], pt->nz[4]}};
+    double zs = 0.0, gs = 0.0;
+    for (int i = 0; i < 2; ++i) {
+        zs += wt[i][0] * (acc[i][0][0] + acc[i][0][1]) + wt[i][1] * (acc[i][1][0] + acc[i][1][1]);
+        /* node k of the element sits at offset k - i from node i (t[1]
+         * is held one node back) */
+        for (int k = 0; k < 2; ++k) {
+            const int o = 2 * (k - i) + 2 * i;
+            gs += wt[i][0] * (t[i][0][o] * wt[k][0] + t[i][0][o + 1] * wt[k][1]) +
+                  wt[i][1] * (t[i][1][o] * wt[k][0] + t[i][1][o + 1] * wt[k][1]);
+        }
+    }
+    *z = zs;
+    *g = gs;
+    return 0;
 }
 
 /* Whether a point load on free DOF r can be added by its stored response:
@@ -220,6 +326,39 @@ void vtbi_update_track_incrementally(vtb_integrator *it, const struct vtbi_car_s
             add_element_loads(it, new_pt->element, v_new, it->ts.u_new);
         }
     }
+}
+
+/* u += the stored responses to axial loads a at element e's first node
+ * and b at its second, in one sweep over the window (the second node's
+ * response is the first's window shifted by one node; both nodes must
+ * satisfy vtbi_axial_load_local). */
+void vtbi_add_axial_element_load(vtb_integrator *it, int e, double a, double b, double *u)
+{
+    const struct vtb_fe *fe = &it->tp.fe;
+    const int nn = fe->n_nodes, n = fe->n_dof, ps = fe->per_span, wx = it->tp.green_wx,
+              lx = 2 * wx + 1;
+    const int n1 = e + 1 == nn ? 0 : e + 1;
+    const double *g0 = it->tp.green_x + (size_t)(e % ps) * lx,
+                 *g1 = it->tp.green_x + (size_t)(n1 % ps) * lx;
+    int j = e - wx;
+    if (j < 0) j += nn;
+    int r = fe->node_dof[3 * j] + 2;
+    u[r] += a * g0[0];
+    /* the inner nodes in runs that do not wrap round the ring */
+    for (int o = 1; o < lx;) {
+        r += 3;
+        if (r >= n) r -= n;
+        int m = (n - r + 2) / 3; /* nodes from r before the wrap */
+        if (m > lx - o) m = lx - o;
+        double *restrict ur = u + r;
+        const double *restrict p0 = g0 + o, *restrict p1 = g1 + o - 1;
+        for (int i = 0; i < m; ++i) ur[3 * i] += a * p0[i] + b * p1[i];
+        o += m;
+        r += 3 * (m - 1);
+    }
+    r += 3;
+    if (r >= n) r -= n;
+    u[r] += b * g1[lx - 1];
 }
 
 int vtbi_axial_load_local(const vtb_integrator *it, int node)

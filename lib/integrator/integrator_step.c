@@ -12,16 +12,18 @@
  *  1. begin: the host's step callback, this step's torques (the targets
  *     times the ramp), the vehicles' and the track's Newmark history (one
  *     sparse mass product), the brake controllers' torques
- *     (integrator_brake.c), and the predictor of the contact and coupler
- *     forces and of the wheel positions;
+ *     (integrator_brake.c), and the extrapolation of the contact and
+ *     coupler forces and of the wheel positions;
  *  2. couple: the vehicle/track iteration.  The contact loads of the
  *     current guess are put on the rail, the track is solved, and each
  *     vehicle is solved by Newton against that rail (integrator_wheels.c)
  *     and the couplers' guessed forces.  The vehicle solve sees the rail
  *     through a point compliance (the rail under a wheel yields by g_z per
- *     newton of extra load), so the fixed-point iteration between the two
- *     converges in one or two passes; it stops when no contact or coupler
- *     force changes by more than the tolerance;
+ *     newton of extra load), and the first pass loads the rail with contact
+ *     forces predicted through the rail's response (predict_contact_loads),
+ *     so the fixed-point iteration between the two converges in one pass
+ *     almost always; it stops when no contact or coupler force changes by
+ *     more than the tolerance;
  *  3. check: the new vehicle velocities and accelerations, the acting
  *     torques, and a finite check before anything is overwritten;
  *  4. account: the vehicles' works of the step (integrator_energy.c) and
@@ -170,9 +172,8 @@ static int step_begin(vtb_integrator *it, struct vtbi_step *st)
         const struct vtbi_car *car = &it->cars[c];
         struct vtbi_car_step *cs = &it->car_steps[c];
         for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
-            /* Linear extrapolation.  The contact force rings by ~100 N at
-             * the wheel-rail resonance (~1 kHz, a few steps a period),
-             * which no extrapolation follows; a quadratic one does worse. */
+            /* Linear extrapolation: the rail's first load, which the
+             * first pass's predictor (predict_contact_loads) corrects */
             double P = 2.0 * car->vs.w[k].P - car->vs.P_prev[k];
             cs->rv.P_guess[k] = P > 0.0 ? P : 0.0;
             cs->F_guess[k] = 2.0 * car->vs.w[k].F - car->vs.F_prev[k];
@@ -236,6 +237,57 @@ static int settle_track_laws(vtb_integrator *it, const struct vtbi_step *st)
     }
 }
 
+/* The first pass's contact loads, predicted through the rail's
+ * response.  The contact force rings by ~100 N at the wheel-rail
+ * resonance (~1 kHz, a few steps a period), which no extrapolation from
+ * past steps follows (a linear one misses by 100 N in about two steps in
+ * three, a quadratic one does worse).  The ringing is the rail's: its
+ * part under the wheel is light and its motion in a step is the track
+ * solve's, not the past's.  So the rail under each wheel is read from the
+ * right-hand side that the solve is about to take (the extrapolated loads
+ * on it), through the stored responses: the nodal rail z and the point's
+ * compliance g; with the wheel at its constant-acceleration prediction
+ * and the irregularity there, Hertz through g + cz gives the load the
+ * wheel takes against that rail, and the rail is loaded with it instead.
+ * The wheels' own motion in a step is slow (their mass is heavy), so
+ * this is within ~1 N of the pass's result, and the pass's test (no
+ * contact force changed by more than the tolerance) is met in one pass
+ * almost always.  The creep forces keep their extrapolation (they ring
+ * little).  Wheels whose window reaches a long track's ends, or beyond
+ * the irregularity profile, keep theirs too. */
+static void predict_contact_loads(vtb_integrator *it, double dt)
+{
+    const double kH = it->contact_p[VTB_CONTACT_KH];
+    const double zero[VTB_CAR_WHEELS] = {0.0};
+    for (int c = 0; c < it->n_cars; ++c) {
+        struct vtbi_car *car = &it->cars[c];
+        struct vtbi_car_step *cs = &it->car_steps[c];
+        double D[VTB_CAR_WHEELS], g[VTB_CAR_WHEELS], P[VTB_CAR_WHEELS], dP[VTB_CAR_WHEELS];
+        int ok[VTB_CAR_WHEELS];
+        for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
+            const struct vtb_rail_point *pt = &cs->pts[k];
+            double zr, gn, r, rs;
+            ok[k] = vtbi_rail_point_response(it, pt, it->ts.rhs, &zr, &gn) == 0 &&
+                    vtb_irregularity_at(it->tp.track, cs->rv.x_at[k], &car->vs.hint_irr[k], &r,
+                                        &rs) == 0;
+            D[k] = 0.0;
+            g[k] = 1.0;
+            if (!ok[k]) continue;
+            const int iz = DOF_ZW(k);
+            const double zw = car->vs.q[iz] + dt * car->vs.qd[iz] + 0.5 * dt * dt * car->vs.qdd[iz];
+            /* the rail top under load P: zr + gn (P_guess - P) - cz P */
+            D[k] = zr + gn * cs->rv.P_guess[k] + r - zw;
+            g[k] = gn + pt->cz;
+        }
+        vtbi_hertz_with_compliance(kH, g, D, P);
+        for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
+            dP[k] = ok[k] ? P[k] - cs->rv.P_guess[k] : 0.0;
+            cs->rv.P_guess[k] += dP[k];
+        }
+        vtbi_add_wheel_loads(cs->pts, dP, zero, it->ts.rhs);
+    }
+}
+
 /* Load the rail with the iterate's contact forces and read the rail under
  * the wheels: a full solve on the first pass (and after a base-motion
  * change), else the change of load by stored point responses. */
@@ -260,6 +312,7 @@ static int load_track(vtb_integrator *it, struct vtbi_step *st, int iter)
     }
     if (iter == 1 || it->ts.base_dirty || !vtbi_point_loads_local(it)) {
         track_rhs(it, 0);
+        if (iter == 1) predict_contact_loads(it, st->dt);
         if (vtb_spd_solve(it->tp.solver, it->ts.rhs, it->ts.u_new) != VTB_OK)
             return vtb_fail(it->err, VTB_E_SOLVER, "track solve failed at t = %g s", st->t1);
         it->ts.base_dirty = 0;
@@ -290,6 +343,51 @@ static int load_track(vtb_integrator *it, struct vtbi_step *st, int iter)
             cs->rv.cz[k] = cs->pts[k].cz;
             cs->rv.dcz[k] = cs->pts[k].dcz;
         }
+    }
+    return VTB_OK;
+}
+
+/* The rail under the accepted pass's own creep forces.  A pass is
+ * accepted when the forces the vehicles computed differ from those the
+ * rail was solved with by less than the tolerance.  The first pass's
+ * predictor predicts the vertical loads within ~1 N, not the creep forces:
+ * those the rail takes are extrapolated from past steps and miss the
+ * wheels' by ~20 N on an irregular track, so the rail's longitudinal
+ * motion, light and quick, would follow the extrapolation (its low-passed
+ * acceleration on study 6's irregular track 2.73 m/s^2 at 100 N against
+ * 2.509 converged) and its support forces would miss the creep forces.
+ * So the change to the wheels' creep forces goes onto the rail where it
+ * was loaded, through the stored axial responses (the creep force loads
+ * only the axial DOFs, which couple with no bending DOF in the factor),
+ * or a full solve where those do not reach.  The vehicles are not solved
+ * again: their forces rest on the rail they were solved against. */
+static int load_track_with_accepted_creep(vtb_integrator *it, const struct vtbi_step *st)
+{
+    const int nn = it->tp.fe.n_nodes;
+    int local = 1;
+    for (int c = 0; c < it->n_cars && local; ++c) {
+        const struct vtbi_car_step *cs = &it->car_steps[c];
+        for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
+            const int e = cs->pts_loaded[k].element;
+            if (!vtbi_axial_load_local(it, e) || !vtbi_axial_load_local(it, e + 1 == nn ? 0 : e + 1))
+                local = 0;
+        }
+    }
+    for (int c = 0; c < it->n_cars; ++c) {
+        struct vtbi_car_step *cs = &it->car_steps[c];
+        for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
+            const struct vtb_rail_point *pt = &cs->pts_loaded[k];
+            const double dF = cs->F_guess[k] - cs->F_loaded[k];
+            cs->F_loaded[k] = cs->F_guess[k];
+            if (!local || dF == 0.0) continue;
+            vtbi_add_axial_element_load(it, pt->element, dF * pt->nx[2], dF * pt->nx[5],
+                                        it->ts.u_new);
+        }
+    }
+    if (!local) {
+        track_rhs(it, 1);
+        if (vtb_spd_solve(it->tp.solver, it->ts.rhs, it->ts.u_new) != VTB_OK)
+            return vtb_fail(it->err, VTB_E_SOLVER, "track solve failed at t = %g s", st->t1);
     }
     return VTB_OK;
 }
@@ -379,6 +477,10 @@ static int step_couple(vtb_integrator *it, struct vtbi_step *st)
                                       "iterations at t = %g s",
                                       st->tol, st->max_iter, st->t1));
     st->iter = iter > st->max_iter ? st->max_iter : iter;
+    if (it->tp.has_track) {
+        int s = load_track_with_accepted_creep(it, st);
+        if (s != VTB_OK) return step_fail(it, s);
+    }
     if (it->rl.n_law > 0 && it->iteration_callback == NULL) return settle_track_laws(it, st);
     return VTB_OK;
 }
