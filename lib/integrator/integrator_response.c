@@ -226,14 +226,13 @@ static void add_element_loads(vtb_integrator *it, int e, const double v[6], doub
     const struct vtb_fe *fe = &it->tp.fe;
     const int nn = fe->n_nodes, ps = fe->per_span;
     const int n0 = e, n1 = e + 1 == nn ? 0 : e + 1;
-    const int wv = it->tp.green_wv, wx = it->tp.green_wx, lv = 2 * wv + 1;
-    /* responses to z and th at either node, and to x */
+    const int wv = it->tp.green_wv, lv = 2 * wv + 1;
+    /* responses to z and th at either node (to x:
+     * vtbi_add_axial_element_load) */
     const double *z0 = it->tp.green_zt + (size_t)((n0 % ps) * 2) * lv * 2,
                  *t0 = z0 + (size_t)lv * 2,
                  *z1 = it->tp.green_zt + (size_t)((n1 % ps) * 2) * lv * 2,
                  *t1 = z1 + (size_t)lv * 2;
-    const double *x0 = it->tp.green_x + (size_t)(n0 % ps) * (2 * wx + 1),
-                 *x1 = it->tp.green_x + (size_t)(n1 % ps) * (2 * wx + 1);
     /* node n0 - w + o sees node 0's response at o, node 1's at o - 1; its
      * first free DOF is r, 3 a node, wrapping round the ring (a long
      * track's windows stay off its ends: vtbi_point_loads_local) */
@@ -278,29 +277,7 @@ static void add_element_loads(vtb_integrator *it, int e, const double v[6], doub
         u[r] += v3 * z1[2 * lv - 2] + v4 * t1[2 * lv - 2];
         u[r + 1] += v3 * z1[2 * lv - 1] + v4 * t1[2 * lv - 1];
     }
-    if (v[2] != 0.0 || v[5] != 0.0) {
-        const double v2 = v[2], v5 = v[5];
-        const int lx = 2 * wx + 1;
-        j = n0 - wx;
-        if (j < 0) j += nn;
-        r = fe->node_dof[3 * j] + 2;
-        u[r] += v2 * x0[0];
-        /* runs that do not wrap, as above */
-        for (int o = 1; o < lx;) {
-            r += 3;
-            if (r >= n) r -= n;
-            int m = (n - r + 2) / 3;
-            if (m > lx - o) m = lx - o;
-            double *restrict ur = u + r;
-            const double *restrict xq = x0 + o, *restrict xp = x1 + o - 1;
-            for (int i = 0; i < m; ++i) ur[3 * i] += v2 * xq[i] + v5 * xp[i];
-            o += m;
-            r += 3 * (m - 1);
-        }
-        r += 3;
-        if (r >= n) r -= n;
-        u[r] += v5 * x1[lx - 1];
-    }
+    if (v[2] != 0.0 || v[5] != 0.0) vtbi_add_axial_element_load(it, e, v[2], v[5], u);
 }
 
 void vtbi_update_track_incrementally(vtb_integrator *it, const struct vtbi_car_step *cs)
