@@ -481,7 +481,10 @@ static int step_couple(vtb_integrator *it, struct vtbi_step *st)
         int s = load_track_with_accepted_creep(it, st);
         if (s != VTB_OK) return step_fail(it, s);
     }
-    if (it->rl.n_law > 0 && it->iteration_callback == NULL) return settle_track_laws(it, st);
+    /* without a host iteration the laws settle once, here; with one they
+     * settled in every pass, and again here, after the creep update
+     * moved the rail */
+    if (it->rl.n_law > 0) return settle_track_laws(it, st);
     return VTB_OK;
 }
 
