@@ -113,6 +113,38 @@ void vtb_band_solve(const struct vtb_band *s, const struct vtb_band_pair *pair, 
     for (int blk = 0; blk < s->n_blocks; ++blk) band_solve_one(s, blk, b, x);
 }
 
+/* A tridiagonal block's sweeps with the result added to x, over the rows
+ * r0..last forward and last..first backward (first <= r0): rows of the
+ * right-hand side outside r0..last are +0, and the backward sweep's
+ * response below first is left out (vtb_band_solve_block_add_near).  The
+ * whole block is r0 = first = 0, last = rows - 1. */
+static void tridiagonal_add(const struct vtb_band *sp, int blk, const double *b, double *x,
+                            int r0, int last, int first)
+{
+    const int start = sp->block_start[blk];
+    const int *restrict perm = sp->perm + start;
+    const double *restrict dinv = sp->dinv + start;
+    const double *restrict fwd = sp->band_fwd + sp->band_off[blk],
+                           *restrict bwd = sp->band_bwd + sp->band_off[blk];
+    double *restrict wk = sp->work + start;
+    /* rows before r0: y = +0 (b +0 there), so row r0 is b - fwd * 0 */
+    double y = r0 > 0 ? b[perm[r0]] - fwd[r0] * 0.0 : b[perm[0]];
+    wk[r0] = y;
+    for (int i = r0 + 1; i <= last; ++i) {
+        y = b[perm[i]] - fwd[i] * y;
+        wk[i] = y;
+    }
+    double z = wk[last] * dinv[last];
+    x[perm[last]] += z;
+    for (int i = last - 1; i >= r0; --i) {
+        z = wk[i] * dinv[i] - bwd[i] * z;
+        x[perm[i]] += z;
+    }
+    for (int i = r0 - 1; i >= first; --i) { /* the forward sweep's +0 there */
+        z = 0.0 * dinv[i] - bwd[i] * z;
+        x[perm[i]] += z;
+    }
+}
 
 /* The same sweeps as band_solve_pair's, term for term, with the result
  * added to x; the forward sweep's rows in work, b only read. */
@@ -127,18 +159,7 @@ void vtb_band_solve_block_add(const struct vtb_band *sp, int blk, const double *
     double *restrict w = sp->work + start;
     if (rows == 0) return;
     if (bw == 1) { /* tridiagonal: the axial band along a long track */
-        double y = b[perm[0]];
-        w[0] = y;
-        for (int i = 1; i < rows; ++i) {
-            y = b[perm[i]] - fwd[i] * y;
-            w[i] = y;
-        }
-        double z = w[rows - 1] * dinv[rows - 1];
-        x[perm[rows - 1]] += z;
-        for (int i = rows - 2; i >= 0; --i) {
-            z = w[i] * dinv[i] - bwd[i] * z;
-            x[perm[i]] += z;
-        }
+        tridiagonal_add(sp, blk, b, x, 0, rows - 1, 0);
         return;
     }
     for (int i = 0; i < rows; ++i) {
@@ -176,27 +197,6 @@ void vtb_band_solve_block_add_near(const struct vtb_band *sp, int blk, const dou
         vtb_band_solve_block_add(sp, blk, b, x);
         return;
     }
-    const int *restrict perm = sp->perm + start;
-    const double *restrict dinv = sp->dinv + start;
-    const double *restrict fwd = sp->band_fwd + sp->band_off[blk],
-                           *restrict bwd = sp->band_bwd + sp->band_off[blk];
-    double *restrict wk = sp->work + start;
     const int last = r1 + w < rows - 1 ? r1 + w : rows - 1, first = r0 - w > 0 ? r0 - w : 0;
-    /* rows before r0: y = +0 (b +0 there), so row r0 is b - fwd * 0 */
-    double y = r0 > 0 ? b[perm[r0]] - fwd[r0] * 0.0 : b[perm[0]];
-    wk[r0] = y;
-    for (int i = r0 + 1; i <= last; ++i) {
-        y = b[perm[i]] - fwd[i] * y;
-        wk[i] = y;
-    }
-    double z = wk[last] * dinv[last];
-    x[perm[last]] += z;
-    for (int i = last - 1; i >= r0; --i) {
-        z = wk[i] * dinv[i] - bwd[i] * z;
-        x[perm[i]] += z;
-    }
-    for (int i = r0 - 1; i >= first; --i) { /* the forward sweep's +0 there */
-        z = 0.0 * dinv[i] - bwd[i] * z;
-        x[perm[i]] += z;
-    }
+    tridiagonal_add(sp, blk, b, x, r0, last, first);
 }
