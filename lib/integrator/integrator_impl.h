@@ -138,12 +138,17 @@ struct vtbi_vehicle_plan {
     double veh[VTB_VEHICLE_NKEYS]; /* copy of the vehicle's parameters */
     double M[ND * ND], C[ND * ND], K[ND * ND], Keff[ND * ND];
     struct vtb_sparse21 K_sparse, C_sparse; /* nonzeros of K and C */
+    /* K and C side by side where they have the same nonzeros (KC_same),
+     * for the history's two products in one pass */
+    struct vtb_sparse21_pair KC_sparse;
+    int KC_same;
     double mass_diag[ND];
     double Lbb[NB * NB]; /* Cholesky factor of Keff body block */
     double Kbw[NB * NW]; /* Keff body-wheel block */
     double S[NW * NW];   /* condensed wheel matrix */
     double St[NW * NW];  /* S transposed, for the residual's product (vtb_matvec_t) */
     double R[NW * NB];   /* Keff_wb Keff_bb^-1 */
+    double Rt[NB * NW];  /* R transposed, for the history's wheel part */
     double wheel_offset[VTB_CAR_WHEELS];
 };
 

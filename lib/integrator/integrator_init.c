@@ -83,6 +83,8 @@ static int prepare_vehicle(vtb_integrator *it, struct vtbi_car *car)
     vtb_vehicle_assemble(p, car->vp.M, car->vp.C, car->vp.K);
     vtb_sparse21_build(car->vp.K, &car->vp.K_sparse);
     vtb_sparse21_build(car->vp.C, &car->vp.C_sparse);
+    car->vp.KC_same = vtb_sparse21_pair_build(&car->vp.K_sparse, &car->vp.C_sparse,
+                                              &car->vp.KC_sparse);
     for (int i = 0; i < ND; ++i) car->vp.mass_diag[i] = car->vp.M[i * ND + i];
     for (int k = 0; k < VTB_CAR_WHEELS; ++k) car->vp.wheel_offset[k] = vtb_wheel_offset(p, k);
     for (int i = 0; i < ND * ND; ++i)
@@ -100,6 +102,7 @@ static int prepare_vehicle(vtb_integrator *it, struct vtbi_car *car)
         for (int i = 0; i < NB; ++i) col[i] = car->vp.Kbw[i * NW + w];
         vtb_chol_solve(NB, car->vp.Lbb, col);
         for (int i = 0; i < NB; ++i) car->vp.R[w * NB + i] = col[i];
+        for (int i = 0; i < NB; ++i) car->vp.Rt[i * NW + w] = col[i];
     }
     for (int a = 0; a < NW; ++a)
         for (int b = 0; b < NW; ++b) {

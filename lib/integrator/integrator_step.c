@@ -96,27 +96,58 @@ static void track_history(vtb_integrator *it)
     }
 }
 
-/* A car's Newmark history force H and its condensed wheel part gw. */
+/* A car's Newmark history force H and its condensed wheel part gw.  K q
+ * and C (a4 qd + a5 qdd) take one pass over their common nonzeros where
+ * they have the same (each sum as the single product sums it), and
+ * gw = H_w - R H_b two wheel rows at a time (each row's sum in the order
+ * of the body DOFs): the same roundings as the products one by one. */
 static void vehicle_history(const vtb_integrator *it, struct vtbi_car *car, const double *grade)
 {
-    double tmp_m[ND], tmp_c[ND], Kq[ND], Mv[ND], Cv[ND];
-    for (int i = 0; i < ND; ++i) {
-        tmp_m[i] = it->nm.a2 * car->vs.qd[i] + it->nm.a3 * car->vs.qdd[i];
-        tmp_c[i] = it->nm.a4 * car->vs.qd[i] + it->nm.a5 * car->vs.qdd[i];
+    double tmp_m[ND], Kq[ND], Cv[ND];
+    const struct vtbi_newmark nm = it->nm;
+    const double *qd = car->vs.qd, *qdd = car->vs.qdd;
+    if (car->vp.KC_same) {
+        double x[2 * ND], y[2 * ND];
+        for (int i = 0; i < ND; ++i) {
+            tmp_m[i] = nm.a2 * qd[i] + nm.a3 * qdd[i];
+            x[2 * i] = car->vs.q[i];
+            x[2 * i + 1] = nm.a4 * qd[i] + nm.a5 * qdd[i];
+        }
+        vtb_sparse21_pair_product(&car->vp.KC_sparse, x, y);
+        for (int i = 0; i < ND; ++i) {
+            Kq[i] = y[2 * i];
+            Cv[i] = y[2 * i + 1];
+        }
+    } else {
+        double tmp_c[ND];
+        for (int i = 0; i < ND; ++i) {
+            tmp_m[i] = nm.a2 * qd[i] + nm.a3 * qdd[i];
+            tmp_c[i] = nm.a4 * qd[i] + nm.a5 * qdd[i];
+        }
+        vtb_sparse21_product(&car->vp.K_sparse, car->vs.q, Kq);
+        vtb_sparse21_product(&car->vp.C_sparse, tmp_c, Cv);
     }
-    vtb_sparse21_product(&car->vp.K_sparse, car->vs.q, Kq);
-    vtb_sparse21_product(&car->vp.C_sparse, tmp_c, Cv);
-    for (int i = 0; i < ND; ++i) Mv[i] = car->vp.mass_diag[i] * tmp_m[i];
+    double *H = car->vs.H;
     for (int i = 0; i < ND; ++i) {
         double f = grade[i];
         if (i % 3 == 0) f -= car->vp.mass_diag[i] * G_ACC;
-        car->vs.H[i] = f - Kq[i] + Mv[i] + Cv[i];
+        H[i] = f - Kq[i] + car->vp.mass_diag[i] * tmp_m[i] + Cv[i];
     }
+#if VTB_HAVE_PAIR
+    vtb_pair g[NW / 2];
+    for (int h = 0; h < NW / 2; ++h) g[h] = vtb_pair_load(H + NB + 2 * h);
+    for (int i = 0; i < NB; ++i) {
+        const double hi = H[i];
+        for (int h = 0; h < NW / 2; ++h) g[h] -= vtb_pair_load(car->vp.Rt + i * NW + 2 * h) * hi;
+    }
+    for (int h = 0; h < NW / 2; ++h) vtb_pair_store(car->vs.gw + 2 * h, g[h]);
+#else
     for (int a = 0; a < NW; ++a) {
-        double s = car->vs.H[NB + a];
-        for (int i = 0; i < NB; ++i) s -= car->vp.R[a * NB + i] * car->vs.H[i];
+        double s = H[NB + a];
+        for (int i = 0; i < NB; ++i) s -= car->vp.Rt[i * NW + a] * H[i];
         car->vs.gw[a] = s;
     }
+#endif
 }
 
 /* Chainage of wheel k of a car after a displacement increment dx of its

@@ -256,3 +256,55 @@ void vtb_sparse21_product(const struct vtb_sparse21 *S, const double *x, double 
         y[i] = s;
     }
 }
+
+int vtb_sparse21_pair_build(const struct vtb_sparse21 *A, const struct vtb_sparse21 *B,
+                            struct vtb_sparse21_pair *P)
+{
+    if (A->n != B->n) return 0;
+    for (int i = 0; i <= VTB_NUM_DOF; ++i)
+        if (A->row_ptr[i] != B->row_ptr[i]) return 0;
+    for (int q = 0; q < A->n; ++q)
+        if (A->col[q] != B->col[q]) return 0;
+    for (int i = 0; i < VTB_NUM_DOF; ++i)
+        P->len[i] = (unsigned char)(A->row_ptr[i + 1] - A->row_ptr[i]);
+    for (int q = 0; q < A->n; ++q) {
+        P->col2[q] = (unsigned char)(2 * A->col[q]);
+        P->val[2 * q] = A->val[q];
+        P->val[2 * q + 1] = B->val[q];
+    }
+    return 1;
+}
+
+/* Each lane is one matrix's row sum, from 0 in the order of its columns,
+ * as in vtb_sparse21_product; two nonzeros an iteration. */
+void vtb_sparse21_pair_product(const struct vtb_sparse21_pair *P, const double *x, double *y)
+{
+    const double *v = P->val;
+    const unsigned char *c = P->col2;
+#if VTB_HAVE_PAIR
+    for (int i = 0; i < VTB_NUM_DOF; ++i) {
+        vtb_pair s = {0.0, 0.0};
+        int m = P->len[i];
+        for (; m >= 2; m -= 2, v += 4, c += 2) {
+            s += vtb_pair_load(v) * vtb_pair_load(x + c[0]);
+            s += vtb_pair_load(v + 2) * vtb_pair_load(x + c[1]);
+        }
+        if (m) {
+            s += vtb_pair_load(v) * vtb_pair_load(x + c[0]);
+            v += 2;
+            c += 1;
+        }
+        vtb_pair_store(y + 2 * i, s);
+    }
+#else
+    for (int i = 0; i < VTB_NUM_DOF; ++i) {
+        double sa = 0.0, sb = 0.0;
+        for (int m = P->len[i]; m > 0; --m, v += 2, ++c) {
+            sa += v[0] * x[c[0]];
+            sb += v[1] * x[c[0] + 1];
+        }
+        y[2 * i] = sa;
+        y[2 * i + 1] = sb;
+    }
+#endif
+}

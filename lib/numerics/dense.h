@@ -39,4 +39,23 @@ VTB_HIDDEN void vtb_sparse21_build(const double *A, struct vtb_sparse21 *S);
 /* y = S x */
 VTB_HIDDEN void vtb_sparse21_product(const struct vtb_sparse21 *S, const double *x, double *y);
 
+/* Two matrices with the same nonzeros (the vehicle's K and C: a spring and
+ * a damper between the same DOFs), their values side by side, so that
+ * both products take one pass over the pattern. */
+struct vtb_sparse21_pair {
+    unsigned char len[VTB_NUM_DOF];          /* nonzeros of each row */
+    unsigned char col2[VTB_NUM_DOF * VTB_NUM_DOF]; /* twice their columns, row by row */
+    double val[2 * VTB_NUM_DOF * VTB_NUM_DOF]; /* A's nonzero q at 2 q, B's at 2 q + 1 */
+};
+
+/* P from A and B if they have the same nonzeros (returns 1), else 0 and P
+ * unusable. */
+VTB_HIDDEN int vtb_sparse21_pair_build(const struct vtb_sparse21 *A, const struct vtb_sparse21 *B,
+                                       struct vtb_sparse21_pair *P);
+/* y[2 i] = (A xa)[i] and y[2 i + 1] = (B xb)[i], x holding xa[j] at 2 j and
+ * xb[j] at 2 j + 1: each entry summed as vtb_sparse21_product sums it (the
+ * same roundings). */
+VTB_HIDDEN void vtb_sparse21_pair_product(const struct vtb_sparse21_pair *P, const double *x,
+                                          double *y);
+
 #endif
