@@ -147,6 +147,7 @@ struct vtbi_vehicle_plan {
     double Kbw[NB * NW]; /* Keff body-wheel block */
     double S[NW * NW];   /* condensed wheel matrix */
     double St[NW * NW];  /* S transposed, for the residual's product (vtb_matvec_t) */
+    int S_spin;          /* S has the spin structure (vtb_lu_spin_structure) */
     double R[NW * NB];   /* Keff_wb Keff_bb^-1 */
     double Rt[NB * NW];  /* R transposed, for the history's wheel part */
     double wheel_offset[VTB_CAR_WHEELS];

@@ -112,6 +112,7 @@ static int prepare_vehicle(vtb_integrator *it, struct vtbi_car *car)
         }
     for (int a = 0; a < NW; ++a)
         for (int b = 0; b < NW; ++b) car->vp.St[b * NW + a] = car->vp.S[a * NW + b];
+    car->vp.S_spin = vtb_lu_spin_structure(car->vp.S);
     return VTB_OK;
 }
 

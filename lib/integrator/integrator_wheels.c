@@ -344,6 +344,11 @@ static int newton_wheels(vtb_integrator *it, struct vtbi_car *car, const double 
     int piv[NW];
     struct wheel_constraints wc;
     find_constraints(it, car, locked, t1, &wc);
+    /* J keeps S's spin structure unless a locked wheel's caliper reaction
+     * couples its spin to the bogie's other rows */
+    int spin = car->vp.S_spin;
+    if (car->vp.veh[VTB_VEHICLE_BRAKE_REACTION] != 0.0)
+        for (int k = 0; k < VTB_CAR_WHEELS; ++k) spin &= !locked[k];
     int s = wheel_residual(it, car, gw, rv, locked, torque, &wc, dq, e, r);
     if (s != VTB_OK) return s;
     double norm = residual_norm(car, &wc, r);
@@ -353,7 +358,7 @@ static int newton_wheels(vtb_integrator *it, struct vtbi_car *car, const double 
         /* J is strongly diagonally dominant (the paper's case: by columns,
          * at least 13 to 1), where the pivot search never swaps: without
          * it, and with it only if a multiplier says it might have */
-        if (vtb_lu_factor_unpivoted(NW, J, piv) != 0) {
+        if ((spin ? vtb_lu_factor_spin(J, piv) : vtb_lu_factor_unpivoted(NW, J, piv)) != 0) {
             wheel_jacobian(car, locked, &wc, e, J);
             if (vtb_lu_factor(NW, J, piv) != 0)
                 return vtb_fail(it->err, VTB_E_SOLVER,

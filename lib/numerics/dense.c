@@ -152,6 +152,68 @@ int vtb_lu_factor_unpivoted(int n, double *A, int *piv)
                             : lu_factor_unpivoted_body(n, A, piv);
 }
 
+/* The spin DOFs of the wheel matrices (vtb_lu_spin_structure). */
+#define SPIN(j) ((j) % 3 == 1)
+
+int vtb_lu_spin_structure(const double *A)
+{
+    for (int i = 0; i < VTB_FIXED_N; ++i)
+        for (int j = 0; j < VTB_FIXED_N; ++j) {
+            const double v = A[i * VTB_FIXED_N + j];
+            if (v == 0.0 && signbit(v)) return 0;
+            const int zero = (SPIN(j) && i != j && i != j + 1) || (SPIN(i) && j < i - 1);
+            if (zero && v != 0.0) return 0;
+        }
+    return 1;
+}
+
+/* y -= f x over the columns after k that are not spin columns: the pairs
+ * (2, 3), (5, 6), (8, 9) and 11, or of a pair its second column only. */
+VTB_INLINE_BODY void subtract_multiple_nonspin(int k, double f, const double *x, double *y)
+{
+#if VTB_HAVE_PAIR
+    VTB_UNROLL
+    for (int b = 0; b < 3; ++b) {
+        const int j = 3 * b + 2;
+        if (j > k) vtb_pair_store(y + j, vtb_pair_load(y + j) - f * vtb_pair_load(x + j));
+        else if (j == k) y[j + 1] -= f * x[j + 1];
+    }
+#else
+    VTB_UNROLL
+    for (int j = k + 1; j < VTB_FIXED_N - 1; ++j)
+        if (!SPIN(j)) y[j] -= f * x[j];
+#endif
+    if (k < VTB_FIXED_N - 1) y[VTB_FIXED_N - 1] -= f * x[VTB_FIXED_N - 1];
+}
+
+/* lu_factor_unpivoted_body's steps for n = 12.  Row k of the factor is 0
+ * in the spin columns after k (each is 0 above its diagonal, and stays so:
+ * the rows subtracted from it are 0 there), so the row operations skip
+ * them; a multiplier the structure makes 0 (a spin column's below row
+ * k + 1, a spin row's left of its column i - 1) is stored (a signed 0) but
+ * needs neither the test nor the row operation. */
+int vtb_lu_factor_spin(double *A, int *piv)
+{
+    enum { n = VTB_FIXED_N };
+    int unsure = 0;
+    VTB_UNROLL
+    for (int k = 0; k < n; ++k) {
+        piv[k] = k;
+        double inv = 1.0 / A[k * n + k];
+        VTB_UNROLL
+        for (int i = k + 1; i < n; ++i) {
+            double f = A[i * n + k] * inv;
+            A[i * n + k] = f;
+            if ((SPIN(k) && i > k + 1) || (SPIN(i) && k < i - 1)) continue;
+            unsure |= !(fabs(f) < 0.5);
+            if (f == 0.0) continue;
+            subtract_multiple_nonspin(k, f, &A[k * n], &A[i * n]);
+        }
+    }
+    unsure |= !(fabs(A[n * n - 1]) > 0.0);
+    return unsure;
+}
+
 VTB_INLINE_BODY void lu_solve_body(int n, const double *LU, const int *piv, double *b)
 {
     /* The factor swapped whole rows (LAPACK style): permute b first. */

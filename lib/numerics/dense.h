@@ -19,6 +19,21 @@ VTB_HIDDEN void vtb_lu_solve(int n, const double *LU, const int *piv, double *b)
  * else 1 and A overwritten (factor the matrix again with vtb_lu_factor). */
 VTB_HIDDEN int vtb_lu_factor_unpivoted(int n, double *A, int *piv);
 
+/* The vehicle's 12x12 wheel matrices: a spin DOF (1, 4, 7, 10: every
+ * third) couples only to its own wheel's vertical and longitudinal DOFs,
+ * the one before it and the one after.  A matrix has the spin structure if
+ * each spin column j is zero outside rows j and j + 1, each spin row i is
+ * zero left of column i - 1, and no entry is -0: returns 1 if A has it,
+ * else 0.  Adding to a matrix that has it, at entries the structure leaves
+ * free, keeps it (x + t and x - t are -0 only if x is). */
+VTB_HIDDEN int vtb_lu_spin_structure(const double *A);
+/* vtb_lu_factor_unpivoted for n = 12 and an A with the spin structure:
+ * the same operations but those on the structure's zeros, which would
+ * change nothing (the eliminated rows' spin entries stay 0 above the
+ * diagonal, and x - f 0 = x for x not -0), so the same return value and,
+ * where it is 0, the same A and piv. */
+VTB_HIDDEN int vtb_lu_factor_spin(double *A, int *piv);
+
 /* y = A x. */
 VTB_HIDDEN void vtb_matvec(int n, const double *A, const double *x, double *y);
 /* y = A x from At, A transposed (row-major): two rows of A at a time, each

@@ -344,9 +344,58 @@ static void test_dense(void)
     CHECK_INT("vtb_chol_factor([[1,2],[2,1]]) -> -1", vtb_chol_factor(2, T), -1);
 }
 
+/* The wheel matrices' spin structure (vtb_lu_spin_structure): spin
+ * column j (1, 4, 7, 10) nonzero only in rows j, j + 1, spin row i only
+ * from column i - 1 on.  vtb_lu_factor_spin gives vtb_lu_factor_unpivoted's
+ * bits on such matrices: dominant ones, ones with exact zeros where the
+ * structure allows entries, and ones where a multiplier is too big. */
+static void test_spin_lu(void)
+{
+    int same = 0, trials = 0, unsure = 0, agree = 0;
+    for (int t = 0; t < 3000; ++t) {
+        double A[DN * DN], U[DN * DN];
+        int p1[DN], p2[DN];
+        const double dominance = t % 3 == 2 ? 0.3 : 8.0; /* some not dominant */
+        for (int i = 0; i < DN; ++i)
+            for (int j = 0; j < DN; ++j) {
+                const int zero = (j % 3 == 1 && i != j && i != j + 1) || (i % 3 == 1 && j < i - 1);
+                double v = zero ? 0.0 : uniform_pm1(&rng_state) + (i == j ? dominance : 0.0);
+                if (!zero && i != j && uniform_pm1(&rng_state) > 0.6) v = 0.0;
+                A[i * DN + j] = v;
+            }
+        if (!vtb_lu_spin_structure(A)) continue;
+        trials++;
+        memcpy(U, A, sizeof U);
+        int s1 = vtb_lu_factor_unpivoted(DN, A, p1);
+        int s2 = vtb_lu_factor_spin(U, p2);
+        agree += s1 == s2;
+        unsure += s1 != 0;
+        if (s1 == 0 && s2 == 0)
+            same += memcmp(A, U, sizeof U) == 0 && memcmp(p1, p2, sizeof p1) == 0;
+    }
+    CHECK_TRUE("spin-structured matrices generated", trials == 3000);
+    CHECK_INT("vtb_lu_factor_spin's status = vtb_lu_factor_unpivoted's", agree, trials);
+    CHECK_TRUE("some of them unsure (a multiplier >= 1/2)", unsure > 0 && unsure < trials);
+    CHECK_INT("vtb_lu_factor_spin = vtb_lu_factor_unpivoted bit for bit", same, trials - unsure);
+
+    double A[DN * DN];
+    for (int i = 0; i < DN * DN; ++i) A[i] = 0.0;
+    for (int i = 0; i < DN; ++i) A[i * DN + i] = 1.0;
+    CHECK_INT("the identity has the spin structure", vtb_lu_spin_structure(A), 1);
+    A[3 * DN + 1] = 1e-300; /* spin column 1 below row 2 */
+    CHECK_INT("an entry of a spin column beyond its next row: not", vtb_lu_spin_structure(A), 0);
+    A[3 * DN + 1] = 0.0;
+    A[4 * DN + 2] = 2.0; /* spin row 4 left of column 3 */
+    CHECK_INT("an entry of a spin row left of its wheel: not", vtb_lu_spin_structure(A), 0);
+    A[4 * DN + 2] = 0.0;
+    A[0 * DN + 5] = -0.0;
+    CHECK_INT("a -0 entry: not", vtb_lu_spin_structure(A), 0);
+}
+
 int main(void)
 {
     test_spd();
     test_dense();
+    test_spin_lu();
     return check_summary("test_sparse_solver");
 }
