@@ -17,8 +17,9 @@
  * would; they are advanced side by side because each iteration is a chain
  * of a square root and a division, and four independent chains overlap
  * where one waits. */
-static void hertz_with_compliance(double kH, const double *gz, const double *D, double *P,
-                                  double *dP_dD, double *y_out)
+static inline void hertz_with_compliance(double kH, const double *gz, const double *D,
+                                         double *P, double *dP_dD, double *y_out,
+                                         int derivatives)
 {
     double y[VTB_CAR_WHEELS];
     int iterating[VTB_CAR_WHEELS], any = 0;
@@ -84,14 +85,16 @@ static void hertz_with_compliance(double kH, const double *gz, const double *D, 
     for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
         if (!(D[k] > 0.0)) {
             P[k] = 0.0;
-            dP_dD[k] = 0.0;
+            if (derivatives) dP_dD[k] = 0.0;
             y_out[k] = 0.0;
             continue;
         }
         double sy = sqrt(y[k]);
-        double kc = 1.5 * kH * sy;
         P[k] = kH * y[k] * sy;
-        dP_dD[k] = kc / (1.0 + gz[k] * kc);
+        if (derivatives) {
+            double kc = 1.5 * kH * sy;
+            dP_dD[k] = kc / (1.0 + gz[k] * kc);
+        }
         y_out[k] = y[k];
     }
 }
@@ -131,18 +134,23 @@ static int wheel_geometry(vtb_integrator *it, struct vtbi_car *car, int k, const
     return VTB_OK;
 }
 
-/* Wheel k's forces and their derivatives, given its Hertz load e->P and
- * dP/dD from hertz_with_compliance. */
-static void wheel_forces(const vtb_integrator *it, const struct vtbi_car *car, int k,
-                         const double *dq, double dP_dD, double slope, struct wheel_eval *e)
+/* Wheel k's forces and, with derivatives, their derivatives, given its
+ * Hertz load e->P and dP/dD from hertz_with_compliance; pc: the Polach
+ * constants (vtb_polach_prepare of it->contact_p). */
+static inline void wheel_forces(const vtb_integrator *it, const struct vtbi_car *car, int k,
+                                const struct vtb_polach_consts *pc, const double *dq,
+                                double dP_dD, double slope, int derivatives,
+                                struct wheel_eval *e)
 {
     const double Rw = car->vp.veh[VTB_VEHICLE_RW];
     const int iphi = DOF_PHI(k) - NB, ix = DOF_XW(k) - NB;
     const int gpi = DOF_PHI(k), gxi = DOF_XW(k);
-    e->dP_dz = -dP_dD;
-    e->dP_dx = dP_dD * (slope + e->r_slope);
-
-    e->F = e->dF_dz = e->dF_dx = e->dF_dphi = 0.0;
+    if (derivatives) {
+        e->dP_dz = -dP_dD;
+        e->dP_dx = dP_dD * (slope + e->r_slope);
+        e->dF_dz = e->dF_dx = e->dF_dphi = 0.0;
+    }
+    e->F = 0.0;
     e->creepage = e->slip = 0.0;
     e->mu = it->contact_p[VTB_CONTACT_MU0];
     if (it->law != VTB_CONTACT_POLACH) return;
@@ -155,11 +163,12 @@ static void wheel_forces(const vtb_integrator *it, const struct vtbi_car *car, i
     double vv = fabs(v) > vmin ? fabs(v) : vmin;
     double cr = w / vv;
     struct vtb_polach_result pr;
-    vtb_polach_eval(it->contact_p, e->P, cr, w, &pr);
+    vtb_polach_eval_prepared(pc, e->P, cr, w, derivatives, &pr);
     e->F = sgn * pr.force;
     e->creepage = cr;
     e->slip = slip;
     e->mu = pr.mu;
+    if (!derivatives) return;
     double dF_dslip = pr.d_creep / vv + pr.d_slip;
     double dF_dv = fabs(v) > vmin ? sgn * pr.d_creep * (-w / (vv * vv)) * (v >= 0 ? 1.0 : -1.0)
                                   : 0.0;
@@ -169,9 +178,12 @@ static void wheel_forces(const vtb_integrator *it, const struct vtbi_car *car, i
     e->dF_dz = dF_dP * e->dP_dz;
 }
 
-/* The car's wheels at dq: geometry, Hertz, creep. */
-static int evaluate_wheels(vtb_integrator *it, struct vtbi_car *car, const struct rail_view *rv,
-                           const double *dq, struct wheel_eval *e)
+/* The car's wheels at dq: geometry, Hertz, creep; the forces'
+ * derivatives (for the Jacobian) only with derivatives, else e's are left
+ * as they were. */
+static inline int evaluate_wheels(vtb_integrator *it, struct vtbi_car *car,
+                                  const struct rail_view *rv, const struct vtb_polach_consts *pc,
+                                  const double *dq, int derivatives, struct wheel_eval *e)
 {
     double D[VTB_CAR_WHEELS], gz[VTB_CAR_WHEELS], slope[VTB_CAR_WHEELS];
     double P[VTB_CAR_WHEELS], dP_dD[VTB_CAR_WHEELS], y[VTB_CAR_WHEELS];
@@ -179,11 +191,11 @@ static int evaluate_wheels(vtb_integrator *it, struct vtbi_car *car, const struc
         int s = wheel_geometry(it, car, k, rv, dq, &e[k], &D[k], &gz[k], &slope[k]);
         if (s != VTB_OK) return s;
     }
-    hertz_with_compliance(it->contact_p[VTB_CONTACT_KH], gz, D, P, dP_dD, y);
+    hertz_with_compliance(it->contact_p[VTB_CONTACT_KH], gz, D, P, dP_dD, y, derivatives);
     for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
         e[k].P = P[k];
         e[k].y = y[k];
-        wheel_forces(it, car, k, dq, dP_dD[k], slope[k], &e[k]);
+        wheel_forces(it, car, k, pc, dq, dP_dD[k], slope[k], derivatives, &e[k]);
     }
     return VTB_OK;
 }
@@ -244,12 +256,13 @@ static void find_constraints(const vtb_integrator *it, const struct vtbi_car *ca
 /* Wheel forces e at dq and the residual r = S dq - gw - f_w + R f_b of the
  * condensed wheel equations (constraint rows: dq - target). */
 static int wheel_residual(vtb_integrator *it, struct vtbi_car *car, const double *gw,
-                          const struct rail_view *rv, const int *locked, const double *torque,
+                          const struct rail_view *rv, const struct vtb_polach_consts *pc,
+                          const int *locked, const double *torque,
                           const struct wheel_constraints *wc, const double *dq,
                           struct wheel_eval *e, double *r)
 {
     const double Rw = car->vp.veh[VTB_VEHICLE_RW];
-    int s = evaluate_wheels(it, car, rv, dq, e);
+    int s = evaluate_wheels(it, car, rv, pc, dq, 1, e);
     if (s != VTB_OK) return s;
     vtb_matvec_t(NW, car->vp.St, dq, r);
     for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
@@ -343,13 +356,15 @@ static int newton_wheels(vtb_integrator *it, struct vtbi_car *car, const double 
     struct wheel_eval e_trial[VTB_CAR_WHEELS];
     int piv[NW];
     struct wheel_constraints wc;
+    struct vtb_polach_consts pc;
+    vtb_polach_prepare(it->contact_p, &pc);
     find_constraints(it, car, locked, t1, &wc);
     /* J keeps S's spin structure unless a locked wheel's caliper reaction
      * couples its spin to the bogie's other rows */
     int spin = car->vp.S_spin;
     if (car->vp.veh[VTB_VEHICLE_BRAKE_REACTION] != 0.0)
         for (int k = 0; k < VTB_CAR_WHEELS; ++k) spin &= !locked[k];
-    int s = wheel_residual(it, car, gw, rv, locked, torque, &wc, dq, e, r);
+    int s = wheel_residual(it, car, gw, rv, &pc, locked, torque, &wc, dq, e, r);
     if (s != VTB_OK) return s;
     double norm = residual_norm(car, &wc, r);
     for (int iter = 0; iter < NEWTON_MAX; ++iter) {
@@ -377,13 +392,15 @@ static int newton_wheels(vtb_integrator *it, struct vtbi_car *car, const double 
          * corrected point is accepted without a confirming iteration. */
         if (biggest <= NEWTON_ACCEPT) {
             for (int a = 0; a < NW; ++a) dq[a] -= delta[a];
-            /* the wheel forces there (its residual is not wanted) */
-            return evaluate_wheels(it, car, rv, dq, e);
+            /* the wheel forces there (neither its residual nor the forces'
+             * derivatives are wanted) */
+            return evaluate_wheels(it, car, rv, &pc, dq, 0, e);
         }
         double lambda = 1.0, norm_trial = norm;
         for (int halving = 0; halving < NEWTON_HALVINGS; ++halving, lambda *= 0.5) {
             for (int a = 0; a < NW; ++a) trial[a] = dq[a] - lambda * delta[a];
-            s = wheel_residual(it, car, gw, rv, locked, torque, &wc, trial, e_trial, r_trial);
+            s = wheel_residual(it, car, gw, rv, &pc, locked, torque, &wc, trial, e_trial,
+                               r_trial);
             if (s != VTB_OK) return s;
             norm_trial = residual_norm(car, &wc, r_trial);
             if (norm_trial <= (1.0 - ARMIJO_C * lambda) * norm) break;
@@ -575,5 +592,5 @@ int vtbi_solve_vehicle(vtb_integrator *it, struct vtbi_car *car, struct vtbi_car
 void vtbi_hertz_with_compliance(double kH, const double *gz, const double *D, double *P)
 {
     double dP_dD[VTB_CAR_WHEELS], y[VTB_CAR_WHEELS];
-    hertz_with_compliance(kH, gz, D, P, dP_dD, y);
+    hertz_with_compliance(kH, gz, D, P, dP_dD, y, 0);
 }

@@ -138,37 +138,64 @@ const char *vtb_contact_errmsg(const vtb_contact *c)
     return c == NULL ? VTB_NULL_HANDLE_MSG : c->err;
 }
 
-void vtb_polach_eval(const double *p, double P, double creepage, double w,
-                     struct vtb_polach_result *out)
+void vtb_polach_prepare(const double *p, struct vtb_polach_consts *c)
 {
-    const double mu0 = p[VTB_CONTACT_MU0], A = p[VTB_CONTACT_A], B = p[VTB_CONTACT_B];
-    const double kA = p[VTB_CONTACT_KA], kS = p[VTB_CONTACT_KS];
-    double decay = exp(-B * w);
-    double mu = mu0 * ((1.0 - A) * decay + A);
-    double dmu_dw = -mu0 * (1.0 - A) * B * decay;
+    c->mu0 = p[VTB_CONTACT_MU0];
+    c->A = p[VTB_CONTACT_A];
+    c->one_minus_A = 1.0 - c->A;
+    c->B = p[VTB_CONTACT_B];
+    c->kA = p[VTB_CONTACT_KA];
+    c->kS = p[VTB_CONTACT_KS];
+    c->dmu = -c->mu0 * c->one_minus_A * c->B;
+    /* gradient of tangential stress per unit creepage, times creepage */
+    c->stiffness = p[VTB_CONTACT_G] * PI * p[VTB_CONTACT_SEMI_A] * p[VTB_CONTACT_SEMI_B] *
+                   p[VTB_CONTACT_C11] / 4.0;
+}
+
+static inline void polach_body(const struct vtb_polach_consts *c, double P, double creepage,
+                               double w, int derivatives, struct vtb_polach_result *out)
+{
+    const double kA = c->kA, kS = c->kS, stiffness = c->stiffness;
+    double decay = exp(-c->B * w);
+    double mu = c->mu0 * (c->one_minus_A * decay + c->A);
     out->mu = mu;
     if (!(P > 0.0) || !(mu > 0.0)) {
-        out->force = out->d_creep = out->d_slip = out->d_load = 0.0;
+        out->force = 0.0;
+        if (derivatives) out->d_creep = out->d_slip = out->d_load = 0.0;
         return;
     }
-    /* gradient of tangential stress per unit creepage, times creepage */
-    double stiffness = p[VTB_CONTACT_G] * PI * p[VTB_CONTACT_SEMI_A] * p[VTB_CONTACT_SEMI_B] *
-                       p[VTB_CONTACT_C11] / 4.0;
     double eps = stiffness * creepage / (P * mu);
     /* beyond 1e150 the force is saturated to round-off, and (k eps)^2
      * would overflow into NaN */
     if (!(eps < 1e150)) eps = 1e150;
     double ae = kA * eps, se = kS * eps;
     double phi = ae / (1.0 + ae * ae) + atan(se);
-    double dphi = kA * (1.0 - ae * ae) / ((1.0 + ae * ae) * (1.0 + ae * ae)) +
-                  kS / (1.0 + se * se);
     double scale = 2.0 / PI;
     out->force = scale * mu * P * phi;
+    if (!derivatives) return;
+    double dmu_dw = c->dmu * decay;
+    double dphi = kA * (1.0 - ae * ae) / ((1.0 + ae * ae) * (1.0 + ae * ae)) +
+                  kS / (1.0 + se * se);
     out->d_creep = scale * dphi * stiffness;
     /* eps ~ 1/mu and ~ 1/P: d(mu P phi)/dmu = P (phi - eps phi') */
     double d_mu = scale * P * (phi - eps * dphi);
     out->d_slip = d_mu * dmu_dw;
     out->d_load = scale * mu * (phi - eps * dphi);
+}
+
+void vtb_polach_eval_prepared(const struct vtb_polach_consts *c, double P, double creepage,
+                              double w, int derivatives, struct vtb_polach_result *out)
+{
+    if (derivatives) polach_body(c, P, creepage, w, 1, out);
+    else polach_body(c, P, creepage, w, 0, out);
+}
+
+void vtb_polach_eval(const double *p, double P, double creepage, double w,
+                     struct vtb_polach_result *out)
+{
+    struct vtb_polach_consts c;
+    vtb_polach_prepare(p, &c);
+    polach_body(&c, P, creepage, w, 1, out);
 }
 
 int vtb_contact_polach_force(const vtb_contact *c, double P, double creepage,

@@ -28,4 +28,19 @@ struct vtb_polach_result {
 VTB_HIDDEN void vtb_polach_eval(const double *p, double P, double creepage, double w,
                                 struct vtb_polach_result *out);
 
+/* The products of the constants that vtb_polach_eval forms in every call,
+ * formed once (vtb_polach_prepare), in its order. */
+struct vtb_polach_consts {
+    double mu0, A, one_minus_A, B, kA, kS;
+    double dmu;       /* -mu0 (1 - A) B */
+    double stiffness; /* G pi a b c11 / 4 */
+};
+
+VTB_HIDDEN void vtb_polach_prepare(const double *p, struct vtb_polach_consts *c);
+/* vtb_polach_eval from prepared constants, the same bits; without
+ * derivatives (0) only force and mu are set. */
+VTB_HIDDEN void vtb_polach_eval_prepared(const struct vtb_polach_consts *c, double P,
+                                         double creepage, double w, int derivatives,
+                                         struct vtb_polach_result *out);
+
 #endif

@@ -182,6 +182,27 @@ static void test_preset(int surface, const char *label)
     snprintf(name, sizeof name, "%s: vtb_contact_polach_force == vtb_polach_eval (of %d)",
              label, total);
     CHECK_INT(name, same, total);
+    /* from prepared constants, with and without the derivatives: the same
+     * bits (the vehicle's Newton prepares them once a solve) */
+    {
+        struct vtb_polach_consts pc;
+        vtb_polach_prepare(p, &pc);
+        same = total = 0;
+        for (int iP = 0; iP < 5; ++iP)
+            for (int ic = 0; ic < 7; ++ic) {
+                double P = 25e3 * iP, cr = ic == 0 ? 0.0 : pow(10.0, -6.0 + ic), w = 2.5 * ic;
+                struct vtb_polach_result r1, r2, r3;
+                vtb_polach_eval(p, P, cr, w, &r1);
+                vtb_polach_eval_prepared(&pc, P, cr, w, 1, &r2);
+                vtb_polach_eval_prepared(&pc, P, cr, w, 0, &r3);
+                same += memcmp(&r1, &r2, sizeof r1) == 0 && r3.force == r1.force &&
+                        r3.mu == r1.mu;
+                ++total;
+            }
+        snprintf(name, sizeof name, "%s: vtb_polach_eval_prepared == vtb_polach_eval (of %d)",
+                 label, total);
+        CHECK_INT(name, same, total);
+    }
     {
         double F = NAN;
         CHECK_INT("vtb_contact_polach_force with mu = NULL",
