@@ -145,6 +145,11 @@ struct vtbi_vehicle_plan {
     double mass_diag[ND];
     double Lbb[NB * NB]; /* Cholesky factor of Keff body block */
     double Kbw[NB * NW]; /* Keff body-wheel block */
+    /* its nonzeros row by row (row i: Kbw_row[i] .. Kbw_row[i + 1] - 1),
+     * for the back-substitution */
+    int Kbw_row[NB + 1];
+    unsigned char Kbw_col[NB * NW];
+    double Kbw_val[NB * NW];
     double S[NW * NW];   /* condensed wheel matrix */
     double St[NW * NW];  /* S transposed, for the residual's product (vtb_matvec_t) */
     int S_spin;          /* S has the spin structure (vtb_lu_spin_structure) */

@@ -96,6 +96,15 @@ static int prepare_vehicle(vtb_integrator *it, struct vtbi_car *car)
         return vtb_fail(it->err, VTB_E_SOLVER, "vehicle effective matrix is not positive definite");
     for (int i = 0; i < NB; ++i)
         for (int j = 0; j < NW; ++j) car->vp.Kbw[i * NW + j] = car->vp.Keff[i * ND + NB + j];
+    for (int i = 0, n = 0; i < NB; ++i) {
+        car->vp.Kbw_row[i] = n;
+        for (int j = 0; j < NW; ++j)
+            if (car->vp.Kbw[i * NW + j] != 0.0) {
+                car->vp.Kbw_col[n] = (unsigned char)j;
+                car->vp.Kbw_val[n++] = car->vp.Kbw[i * NW + j];
+            }
+        car->vp.Kbw_row[NB] = n;
+    }
     /* R = K_wb K_bb^-1: row w of R solves K_bb r = K_bw[:, w] (symmetric) */
     for (int w = 0; w < NW; ++w) {
         double col[NB];

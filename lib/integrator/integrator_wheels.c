@@ -416,16 +416,26 @@ static int newton_wheels(vtb_integrator *it, struct vtbi_car *car, const double 
 }
 
 /* Back-substitute the body DOFs of a car from its wheel increments dqw:
- * K_bb dq_b = H_b + f_b - K_bw dq_w; dq_full receives all 21. */
+ * K_bb dq_b = H_b + f_b - K_bw dq_w; dq_full receives all 21.  Each row
+ * of K_bw dq_w over its nonzeros only: subtracting a 0 product (dqw is
+ * finite) changes at most the sign of a zero sum, and a later nonzero
+ * term undoes even that, so a row is summed over all its entries again
+ * only where its sum is 0. */
 static void back_substitute(const struct vtbi_car *car, const double *H, const double *dqw,
                             const int *locked, const struct wheel_eval *e, const double *torque,
                             double *dq_full)
 {
     const double Rw = car->vp.veh[VTB_VEHICLE_RW];
+    const struct vtbi_vehicle_plan *vp = &car->vp;
     double b[NB];
     for (int i = 0; i < NB; ++i) {
         double s = H[i];
-        for (int a = 0; a < NW; ++a) s -= car->vp.Kbw[i * NW + a] * dqw[a];
+        for (int q = vp->Kbw_row[i]; q < vp->Kbw_row[i + 1]; ++q)
+            s -= vp->Kbw_val[q] * dqw[vp->Kbw_col[q]];
+        if (s == 0.0) { /* the sign of a zero, as the full row gives it */
+            s = H[i];
+            for (int a = 0; a < NW; ++a) s -= vp->Kbw[i * NW + a] * dqw[a];
+        }
         b[i] = s;
     }
     if (car->vp.veh[VTB_VEHICLE_BRAKE_REACTION] != 0.0)
