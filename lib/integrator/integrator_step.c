@@ -521,6 +521,23 @@ static int step_couple(vtb_integrator *it, struct vtbi_step *st)
 
 /* ---- phase 3: check ----------------------------------------------------- */
 
+/* 0 if the ND entries of a, b and c are finite, else NaN: the sum of
+ * their products with 0 (inf 0 and NaN 0 are NaN), two at a time. */
+static double zero_unless_nonfinite(const double *a, const double *b, const double *c)
+{
+    int i = 0;
+    double z = 0.0;
+#if VTB_HAVE_PAIR
+    vtb_pair zp = {0.0, 0.0};
+    for (; i + 2 <= ND; i += 2)
+        zp += vtb_pair_load(a + i) * 0.0 + vtb_pair_load(b + i) * 0.0 +
+              vtb_pair_load(c + i) * 0.0;
+    z = zp[0] + zp[1];
+#endif
+    for (; i < ND; ++i) z += a[i] * 0.0 + b[i] * 0.0 + c[i] * 0.0;
+    return z;
+}
+
 /* The new vehicle velocities and accelerations, the torques that act, and
  * a finite check before anything is overwritten. */
 static int step_check(vtb_integrator *it, struct vtbi_step *st)
@@ -546,11 +563,9 @@ static int step_check(vtb_integrator *it, struct vtbi_step *st)
                 cs->qdd_new[DOF_XW(k)] = 0.0;
             }
         }
-        for (int i = 0; i < ND; ++i)
-            if (!vtb_finite(cs->dq[i]) || !vtb_finite(cs->qd_new[i]) ||
-                !vtb_finite(cs->qdd_new[i]))
-                return step_fail(it, vtb_fail(it->err, VTB_E_NUMERIC,
-                                              "non-finite vehicle state at t = %g s", st->t1));
+        if (!vtb_finite(zero_unless_nonfinite(cs->dq, cs->qd_new, cs->qdd_new)))
+            return step_fail(it, vtb_fail(it->err, VTB_E_NUMERIC,
+                                          "non-finite vehicle state at t = %g s", st->t1));
         for (int k = 0; k < VTB_CAR_WHEELS; ++k)
             if (!vtb_finite(cs->e[k].P) || !vtb_finite(cs->e[k].F))
                 return step_fail(it, vtb_fail(it->err, VTB_E_NUMERIC,
