@@ -373,13 +373,15 @@ static int newton_wheels(vtb_integrator *it, struct vtbi_car *car, const double 
         /* J is strongly diagonally dominant (the paper's case: by columns,
          * at least 13 to 1), where the pivot search never swaps: without
          * it, and with it only if a multiplier says it might have */
-        if ((spin ? vtb_lu_factor_spin(J, piv) : vtb_lu_factor_unpivoted(NW, J, piv)) != 0) {
+        int spin_factor = spin && vtb_lu_factor_spin(J, piv) == 0;
+        if (!spin_factor && (spin || vtb_lu_factor_unpivoted(NW, J, piv) != 0)) {
             wheel_jacobian(car, locked, &wc, e, J);
             if (vtb_lu_factor(NW, J, piv) != 0)
                 return vtb_fail(it->err, VTB_E_SOLVER,
                                 "vehicle Newton matrix is singular at t = %g s", t1);
         }
-        vtb_lu_solve(NW, J, piv, delta);
+        if (spin_factor) vtb_lu_solve_spin(J, delta);
+        else vtb_lu_solve(NW, J, piv, delta);
         double biggest = 0.0;
         for (int a = 0; a < NW; ++a) {
             double corr = a % 3 == 1 ? Rw * delta[a] : delta[a];

@@ -214,6 +214,52 @@ int vtb_lu_factor_spin(double *A, int *piv)
     return unsure;
 }
 
+/* Entries of a factor of vtb_lu_factor_spin that are 0 by the structure:
+ * L's in a spin column below the row after it and in a spin row left of
+ * its wheel, U's in the spin columns right of the diagonal. */
+#define SPIN_ZERO_L(i, k) ((SPIN(k) && (i) > (k) + 1) || (SPIN(i) && (k) < (i) - 1))
+#define SPIN_ZERO_U(j) SPIN(j)
+
+/* vtb_lu_solve's sums without the terms of the structure's zeros: such a
+ * term is 0 (b stays finite until an entry that is not finite, which
+ * the full sums would give as well), and subtracting 0 changes at most the
+ * sign of a zero sum, which a later nonzero term undoes: a row whose sum
+ * is 0 is summed again over all its terms. */
+void vtb_lu_solve_spin(const double *LU, double *b)
+{
+    enum { n = VTB_FIXED_N };
+    VTB_UNROLL
+    for (int i = 1; i < n; ++i) {
+        double s = b[i];
+        int skipped = 0;
+        VTB_UNROLL
+        for (int k = 0; k < i; ++k) {
+            if (SPIN_ZERO_L(i, k)) skipped = 1;
+            else s -= LU[i * n + k] * b[k];
+        }
+        if (skipped && s == 0.0) {
+            s = b[i];
+            for (int k = 0; k < i; ++k) s -= LU[i * n + k] * b[k];
+        }
+        b[i] = s;
+    }
+    VTB_UNROLL
+    for (int i = n - 1; i >= 0; --i) {
+        double s = b[i];
+        int skipped = 0;
+        VTB_UNROLL
+        for (int j = i + 1; j < n; ++j) {
+            if (SPIN_ZERO_U(j)) skipped = 1;
+            else s -= LU[i * n + j] * b[j];
+        }
+        if (skipped && s == 0.0) {
+            s = b[i];
+            for (int j = i + 1; j < n; ++j) s -= LU[i * n + j] * b[j];
+        }
+        b[i] = s / LU[i * n + i];
+    }
+}
+
 VTB_INLINE_BODY void lu_solve_body(int n, const double *LU, const int *piv, double *b)
 {
     /* The factor swapped whole rows (LAPACK style): permute b first. */

@@ -33,6 +33,9 @@ VTB_HIDDEN int vtb_lu_spin_structure(const double *A);
  * diagonal, and x - f 0 = x for x not -0), so the same return value and,
  * where it is 0, the same A and piv. */
 VTB_HIDDEN int vtb_lu_factor_spin(double *A, int *piv);
+/* vtb_lu_solve for a factor of vtb_lu_factor_spin that returned 0: the
+ * same bits, without the terms of the structure's zeros. */
+VTB_HIDDEN void vtb_lu_solve_spin(const double *LU, double *b);
 
 /* y = A x. */
 VTB_HIDDEN void vtb_matvec(int n, const double *A, const double *x, double *y);

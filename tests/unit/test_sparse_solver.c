@@ -351,7 +351,7 @@ static void test_dense(void)
  * structure allows entries, and ones where a multiplier is too big. */
 static void test_spin_lu(void)
 {
-    int same = 0, trials = 0, unsure = 0, agree = 0;
+    int same = 0, trials = 0, unsure = 0, agree = 0, solves = 0, solves_same = 0;
     for (int t = 0; t < 3000; ++t) {
         double A[DN * DN], U[DN * DN];
         int p1[DN], p2[DN];
@@ -370,9 +370,26 @@ static void test_spin_lu(void)
         int s2 = vtb_lu_factor_spin(U, p2);
         agree += s1 == s2;
         unsure += s1 != 0;
-        if (s1 == 0 && s2 == 0)
+        if (s1 == 0 && s2 == 0) {
             same += memcmp(A, U, sizeof U) == 0 && memcmp(p1, p2, sizeof p1) == 0;
+            /* the solves: a random right-hand side, and sparse ones with
+             * signed zeros, whose sums are often exactly 0 */
+            for (int v = 0; v < 3; ++v) {
+                double b1[DN], b2[DN];
+                for (int i = 0; i < DN; ++i) {
+                    double x = uniform_pm1(&rng_state);
+                    b1[i] = v == 0 ? x : (i == t % DN ? x : (x > 0.0 ? 0.0 : -0.0));
+                    if (v == 2 && i == (t + 5) % DN) b1[i] = -x;
+                }
+                memcpy(b2, b1, sizeof b2);
+                vtb_lu_solve(DN, A, p1, b1);
+                vtb_lu_solve_spin(U, b2);
+                solves_same += memcmp(b1, b2, sizeof b1) == 0;
+                solves++;
+            }
+        }
     }
+    CHECK_INT("vtb_lu_solve_spin = vtb_lu_solve bit for bit", solves_same, solves);
     CHECK_TRUE("spin-structured matrices generated", trials == 3000);
     CHECK_INT("vtb_lu_factor_spin's status = vtb_lu_factor_unpivoted's", agree, trials);
     CHECK_TRUE("some of them unsure (a multiplier >= 1/2)", unsure > 0 && unsure < trials);
