@@ -246,6 +246,15 @@ static void find_constraints(const vtb_integrator *it, const struct vtbi_car *ca
                              const int *locked, double t1, struct wheel_constraints *wc)
 {
     wc->any = 0;
+    int any_locked = 0;
+    for (int k = 0; k < VTB_CAR_WHEELS; ++k) any_locked |= locked[k];
+    if (it->law != VTB_CONTACT_RIGID && !any_locked) { /* every wheel rolls free */
+        for (int a = 0; a < NW; ++a) {
+            wc->target[a] = 0.0;
+            wc->prescribed[a] = 0;
+        }
+        return;
+    }
     for (int a = 0; a < NW; ++a) {
         wc->target[a] = 0.0;
         wc->prescribed[a] = wheel_constraint(it, car, locked, t1, a, &wc->target[a]);
@@ -519,9 +528,9 @@ int vtbi_solve_vehicle(vtb_integrator *it, struct vtbi_car *car, struct vtbi_car
         for (int i = 0; i < NB; ++i) cs->H_body[i] = H[i];
         cs->H_body[DOF_XC] += cs->coupler_x;
         cs->H_body[DOF_THC] += cs->coupler_th;
+        const double *rx = car->vp.Rt + DOF_XC * NW, *rth = car->vp.Rt + DOF_THC * NW;
         for (int a = 0; a < NW; ++a)
-            cs->gw[a] = gw[a] - car->vp.R[a * NB + DOF_XC] * cs->coupler_x -
-                        car->vp.R[a * NB + DOF_THC] * cs->coupler_th;
+            cs->gw[a] = gw[a] - rx[a] * cs->coupler_x - rth[a] * cs->coupler_th;
         H = cs->H_body;
         gw = cs->gw;
     }
