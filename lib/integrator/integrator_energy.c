@@ -89,7 +89,8 @@ void vtbi_accumulate_vehicle_energy(vtb_integrator *it, const struct vtbi_step *
         const double *dq = cs->dq, *qdd_new = cs->qdd_new;
         double vbar[ND], Cv[ND];
         for (int i = 0; i < ND; ++i) vbar[i] = 0.5 * (car->vs.qd[i] + cs->qd_new[i]);
-        vtb_sparse21_product(&car->vp.C_sparse, vbar, Cv);
+        if (car->vp.C_grouped) vtb_sparse21_grouped_product(&car->vp.C_group, vbar, Cv);
+        else vtb_sparse21_product(&car->vp.C_sparse, vbar, Cv);
         double d = 0.0;
         for (int i = 0; i < ND; ++i) d += dq[i] * Cv[i];
         it->en.suspension_damping += d;

@@ -138,10 +138,12 @@ struct vtbi_vehicle_plan {
     double veh[VTB_VEHICLE_NKEYS]; /* copy of the vehicle's parameters */
     double M[ND * ND], C[ND * ND], K[ND * ND], Keff[ND * ND];
     struct vtb_sparse21 K_sparse, C_sparse; /* nonzeros of K and C */
-    /* K and C side by side where they have the same nonzeros (KC_same),
-     * for the history's two products in one pass */
-    struct vtb_sparse21_pair KC_sparse;
-    int KC_same;
+    /* K and C side by side where they have the same nonzeros (KC_grouped),
+     * for the history's two products in one pass, and C alone (C_grouped)
+     * for the damping work, their rows grouped by length
+     * (vtb_sparse21_group) */
+    struct vtb_sparse21_grouped KC_group, C_group;
+    int KC_grouped, C_grouped;
     double mass_diag[ND];
     double Lbb[NB * NB]; /* Cholesky factor of Keff body block */
     double Kbw[NB * NW]; /* Keff body-wheel block */

@@ -83,8 +83,9 @@ static int prepare_vehicle(vtb_integrator *it, struct vtbi_car *car)
     vtb_vehicle_assemble(p, car->vp.M, car->vp.C, car->vp.K);
     vtb_sparse21_build(car->vp.K, &car->vp.K_sparse);
     vtb_sparse21_build(car->vp.C, &car->vp.C_sparse);
-    car->vp.KC_same = vtb_sparse21_pair_build(&car->vp.K_sparse, &car->vp.C_sparse,
-                                              &car->vp.KC_sparse);
+    car->vp.KC_grouped =
+        vtb_sparse21_group(&car->vp.K_sparse, &car->vp.C_sparse, &car->vp.KC_group);
+    car->vp.C_grouped = vtb_sparse21_group(&car->vp.C_sparse, NULL, &car->vp.C_group);
     for (int i = 0; i < ND; ++i) car->vp.mass_diag[i] = car->vp.M[i * ND + i];
     for (int k = 0; k < VTB_CAR_WHEELS; ++k) car->vp.wheel_offset[k] = vtb_wheel_offset(p, k);
     for (int i = 0; i < ND * ND; ++i)

@@ -98,7 +98,8 @@ static void track_history(vtb_integrator *it)
 
 /* A car's Newmark history force H and its condensed wheel part gw.  K q
  * and C (a4 qd + a5 qdd) take one pass over their common nonzeros where
- * they have the same (each sum as the single product sums it), and
+ * they have the same (vtb_sparse21_grouped_pair_product: each sum as the
+ * single product sums it), and
  * gw = H_w - R H_b two wheel rows at a time (each row's sum in the order
  * of the body DOFs): the same roundings as the products one by one. */
 static void vehicle_history(const vtb_integrator *it, struct vtbi_car *car, const double *grade)
@@ -106,14 +107,14 @@ static void vehicle_history(const vtb_integrator *it, struct vtbi_car *car, cons
     double tmp_m[ND], Kq[ND], Cv[ND];
     const struct vtbi_newmark nm = it->nm;
     const double *qd = car->vs.qd, *qdd = car->vs.qdd;
-    if (car->vp.KC_same) {
+    if (car->vp.KC_grouped) {
         double x[2 * ND], y[2 * ND];
         for (int i = 0; i < ND; ++i) {
             tmp_m[i] = nm.a2 * qd[i] + nm.a3 * qdd[i];
             x[2 * i] = car->vs.q[i];
             x[2 * i + 1] = nm.a4 * qd[i] + nm.a5 * qdd[i];
         }
-        vtb_sparse21_pair_product(&car->vp.KC_sparse, x, y);
+        vtb_sparse21_grouped_pair_product(&car->vp.KC_group, x, y);
         for (int i = 0; i < ND; ++i) {
             Kq[i] = y[2 * i];
             Cv[i] = y[2 * i + 1];

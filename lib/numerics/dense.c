@@ -365,54 +365,95 @@ void vtb_sparse21_product(const struct vtb_sparse21 *S, const double *x, double 
     }
 }
 
-int vtb_sparse21_pair_build(const struct vtb_sparse21 *A, const struct vtb_sparse21 *B,
-                            struct vtb_sparse21_pair *P)
+int vtb_sparse21_group(const struct vtb_sparse21 *A, const struct vtb_sparse21 *B,
+                       struct vtb_sparse21_grouped *G)
 {
-    if (A->n != B->n) return 0;
-    for (int i = 0; i <= VTB_NUM_DOF; ++i)
-        if (A->row_ptr[i] != B->row_ptr[i]) return 0;
-    for (int q = 0; q < A->n; ++q)
-        if (A->col[q] != B->col[q]) return 0;
-    for (int i = 0; i < VTB_NUM_DOF; ++i)
-        P->len[i] = (unsigned char)(A->row_ptr[i + 1] - A->row_ptr[i]);
-    for (int q = 0; q < A->n; ++q) {
-        P->col2[q] = (unsigned char)(2 * A->col[q]);
-        P->val[2 * q] = A->val[q];
-        P->val[2 * q + 1] = B->val[q];
+    const int nd = VTB_NUM_DOF;
+    if (B != NULL) {
+        if (A->n != B->n) return 0;
+        for (int i = 0; i <= nd; ++i)
+            if (A->row_ptr[i] != B->row_ptr[i]) return 0;
+        for (int q = 0; q < A->n; ++q)
+            if (A->col[q] != B->col[q]) return 0;
     }
-    return 1;
+    int r = 0, t = 0;
+    for (int m = 0; m <= VTB_GROUP_MAX; ++m) {
+        G->first[m] = r;
+        for (int i = 0; i < nd; ++i) {
+            const int q0 = A->row_ptr[i];
+            if (A->row_ptr[i + 1] - q0 != m) continue;
+            G->row[r++] = (unsigned char)i;
+            for (int q = q0; q < q0 + m; ++q, ++t) {
+                G->xcol[t] = (unsigned char)(B != NULL ? 2 * A->col[q] : A->col[q]);
+                G->val[2 * t] = A->val[q];
+                G->val[2 * t + 1] = B != NULL ? B->val[q] : 0.0;
+            }
+        }
+    }
+    G->first[VTB_GROUP_MAX + 1] = r;
+    return r == nd; /* else some row is longer */
 }
 
-/* Each lane is one matrix's row sum, from 0 in the order of its columns,
- * as in vtb_sparse21_product; two nonzeros an iteration. */
-void vtb_sparse21_pair_product(const struct vtb_sparse21_pair *P, const double *x, double *y)
+/* The rows of group m (m nonzeros each) from term t on; returns the term
+ * after them.  Lane 0 only (one) or both. */
+VTB_INLINE_BODY int group_rows(const struct vtb_sparse21_grouped *G, int m, int t, int both,
+                               const double *x, double *y)
 {
-    const double *v = P->val;
-    const unsigned char *c = P->col2;
+    for (int r = G->first[m]; r < G->first[m + 1]; ++r, t += m) {
+        const unsigned char *c = G->xcol + t;
+        const double *v = G->val + 2 * t;
+        const int i = G->row[r];
 #if VTB_HAVE_PAIR
-    for (int i = 0; i < VTB_NUM_DOF; ++i) {
-        vtb_pair s = {0.0, 0.0};
-        int m = P->len[i];
-        for (; m >= 2; m -= 2, v += 4, c += 2) {
-            s += vtb_pair_load(v) * vtb_pair_load(x + c[0]);
-            s += vtb_pair_load(v + 2) * vtb_pair_load(x + c[1]);
+        if (both) {
+            vtb_pair s = {0.0, 0.0};
+            VTB_UNROLL
+            for (int k = 0; k < m; ++k) s += vtb_pair_load(v + 2 * k) * vtb_pair_load(x + c[k]);
+            vtb_pair_store(y + 2 * i, s);
+            continue;
         }
-        if (m) {
-            s += vtb_pair_load(v) * vtb_pair_load(x + c[0]);
-            v += 2;
-            c += 1;
-        }
-        vtb_pair_store(y + 2 * i, s);
-    }
 #else
-    for (int i = 0; i < VTB_NUM_DOF; ++i) {
-        double sa = 0.0, sb = 0.0;
-        for (int m = P->len[i]; m > 0; --m, v += 2, ++c) {
-            sa += v[0] * x[c[0]];
-            sb += v[1] * x[c[0] + 1];
+        if (both) {
+            double sa = 0.0, sb = 0.0;
+            for (int k = 0; k < m; ++k) {
+                sa += v[2 * k] * x[c[k]];
+                sb += v[2 * k + 1] * x[c[k] + 1];
+            }
+            y[2 * i] = sa;
+            y[2 * i + 1] = sb;
+            continue;
         }
-        y[2 * i] = sa;
-        y[2 * i + 1] = sb;
-    }
 #endif
+        double s = 0.0;
+        VTB_UNROLL
+        for (int k = 0; k < m; ++k) s += v[2 * k] * x[c[k]];
+        y[i] = s;
+    }
+    return t;
+}
+
+VTB_INLINE_BODY void grouped_product(const struct vtb_sparse21_grouped *G, int both,
+                                     const double *x, double *y)
+{
+    int t = 0;
+    t = group_rows(G, 0, t, both, x, y);
+    t = group_rows(G, 1, t, both, x, y);
+    t = group_rows(G, 2, t, both, x, y);
+    t = group_rows(G, 3, t, both, x, y);
+    t = group_rows(G, 4, t, both, x, y);
+    t = group_rows(G, 5, t, both, x, y);
+    t = group_rows(G, 6, t, both, x, y);
+    t = group_rows(G, 7, t, both, x, y);
+    (void)group_rows(G, 8, t, both, x, y);
+}
+
+void vtb_sparse21_grouped_product(const struct vtb_sparse21_grouped *G, const double *x,
+                                  double *y)
+{
+    grouped_product(G, 0, x, y);
+}
+
+void vtb_sparse21_grouped_pair_product(const struct vtb_sparse21_grouped *G, const double *x,
+                                       double *y)
+{
+    grouped_product(G, 1, x, y);
 }

@@ -57,23 +57,32 @@ VTB_HIDDEN void vtb_sparse21_build(const double *A, struct vtb_sparse21 *S);
 /* y = S x */
 VTB_HIDDEN void vtb_sparse21_product(const struct vtb_sparse21 *S, const double *x, double *y);
 
-/* Two matrices with the same nonzeros (the vehicle's K and C: a spring and
- * a damper between the same DOFs), their values side by side, so that
- * both products take one pass over the pattern. */
-struct vtb_sparse21_pair {
-    unsigned char len[VTB_NUM_DOF];          /* nonzeros of each row */
-    unsigned char col2[VTB_NUM_DOF * VTB_NUM_DOF]; /* twice their columns, row by row */
-    double val[2 * VTB_NUM_DOF * VTB_NUM_DOF]; /* A's nonzero q at 2 q, B's at 2 q + 1 */
+/* A pattern's rows grouped by their number of nonzeros (up to
+ * VTB_GROUP_MAX), so that each group's products have a fixed length, with
+ * no loop over a row's nonzeros: the vehicle's rows have 0 to 8.  One
+ * matrix (lane 0) or two with the same nonzeros (lanes 0 and 1). */
+#define VTB_GROUP_MAX 8
+struct vtb_sparse21_grouped {
+    int first[VTB_GROUP_MAX + 2];       /* group m: rows first[m] .. first[m + 1] - 1 of row */
+    unsigned char row[VTB_NUM_DOF];     /* the rows, group after group */
+    /* their columns in that order, as indices of x: twice the column for
+     * two matrices (x interleaved), the column for one */
+    unsigned char xcol[VTB_NUM_DOF * VTB_NUM_DOF];
+    double val[2 * VTB_NUM_DOF * VTB_NUM_DOF];     /* lane 0 at 2 q, lane 1 at 2 q + 1 */
 };
 
-/* P from A and B if they have the same nonzeros (returns 1), else 0 and P
- * unusable. */
-VTB_HIDDEN int vtb_sparse21_pair_build(const struct vtb_sparse21 *A, const struct vtb_sparse21 *B,
-                                       struct vtb_sparse21_pair *P);
-/* y[2 i] = (A xa)[i] and y[2 i + 1] = (B xb)[i], x holding xa[j] at 2 j and
- * xb[j] at 2 j + 1: each entry summed as vtb_sparse21_product sums it (the
- * same roundings). */
-VTB_HIDDEN void vtb_sparse21_pair_product(const struct vtb_sparse21_pair *P, const double *x,
-                                          double *y);
+/* G from A (lane 0) and B (lane 1, or NULL): returns 1, or 0 (G unusable)
+ * if B's nonzeros are not A's or a row has more than VTB_GROUP_MAX. */
+VTB_HIDDEN int vtb_sparse21_group(const struct vtb_sparse21 *A, const struct vtb_sparse21 *B,
+                                  struct vtb_sparse21_grouped *G);
+/* y = A x, each entry as vtb_sparse21_product sums it (the same bits); G
+ * of A alone. */
+VTB_HIDDEN void vtb_sparse21_grouped_product(const struct vtb_sparse21_grouped *G,
+                                             const double *x, double *y);
+/* Both at once, G of A and B: y[2 i] = (A xa)[i] and y[2 i + 1] =
+ * (B xb)[i], x holding xa[j] at 2 j and xb[j] at 2 j + 1, each entry as
+ * vtb_sparse21_product sums it (the same bits). */
+VTB_HIDDEN void vtb_sparse21_grouped_pair_product(const struct vtb_sparse21_grouped *G,
+                                                  const double *x, double *y);
 
 #endif

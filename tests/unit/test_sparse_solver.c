@@ -409,10 +409,69 @@ static void test_spin_lu(void)
     CHECK_INT("a -0 entry: not", vtb_lu_spin_structure(A), 0);
 }
 
+/* The vehicle's sparse products: rows grouped by length
+ * (vtb_sparse21_grouped_*) give vtb_sparse21_product's bits, one matrix
+ * and two with the same nonzeros; a row of more than VTB_GROUP_MAX
+ * nonzeros is refused. */
+static void test_sparse21(void)
+{
+    enum { NV = VTB_NUM_DOF };
+    static double A[NV * NV], B[NV * NV];
+    static struct vtb_sparse21 SA, SB;
+    static struct vtb_sparse21_grouped G1, G2;
+    int same1 = 0, same2 = 0, built = 0;
+    for (int t = 0; t < 200; ++t) {
+        for (int i = 0; i < NV; ++i) {
+            int m = (int)((uniform_pm1(&rng_state) + 1.0) * 4.5); /* up to 8 a row */
+            for (int j = 0; j < NV; ++j) A[i * NV + j] = B[i * NV + j] = 0.0;
+            for (int k = 0; k < m; ++k) {
+                int j = (int)((uniform_pm1(&rng_state) + 1.0) * 0.5 * NV) % NV;
+                A[i * NV + j] = uniform_pm1(&rng_state) * 1e5;
+                B[i * NV + j] = uniform_pm1(&rng_state) * 1e3 + 1.0;
+            }
+        }
+        vtb_sparse21_build(A, &SA);
+        vtb_sparse21_build(B, &SB);
+        int ok1 = vtb_sparse21_group(&SA, NULL, &G1), ok2 = vtb_sparse21_group(&SA, &SB, &G2);
+        built += ok1 && ok2;
+        double xa[NV], xb[NV], x2[2 * NV], ya[NV], yb[NV], y1[NV], y2[2 * NV];
+        for (int j = 0; j < NV; ++j) {
+            xa[j] = uniform_pm1(&rng_state);
+            xb[j] = j % 5 == 0 ? -0.0 : uniform_pm1(&rng_state) * 1e-3;
+            x2[2 * j] = xa[j];
+            x2[2 * j + 1] = xb[j];
+        }
+        vtb_sparse21_product(&SA, xa, ya);
+        vtb_sparse21_product(&SB, xb, yb);
+        vtb_sparse21_grouped_product(&G1, xa, y1);
+        vtb_sparse21_grouped_pair_product(&G2, x2, y2);
+        same1 += memcmp(ya, y1, sizeof ya) == 0;
+        int s2 = 1;
+        for (int i = 0; i < NV; ++i)
+            s2 &= memcmp(&y2[2 * i], &ya[i], sizeof(double)) == 0 &&
+                  memcmp(&y2[2 * i + 1], &yb[i], sizeof(double)) == 0;
+        same2 += s2;
+    }
+    CHECK_INT("grouped rows built (200 random patterns)", built, 200);
+    CHECK_INT("vtb_sparse21_grouped_product = vtb_sparse21_product bit for bit", same1, 200);
+    CHECK_INT("vtb_sparse21_grouped_pair_product = two vtb_sparse21_product", same2, 200);
+    for (int j = 0; j <= VTB_GROUP_MAX; ++j) A[3 * NV + j] = 1.0 + j;
+    vtb_sparse21_build(A, &SA);
+    CHECK_INT("a row of VTB_GROUP_MAX + 1 nonzeros: not grouped",
+              vtb_sparse21_group(&SA, NULL, &G1), 0);
+    B[0] = A[0] == 0.0 ? 1.0 : 0.0; /* B's nonzeros differ from A's */
+    vtb_sparse21_build(B, &SB);
+    A[3 * NV] = 0.0;
+    vtb_sparse21_build(A, &SA);
+    CHECK_INT("two matrices with other nonzeros: not grouped",
+              vtb_sparse21_group(&SA, &SB, &G2), 0);
+}
+
 int main(void)
 {
     test_spd();
     test_dense();
     test_spin_lu();
+    test_sparse21();
     return check_summary("test_sparse_solver");
 }
