@@ -133,6 +133,10 @@ struct wheel_summary {
  * change. */
 #define VTBI_LOCK_COUNT_SPEED (5.0 / 3.6)
 
+/* The wheel DOFs (0..11) that are not spins: each wheel's vertical and
+ * longitudinal (S_split's block). */
+static const int vtbi_zx_dof[8] = {0, 2, 3, 5, 6, 8, 9, 11};
+
 /* What stays constant for a vehicle during a run. */
 struct vtbi_vehicle_plan {
     double veh[VTB_VEHICLE_NKEYS]; /* copy of the vehicle's parameters */
@@ -155,6 +159,12 @@ struct vtbi_vehicle_plan {
     double S[NW * NW];   /* condensed wheel matrix */
     double St[NW * NW];  /* S transposed, for the residual's product (vtb_matvec_t) */
     int S_spin;          /* S has the spin structure (vtb_lu_spin_structure) */
+    /* S's spin rows and columns are 0 off the diagonal (S_split): S dq is
+     * the block of the other 8 rows and columns (Szx_t, transposed, in
+     * the order of zx_dof) and the spin diagonal (S_spin_diag) */
+    int S_split;
+    double Szx_t[8 * 8];
+    double S_spin_diag[VTB_CAR_WHEELS];
     double R[NW * NB];   /* Keff_wb Keff_bb^-1 */
     double Rt[NB * NW];  /* R transposed, for the history's wheel part */
     double wheel_offset[VTB_CAR_WHEELS];

@@ -123,6 +123,16 @@ static int prepare_vehicle(vtb_integrator *it, struct vtbi_car *car)
     for (int a = 0; a < NW; ++a)
         for (int b = 0; b < NW; ++b) car->vp.St[b * NW + a] = car->vp.S[a * NW + b];
     car->vp.S_spin = vtb_lu_spin_structure(car->vp.S);
+    car->vp.S_split = 1;
+    for (int a = 0; a < NW; ++a)
+        for (int b = 0; b < NW; ++b)
+            if ((a % 3 == 1 || b % 3 == 1) && a != b && car->vp.S[a * NW + b] != 0.0)
+                car->vp.S_split = 0;
+    for (int jz = 0; jz < 8; ++jz)
+        for (int rz = 0; rz < 8; ++rz)
+            car->vp.Szx_t[jz * 8 + rz] = car->vp.S[vtbi_zx_dof[rz] * NW + vtbi_zx_dof[jz]];
+    for (int k = 0; k < VTB_CAR_WHEELS; ++k)
+        car->vp.S_spin_diag[k] = car->vp.S[(3 * k + 1) * NW + 3 * k + 1];
     return VTB_OK;
 }
 

@@ -262,6 +262,32 @@ static void find_constraints(const vtb_integrator *it, const struct vtbi_car *ca
     }
 }
 
+/* r = S dq.  Where S's spin rows and columns are 0 off the diagonal
+ * (S_split), a row's sum over the other columns only: its sum starts
+ * from +0, which adding a 0 product (dq is finite) leaves as it was, and
+ * never becomes -0; a spin row's is 0 + S_pp dq_p.  Two rows at a time,
+ * each summed over the columns in order, as vtb_matvec_t sums it. */
+static void condensed_product(const struct vtbi_vehicle_plan *vp, const double *dq, double *r)
+{
+#if VTB_HAVE_PAIR
+    if (vp->S_split) {
+        vtb_pair s[4] = {{0.0, 0.0}, {0.0, 0.0}, {0.0, 0.0}, {0.0, 0.0}};
+        for (int jz = 0; jz < 8; ++jz) {
+            const double x = dq[vtbi_zx_dof[jz]];
+            for (int h = 0; h < 4; ++h) s[h] += vtb_pair_load(vp->Szx_t + 8 * jz + 2 * h) * x;
+        }
+        for (int h = 0; h < 4; ++h) {
+            r[vtbi_zx_dof[2 * h]] = s[h][0];
+            r[vtbi_zx_dof[2 * h + 1]] = s[h][1];
+        }
+        for (int k = 0; k < VTB_CAR_WHEELS; ++k)
+            r[3 * k + 1] = 0.0 + vp->S_spin_diag[k] * dq[3 * k + 1];
+        return;
+    }
+#endif
+    vtb_matvec_t(NW, vp->St, dq, r);
+}
+
 /* Wheel forces e at dq and the residual r = S dq - gw - f_w + R f_b of the
  * condensed wheel equations (constraint rows: dq - target). */
 static int wheel_residual(vtb_integrator *it, struct vtbi_car *car, const double *gw,
@@ -273,7 +299,7 @@ static int wheel_residual(vtb_integrator *it, struct vtbi_car *car, const double
     const double Rw = car->vp.veh[VTB_VEHICLE_RW];
     int s = evaluate_wheels(it, car, rv, pc, dq, 1, e);
     if (s != VTB_OK) return s;
-    vtb_matvec_t(NW, car->vp.St, dq, r);
+    condensed_product(&car->vp, dq, r);
     for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
         r[3 * k] -= gw[3 * k] + e[k].P;
         r[3 * k + 1] -= gw[3 * k + 1] + Rw * e[k].F - torque[k];
