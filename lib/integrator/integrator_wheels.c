@@ -21,35 +21,30 @@ static inline void hertz_with_compliance(double kH, const double *gz, const doub
                                          double *P, double *dP_dD, double *y_out,
                                          int derivatives)
 {
-    double y[VTB_CAR_WHEELS];
-    int iterating[VTB_CAR_WHEELS], any = 0;
-    for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
-        y[k] = D[k];
-        /* g(y) = y + gz kH y^1.5 - D is increasing and convex: Newton from
-         * y = D decreases monotonically to the root. */
-        iterating[k] = D[k] > 0.0 && gz[k] > 0.0;
-        any |= iterating[k];
-    }
 #if VTB_HAVE_PAIR
     /* Two wheels a pair, both pairs side by side: each lane does the scalar
      * iteration's operations in its order, and a lane that has stopped
      * keeps its y (the same roundings, the same iterations).  A lane that
-     * never iterates holds 1 meanwhile (a root to take) and gets D back. */
+     * never iterates holds 1 meanwhile (a root to take) and gets D back;
+     * a lane with D <= 0 takes the root of 1 at the end and gets 0. */
     enum { NP = VTB_CAR_WHEELS / 2 };
-    vtb_pair yp[NP], Dp[NP], a[NP], b[NP], tol[NP];
-    vtb_mask on[NP];
+    vtb_pair yp[NP], Dp[NP], g2[NP], a[NP], b[NP], tol[NP];
+    vtb_mask on[NP], iterating[NP], any = {0, 0};
     const vtb_mask sign = {(long long)0x8000000000000000ULL, (long long)0x8000000000000000ULL};
-    const vtb_pair ymin = {HERTZ_Y_MIN, HERTZ_Y_MIN}, one = {1.0, 1.0};
+    const vtb_pair ymin = {HERTZ_Y_MIN, HERTZ_Y_MIN}, one = {1.0, 1.0}, zero = {0.0, 0.0};
     for (int h = 0; h < NP; ++h) {
-        const vtb_pair g2 = vtb_pair_load(gz + 2 * h);
+        g2[h] = vtb_pair_load(gz + 2 * h);
         Dp[h] = vtb_pair_load(D + 2 * h);
-        on[h] = (vtb_mask){iterating[2 * h] ? -1LL : 0LL, iterating[2 * h + 1] ? -1LL : 0LL};
+        /* g(y) = y + gz kH y^1.5 - D is increasing and convex: Newton from
+         * y = D decreases monotonically to the root. */
+        iterating[h] = on[h] = (Dp[h] > 0.0) & (g2[h] > 0.0);
+        any |= on[h];
         yp[h] = vtb_pair_select(on[h], Dp[h], one);
-        a[h] = g2 * kH;         /* gz kH, as gz[k] * kH * y * sy groups it */
-        b[h] = 1.5 * g2 * kH;   /* as 1.5 * gz[k] * kH * sy */
+        a[h] = g2[h] * kH;       /* gz kH, as gz[k] * kH * y * sy groups it */
+        b[h] = 1.5 * g2[h] * kH; /* as 1.5 * gz[k] * kH * sy */
         tol[h] = HERTZ_STEP_REL * Dp[h];
     }
-    for (int i = 0; i < HERTZ_NEWTON_MAX && any; ++i) {
+    for (int i = 0; i < HERTZ_NEWTON_MAX && (any[0] | any[1]) != 0; ++i) {
         vtb_mask still = {0, 0};
         for (int h = 0; h < NP; ++h) {
             vtb_pair sy = vtb_pair_sqrt(yp[h]);
@@ -63,10 +58,32 @@ static inline void hertz_with_compliance(double kH, const double *gz, const doub
             on[h] &= ~(astep <= tol[h]);
             still |= on[h];
         }
-        any = (still[0] | still[1]) != 0;
+        any = still;
     }
-    for (int k = 0; k < VTB_CAR_WHEELS; ++k) y[k] = iterating[k] ? yp[k / 2][k % 2] : D[k];
+    /* the scalar form's end, lane by lane: P = kH y sqrt(y) and
+     * dP/dD = kc / (1 + gz kc), kc = 1.5 kH sqrt(y), or 0 where D <= 0 */
+    for (int h = 0; h < NP; ++h) {
+        const vtb_mask pos = Dp[h] > 0.0;
+        const vtb_pair y = vtb_pair_select(iterating[h], yp[h], Dp[h]);
+        const vtb_pair yr = vtb_pair_select(pos, y, one);
+        const vtb_pair sy = vtb_pair_sqrt(yr);
+        vtb_pair_store(P + 2 * h, vtb_pair_select(pos, kH * yr * sy, zero));
+        vtb_pair_store(y_out + 2 * h, vtb_pair_select(pos, y, zero));
+        if (derivatives) {
+            const vtb_pair kc = 1.5 * kH * sy;
+            vtb_pair_store(dP_dD + 2 * h, vtb_pair_select(pos, kc / (1.0 + g2[h] * kc), zero));
+        }
+    }
 #else
+    double y[VTB_CAR_WHEELS];
+    int iterating[VTB_CAR_WHEELS], any = 0;
+    for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
+        y[k] = D[k];
+        /* g(y) = y + gz kH y^1.5 - D is increasing and convex: Newton from
+         * y = D decreases monotonically to the root. */
+        iterating[k] = D[k] > 0.0 && gz[k] > 0.0;
+        any |= iterating[k];
+    }
     for (int i = 0; i < HERTZ_NEWTON_MAX && any; ++i) {
         any = 0;
         for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
@@ -81,7 +98,6 @@ static inline void hertz_with_compliance(double kH, const double *gz, const doub
             any |= iterating[k];
         }
     }
-#endif
     for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
         if (!(D[k] > 0.0)) {
             P[k] = 0.0;
@@ -97,6 +113,7 @@ static inline void hertz_with_compliance(double kH, const double *gz, const doub
         }
         y_out[k] = y[k];
     }
+#endif
 }
 
 /* Wheel k's Hertz compression D (before the rail yields under the actual
