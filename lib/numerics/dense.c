@@ -121,39 +121,13 @@ int vtb_lu_factor(int n, double *A, int *piv)
     return n == VTB_FIXED_N ? lu_factor_body(VTB_FIXED_N, A, piv) : lu_factor_body(n, A, piv);
 }
 
-/* lu_factor_body's operations without its pivot search, which would have
- * swapped no row if every multiplier is below 1/2 in size (a swap at step
- * k needs some |A[i][k]| > |A[k][k]|, a multiplier of at least 1 up to
- * its rounding); a multiplier that is not (or a NaN) makes it return 1. */
-VTB_INLINE_BODY int lu_factor_unpivoted_body(int n, double *A, int *piv)
-{
-    int unsure = 0;
-    VTB_UNROLL
-    for (int k = 0; k < n; ++k) {
-        piv[k] = k;
-        double inv = 1.0 / A[k * n + k];
-        VTB_UNROLL
-        for (int i = k + 1; i < n; ++i) {
-            double f = A[i * n + k] * inv;
-            A[i * n + k] = f;
-            unsure |= !(fabs(f) < 0.5);
-            if (f == 0.0) continue;
-            subtract_multiple(n - k - 1, f, &A[k * n + k + 1], &A[i * n + k + 1]);
-        }
-    }
-    /* the last pivot has no multiplier below it: lu_factor_body's test */
-    unsure |= !(fabs(A[n * n - 1]) > 0.0);
-    return unsure;
-}
-
-int vtb_lu_factor_unpivoted(int n, double *A, int *piv)
-{
-    return n == VTB_FIXED_N ? lu_factor_unpivoted_body(VTB_FIXED_N, A, piv)
-                            : lu_factor_unpivoted_body(n, A, piv);
-}
-
-/* The spin DOFs of the wheel matrices (vtb_lu_spin_structure). */
+/* The spin DOFs of the wheel matrices (vtb_lu_spin_structure), and the
+ * entries of a factor of vtb_lu_factor_spin that are 0 by the structure:
+ * L's in a spin column below the row after it and in a spin row left of
+ * its wheel, U's in the spin columns right of the diagonal. */
 #define SPIN(j) ((j) % 3 == 1)
+#define SPIN_ZERO_L(i, k) ((SPIN(k) && (i) > (k) + 1) || (SPIN(i) && (k) < (i) - 1))
+#define SPIN_ZERO_U(j) SPIN(j)
 
 int vtb_lu_spin_structure(const double *A)
 {
@@ -186,15 +160,12 @@ VTB_INLINE_BODY void subtract_multiple_nonspin(int k, double f, const double *x,
     if (k < VTB_FIXED_N - 1) y[VTB_FIXED_N - 1] -= f * x[VTB_FIXED_N - 1];
 }
 
-/* lu_factor_unpivoted_body's steps for n = 12.  Row k of the factor is 0
- * in the spin columns after k (each is 0 above its diagonal, and stays so:
- * the rows subtracted from it are 0 there), so the row operations skip
- * them; a multiplier the structure makes 0 (a spin column's below row
- * k + 1, a spin row's left of its column i - 1) is stored (a signed 0) but
- * needs neither the test nor the row operation. */
-int vtb_lu_factor_spin(double *A, int *piv)
+/* lu_factor_body's operations without its pivot search, which would have
+ * swapped no row if every multiplier is below 1/2 in size (a swap at step
+ * k needs some |A[i][k]| > |A[k][k]|, a multiplier of at least 1 up to
+ * its rounding); a multiplier that is not (or a NaN) makes it return 1. */
+VTB_INLINE_BODY int lu_factor_unpivoted_body(int n, double *A, int *piv, int spin)
 {
-    enum { n = VTB_FIXED_N };
     int unsure = 0;
     VTB_UNROLL
     for (int k = 0; k < n; ++k) {
@@ -204,21 +175,34 @@ int vtb_lu_factor_spin(double *A, int *piv)
         for (int i = k + 1; i < n; ++i) {
             double f = A[i * n + k] * inv;
             A[i * n + k] = f;
-            if ((SPIN(k) && i > k + 1) || (SPIN(i) && k < i - 1)) continue;
+            if (spin && SPIN_ZERO_L(i, k)) continue;
             unsure |= !(fabs(f) < 0.5);
             if (f == 0.0) continue;
-            subtract_multiple_nonspin(k, f, &A[k * n], &A[i * n]);
+            if (spin) subtract_multiple_nonspin(k, f, &A[k * n], &A[i * n]);
+            else subtract_multiple(n - k - 1, f, &A[k * n + k + 1], &A[i * n + k + 1]);
         }
     }
+    /* the last pivot has no multiplier below it: lu_factor_body's test */
     unsure |= !(fabs(A[n * n - 1]) > 0.0);
     return unsure;
 }
 
-/* Entries of a factor of vtb_lu_factor_spin that are 0 by the structure:
- * L's in a spin column below the row after it and in a spin row left of
- * its wheel, U's in the spin columns right of the diagonal. */
-#define SPIN_ZERO_L(i, k) ((SPIN(k) && (i) > (k) + 1) || (SPIN(i) && (k) < (i) - 1))
-#define SPIN_ZERO_U(j) SPIN(j)
+int vtb_lu_factor_unpivoted(int n, double *A, int *piv)
+{
+    return n == VTB_FIXED_N ? lu_factor_unpivoted_body(VTB_FIXED_N, A, piv, 0)
+                            : lu_factor_unpivoted_body(n, A, piv, 0);
+}
+
+/* lu_factor_unpivoted_body's steps for n = 12, spin set.  Row k of the
+ * factor is 0 in the spin columns after k (each is 0 above its diagonal,
+ * and stays so: the rows subtracted from it are 0 there), so the row
+ * operations skip them; a multiplier the structure makes 0 (SPIN_ZERO_L)
+ * is stored (a signed 0) but needs neither the test nor the row
+ * operation. */
+int vtb_lu_factor_spin(double *A, int *piv)
+{
+    return lu_factor_unpivoted_body(VTB_FIXED_N, A, piv, 1);
+}
 
 /* vtb_lu_solve's sums without the terms of the structure's zeros: such a
  * term is 0 (b stays finite until an entry that is not finite, which
