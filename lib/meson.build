@@ -27,6 +27,7 @@ lib_sources = files(
   'integrator/integrator_response.c',
   'integrator/integrator_wheels.c',
   'integrator/integrator_step.c',
+  'integrator/track_newmark.c',
   'integrator/integrator_energy.c',
   'integrator/integrator_query.c',
   'integrator/integrator_supports.c',

@@ -193,6 +193,10 @@ struct vtbi_track_state {
     /* scratch of a step: history right-hand side, right-hand side, the
      * iterate's rail solution, two work vectors */
     double *rhs_hist, *rhs, *u_new, *work1, *work2;
+    /* rhs_hist is the history of the present u, ud, udd (the last step's
+     * update computed it, track_newmark.c), and rhs holds it too; cleared
+     * by whatever else writes the state */
+    int hist_ready, rhs_is_hist;
     /* prescribed base motion as right-hand-side forces k b + c db per
      * free DOF (z and x rows), now and at the last step */
     double *base_force, *base_force_old;
@@ -482,6 +486,15 @@ struct vtbi_step {
     int max_iter;
     int iter;
 };
+
+/* track_newmark.c: the track's Newmark history right-hand side into
+ * ts.rhs_hist (one mass product, and a stiffness product for
+ * stiffness-proportional rail damping), and its update to u_new at a
+ * step's end without Rayleigh damping, which returns the supports'
+ * damping work and, where the mesh allows, leaves the next step's history
+ * ready in rhs_hist and rhs (ts.hist_ready, ts.rhs_is_hist). */
+VTB_HIDDEN void vtbi_track_history(vtb_integrator *it);
+VTB_HIDDEN double vtbi_track_update(vtb_integrator *it);
 
 VTB_HIDDEN int vtbi_step_once(vtb_integrator *it);
 

@@ -393,6 +393,7 @@ void vtbi_release_prepared(vtb_integrator *it)
     it->tp.green_ok = 0;
     it->tp.n_support = 0;
     it->ts.base_active = it->ts.base_active_old = 0;
+    it->ts.hist_ready = it->ts.rhs_is_hist = 0;
     it->prepared = 0;
 }
 
@@ -460,6 +461,7 @@ int vtb_integrator_init(vtb_integrator *it)
         initial_car_state(it, &it->cars[c], it->n_couplers > 0 ? cf : NULL);
     }
     if (it->tp.has_track) {
+        it->ts.hist_ready = it->ts.rhs_is_hist = 0; /* a new state */
         memset(it->ts.ud, 0, (size_t)it->tp.fe.n_dof * sizeof(double));
         memset(it->ts.udd, 0, (size_t)it->tp.fe.n_dof * sizeof(double));
         /* section 11: the loads' and bases' start, the envelope */

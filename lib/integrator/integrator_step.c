@@ -54,48 +54,6 @@ static int step_fail(vtb_integrator *it, int status)
     return status;
 }
 
-/* The track's Newmark history right-hand side: one sparse mass product
- * (and a stiffness product for stiffness-proportional rail damping). */
-static void track_history(vtb_integrator *it)
-{
-    const struct vtb_fe *fe = &it->tp.fe;
-    const int n = fe->n_dof;
-    const double ar = it->tp.track->p[VTB_TRACK_AR], br = it->tp.track->p[VTB_TRACK_BR];
-    const double a0 = it->nm.a0, a1 = it->nm.a1, a2 = it->nm.a2, a3 = it->nm.a3,
-                 a4 = it->nm.a4, a5 = it->nm.a5;
-    const double *restrict u = it->ts.u, *restrict ud = it->ts.ud, *restrict udd = it->ts.udd;
-    const double *restrict c_sup = fe->support_damping;
-    double *restrict wm = it->ts.work1, *restrict wc = it->ts.work2, *restrict h = it->ts.rhs_hist;
-    int i0 = 0;
-#if VTB_HAVE_PAIR
-    for (; i0 + 2 <= n; i0 += 2) {
-        vtb_pair up = vtb_pair_load(u + i0), vp = vtb_pair_load(ud + i0),
-                 ap = vtb_pair_load(udd + i0);
-        vtb_pair c = a1 * up + a4 * vp + a5 * ap;
-        vtb_pair_store(wc + i0, c);
-        vtb_pair_store(wm + i0, a0 * up + a2 * vp + a3 * ap + ar * c);
-    }
-#endif
-    for (int i = i0; i < n; ++i) {
-        wc[i] = a1 * u[i] + a4 * ud[i] + a5 * udd[i];
-        wm[i] = a0 * u[i] + a2 * ud[i] + a3 * udd[i] + ar * wc[i];
-    }
-    wm[n] = wc[n] = 0.0;
-    vtb_fe_element_product(fe, 'm', wm, h);
-    i0 = 0;
-#if VTB_HAVE_PAIR
-    for (; i0 + 2 <= n; i0 += 2)
-        vtb_pair_store(h + i0, vtb_pair_load(h + i0) +
-                                   vtb_pair_load(c_sup + i0) * vtb_pair_load(wc + i0));
-#endif
-    for (int i = i0; i < n; ++i) h[i] += c_sup[i] * wc[i];
-    if (br != 0.0) { /* stiffness-proportional rail damping */
-        double *restrict tmp = it->ts.rhs;
-        vtb_fe_element_product(fe, 'k', wc, tmp);
-        for (int i = 0; i < n; ++i) h[i] += br * tmp[i];
-    }
-}
-
 /* A car's Newmark history force H and its condensed wheel part gw. */
 static void vehicle_history(const vtb_integrator *it, struct vtbi_car *car, const double *grade)
 {
@@ -161,7 +119,9 @@ static int step_begin(vtb_integrator *it, struct vtbi_step *st)
         if (cs->resistance != 0.0) grade[DOF_XC] -= cs->resistance;
         vehicle_history(it, car, grade);
     }
-    if (it->tp.has_track) track_history(it);
+    /* the track's history, unless the last step's update left it ready
+     * (track_newmark.c) */
+    if (it->tp.has_track && !it->ts.hist_ready) vtbi_track_history(it);
     /* section 11: loaded supports, their switch, the rail loads at t1 */
     if (it->tp.has_track && it->rl.active) vtbi_rail_begin(it, st->t1);
     /* the built-in speed holding, slide protection and fade, after the
@@ -194,7 +154,9 @@ static int step_begin(vtb_integrator *it, struct vtbi_step *st)
  * corrections). */
 static void track_rhs(vtb_integrator *it, int carried)
 {
-    memcpy(it->ts.rhs, it->ts.rhs_hist, (size_t)it->tp.fe.n_dof * sizeof(double));
+    if (!it->ts.rhs_is_hist) /* the last step's update left it there */
+        memcpy(it->ts.rhs, it->ts.rhs_hist, (size_t)it->tp.fe.n_dof * sizeof(double));
+    it->ts.rhs_is_hist = 0;
     for (int c = 0; c < it->n_cars; ++c) {
         const struct vtbi_car_step *cs = &it->car_steps[c];
         if (carried)
@@ -612,31 +574,9 @@ static void step_commit_track(vtb_integrator *it)
             u[i] = un[i];
             ud[i] = v_new;
         }
+        it->ts.hist_ready = it->ts.rhs_is_hist = 0;
     } else {
-        int i0 = 0;
-#if VTB_HAVE_PAIR
-        const double a0 = nm.a0, a1 = nm.a1, a2 = nm.a2, a3 = nm.a3, a4 = nm.a4, a5 = nm.a5;
-        for (; i0 + 2 <= n; i0 += 2) {
-            vtb_pair d = vtb_pair_load(un + i0) - vtb_pair_load(u + i0);
-            vtb_pair v = vtb_pair_load(ud + i0), a = vtb_pair_load(udd + i0);
-            vtb_pair v_new = a1 * d - a4 * v - a5 * a;
-            vtb_pair_store(udd + i0, a0 * d - a2 * v - a3 * a);
-            vtb_pair work = vtb_pair_load(c_sup + i0) * d * (0.5 * (v + v_new));
-            /* summed in the scalar loop's order */
-            damp += work[0];
-            damp += work[1];
-            vtb_pair_store(u + i0, vtb_pair_load(un + i0));
-            vtb_pair_store(ud + i0, v_new);
-        }
-#endif
-        for (int i = i0; i < n; ++i) {
-            double d = un[i] - u[i];
-            double v_new = vtbi_newmark_velocity(&nm, d, ud[i], udd[i]);
-            udd[i] = vtbi_newmark_acceleration(&nm, d, ud[i], udd[i]);
-            damp += c_sup[i] * d * (0.5 * (ud[i] + v_new));
-            u[i] = un[i];
-            ud[i] = v_new;
-        }
+        damp = vtbi_track_update(it); /* with the next step's history */
     }
     if (ar != 0.0) damp += ar * vtb_fe_quadratic(&it->tp.fe, it->tp.fe.m, du, vb);
     if (br != 0.0) damp += br * vtb_fe_quadratic(&it->tp.fe, it->tp.fe.k, du, vb);

@@ -202,6 +202,9 @@ int vtb_integrator_solve_static(vtb_integrator *it)
     const struct vtb_fe *fe = &it->tp.fe;
     const size_t bytes = (size_t)fe->n_dof * sizeof(double);
     double *rhs = it->ts.rhs, *un = it->ts.u_new;
+    /* rhs is used here, and u, ud, udd change below: the next step's
+     * history is to be computed again (track_newmark.c) */
+    it->ts.hist_ready = it->ts.rhs_is_hist = 0;
     memset(rhs, 0, bytes);
     /* the wheels' present contact forces where they are */
     for (int c = 0; c < it->n_cars; ++c) {

@@ -4,6 +4,7 @@
 #include "rail_fe.h"
 
 #include "band_solver.h"
+#include "pair.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -259,11 +260,108 @@ static inline void node_rows(const double *restrict S, const double *l, const do
     o[2] = S[12] * l[2] + S[13] * c[2] + S[14] * r[2];
 }
 
+/* The rows of node DOFs i..i+2 of S w into out; with `add`, plus add's,
+ * into out and out2 (which are not touched without it). */
+static inline void node_out(const double *restrict S, const double *l, const double *c,
+                            const double *r, int with_add, const double *restrict add,
+                            double *restrict out, double *restrict out2, int i)
+{
+    if (!with_add) {
+        node_rows(S, l, c, r, out + i);
+        return;
+    }
+    double o[3];
+    node_rows(S, l, c, r, o);
+    for (int d = 0; d < 3; ++d) out[i + d] = out2[i + d] = o[d] + add[i + d];
+}
+
+#if VTB_HAVE_PAIR
+static inline vtb_pair both(double x) { return (vtb_pair){x, x}; }
+
+/* node_out over the free nodes k0 .. k0 + 2 m - 1, two at a time in pairs
+ * of doubles: a node's z and th rows (node_rows' o[0], o[1]) in the two
+ * lanes of one pair, the x rows of the two nodes in another; the same
+ * arithmetic as node_rows (an element's products and sums in its order). */
+static inline void node_pairs(const double *restrict S, const double *restrict w, int with_add,
+                              const double *restrict add, double *restrict out,
+                              double *restrict out2, int k0, int m)
+{
+    const vtb_pair S0 = {S[0], S[6]}, S1 = {S[1], S[7]}, S2 = {S[2], S[8]}, S3 = {S[3], S[9]},
+                   S4 = {S[4], S[10]}, S5 = {S[5], S[11]};
+    const double S12 = S[12], S13 = S[13], S14 = S[14];
+    /* the nodes before (p) and at (a) the pair's first: z, th both lanes, x */
+    const double *wp = w + 3 * (k0 - 1);
+    vtb_pair zp = both(wp[0]), tp = both(wp[1]), za = both(wp[3]), ta = both(wp[4]);
+    double xp = wp[2], xa = wp[5];
+    for (int j = 0; j < m; ++j) {
+        const int i = 3 * (k0 + 2 * j); /* the pair's first DOF */
+        const double *wb = w + i + 3;
+        vtb_pair zb = both(wb[0]), tb = both(wb[1]), zn = both(wb[3]), tn = both(wb[4]);
+        double xb = wb[2], xn = wb[5];
+        vtb_pair oa = S0 * zp + S1 * tp + S2 * za + S3 * ta + S4 * zb + S5 * tb;
+        vtb_pair ob = S0 * za + S1 * ta + S2 * zb + S3 * tb + S4 * zn + S5 * tn;
+        vtb_pair ox = S12 * (vtb_pair){xp, xa} + S13 * (vtb_pair){xa, xb} +
+                      S14 * (vtb_pair){xb, xn};
+        if (with_add) {
+            oa += vtb_pair_load(add + i);
+            ob += vtb_pair_load(add + i + 3);
+            ox += (vtb_pair){add[i + 2], add[i + 5]};
+        }
+        vtb_pair_store(out + i, oa);
+        out[i + 2] = ox[0];
+        vtb_pair_store(out + i + 3, ob);
+        out[i + 5] = ox[1];
+        if (with_add) {
+            vtb_pair_store(out2 + i, oa);
+            out2[i + 2] = ox[0];
+            vtb_pair_store(out2 + i + 3, ob);
+            out2[i + 5] = ox[1];
+        }
+        zp = zb;
+        tp = tb;
+        xp = xb;
+        za = zn;
+        ta = tn;
+        xa = xn;
+    }
+}
+#endif
+
+/* out = S w (with_add: out, out2 = S w + add) node by node, the free DOFs
+ * numbered 3 a node. */
+static inline void node_product(const struct vtb_fe *fe, const double *restrict S,
+                                const double *restrict w, int with_add, const double *restrict add,
+                                double *restrict out, double *restrict out2)
+{
+    static const double fixed[3] = {0.0, 0.0, 0.0};
+    const int nf = fe->n_dof / 3; /* free nodes, numbered 3 DOFs after 3 */
+    out[fe->n_dof] = 0.0;
+    if (nf == 1) {
+        node_out(S, fe->periodic ? w : fixed, w, fe->periodic ? w : fixed, with_add, add, out,
+                 out2, 0);
+        return;
+    }
+    /* the first and last free nodes: their neighbour round the ring, or a
+     * fixed end of the long track */
+    const double *last = w + 3 * (nf - 1);
+    node_out(S, fe->periodic ? last : fixed, w, w + 3, with_add, add, out, out2, 0);
+    int k = 1;
+#if VTB_HAVE_PAIR
+    const int m = (nf - 2) / 2; /* pairs of the nodes 1 .. nf - 2 */
+    node_pairs(S, w, with_add, add, out, out2, 1, m);
+    k += 2 * m;
+#endif
+    for (; k < nf - 1; ++k) {
+        const double *c = w + 3 * k;
+        node_out(S, c - 3, c, c + 3, with_add, add, out, out2, 3 * k);
+    }
+    node_out(S, last - 3, last, fe->periodic ? w : fixed, with_add, add, out, out2, 3 * (nf - 1));
+}
+
 void vtb_fe_element_product(const struct vtb_fe *fe, char which, const double *restrict w,
                             double *restrict out)
 {
     const double *S = which == 'm' ? fe->ms : fe->ks;
-    static const double fixed[3] = {0.0, 0.0, 0.0};
     if (fe->free_ends) { /* not 3 free DOFs a node: by the assembled CSR rows */
         const double *A = which == 'm' ? fe->m : fe->k;
         for (int r = 0; r < fe->n_dof; ++r) {
@@ -274,21 +372,14 @@ void vtb_fe_element_product(const struct vtb_fe *fe, char which, const double *r
         out[fe->n_dof] = 0.0;
         return;
     }
-    const int nf = fe->n_dof / 3; /* free nodes, numbered 3 DOFs after 3 */
-    out[fe->n_dof] = 0.0;
-    if (nf == 1) {
-        node_rows(S, fe->periodic ? w : fixed, w, fe->periodic ? w : fixed, out);
-        return;
-    }
-    /* the first and last free nodes: their neighbour round the ring, or a
-     * fixed end of the long track */
-    const double *last = w + 3 * (nf - 1);
-    node_rows(S, fe->periodic ? last : fixed, w, w + 3, out);
-    for (int k = 1; k < nf - 1; ++k) {
-        const double *c = w + 3 * k;
-        node_rows(S, c - 3, c, c + 3, out + 3 * k);
-    }
-    node_rows(S, last - 3, last, fe->periodic ? w : fixed, out + 3 * (nf - 1));
+    node_product(fe, S, w, 0, NULL, out, NULL);
+}
+
+void vtb_fe_mass_product_add(const struct vtb_fe *fe, const double *restrict w,
+                             const double *restrict add, double *restrict out,
+                             double *restrict out2)
+{
+    node_product(fe, fe->ms, w, 1, add, out, out2);
 }
 
 double vtb_fe_track_position(const struct vtb_fe *fe, double x)

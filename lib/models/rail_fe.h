@@ -51,6 +51,14 @@ struct vtb_fe {
 VTB_HIDDEN void vtb_fe_element_product(const struct vtb_fe *fe, char which,
                                        const double *restrict w, double *restrict out);
 
+/* out = M w + add, as vtb_fe_element_product(fe, 'm', w, out) and then
+ * out[i] += add[i] (the same arithmetic), written to out2 too (n_dof
+ * entries; out[n_dof] is scratch); only without free ends (3 free DOFs a
+ * node). */
+VTB_HIDDEN void vtb_fe_mass_product_add(const struct vtb_fe *fe, const double *restrict w,
+                                        const double *restrict add, double *restrict out,
+                                        double *restrict out2);
+
 /* x' A y for A one of the CSR value arrays (fe->k or fe->m). */
 VTB_HIDDEN double vtb_fe_quadratic(const struct vtb_fe *fe, const double *vals, const double *x,
                                    const double *y);

@@ -1,0 +1,142 @@
+/*
+ * The track's Newmark sweeps over its DOFs (docs/MODEL.md section 5): the
+ * history right-hand side a step starts from, and the update that ends it.
+ *
+ * The history of a step is a function of the track's state only (u, ud,
+ * udd, with the run's constant Newmark constants, mass and support
+ * damping).  The update of step n writes that state for step n + 1 and
+ * holds it in registers, so, without Rayleigh damping and on a mesh of 3
+ * free DOFs a node, the same sweep computes step n + 1's history too:
+ * wm = a0 u + a2 ud + a3 udd + ar wc and wc = a1 u + a4 ud + a5 udd per
+ * DOF, the mass product node by node a block of two nodes behind (a
+ * node's rows need its neighbours' wm; the ring's first nodes, which need
+ * its last, and the long track's ends are done after the sweep), and the
+ * support damping's c_sup wc.  Every element is the same arithmetic in the
+ * same order as vtbi_track_history's, so the results are bit for bit the
+ * same; the sweep also leaves the history in rhs, which the step's first
+ * right-hand side then takes without a copy.  ts.hist_ready says that
+ * rhs_hist is the history of the present state: whatever else writes the
+ * state (init, vtb_integrator_solve_static) clears it, and a step whose
+ * history is not ready computes it as before.
+ */
+#include <string.h>
+
+#include "integrator_impl.h"
+#include "pair.h"
+
+void vtbi_track_history(vtb_integrator *it)
+{
+    const struct vtb_fe *fe = &it->tp.fe;
+    const int n = fe->n_dof;
+    const double ar = it->tp.track->p[VTB_TRACK_AR], br = it->tp.track->p[VTB_TRACK_BR];
+    const double a0 = it->nm.a0, a1 = it->nm.a1, a2 = it->nm.a2, a3 = it->nm.a3,
+                 a4 = it->nm.a4, a5 = it->nm.a5;
+    const double *restrict u = it->ts.u, *restrict ud = it->ts.ud, *restrict udd = it->ts.udd;
+    const double *restrict c_sup = fe->support_damping;
+    double *restrict wm = it->ts.work1, *restrict wc = it->ts.work2, *restrict h = it->ts.rhs_hist;
+    int i0 = 0;
+#if VTB_HAVE_PAIR
+    for (; i0 + 2 <= n; i0 += 2) {
+        vtb_pair up = vtb_pair_load(u + i0), vp = vtb_pair_load(ud + i0),
+                 ap = vtb_pair_load(udd + i0);
+        vtb_pair c = a1 * up + a4 * vp + a5 * ap;
+        vtb_pair_store(wc + i0, c);
+        vtb_pair_store(wm + i0, a0 * up + a2 * vp + a3 * ap + ar * c);
+    }
+#endif
+    for (int i = i0; i < n; ++i) {
+        wc[i] = a1 * u[i] + a4 * ud[i] + a5 * udd[i];
+        wm[i] = a0 * u[i] + a2 * ud[i] + a3 * udd[i] + ar * wc[i];
+    }
+    wm[n] = wc[n] = 0.0;
+    vtb_fe_element_product(fe, 'm', wm, h);
+    i0 = 0;
+#if VTB_HAVE_PAIR
+    for (; i0 + 2 <= n; i0 += 2)
+        vtb_pair_store(h + i0, vtb_pair_load(h + i0) +
+                                   vtb_pair_load(c_sup + i0) * vtb_pair_load(wc + i0));
+#endif
+    for (int i = i0; i < n; ++i) h[i] += c_sup[i] * wc[i];
+    if (br != 0.0) { /* stiffness-proportional rail damping */
+        double *restrict tmp = it->ts.rhs;
+        vtb_fe_element_product(fe, 'k', wc, tmp);
+        for (int i = 0; i < n; ++i) h[i] += br * tmp[i];
+    }
+    it->ts.hist_ready = 1;
+}
+
+/* What the update reads and writes, copied out of the integrator so that
+ * its stores to the vectors are not taken to move the constants. */
+struct sweep {
+    struct vtbi_newmark nm;
+    double ar;
+    double *u, *ud, *udd, *wm, *cw;
+    const double *un, *c_sup;
+};
+
+/* The Newmark update of every DOF: u, ud, udd move on to u_new; returns
+ * the supports' damping work c_sup d (ud + v_new) / 2 summed in DOF order.
+ * With `history` the next step's wm and c_sup wc too, from the new state
+ * held in registers, as vtbi_track_history computes them. */
+static inline double update_sweep(const struct sweep *sw, int n, int history)
+{
+    const struct vtbi_newmark *nm = &sw->nm;
+    double *restrict u = sw->u, *restrict ud = sw->ud, *restrict udd = sw->udd;
+    double *restrict wm = sw->wm, *restrict cw = sw->cw;
+    const double *restrict un = sw->un, *restrict c_sup = sw->c_sup;
+    const double ar = sw->ar;
+    double damp = 0.0;
+    int i0 = 0;
+#if VTB_HAVE_PAIR
+    for (; i0 + 2 <= n; i0 += 2) {
+        vtb_pair x = vtb_pair_load(un + i0), cs = vtb_pair_load(c_sup + i0);
+        vtb_pair d = x - vtb_pair_load(u + i0);
+        vtb_pair v = vtb_pair_load(ud + i0), a = vtb_pair_load(udd + i0);
+        vtb_pair v_new = nm->a1 * d - nm->a4 * v - nm->a5 * a;
+        vtb_pair a_new = nm->a0 * d - nm->a2 * v - nm->a3 * a;
+        vtb_pair work = cs * d * (0.5 * (v + v_new));
+        damp += work[0]; /* summed in the scalar loop's order */
+        damp += work[1];
+        vtb_pair_store(u + i0, x);
+        vtb_pair_store(ud + i0, v_new);
+        vtb_pair_store(udd + i0, a_new);
+        if (history) {
+            vtb_pair c = nm->a1 * x + nm->a4 * v_new + nm->a5 * a_new;
+            vtb_pair_store(wm + i0, nm->a0 * x + nm->a2 * v_new + nm->a3 * a_new + ar * c);
+            vtb_pair_store(cw + i0, cs * c);
+        }
+    }
+#endif
+    for (int i = i0; i < n; ++i) {
+        double d = un[i] - u[i];
+        double v_new = vtbi_newmark_velocity(nm, d, ud[i], udd[i]);
+        udd[i] = vtbi_newmark_acceleration(nm, d, ud[i], udd[i]);
+        damp += c_sup[i] * d * (0.5 * (ud[i] + v_new));
+        u[i] = un[i];
+        ud[i] = v_new;
+        if (history) {
+            double c = nm->a1 * u[i] + nm->a4 * ud[i] + nm->a5 * udd[i];
+            wm[i] = nm->a0 * u[i] + nm->a2 * ud[i] + nm->a3 * udd[i] + ar * c;
+            cw[i] = c_sup[i] * c;
+        }
+    }
+    return damp;
+}
+
+double vtbi_track_update(vtb_integrator *it)
+{
+    const struct vtb_fe *fe = &it->tp.fe;
+    const struct sweep sw = {it->nm,       it->tp.track->p[VTB_TRACK_AR],
+                             it->ts.u,     it->ts.ud,
+                             it->ts.udd,   it->ts.work1,
+                             it->ts.work2, it->ts.u_new,
+                             fe->support_damping};
+    if (fe->free_ends) { /* the mass product goes by CSR rows: as before */
+        it->ts.hist_ready = it->ts.rhs_is_hist = 0;
+        return update_sweep(&sw, fe->n_dof, 0);
+    }
+    double damp = update_sweep(&sw, fe->n_dof, 1);
+    vtb_fe_mass_product_add(fe, sw.wm, sw.cw, it->ts.rhs_hist, it->ts.rhs);
+    it->ts.hist_ready = it->ts.rhs_is_hist = 1;
+    return damp;
+}
