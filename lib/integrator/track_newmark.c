@@ -6,18 +6,17 @@
  * udd, with the run's constant Newmark constants, mass and support
  * damping).  The update of step n writes that state for step n + 1 and
  * holds it in registers, so, without Rayleigh damping and on a mesh of 3
- * free DOFs a node, the same sweep computes step n + 1's history too:
- * wm = a0 u + a2 ud + a3 udd + ar wc and wc = a1 u + a4 ud + a5 udd per
- * DOF, the mass product node by node a block of two nodes behind (a
- * node's rows need its neighbours' wm; the ring's first nodes, which need
- * its last, and the long track's ends are done after the sweep), and the
- * support damping's c_sup wc.  Every element is the same arithmetic in the
- * same order as vtbi_track_history's, so the results are bit for bit the
- * same; the sweep also leaves the history in rhs, which the step's first
- * right-hand side then takes without a copy.  ts.hist_ready says that
- * rhs_hist is the history of the present state: whatever else writes the
- * state (init, vtb_integrator_solve_static) clears it, and a step whose
- * history is not ready computes it as before.
+ * free DOFs a node (no free ends), the same sweep computes step n + 1's
+ * wm = a0 u + a2 ud + a3 udd + ar wc and c_sup wc (wc = a1 u + a4 ud +
+ * a5 udd) per DOF, and one node-by-node pass then gives h = M wm +
+ * c_sup wc into rhs_hist and into rhs, which the step's first right-hand
+ * side then takes without a copy.  Every element is the same arithmetic
+ * in the same order as vtbi_track_history's, so the results are bit for
+ * bit the same.  ts.hist_ready says that rhs_hist is the history of the
+ * present state and ts.rhs_is_hist that rhs holds it: whatever else
+ * writes the state or rhs (init, reset, vtb_integrator_solve_static)
+ * clears them, and a step whose history is not ready computes it from
+ * the state (vtbi_track_history).
  */
 #include <string.h>
 

@@ -19,6 +19,8 @@ unit_tests = {
   'test_spd_singular' : vtbrake_internal_dep,
   # the track's two-band solve against CHOLMOD's full solve
   'test_track_solve' : vtbrake_internal_dep,
+  # the history a step's update leaves ready against the step's own
+  'test_track_history' : vtbrake_internal_dep,
 }
 
 foreach name, dep : unit_tests
