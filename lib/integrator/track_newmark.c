@@ -73,11 +73,18 @@ struct sweep {
     const double *un, *c_sup;
 };
 
+#if VTB_HAVE_PAIR
+/* k x, or x itself when `unit` says that k is 1 (which the product gives
+ * bit for bit: a3 and a4 of the default Newmark, beta 1/4, gamma 1/2). */
+static inline vtb_pair scaled(double k, vtb_pair x, int unit) { return unit ? x : k * x; }
+#endif
+
 /* The Newmark update of every DOF: u, ud, udd move on to u_new; returns
  * the supports' damping work c_sup d (ud + v_new) / 2 summed in DOF order.
  * With `history` the next step's wm and c_sup wc too, from the new state
- * held in registers, as vtbi_track_history computes them. */
-static inline double update_sweep(const struct sweep *sw, int n, int history)
+ * held in registers, as vtbi_track_history computes them.  `unit`: a3 and
+ * a4 are 1 (their products are skipped in the pairs). */
+static inline double update_sweep(const struct sweep *sw, int n, int history, int unit)
 {
     const struct vtbi_newmark *nm = &sw->nm;
     double *restrict u = sw->u, *restrict ud = sw->ud, *restrict udd = sw->udd;
@@ -86,13 +93,14 @@ static inline double update_sweep(const struct sweep *sw, int n, int history)
     const double ar = sw->ar;
     double damp = 0.0;
     int i0 = 0;
+    (void)unit; /* the pairs' only */
 #if VTB_HAVE_PAIR
     for (; i0 + 2 <= n; i0 += 2) {
         vtb_pair x = vtb_pair_load(un + i0), cs = vtb_pair_load(c_sup + i0);
         vtb_pair d = x - vtb_pair_load(u + i0);
         vtb_pair v = vtb_pair_load(ud + i0), a = vtb_pair_load(udd + i0);
-        vtb_pair v_new = nm->a1 * d - nm->a4 * v - nm->a5 * a;
-        vtb_pair a_new = nm->a0 * d - nm->a2 * v - nm->a3 * a;
+        vtb_pair v_new = nm->a1 * d - scaled(nm->a4, v, unit) - nm->a5 * a;
+        vtb_pair a_new = nm->a0 * d - nm->a2 * v - scaled(nm->a3, a, unit);
         vtb_pair work = cs * d * (0.5 * (v + v_new));
         damp += work[0]; /* summed in the scalar loop's order */
         damp += work[1];
@@ -100,8 +108,9 @@ static inline double update_sweep(const struct sweep *sw, int n, int history)
         vtb_pair_store(ud + i0, v_new);
         vtb_pair_store(udd + i0, a_new);
         if (history) {
-            vtb_pair c = nm->a1 * x + nm->a4 * v_new + nm->a5 * a_new;
-            vtb_pair_store(wm + i0, nm->a0 * x + nm->a2 * v_new + nm->a3 * a_new + ar * c);
+            vtb_pair c = nm->a1 * x + scaled(nm->a4, v_new, unit) + nm->a5 * a_new;
+            vtb_pair_store(wm + i0,
+                           nm->a0 * x + nm->a2 * v_new + scaled(nm->a3, a_new, unit) + ar * c);
             vtb_pair_store(cw + i0, cs * c);
         }
     }
@@ -132,9 +141,10 @@ double vtbi_track_update(vtb_integrator *it)
                              fe->support_damping};
     if (fe->free_ends) { /* the mass product goes by CSR rows: as before */
         it->ts.hist_ready = it->ts.rhs_is_hist = 0;
-        return update_sweep(&sw, fe->n_dof, 0);
+        return update_sweep(&sw, fe->n_dof, 0, 0);
     }
-    double damp = update_sweep(&sw, fe->n_dof, 1);
+    double damp = sw.nm.a3 == 1.0 && sw.nm.a4 == 1.0 ? update_sweep(&sw, fe->n_dof, 1, 1)
+                                                     : update_sweep(&sw, fe->n_dof, 1, 0);
     vtb_fe_mass_product_add(fe, sw.wm, sw.cw, it->ts.rhs_hist, it->ts.rhs);
     it->ts.hist_ready = it->ts.rhs_is_hist = 1;
     return damp;

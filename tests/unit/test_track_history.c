@@ -4,8 +4,8 @@
  * the one the step computes from the state when it is not ready.
  *
  * For rings and long tracks of an even and an odd number of free nodes,
- * a finer mesh, free ends and Rayleigh damping (the last two keep the
- * step's own history): after every step the ready history is bit for bit
+ * a finer mesh, a Newmark other than the default (a3, a4 not 1), free
+ * ends and Rayleigh damping (the last two keep the step's own history): after every step the ready history is bit for bit
  * the one vtbi_track_history computes from the state, and rhs holds it
  * when the integrator says so; a second integrator whose history is
  * forced to be computed at every step's start ends with the same state,
@@ -24,6 +24,7 @@ struct setup {
     const char *name;
     int kind;
     double length, per_span, ar, free_ends;
+    double beta; /* with gamma 0.55; 0: the default Newmark (1/4, 1/2) */
     int fused; /* whether the update is to leave the history ready */
 };
 
@@ -38,6 +39,10 @@ static vtb_integrator *make(const struct setup *s, vtb_vehicle *v, vtb_contact *
     if (s->free_ends != 0.0) vtb_track_set(t, VTB_TRACK_FREE_ENDS, s->free_ends);
     vtb_integrator_create(v, t, c, &it);
     vtb_track_free(t);
+    if (s->beta > 0.0) /* a3, a4 not 1: the update's general form */
+        CHECK_TRUE("beta and gamma set",
+                   vtb_integrator_set_option(it, VTB_OPT_BETA, s->beta) == VTB_OK &&
+                       vtb_integrator_set_option(it, VTB_OPT_GAMMA, 0.55) == VTB_OK);
     return it;
 }
 
@@ -117,13 +122,14 @@ int main(void)
     vtb_vehicle_create(&v);
     vtb_contact_create(&c);
     const struct setup setups[] = {
-        {"ring, 200 nodes", VTB_TRACK_CIRCULAR, 0.0, 0.0, 0.0, 0.0, 1},
-        {"ring, 201 nodes", VTB_TRACK_CIRCULAR, 120.6, 0.0, 0.0, 0.0, 1},
-        {"ring, 2 elements a span", VTB_TRACK_CIRCULAR, 60.0, 2.0, 0.0, 0.0, 1},
-        {"long, 199 free nodes", VTB_TRACK_LONG, 120.0, 0.0, 0.0, 0.0, 1},
-        {"long, 200 free nodes", VTB_TRACK_LONG, 120.6, 0.0, 0.0, 0.0, 1},
-        {"long, free ends", VTB_TRACK_LONG, 120.0, 0.0, 0.0, 1.0, 0},
-        {"ring, Rayleigh damping", VTB_TRACK_CIRCULAR, 0.0, 0.0, 2.0, 0.0, 0},
+        {"ring, 200 nodes", VTB_TRACK_CIRCULAR, 0.0, 0.0, 0.0, 0.0, 0.0, 1},
+        {"ring, 201 nodes", VTB_TRACK_CIRCULAR, 120.6, 0.0, 0.0, 0.0, 0.0, 1},
+        {"ring, 2 elements a span", VTB_TRACK_CIRCULAR, 60.0, 2.0, 0.0, 0.0, 0.0, 1},
+        {"ring, beta 0.3, gamma 0.55", VTB_TRACK_CIRCULAR, 0.0, 0.0, 0.0, 0.0, 0.3, 1},
+        {"long, 199 free nodes", VTB_TRACK_LONG, 120.0, 0.0, 0.0, 0.0, 0.0, 1},
+        {"long, 200 free nodes", VTB_TRACK_LONG, 120.6, 0.0, 0.0, 0.0, 0.0, 1},
+        {"long, free ends", VTB_TRACK_LONG, 120.0, 0.0, 0.0, 1.0, 0.0, 0},
+        {"ring, Rayleigh damping", VTB_TRACK_CIRCULAR, 0.0, 0.0, 2.0, 0.0, 0.0, 0},
     };
     for (size_t k = 0; k < sizeof setups / sizeof setups[0]; ++k) run(&setups[k], v, c);
     vtb_contact_free(c);
