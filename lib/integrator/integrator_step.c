@@ -11,7 +11,8 @@
  * A step (Newmark-beta, incremental form):
  *  1. begin: the host's step callback, this step's torques (the targets
  *     times the ramp), the vehicles' and the track's Newmark history (one
- *     sparse mass product), the brake controllers' torques
+ *     sparse mass product; the last step's update leaves the track's
+ *     ready, track_newmark.c), the brake controllers' torques
  *     (integrator_brake.c), and the extrapolation of the contact and
  *     coupler forces and of the wheel positions;
  *  2. couple: the vehicle/track iteration.  The contact loads of the
@@ -516,7 +517,9 @@ static double dot6_increment(const int dof[6], const double n[6], const double *
  * sweep over the DOFs (a second sweep would cost as much as the update
  * itself); the increment and mean velocity are kept as vectors only where
  * mass- or stiffness-proportional damping or base motion wants them after
- * it; the creep work on the rail reads the increment at the wheels first. */
+ * it; the creep work on the rail reads the increment at the wheels first.
+ * Without Rayleigh damping the sweep is vtbi_track_update's, which also
+ * prepares the next step's history. */
 static void step_commit_track(vtb_integrator *it)
 {
     if (!it->tp.has_track) return;
