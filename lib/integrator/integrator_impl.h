@@ -401,6 +401,12 @@ VTB_HIDDEN int vtbi_axial_load_local(const vtb_integrator *it, int node);
 VTB_HIDDEN void vtbi_add_axial_load(vtb_integrator *it, int node, double value, double *u);
 VTB_HIDDEN void vtbi_add_axial_element_load(vtb_integrator *it, int e, double a, double b,
                                             double *u);
+/* The same for count loads in turn (element e[q], a[q] at its first node,
+ * b[q] at its second): the sum in u that count calls in that order give,
+ * bit for bit, with the windows of two loads in turn swept once where
+ * they overlap (a bogie's wheels). */
+VTB_HIDDEN void vtbi_add_axial_element_loads(vtb_integrator *it, int count, const int *e,
+                                             const double *a, const double *b, double *u);
 /* Move a car's wheel loads from what u_new carries to the iterate's. */
 VTB_HIDDEN void vtbi_update_track_incrementally(vtb_integrator *it,
                                                 const struct vtbi_car_step *cs);

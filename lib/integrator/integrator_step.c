@@ -375,14 +375,21 @@ static int load_track_with_accepted_creep(vtb_integrator *it, const struct vtbi_
     }
     for (int c = 0; c < it->n_cars; ++c) {
         struct vtbi_car_step *cs = &it->car_steps[c];
+        /* the car's changed loads in the wheels' order (a bogie's two
+         * windows overlap: swept once, the same sums) */
+        int e[VTB_CAR_WHEELS], m = 0;
+        double a[VTB_CAR_WHEELS], b[VTB_CAR_WHEELS];
         for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
             const struct vtb_rail_point *pt = &cs->pts_loaded[k];
             const double dF = cs->F_guess[k] - cs->F_loaded[k];
             cs->F_loaded[k] = cs->F_guess[k];
             if (!local || dF == 0.0) continue;
-            vtbi_add_axial_element_load(it, pt->element, dF * pt->nx[2], dF * pt->nx[5],
-                                        it->ts.u_new);
+            e[m] = pt->element;
+            a[m] = dF * pt->nx[2];
+            b[m] = dF * pt->nx[5];
+            ++m;
         }
+        if (m > 0) vtbi_add_axial_element_loads(it, m, e, a, b, it->ts.u_new);
     }
     if (!local) {
         track_rhs(it, 1);
