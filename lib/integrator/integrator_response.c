@@ -93,6 +93,13 @@ int vtbi_prepare_point_responses(vtb_integrator *it)
     return VTB_OK;
 }
 
+/* Node i's place in its support span (its responses' phase): no division
+ * for one element a span, the default mesh. */
+static inline int phase(int i, int ps)
+{
+    return ps == 1 ? 0 : i % ps;
+}
+
 /* acc[k][d] += the lanes of t[k][d][o2 + 2 i + l] f[3 i + l] over m nodes
  * i (l the node's z and rotation), summed in the run first. */
 static inline void window_run(const double *restrict f, const double *t[2][2], int o2,
@@ -142,9 +149,9 @@ int vtbi_rail_point_response(const vtb_integrator *it, const struct vtb_rail_poi
      * node's window takes the other's end node too (green_wp < green_wv),
      * in runs of DOFs that do not wrap round the ring. */
     const double *t[2][2];
-    t[0][0] = it->tp.green_zt + (size_t)(((n0 % ps) * 2) * lv + wv) * 2;
+    t[0][0] = it->tp.green_zt + (size_t)((phase(n0, ps) * 2) * lv + wv) * 2;
     t[0][1] = t[0][0] + (size_t)lv * 2;
-    t[1][0] = it->tp.green_zt + (size_t)(((n1 % ps) * 2) * lv + wv) * 2 - 2;
+    t[1][0] = it->tp.green_zt + (size_t)((phase(n1, ps) * 2) * lv + wv) * 2 - 2;
     t[1][1] = t[1][0] + (size_t)lv * 2;
     const int n = fe->n_dof;
     int j = n0 - w;
@@ -229,9 +236,9 @@ static void add_element_loads(vtb_integrator *it, int e, const double v[6], doub
     const int wv = it->tp.green_wv, lv = 2 * wv + 1;
     /* responses to z and th at either node (to x:
      * vtbi_add_axial_element_load) */
-    const double *z0 = it->tp.green_zt + (size_t)((n0 % ps) * 2) * lv * 2,
+    const double *z0 = it->tp.green_zt + (size_t)(phase(n0, ps) * 2) * lv * 2,
                  *t0 = z0 + (size_t)lv * 2,
-                 *z1 = it->tp.green_zt + (size_t)((n1 % ps) * 2) * lv * 2,
+                 *z1 = it->tp.green_zt + (size_t)(phase(n1, ps) * 2) * lv * 2,
                  *t1 = z1 + (size_t)lv * 2;
     /* node n0 - w + o sees node 0's response at o, node 1's at o - 1; its
      * first free DOF is r, 3 a node, wrapping round the ring (a long
@@ -395,8 +402,8 @@ static struct axial_load axial_load_of(const vtb_integrator *it, int e, double a
     const struct vtb_fe *fe = &it->tp.fe;
     const int nn = fe->n_nodes, ps = fe->per_span, wx = it->tp.green_wx, lx = 2 * wx + 1;
     const int n1 = e + 1 == nn ? 0 : e + 1;
-    struct axial_load w = {a, b, it->tp.green_x + (size_t)(e % ps) * lx,
-                           it->tp.green_x + (size_t)(n1 % ps) * lx, e - wx, 0};
+    struct axial_load w = {a, b, it->tp.green_x + (size_t)phase(e, ps) * lx,
+                           it->tp.green_x + (size_t)phase(n1, ps) * lx, e - wx, 0};
     if (w.s < 0) w.s += nn;
     w.r = fe->node_dof[3 * w.s] + 2;
     return w;

@@ -364,8 +364,9 @@ static int load_track(vtb_integrator *it, struct vtbi_step *st, int iter)
 static int load_track_with_accepted_creep(vtb_integrator *it, const struct vtbi_step *st)
 {
     const int nn = it->tp.fe.n_nodes;
-    int local = 1;
-    for (int c = 0; c < it->n_cars && local; ++c) {
+    /* on the ring every node's response applies (vtbi_axial_load_local) */
+    int local = it->tp.green_ok;
+    for (int c = 0; c < it->n_cars && local && !it->tp.fe.periodic; ++c) {
         const struct vtbi_car_step *cs = &it->car_steps[c];
         for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
             const int e = cs->pts_loaded[k].element;
