@@ -173,7 +173,9 @@ struct vtbi_track_plan {
      * place of a node in its span (its phase, node % per_span) serves
      * every node far from the ends of a long track (all of the ring).
      * green_zt[((phase * 2 + d) * (2 wv + 1) + o) * 2 + (0 z, 1 rotation)],
-     * green_x[phase * (2 wx + 1) + o], o the node offset + w. */
+     * green_x[phase * (2 wx + 1) + o], o the node offset + w (and after
+ * those rows the same padded with zeros, integrator_response.c's
+ * axial_padded). */
     int green_ok;
     int green_wv, green_wx; /* half-widths in nodes */
     int green_wp;           /* the contact-force predictor's (GREEN_PREDICT_REL) */

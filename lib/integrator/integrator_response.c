@@ -13,6 +13,15 @@
 #include "integrator_impl.h"
 #include "pair.h"
 
+/* Phase p's axial response row padded with lx zeros either side (of sign
+ * -0 if neg, else +0), at its offset 0: after the ps plain rows of
+ * green_x, ps rows of 3 lx for +0 and ps for -0. */
+static double *axial_padded(const vtb_integrator *it, int p, int neg)
+{
+    const int ps = it->tp.fe.per_span, lx = 2 * it->tp.green_wx + 1;
+    return it->tp.green_x + (size_t)ps * lx + ((size_t)neg * ps + p) * 3 * lx + lx;
+}
+
 /* The point compliance g_z, g_x the vehicle solve sees, and the stored
  * point responses of the incremental track update (see add_point_load).
  * The track repeats every support span: one reference node for each place
@@ -43,7 +52,9 @@ int vtbi_prepare_point_responses(vtb_integrator *it)
                                    : ref0 - wx >= 1 && ref0 + ps - 1 + wx <= nn - 2;
     if (it->tp.green_ok) {
         it->tp.green_zt = malloc((size_t)ps * 2 * (2 * wv + 1) * 2 * sizeof(double));
-        it->tp.green_x = malloc((size_t)ps * (2 * wx + 1) * sizeof(double));
+        /* and after the rows, each padded with lx zeros either side, once
+         * with +0 and once with -0 (axial_padded) */
+        it->tp.green_x = malloc((size_t)ps * (2 * wx + 1) * 7 * sizeof(double));
         if (it->tp.green_zt == NULL || it->tp.green_x == NULL)
             return vtb_fail(it->err, VTB_E_NOMEM, "track: out of memory");
     }
@@ -70,6 +81,16 @@ int vtbi_prepare_point_responses(vtb_integrator *it)
                 }
             }
         }
+    }
+    if (it->tp.green_ok) {
+        const int lx = 2 * wx + 1;
+        for (int sg = 0; sg < 2; ++sg)
+            for (int p = 0; p < ps; ++p) {
+                double *row = axial_padded(it, p, sg) - lx;
+                for (int o = 0; o < 3 * lx; ++o)
+                    row[o] = o >= lx && o < 2 * lx ? it->tp.green_x[(size_t)p * lx + o - lx]
+                                                   : (sg ? -0.0 : 0.0);
+            }
     }
     /* the predictor's window: out to the last offset where a response of
      * any phase and load reaches GREEN_PREDICT_REL of the node's own */
@@ -314,48 +335,60 @@ void vtbi_update_track_incrementally(vtb_integrator *it, const struct vtbi_car_s
 
 /* ---- the axial responses: u += a G(node) + b G(node + 1) over windows --- */
 
-/* One wheel's load on an element's axial DOFs, for the sweeps below: a at
- * its first node, b at its second; its window starts at node s (e - wx),
- * whose axial DOF is r, and g0, g1 are the responses of the element's two
- * nodes (green_x rows).  Node s + o of the window takes the term
- *   o = 0: a g0[0],   0 < o < lx: a g0[o] + b g1[o - 1],   o = lx: b g1[lx - 1]. */
-struct axial_load {
-    double a, b;
-    const double *g0, *g1;
-    int s, r;
-};
-
-static double axial_term(const struct axial_load *w, int o, int lx)
+/* u += the stored responses to axial loads a at element e's first node
+ * and b at its second, in one sweep over the window (the second node's
+ * response is the first's window shifted by one node; both nodes must
+ * satisfy vtbi_axial_load_local). */
+void vtbi_add_axial_element_load(vtb_integrator *it, int e, double a, double b, double *u)
 {
-    if (o == 0) return w->a * w->g0[0];
-    if (o == lx) return w->b * w->g1[lx - 1];
-    return w->a * w->g0[o] + w->b * w->g1[o - 1];
-}
-
-/* u[3 i] += a p0[i] + b p1[i] for i < m (one wheel's inner nodes), two
- * nodes a pair (each lane the scalar expression: the same roundings). */
-static inline void axial_run1(double *restrict u, int m, double a, double b,
-                              const double *restrict p0, const double *restrict p1)
-{
-    int i = 0;
-#if VTB_HAVE_PAIR
-    for (; i + 2 <= m; i += 2) {
-        vtb_pair t = a * vtb_pair_load(p0 + i) + b * vtb_pair_load(p1 + i);
-        vtb_pair v = (vtb_pair){u[3 * i], u[3 * i + 3]} + t;
-        u[3 * i] = v[0];
-        u[3 * i + 3] = v[1];
+    const struct vtb_fe *fe = &it->tp.fe;
+    const int nn = fe->n_nodes, n = fe->n_dof, ps = fe->per_span, wx = it->tp.green_wx,
+              lx = 2 * wx + 1;
+    const int n1 = e + 1 == nn ? 0 : e + 1;
+    const double *g0 = it->tp.green_x + (size_t)phase(e, ps) * lx,
+                 *g1 = it->tp.green_x + (size_t)phase(n1, ps) * lx;
+    int j = e - wx;
+    if (j < 0) j += nn;
+    int r = fe->node_dof[3 * j] + 2;
+    u[r] += a * g0[0];
+    /* the inner nodes in runs that do not wrap round the ring */
+    for (int o = 1; o < lx;) {
+        r += 3;
+        if (r >= n) r -= n;
+        int m = (n - r + 2) / 3; /* nodes from r before the wrap */
+        if (m > lx - o) m = lx - o;
+        double *restrict ur = u + r;
+        const double *restrict p0 = g0 + o, *restrict p1 = g1 + o - 1;
+        for (int i = 0; i < m; ++i) ur[3 * i] += a * p0[i] + b * p1[i];
+        o += m;
+        r += 3 * (m - 1);
     }
-#endif
-    for (; i < m; ++i) u[3 * i] += a * p0[i] + b * p1[i];
+    r += 3;
+    if (r >= n) r -= n;
+    u[r] += b * g1[lx - 1];
 }
 
-/* The same for two wheels' inner nodes, the first wheel's term added
- * first, as two sweeps in that order add them. */
-static inline void axial_run2(double *restrict u, int m, double a, double b,
-                              const double *restrict p0, const double *restrict p1, double c,
-                              double d, const double *restrict q0, const double *restrict q1)
+
+/* u[3 i] += a p0[i] + b p1[i] for i < m, and then c q0[i] + d q1[i] (q
+ * NULL: not), two nodes a pair (each lane the scalar expression, the same
+ * roundings). */
+static inline void axial_run(double *restrict u, int m, double a, double b,
+                             const double *restrict p0, const double *restrict p1, double c,
+                             double d, const double *restrict q0, const double *restrict q1)
 {
     int i = 0;
+    if (q0 == NULL) {
+#if VTB_HAVE_PAIR
+        for (; i + 2 <= m; i += 2) {
+            vtb_pair t = a * vtb_pair_load(p0 + i) + b * vtb_pair_load(p1 + i);
+            vtb_pair v = (vtb_pair){u[3 * i], u[3 * i + 3]} + t;
+            u[3 * i] = v[0];
+            u[3 * i + 3] = v[1];
+        }
+#endif
+        for (; i < m; ++i) u[3 * i] += a * p0[i] + b * p1[i];
+        return;
+    }
 #if VTB_HAVE_PAIR
     for (; i + 2 <= m; i += 2) {
         vtb_pair t = a * vtb_pair_load(p0 + i) + b * vtb_pair_load(p1 + i);
@@ -368,101 +401,59 @@ static inline void axial_run2(double *restrict u, int m, double a, double b,
     for (; i < m; ++i) u[3 * i] = u[3 * i] + (a * p0[i] + b * p1[i]) + (c * q0[i] + d * q1[i]);
 }
 
-/* The inner nodes o0 .. o0 + count - 1 of wheel w (0 < o0, o0 + count <=
- * lx), and with v, those of wheel v at the same nodes (from its offset
- * o0 + dv), in runs that do not wrap round the ring. */
-static void axial_inner(double *u, int n, const struct axial_load *w, int o0, int count,
-                        const struct axial_load *v, int dv)
+/* One load of the creep update through the padded rows: the window's
+ * first node s, its axial DOF r, the rows of the element's two nodes. */
+struct axial_load {
+    double a, b;
+    const double *g0, *g1; /* padded: g0[o] the first node's response at o, g1[o] the
+                            * second's (its row shifted by one node) */
+    int s, r;
+};
+
+/* Whether the load a, b can take the padded rows: of one sign (the creep
+ * force's, a = dF (1 - xi), b = dF xi), finite.  Then a zero of the
+ * padding, of the other sign, makes a 0 + b 0 = -0, which leaves every
+ * entry of u as it is (x + -0 = x, even for x = +0 or -0), and a window's
+ * end nodes a g0[0] + b 0 = a g0[0] and a 0 + b g1[lx - 1] = b g1[lx - 1]
+ * exactly: the padded sweep over any stretch round the window adds what
+ * the window's sweep adds, bit for bit. */
+static int axial_load_padded(const vtb_integrator *it, int e, double a, double b,
+                             struct axial_load *w)
+{
+    if (!vtb_finite(a) || !vtb_finite(b) || signbit(a) != signbit(b)) return 0;
+    const struct vtb_fe *fe = &it->tp.fe;
+    const int nn = fe->n_nodes, ps = fe->per_span, wx = it->tp.green_wx;
+    const int n1 = e + 1 == nn ? 0 : e + 1, neg = signbit(a) == 0; /* the zero's sign */
+    w->a = a;
+    w->b = b;
+    w->g0 = axial_padded(it, phase(e, ps), neg);
+    w->g1 = axial_padded(it, phase(n1, ps), neg) - 1;
+    w->s = e - wx < 0 ? e - wx + nn : e - wx;
+    w->r = fe->node_dof[3 * w->s] + 2;
+    return 1;
+}
+
+/* Nodes o0 .. o0 + count - 1 of w's window (offsets within the padding,
+ * -lx < o0, o0 + count <= 2 lx), and v's at the same nodes (its offsets
+ * dv further; v NULL: w alone), in runs that do not wrap round the ring. */
+static void axial_padded_sweep(double *u, int n, const struct axial_load *w, int o0, int count,
+                               const struct axial_load *v, int dv)
 {
     int r = w->r + 3 * o0;
+    if (r < 0) r += n;
     if (r >= n) r -= n;
     for (int o = o0; o < o0 + count;) {
-        int m = (n - r + 2) / 3; /* nodes from r before the wrap */
-        if (m > o0 + count - o) m = o0 + count - o;
+        int m = o0 + count - o;
+        if (r + 3 * (m - 1) >= n) m = (n - r + 2) / 3; /* nodes from r before the wrap */
         if (v == NULL)
-            axial_run1(u + r, m, w->a, w->b, w->g0 + o, w->g1 + o - 1);
+            axial_run(u + r, m, w->a, w->b, w->g0 + o, w->g1 + o, 0.0, 0.0, NULL, NULL);
         else
-            axial_run2(u + r, m, w->a, w->b, w->g0 + o, w->g1 + o - 1, v->a, v->b,
-                       v->g0 + o + dv, v->g1 + o + dv - 1);
+            axial_run(u + r, m, w->a, w->b, w->g0 + o, w->g1 + o, v->a, v->b, v->g0 + o + dv,
+                      v->g1 + o + dv);
         o += m;
         r += 3 * m;
         if (r >= n) r -= n;
     }
-}
-
-/* The axial DOF of node o of wheel w's window. */
-static int axial_dof(const struct axial_load *w, int o, int n)
-{
-    int r = w->r + 3 * o;
-    return r >= n ? r - n : r;
-}
-
-static struct axial_load axial_load_of(const vtb_integrator *it, int e, double a, double b)
-{
-    const struct vtb_fe *fe = &it->tp.fe;
-    const int nn = fe->n_nodes, ps = fe->per_span, wx = it->tp.green_wx, lx = 2 * wx + 1;
-    const int n1 = e + 1 == nn ? 0 : e + 1;
-    struct axial_load w = {a, b, it->tp.green_x + (size_t)phase(e, ps) * lx,
-                           it->tp.green_x + (size_t)phase(n1, ps) * lx, e - wx, 0};
-    if (w.s < 0) w.s += nn;
-    w.r = fe->node_dof[3 * w.s] + 2;
-    return w;
-}
-
-static void axial_sweep1(double *u, int n, int lx, const struct axial_load *w)
-{
-    u[w->r] += axial_term(w, 0, lx);
-    axial_inner(u, n, w, 1, lx - 1, NULL, 0);
-    u[axial_dof(w, lx, n)] += axial_term(w, lx, lx);
-}
-
-/* u += the stored responses to axial loads a at element e's first node
- * and b at its second, in one sweep over the window (the second node's
- * response is the first's window shifted by one node; both nodes must
- * satisfy vtbi_axial_load_local). */
-void vtbi_add_axial_element_load(vtb_integrator *it, int e, double a, double b, double *u)
-{
-    const struct axial_load w = axial_load_of(it, e, a, b);
-    axial_sweep1(u, it->tp.fe.n_dof, 2 * it->tp.green_wx + 1, &w);
-}
-
-/* Wheels w then v, whose windows overlap with v's starting dv nodes after
- * w's (|dv| in 1 .. lx - 1): one sweep over their union, each node taking
- * w's term and then v's. */
-static void axial_sweep2(double *u, int n, int lx, const struct axial_load *w,
-                         const struct axial_load *v, int dv)
-{
-    /* lo starts the union, hi starts D nodes later */
-    const int D = dv > 0 ? dv : -dv;
-    const struct axial_load *lo = dv > 0 ? w : v, *hi = dv > 0 ? v : w;
-    const int lo_first = lo == w;
-    u[lo->r] += axial_term(lo, 0, lx);
-    axial_inner(u, n, lo, 1, D - 1, NULL, 0);
-    /* node D: lo's inner node, hi's first, in the wheels' order */
-    double *ud = u + hi->r;
-    if (lo_first) {
-        *ud += axial_term(lo, D, lx);
-        *ud += axial_term(hi, 0, lx);
-    } else {
-        *ud += axial_term(hi, 0, lx);
-        *ud += axial_term(lo, D, lx);
-    }
-    /* both inner: lo's offsets D + 1 .., hi's 1 .. */
-    if (lo_first)
-        axial_inner(u, n, lo, D + 1, lx - D - 1, hi, -D);
-    else
-        axial_inner(u, n, hi, 1, lx - D - 1, lo, D);
-    /* node lx of lo: its last, hi's inner node lx - D */
-    double *ul = u + axial_dof(lo, lx, n);
-    if (lo_first) {
-        *ul += axial_term(lo, lx, lx);
-        *ul += axial_term(hi, lx - D, lx);
-    } else {
-        *ul += axial_term(hi, lx - D, lx);
-        *ul += axial_term(lo, lx, lx);
-    }
-    axial_inner(u, n, hi, lx - D + 1, D - 1, NULL, 0);
-    u[axial_dof(hi, lx, n)] += axial_term(hi, lx, lx);
 }
 
 void vtbi_add_axial_element_loads(vtb_integrator *it, int count, const int *e, const double *a,
@@ -471,22 +462,31 @@ void vtbi_add_axial_element_loads(vtb_integrator *it, int count, const int *e, c
     const struct vtb_fe *fe = &it->tp.fe;
     const int nn = fe->n_nodes, n = fe->n_dof, lx = 2 * it->tp.green_wx + 1;
     for (int q = 0; q < count;) {
-        const struct axial_load w = axial_load_of(it, e[q], a[q], b[q]);
-        if (q + 1 < count) {
-            const struct axial_load v = axial_load_of(it, e[q + 1], a[q + 1], b[q + 1]);
+        struct axial_load w, v;
+        if (!axial_load_padded(it, e[q], a[q], b[q], &w)) {
+            vtbi_add_axial_element_load(it, e[q], a[q], b[q], u);
+            ++q;
+            continue;
+        }
+        if (q + 1 < count && axial_load_padded(it, e[q + 1], a[q + 1], b[q + 1], &v)) {
             int dv = v.s - w.s; /* v's window from w's, the short way round a ring */
             if (fe->periodic) {
                 if (dv > nn / 2) dv -= nn;
                 if (dv < -nn / 2) dv += nn;
             }
             const int D = dv > 0 ? dv : -dv;
-            if (D >= 1 && D <= lx - 1 && D + lx + 1 <= nn) {
-                axial_sweep2(u, n, lx, &w, &v, dv);
+            if (D <= lx - 1 && D + lx + 1 <= nn) {
+                /* one sweep over the two windows' union, from w's offset */
+                const int o0 = dv > 0 ? 0 : dv;
+                axial_padded_sweep(u, n, &w, o0, D + lx + 1, &v, -dv);
                 q += 2;
                 continue;
             }
         }
-        axial_sweep1(u, n, lx, &w);
+        if (lx + 1 <= nn)
+            axial_padded_sweep(u, n, &w, 0, lx + 1, NULL, 0);
+        else /* the window meets itself round a short ring */
+            vtbi_add_axial_element_load(it, e[q], a[q], b[q], u);
         ++q;
     }
 }
