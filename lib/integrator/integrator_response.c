@@ -368,7 +368,6 @@ void vtbi_add_axial_element_load(vtb_integrator *it, int e, double a, double b, 
     u[r] += b * g1[lx - 1];
 }
 
-
 /* u[3 i] += a p0[i] + b p1[i] for i < m, and then c q0[i] + d q1[i] (q
  * NULL: not), two nodes a pair (each lane the scalar expression, the same
  * roundings). */
@@ -420,7 +419,7 @@ struct axial_load {
 static int axial_load_padded(const vtb_integrator *it, int e, double a, double b,
                              struct axial_load *w)
 {
-    if (!vtb_finite(a) || !vtb_finite(b) || signbit(a) != signbit(b)) return 0;
+    if (!vtb_finite(a) || !vtb_finite(b) || !signbit(a) != !signbit(b)) return 0;
     const struct vtb_fe *fe = &it->tp.fe;
     const int nn = fe->n_nodes, ps = fe->per_span, wx = it->tp.green_wx;
     const int n1 = e + 1 == nn ? 0 : e + 1, neg = signbit(a) == 0; /* the zero's sign */
