@@ -196,7 +196,9 @@ struct vtbi_track_plan {
      * place of a node in its span (its phase, node % per_span) serves
      * every node far from the ends of a long track (all of the ring).
      * green_zt[((phase * 2 + d) * (2 wv + 1) + o) * 2 + (0 z, 1 rotation)],
-     * green_x[phase * (2 wx + 1) + o], o the node offset + w. */
+     * green_x[phase * (2 wx + 1) + o], o the node offset + w (and after
+ * those rows the same padded with zeros, integrator_response.c's
+ * axial_padded). */
     int green_ok;
     int green_wv, green_wx; /* half-widths in nodes */
     int green_wp;           /* the contact-force predictor's (GREEN_PREDICT_REL) */
@@ -428,6 +430,12 @@ VTB_HIDDEN int vtbi_axial_load_local(const vtb_integrator *it, int node);
 VTB_HIDDEN void vtbi_add_axial_load(vtb_integrator *it, int node, double value, double *u);
 VTB_HIDDEN void vtbi_add_axial_element_load(vtb_integrator *it, int e, double a, double b,
                                             double *u);
+/* The same for count loads in turn (element e[q], a[q] at its first node,
+ * b[q] at its second): the sum in u that count calls in that order give,
+ * bit for bit, with the windows of two loads in turn swept once where
+ * they overlap (a bogie's wheels). */
+VTB_HIDDEN void vtbi_add_axial_element_loads(vtb_integrator *it, int count, const int *e,
+                                             const double *a, const double *b, double *u);
 /* Move a car's wheel loads from what u_new carries to the iterate's. */
 VTB_HIDDEN void vtbi_update_track_incrementally(vtb_integrator *it,
                                                 const struct vtbi_car_step *cs);

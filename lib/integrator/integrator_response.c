@@ -13,6 +13,15 @@
 #include "integrator_impl.h"
 #include "pair.h"
 
+/* Phase p's axial response row padded with lx zeros either side (of sign
+ * -0 if neg, else +0), at its offset 0: after the ps plain rows of
+ * green_x, ps rows of 3 lx for +0 and ps for -0. */
+static double *axial_padded(const vtb_integrator *it, int p, int neg)
+{
+    const int ps = it->tp.fe.per_span, lx = 2 * it->tp.green_wx + 1;
+    return it->tp.green_x + (size_t)ps * lx + ((size_t)neg * ps + p) * 3 * lx + lx;
+}
+
 /* The point compliance g_z, g_x the vehicle solve sees, and the stored
  * point responses of the incremental track update (see add_point_load).
  * The track repeats every support span: one reference node for each place
@@ -43,7 +52,9 @@ int vtbi_prepare_point_responses(vtb_integrator *it)
                                    : ref0 - wx >= 1 && ref0 + ps - 1 + wx <= nn - 2;
     if (it->tp.green_ok) {
         it->tp.green_zt = malloc((size_t)ps * 2 * (2 * wv + 1) * 2 * sizeof(double));
-        it->tp.green_x = malloc((size_t)ps * (2 * wx + 1) * sizeof(double));
+        /* and after the rows, each padded with lx zeros either side, once
+         * with +0 and once with -0 (axial_padded) */
+        it->tp.green_x = malloc((size_t)ps * (2 * wx + 1) * 7 * sizeof(double));
         if (it->tp.green_zt == NULL || it->tp.green_x == NULL)
             return vtb_fail(it->err, VTB_E_NOMEM, "track: out of memory");
     }
@@ -71,6 +82,16 @@ int vtbi_prepare_point_responses(vtb_integrator *it)
             }
         }
     }
+    if (it->tp.green_ok) {
+        const int lx = 2 * wx + 1;
+        for (int sg = 0; sg < 2; ++sg)
+            for (int p = 0; p < ps; ++p) {
+                double *row = axial_padded(it, p, sg) - lx;
+                for (int o = 0; o < 3 * lx; ++o)
+                    row[o] = o >= lx && o < 2 * lx ? it->tp.green_x[(size_t)p * lx + o - lx]
+                                                   : (sg ? -0.0 : 0.0);
+            }
+    }
     /* the predictor's window: out to the last offset where a response of
      * any phase and load reaches GREEN_PREDICT_REL of the node's own */
     it->tp.green_wp = 0;
@@ -91,6 +112,13 @@ int vtbi_prepare_point_responses(vtb_integrator *it)
         if (it->tp.green_wp > wv - 1) it->tp.green_wp = wv - 1;
     }
     return VTB_OK;
+}
+
+/* Node i's place in its support span (its responses' phase): no division
+ * for one element a span, the default mesh. */
+static inline int phase(int i, int ps)
+{
+    return ps == 1 ? 0 : i % ps;
 }
 
 /* acc[k][d] += the lanes of t[k][d][o2 + 2 i + l] f[3 i + l] over m nodes
@@ -142,9 +170,9 @@ int vtbi_rail_point_response(const vtb_integrator *it, const struct vtb_rail_poi
      * node's window takes the other's end node too (green_wp < green_wv),
      * in runs of DOFs that do not wrap round the ring. */
     const double *t[2][2];
-    t[0][0] = it->tp.green_zt + (size_t)(((n0 % ps) * 2) * lv + wv) * 2;
+    t[0][0] = it->tp.green_zt + (size_t)((phase(n0, ps) * 2) * lv + wv) * 2;
     t[0][1] = t[0][0] + (size_t)lv * 2;
-    t[1][0] = it->tp.green_zt + (size_t)(((n1 % ps) * 2) * lv + wv) * 2 - 2;
+    t[1][0] = it->tp.green_zt + (size_t)((phase(n1, ps) * 2) * lv + wv) * 2 - 2;
     t[1][1] = t[1][0] + (size_t)lv * 2;
     const int n = fe->n_dof;
     int j = n0 - w;
@@ -229,9 +257,9 @@ static void add_element_loads(vtb_integrator *it, int e, const double v[6], doub
     const int wv = it->tp.green_wv, lv = 2 * wv + 1;
     /* responses to z and th at either node (to x:
      * vtbi_add_axial_element_load) */
-    const double *z0 = it->tp.green_zt + (size_t)((n0 % ps) * 2) * lv * 2,
+    const double *z0 = it->tp.green_zt + (size_t)(phase(n0, ps) * 2) * lv * 2,
                  *t0 = z0 + (size_t)lv * 2,
-                 *z1 = it->tp.green_zt + (size_t)((n1 % ps) * 2) * lv * 2,
+                 *z1 = it->tp.green_zt + (size_t)(phase(n1, ps) * 2) * lv * 2,
                  *t1 = z1 + (size_t)lv * 2;
     /* node n0 - w + o sees node 0's response at o, node 1's at o - 1; its
      * first free DOF is r, 3 a node, wrapping round the ring (a long
@@ -305,6 +333,8 @@ void vtbi_update_track_incrementally(vtb_integrator *it, const struct vtbi_car_s
     }
 }
 
+/* ---- the axial responses: u += a G(node) + b G(node + 1) over windows --- */
+
 /* u += the stored responses to axial loads a at element e's first node
  * and b at its second, in one sweep over the window (the second node's
  * response is the first's window shifted by one node; both nodes must
@@ -315,8 +345,8 @@ void vtbi_add_axial_element_load(vtb_integrator *it, int e, double a, double b, 
     const int nn = fe->n_nodes, n = fe->n_dof, ps = fe->per_span, wx = it->tp.green_wx,
               lx = 2 * wx + 1;
     const int n1 = e + 1 == nn ? 0 : e + 1;
-    const double *g0 = it->tp.green_x + (size_t)(e % ps) * lx,
-                 *g1 = it->tp.green_x + (size_t)(n1 % ps) * lx;
+    const double *g0 = it->tp.green_x + (size_t)phase(e, ps) * lx,
+                 *g1 = it->tp.green_x + (size_t)phase(n1, ps) * lx;
     int j = e - wx;
     if (j < 0) j += nn;
     int r = fe->node_dof[3 * j] + 2;
@@ -336,6 +366,128 @@ void vtbi_add_axial_element_load(vtb_integrator *it, int e, double a, double b, 
     r += 3;
     if (r >= n) r -= n;
     u[r] += b * g1[lx - 1];
+}
+
+/* u[3 i] += a p0[i] + b p1[i] for i < m, and then c q0[i] + d q1[i] (q
+ * NULL: not), two nodes a pair (each lane the scalar expression, the same
+ * roundings). */
+static inline void axial_run(double *restrict u, int m, double a, double b,
+                             const double *restrict p0, const double *restrict p1, double c,
+                             double d, const double *restrict q0, const double *restrict q1)
+{
+    int i = 0;
+    if (q0 == NULL) {
+#if VTB_HAVE_PAIR
+        for (; i + 2 <= m; i += 2) {
+            vtb_pair t = a * vtb_pair_load(p0 + i) + b * vtb_pair_load(p1 + i);
+            vtb_pair v = (vtb_pair){u[3 * i], u[3 * i + 3]} + t;
+            u[3 * i] = v[0];
+            u[3 * i + 3] = v[1];
+        }
+#endif
+        for (; i < m; ++i) u[3 * i] += a * p0[i] + b * p1[i];
+        return;
+    }
+#if VTB_HAVE_PAIR
+    for (; i + 2 <= m; i += 2) {
+        vtb_pair t = a * vtb_pair_load(p0 + i) + b * vtb_pair_load(p1 + i);
+        vtb_pair w = c * vtb_pair_load(q0 + i) + d * vtb_pair_load(q1 + i);
+        vtb_pair v = (vtb_pair){u[3 * i], u[3 * i + 3]} + t + w;
+        u[3 * i] = v[0];
+        u[3 * i + 3] = v[1];
+    }
+#endif
+    for (; i < m; ++i) u[3 * i] = u[3 * i] + (a * p0[i] + b * p1[i]) + (c * q0[i] + d * q1[i]);
+}
+
+/* One load of the creep update through the padded rows: the window's
+ * first node s, its axial DOF r, the rows of the element's two nodes. */
+struct axial_load {
+    double a, b;
+    const double *g0, *g1; /* padded: g0[o] the first node's response at o, g1[o] the
+                            * second's (its row shifted by one node) */
+    int s, r;
+};
+
+/* Whether the load a, b can take the padded rows: of one sign (the creep
+ * force's, a = dF (1 - xi), b = dF xi), finite.  Then a zero of the
+ * padding, of the other sign, makes a 0 + b 0 = -0, which leaves every
+ * entry of u as it is (x + -0 = x, even for x = +0 or -0), and a window's
+ * end nodes a g0[0] + b 0 = a g0[0] and a 0 + b g1[lx - 1] = b g1[lx - 1]
+ * exactly: the padded sweep over any stretch round the window adds what
+ * the window's sweep adds, bit for bit. */
+static int axial_load_padded(const vtb_integrator *it, int e, double a, double b,
+                             struct axial_load *w)
+{
+    if (!vtb_finite(a) || !vtb_finite(b) || !signbit(a) != !signbit(b)) return 0;
+    const struct vtb_fe *fe = &it->tp.fe;
+    const int nn = fe->n_nodes, ps = fe->per_span, wx = it->tp.green_wx;
+    const int n1 = e + 1 == nn ? 0 : e + 1, neg = signbit(a) == 0; /* the zero's sign */
+    w->a = a;
+    w->b = b;
+    w->g0 = axial_padded(it, phase(e, ps), neg);
+    w->g1 = axial_padded(it, phase(n1, ps), neg) - 1;
+    w->s = e - wx < 0 ? e - wx + nn : e - wx;
+    w->r = fe->node_dof[3 * w->s] + 2;
+    return 1;
+}
+
+/* Nodes o0 .. o0 + count - 1 of w's window (offsets within the padding,
+ * -lx < o0, o0 + count <= 2 lx), and v's at the same nodes (its offsets
+ * dv further; v NULL: w alone), in runs that do not wrap round the ring. */
+static void axial_padded_sweep(double *u, int n, const struct axial_load *w, int o0, int count,
+                               const struct axial_load *v, int dv)
+{
+    int r = w->r + 3 * o0;
+    if (r < 0) r += n;
+    if (r >= n) r -= n;
+    for (int o = o0; o < o0 + count;) {
+        int m = o0 + count - o;
+        if (r + 3 * (m - 1) >= n) m = (n - r + 2) / 3; /* nodes from r before the wrap */
+        if (v == NULL)
+            axial_run(u + r, m, w->a, w->b, w->g0 + o, w->g1 + o, 0.0, 0.0, NULL, NULL);
+        else
+            axial_run(u + r, m, w->a, w->b, w->g0 + o, w->g1 + o, v->a, v->b, v->g0 + o + dv,
+                      v->g1 + o + dv);
+        o += m;
+        r += 3 * m;
+        if (r >= n) r -= n;
+    }
+}
+
+void vtbi_add_axial_element_loads(vtb_integrator *it, int count, const int *e, const double *a,
+                                  const double *b, double *u)
+{
+    const struct vtb_fe *fe = &it->tp.fe;
+    const int nn = fe->n_nodes, n = fe->n_dof, lx = 2 * it->tp.green_wx + 1;
+    for (int q = 0; q < count;) {
+        struct axial_load w, v;
+        if (!axial_load_padded(it, e[q], a[q], b[q], &w)) {
+            vtbi_add_axial_element_load(it, e[q], a[q], b[q], u);
+            ++q;
+            continue;
+        }
+        if (q + 1 < count && axial_load_padded(it, e[q + 1], a[q + 1], b[q + 1], &v)) {
+            int dv = v.s - w.s; /* v's window from w's, the short way round a ring */
+            if (fe->periodic) {
+                if (dv > nn / 2) dv -= nn;
+                if (dv < -nn / 2) dv += nn;
+            }
+            const int D = dv > 0 ? dv : -dv;
+            if (D <= lx - 1 && D + lx + 1 <= nn) {
+                /* one sweep over the two windows' union, from w's offset */
+                const int o0 = dv > 0 ? 0 : dv;
+                axial_padded_sweep(u, n, &w, o0, D + lx + 1, &v, -dv);
+                q += 2;
+                continue;
+            }
+        }
+        if (lx + 1 <= nn)
+            axial_padded_sweep(u, n, &w, 0, lx + 1, NULL, 0);
+        else /* the window meets itself round a short ring */
+            vtbi_add_axial_element_load(it, e[q], a[q], b[q], u);
+        ++q;
+    }
 }
 
 int vtbi_axial_load_local(const vtb_integrator *it, int node)
