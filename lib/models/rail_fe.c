@@ -238,9 +238,11 @@ void vtb_fe_band_ordering(const struct vtb_fe *fe, int *perm)
         }
 }
 
-/* The band solves of the two orderings, their widths a constant each. */
-VTB_BAND_PAIR_SOLVER(ring_bands_solve, 5, 2)
-VTB_BAND_PAIR_SOLVER(long_bands_solve, 3, 1)
+/* The band solves of the two orderings, their widths a constant each; the
+ * bending band has twice the axial band's rows: 4 chunks of 5 rows with 5
+ * of 2 round the ring, 2 of 3 with 3 of 1 along a long track. */
+VTB_BAND_PAIR_SOLVER(ring_bands_solve, 5, 2, 4, 5)
+VTB_BAND_PAIR_SOLVER(long_bands_solve, 3, 1, 2, 3)
 
 const struct vtb_band_pair *vtb_fe_band_pair(const struct vtb_fe *fe)
 {

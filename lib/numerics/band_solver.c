@@ -89,14 +89,14 @@ static void band_solve_one(const struct vtb_band *sp, int blk, const double *b, 
 {
     switch (sp->block_bw[blk]) {
     case 0: diagonal_solve(sp, blk, b, x); break;
-    case 1: band_solve_pair(sp, blk, -1, b, x, 1, 1); break;
-    case 2: band_solve_pair(sp, blk, -1, b, x, 2, 2); break;
-    case 3: band_solve_pair(sp, blk, -1, b, x, 3, 3); break;
-    case 4: band_solve_pair(sp, blk, -1, b, x, 4, 4); break;
-    case 5: band_solve_pair(sp, blk, -1, b, x, 5, 5); break;
-    case 6: band_solve_pair(sp, blk, -1, b, x, 6, 6); break;
-    case 7: band_solve_pair(sp, blk, -1, b, x, 7, 7); break;
-    default: band_solve_pair(sp, blk, -1, b, x, VTB_BAND_MAX, VTB_BAND_MAX); break;
+    case 1: band_solve_pair(sp, blk, -1, b, x, 1, 1, 0, 0); break;
+    case 2: band_solve_pair(sp, blk, -1, b, x, 2, 2, 0, 0); break;
+    case 3: band_solve_pair(sp, blk, -1, b, x, 3, 3, 0, 0); break;
+    case 4: band_solve_pair(sp, blk, -1, b, x, 4, 4, 0, 0); break;
+    case 5: band_solve_pair(sp, blk, -1, b, x, 5, 5, 0, 0); break;
+    case 6: band_solve_pair(sp, blk, -1, b, x, 6, 6, 0, 0); break;
+    case 7: band_solve_pair(sp, blk, -1, b, x, 7, 7, 0, 0); break;
+    default: band_solve_pair(sp, blk, -1, b, x, VTB_BAND_MAX, VTB_BAND_MAX, 0, 0); break;
     }
 }
 

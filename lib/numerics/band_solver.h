@@ -122,12 +122,11 @@ VTB_BAND_INLINE void sweep_start(struct band_sweep *s, const struct vtb_band *sp
     for (int k = 0; k < VTB_BAND_MAX; ++k) s->r[k] = 0.0;
 }
 
-/* Forward (L y = P b): BW rows, if the block has them left.  The chain
- * from one row to the next is one multiply and one subtract, the newest
- * term coming last. */
-VTB_BAND_INLINE int forward_chunk(struct band_sweep *s, const double *b, const int BW)
+/* Forward (L y = P b): BW rows, which the block has left (forward_chunk:
+ * if it has them).  The chain from one row to the next is one multiply
+ * and one subtract, the newest term coming last. */
+VTB_BAND_INLINE void forward_rows(struct band_sweep *s, const double *b, const int BW)
 {
-    if (s->i + BW > s->rows) return 0;
     VTB_UNROLL
     for (int c = 0; c < BW; ++c, s->f += BW) {
         double acc = b[s->perm[s->i + c]];
@@ -137,6 +136,12 @@ VTB_BAND_INLINE int forward_chunk(struct band_sweep *s, const double *b, const i
         s->w[s->i + c] = acc;
     }
     s->i += BW;
+}
+
+VTB_BAND_INLINE int forward_chunk(struct band_sweep *s, const double *b, const int BW)
+{
+    if (s->i + BW > s->rows) return 0;
+    forward_rows(s, b, BW);
     return 1;
 }
 
@@ -151,10 +156,10 @@ VTB_BAND_INLINE void forward_rest(struct band_sweep *s, const double *b, const i
     }
 }
 
-/* Backward (D L' z = y, x = P' z): BW rows from the end, if left. */
-VTB_BAND_INLINE int backward_chunk(struct band_sweep *s, double *x, const int BW)
+/* Backward (D L' z = y, x = P' z): BW rows from the end, which are left
+ * (backward_chunk: if they are). */
+VTB_BAND_INLINE void backward_rows(struct band_sweep *s, double *x, const int BW)
 {
-    if (s->i - BW + 1 < 0) return 0;
     VTB_UNROLL
     for (int c = 0; c < BW; ++c) {
         s->f -= BW;
@@ -163,15 +168,24 @@ VTB_BAND_INLINE int backward_chunk(struct band_sweep *s, double *x, const int BW
         VTB_UNROLL
         for (int k = BW - 1; k >= 0; --k) acc -= s->f[k] * s->r[(c - 1 - k + 2 * BW) % BW];
         s->r[c] = acc;
-        s->w[i] = acc;
         x[s->perm[i]] = acc;
     }
     s->i -= BW;
+}
+
+VTB_BAND_INLINE int backward_chunk(struct band_sweep *s, double *x, const int BW)
+{
+    if (s->i - BW + 1 < 0) return 0;
+    backward_rows(s, x, BW);
     return 1;
 }
 
+/* The first rows, fewer than BW; the chunks' last rows, which they kept
+ * in r alone, go to w first (none if there was no chunk). */
 VTB_BAND_INLINE void backward_rest(struct band_sweep *s, double *x, const int BW)
 {
+    for (int c = 0; c < BW; ++c)
+        if (s->i + BW - c < s->rows) s->w[s->i + BW - c] = s->r[c];
     for (; s->i >= 0; --s->i) {
         const int i = s->i;
         s->f -= BW;
@@ -191,18 +205,48 @@ VTB_BAND_INLINE int lagging(const struct band_sweep *A, int a_done, const struct
     return (long long)b_done * A->rows <= (long long)a_done * B->rows;
 }
 
+/* band_solve_pair's fixed schedule: chunk c of a (if c < CA), then chunk
+ * c of b (if c < CB), for c = 0 .. 7, written out (a loop over c, even
+ * with VTB_UNROLL, stays a loop with tests in it). */
+#define VTB_PAIR_STEP(c, STEP_A, STEP_B)                                                       \
+    do {                                                                                       \
+        if ((c) < CA) STEP_A;                                                                  \
+        if ((c) < CB) STEP_B;                                                                  \
+    } while (0)
+#define VTB_PAIR_SCHEDULE(STEP_A, STEP_B)                                                      \
+    do {                                                                                       \
+        VTB_PAIR_STEP(0, STEP_A, STEP_B);                                                      \
+        VTB_PAIR_STEP(1, STEP_A, STEP_B);                                                      \
+        VTB_PAIR_STEP(2, STEP_A, STEP_B);                                                      \
+        VTB_PAIR_STEP(3, STEP_A, STEP_B);                                                      \
+        VTB_PAIR_STEP(4, STEP_A, STEP_B);                                                      \
+        VTB_PAIR_STEP(5, STEP_A, STEP_B);                                                      \
+        VTB_PAIR_STEP(6, STEP_A, STEP_B);                                                      \
+        VTB_PAIR_STEP(7, STEP_A, STEP_B);                                                      \
+    } while (0)
+
 /* Solve blocks a and b (half-bandwidths BWA, BWB) together: the two
  * sweeps' chains are independent, so interleaving their rows keeps the
- * processor busy while each row waits for the one before.  b < 0: block a
- * alone.  Every forward sweep ends before a backward one starts, so x may
- * alias b. */
+ * processor busy while each row waits for the one before.  CA > 0: a
+ * fixed schedule first, CA chunks of a and CB of b at a time unrolled
+ * together with no test between them (for blocks whose rows are about
+ * CA BWA : CB BWB; CA, CB <= 8), then the rest as for CA = 0: a chunk of
+ * a, then chunks of b while b lags behind in proportion to the rows.  The
+ * schedule changes no value: each row's arithmetic is the same.
+ * b_blk < 0: block a alone.  Every forward sweep ends before a backward
+ * one starts, so x may alias b. */
 VTB_BAND_INLINE void band_solve_pair(const struct vtb_band *sp, int a, int b_blk, const double *b,
-                                     double *x, const int BWA, const int BWB)
+                                     double *x, const int BWA, const int BWB, const int CA,
+                                     const int CB)
 {
     struct band_sweep A, B;
     sweep_start(&A, sp, a, 0);
     if (b_blk >= 0) sweep_start(&B, sp, b_blk, 0);
     else B = (struct band_sweep){.rows = 0, .i = 0}; /* block a alone: B has no rows */
+    if (CA > 0)
+        while (A.i + CA * BWA <= A.rows && B.i + CB * BWB <= B.rows) {
+            VTB_PAIR_SCHEDULE(forward_rows(&A, b, BWA), forward_rows(&B, b, BWB));
+        }
     while (forward_chunk(&A, b, BWA))
         while (lagging(&A, A.i, &B, B.i) && forward_chunk(&B, b, BWB)) continue;
     forward_rest(&A, b, BWA);
@@ -213,6 +257,10 @@ VTB_BAND_INLINE void band_solve_pair(const struct vtb_band *sp, int a, int b_blk
     sweep_start(&A, sp, a, 1);
     if (b_blk >= 0) sweep_start(&B, sp, b_blk, 1);
     else B = (struct band_sweep){.rows = 0, .i = -1};
+    if (CA > 0)
+        while (A.i - CA * BWA + 1 >= 0 && B.i - CB * BWB + 1 >= 0) {
+            VTB_PAIR_SCHEDULE(backward_rows(&A, x, BWA), backward_rows(&B, x, BWB));
+        }
     while (backward_chunk(&A, x, BWA))
         while (lagging(&A, A.rows - 1 - A.i, &B, B.rows - 1 - B.i) && backward_chunk(&B, x, BWB))
             continue;
@@ -224,11 +272,15 @@ VTB_BAND_INLINE void band_solve_pair(const struct vtb_band *sp, int a, int b_blk
 }
 
 /* Define `static void NAME(const struct vtb_band *, const double *b,
- * double *x)`: blocks 0 and 1 of half-bandwidths BWA and BWB together. */
-#define VTB_BAND_PAIR_SOLVER(NAME, BWA, BWB)                                                   \
+ * double *x)`: blocks 0 and 1 of half-bandwidths BWA and BWB together,
+ * CA chunks of block 0 with CB of block 1 at a time (band_solve_pair;
+ * CA BWA : CB BWB the blocks' rows). */
+#define VTB_BAND_PAIR_SOLVER(NAME, BWA, BWB, CA, CB)                                           \
+    _Static_assert((CA) >= 1 && (CA) <= 8 && (CB) >= 1 && (CB) <= 8,                         \
+                   "VTB_PAIR_SCHEDULE writes out 8 steps");                                    \
     static void NAME(const struct vtb_band *band, const double *b, double *x)                  \
     {                                                                                          \
-        band_solve_pair(band, 0, 1, b, x, BWA, BWB);                                           \
+        band_solve_pair(band, 0, 1, b, x, BWA, BWB, CA, CB);                                   \
     }
 
 #endif
