@@ -83,11 +83,11 @@ static double bare_solve_seconds(const vtb_track *t, int n_solves, int ordered, 
     vtb_spd *s = NULL;
     double per = -1.0;
     int *perm = malloc((size_t)fe.n_dof * sizeof(int));
-    vtb_fe_band_ordering(&fe, perm);
+    vtb_fe_twisted_ordering(&fe, perm);
     int made = ordered ? vtb_spd_create_ordered((size_t)fe.n_dof, nnz, rows, fe.col, vals, perm,
                                                 &s, NULL)
                        : vtb_spd_create((size_t)fe.n_dof, nnz, rows, fe.col, vals, &s, NULL);
-    if (made == VTB_OK && ordered) vtb_spd_set_band_pair(s, vtb_fe_band_pair(&fe));
+    if (made == VTB_OK && ordered) vtb_spd_set_band_pair(s, vtb_fe_twisted_pair(&fe));
     free(perm);
     if (made == VTB_OK) {
         for (int i = 0; i < fe.n_dof; ++i) b[i] = (double)(i % 7) - 3.0;

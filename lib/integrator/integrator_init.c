@@ -137,11 +137,12 @@ int vtbi_factor_track(vtb_integrator *it, int effective, vtb_spd **out)
             }
             vals[q] = v;
         }
-    /* two bands (bending, axial): the solves sweep them without indices */
-    vtb_fe_band_ordering(fe, perm);
+    /* bands (two bending halves, axial) and a separator: the solves sweep
+     * them without indices, three chains at once */
+    vtb_fe_twisted_ordering(fe, perm);
     int s = vtb_spd_create_ordered((size_t)fe->n_dof, nnz, rows, fe->col, vals, perm, out,
                                    it->err);
-    if (s == VTB_OK) vtb_spd_set_band_pair(*out, vtb_fe_band_pair(fe));
+    if (s == VTB_OK) vtb_spd_set_band_pair(*out, vtb_fe_twisted_pair(fe));
     free(rows);
     free(vals);
     free(perm);

@@ -220,34 +220,74 @@ double vtb_fe_quadratic(const struct vtb_fe *fe, const double *vals, const doubl
     return s;
 }
 
-void vtb_fe_band_ordering(const struct vtb_fe *fe, int *perm)
+/* The node p-th in the band ordering: in order along a long track,
+ * alternately from both sides of node 0 round the ring. */
+static int band_node(const struct vtb_fe *fe, int p)
 {
     const int nn = fe->n_nodes;
+    return !fe->periodic ? p : (p % 2 == 0 ? p / 2 : nn - 1 - p / 2);
+}
+
+/* Node i's bending DOFs (z, th), or its axial one, at perm + *k on. */
+static void put_node(const struct vtb_fe *fe, int i, int axial, int *perm, int *k)
+{
+    const int *nd = &fe->node_dof[3 * i];
+    if (!axial) {
+        if (nd[0] >= 0) perm[(*k)++] = nd[0];
+        if (nd[1] >= 0) perm[(*k)++] = nd[1];
+    } else if (nd[2] >= 0) {
+        perm[(*k)++] = nd[2];
+    }
+}
+
+void vtb_fe_band_ordering(const struct vtb_fe *fe, int *perm)
+{
     int k = 0;
     for (int pass = 0; pass < 2; ++pass)
-        for (int p = 0; p < nn; ++p) {
-            /* the p-th node of the ordering */
-            int i = !fe->periodic ? p : (p % 2 == 0 ? p / 2 : nn - 1 - p / 2);
-            const int *nd = &fe->node_dof[3 * i];
-            if (pass == 0) {
-                if (nd[0] >= 0) perm[k++] = nd[0];
-                if (nd[1] >= 0) perm[k++] = nd[1];
-            } else if (nd[2] >= 0) {
-                perm[k++] = nd[2];
-            }
-        }
+        for (int p = 0; p < fe->n_nodes; ++p) put_node(fe, band_node(fe, p), pass, perm, &k);
+}
+
+void vtb_fe_twisted_ordering(const struct vtb_fe *fe, int *perm)
+{
+    const int nn = fe->n_nodes, n_sep = fe->periodic ? 2 : 1;
+    /* the band ordering's positions of nodes with bending DOFs: p0 .. p1 */
+    int p0 = 0, p1 = nn - 1;
+    while (p0 < nn && fe->node_dof[3 * band_node(fe, p0)] < 0) ++p0;
+    while (p1 >= 0 && fe->node_dof[3 * band_node(fe, p1)] < 0) --p1;
+    const int nb = p1 - p0 + 1, half = (nb - n_sep) / 2;
+    if (nb < 4 + n_sep) { /* too short to cut */
+        vtb_fe_band_ordering(fe, perm);
+        return;
+    }
+    int k = 0;
+    for (int p = p0; p < p0 + half; ++p) put_node(fe, band_node(fe, p), 0, perm, &k);
+    for (int p = p1; p >= p0 + half + n_sep; --p) put_node(fe, band_node(fe, p), 0, perm, &k);
+    for (int p = p0 + half; p < p0 + half + n_sep; ++p) put_node(fe, band_node(fe, p), 0, perm, &k);
+    for (int p = 0; p < nn; ++p) put_node(fe, band_node(fe, p), 1, perm, &k);
 }
 
 /* The band solves of the two orderings, their widths a constant each; the
  * bending band has twice the axial band's rows: 4 chunks of 5 rows with 5
- * of 2 round the ring, 2 of 3 with 3 of 1 along a long track. */
+ * of 2 round the ring, 2 of 3 with 3 of 1 along a long track.  Twisted,
+ * each half of the bending band has as many rows as the axial band. */
 VTB_BAND_PAIR_SOLVER(ring_bands_solve, 5, 2, 4, 5)
 VTB_BAND_PAIR_SOLVER(long_bands_solve, 3, 1, 2, 3)
+VTB_BAND_TWIST_SOLVER(ring_twisted_solve, 5, 2, 2, 5)
+VTB_BAND_TWIST_SOLVER(long_twisted_solve, 3, 1, 1, 3)
 
 const struct vtb_band_pair *vtb_fe_band_pair(const struct vtb_fe *fe)
 {
-    static const struct vtb_band_pair ring = {{5, 2}, ring_bands_solve},
-                                      along = {{3, 1}, long_bands_solve};
+    static const struct vtb_band_pair ring = {.bw = {5, 2}, .solve = ring_bands_solve},
+                                      along = {.bw = {3, 1}, .solve = long_bands_solve};
+    return fe->periodic ? &ring : &along;
+}
+
+const struct vtb_band_pair *vtb_fe_twisted_pair(const struct vtb_fe *fe)
+{
+    static const struct vtb_band_pair ring = {.bw = {5, 2}, .twisted = 1,
+                                              .solve = ring_twisted_solve},
+                                      along = {.bw = {3, 1}, .twisted = 1,
+                                               .solve = long_twisted_solve};
     return fe->periodic ? &ring : &along;
 }
 

@@ -12,17 +12,117 @@ void vtb_band_free(struct vtb_band *s)
     free(s->band_off);
     free(s->band_fwd);
     free(s->band_bwd);
+    free(s->block_joined);
+    free(s->sep_ptr);
+    free(s->sep_col);
+    free(s->sep_val);
+    free(s->sep_corr);
     s->block_start = s->block_bw = NULL;
     s->band_off = NULL;
     s->band_fwd = s->band_bwd = NULL;
+    s->block_joined = NULL;
+    s->sep_ptr = s->sep_col = NULL;
+    s->sep_val = s->sep_corr = NULL;
     s->n_blocks = 0;
+    s->sep_block = -1;
+}
+
+/* The separator's rows a .. e - 1: the rows from the first whose envelope
+ * is wider than VTB_BAND_MAX to the last, and after them those that
+ * reach back (a block's first row never does).  0 if there is none or it
+ * cannot be one: too many rows, a later row reaching back to it. */
+static int find_separator(int n, const int *row_first, int *a, int *e)
+{
+    int lo = -1, hi = -1;
+    for (int i = 0; i < n; ++i)
+        if (i - row_first[i] > VTB_BAND_MAX) {
+            if (lo < 0) lo = i;
+            hi = i + 1;
+        }
+    if (lo < 0) return 0;
+    while (hi < n && row_first[hi] < hi) ++hi;
+    if (hi - lo > VTB_BAND_SEP_MAX) return 0;
+    for (int i = hi; i < n; ++i)
+        if (row_first[i] < hi) return 0;
+    *a = lo;
+    *e = hi;
+    return 1;
+}
+
+/* Blocks of rows r0 .. r1 - 1 (none reaching back before r0) from nb on:
+ * the new count, or -1 if one is wider than VTB_BAND_MAX. */
+static int split_blocks(struct vtb_band *s, int r0, int r1, const int *row_first, int *reach,
+                        int nb, size_t *total)
+{
+    int m = r1;
+    for (int i = r1 - 1; i >= r0; --i) {
+        if (row_first[i] < m) m = row_first[i];
+        reach[i] = m;
+    }
+    for (int start = r0; start < r1;) {
+        int end = start + 1;
+        while (end < r1 && reach[end] < end) ++end;
+        int bw = 0;
+        for (int i = start; i < end; ++i)
+            if (i - row_first[i] > bw) bw = i - row_first[i];
+        if (bw > VTB_BAND_MAX) return -1; /* too wide: the envelope sweep serves */
+        s->block_start[nb] = start;
+        s->block_bw[nb] = bw;
+        s->band_off[nb] = *total;
+        *total += (size_t)(end - start) * (size_t)bw;
+        ++nb;
+        start = end;
+    }
+    return nb;
+}
+
+/* The separator's rows a .. e - 1 as block nb, kept sparsely: 0 if a
+ * column is neither a separator row nor among the last rows of a block. */
+static int build_separator(struct vtb_band *s, int nb, int a, int e, const int *row_first,
+                           const size_t *row_start, const double *row_val)
+{
+    size_t count = 0;
+    for (int i = a; i < e; ++i) {
+        const double *l = row_val + row_start[i] - row_first[i];
+        for (int j = row_first[i]; j < i; ++j) count += l[j] != 0.0;
+    }
+    s->sep_ptr = malloc((size_t)(e - a + 1) * sizeof(int));
+    s->sep_col = malloc((count + 1) * sizeof(int));
+    s->sep_val = malloc((count + 1) * sizeof(double));
+    s->sep_corr = calloc((size_t)a + 1, sizeof(double));
+    s->block_joined = calloc((size_t)nb + 1, 1);
+    if (s->sep_ptr == NULL || s->sep_col == NULL || s->sep_val == NULL || s->sep_corr == NULL ||
+        s->block_joined == NULL)
+        return VTB_E_NOMEM;
+    int q = 0, blk = 0;
+    for (int i = a; i < e; ++i) {
+        s->sep_ptr[i - a] = q;
+        const double *l = row_val + row_start[i] - row_first[i];
+        for (int j = row_first[i]; j < i; ++j) {
+            if (l[j] == 0.0) continue;
+            if (j < a) {
+                while (s->block_start[blk + 1] <= j) ++blk;
+                while (s->block_start[blk] > j) --blk;
+                const int tail = s->block_bw[blk] > 1 ? s->block_bw[blk] : 1;
+                if (j < s->block_start[blk + 1] - tail) return 0;
+                s->block_joined[blk] = 1;
+            }
+            s->sep_col[q] = j;
+            s->sep_val[q] = l[j];
+            ++q;
+        }
+    }
+    s->sep_ptr[e - a] = q;
+    return 1;
 }
 
 /* Split the envelope into diagonal blocks (a row's envelope never reaches
- * back before its block) and copy each into a band of its own width. */
+ * back before its block) and a separator, if any, and copy each block into
+ * a band of its own width. */
 int vtb_band_build(struct vtb_band *s, int n, const int *row_first, const size_t *row_start,
                    const double *row_val)
 {
+    s->sep_block = -1;
     int *reach = malloc((size_t)n * sizeof(int)); /* min row_first over rows >= i */
     s->block_start = malloc(((size_t)n + 1) * sizeof(int));
     s->block_bw = malloc((size_t)n * sizeof(int));
@@ -31,39 +131,48 @@ int vtb_band_build(struct vtb_band *s, int n, const int *row_first, const size_t
         free(reach);
         return VTB_E_NOMEM;
     }
-    int m = n;
-    for (int i = n - 1; i >= 0; --i) {
-        if (row_first[i] < m) m = row_first[i];
-        reach[i] = m;
-    }
-    int nb = 0;
+    int a = n, e = n, nb = 0;
     size_t total = 0;
-    for (int start = 0; start < n;) {
-        int end = start + 1;
-        while (end < n && reach[end] < end) ++end;
-        int bw = 0;
-        for (int i = start; i < end; ++i)
-            if (i - row_first[i] > bw) bw = i - row_first[i];
-        s->block_start[nb] = start;
-        s->block_bw[nb] = bw;
+    const int has_sep = find_separator(n, row_first, &a, &e);
+    if (!has_sep)
+        for (int i = 0; i < n; ++i)
+            if (i - row_first[i] > VTB_BAND_MAX) { /* wide rows, no separator */
+                free(reach);
+                s->n_blocks = 0;
+                return VTB_OK;
+            }
+    nb = split_blocks(s, 0, a, row_first, reach, 0, &total);
+    if (nb >= 0 && has_sep) {
+        s->block_start[nb] = a;
+        s->block_bw[nb] = -1;
         s->band_off[nb] = total;
-        total += (size_t)(end - start) * (size_t)bw;
-        ++nb;
-        if (bw > VTB_BAND_MAX) { /* too wide: the envelope sweep serves */
-            free(reach);
-            s->n_blocks = 0;
-            return VTB_OK;
-        }
-        start = end;
+        s->block_start[nb + 1] = e;
+        s->sep_block = nb++;
+        nb = split_blocks(s, e, n, row_first, reach, nb, &total);
     }
     free(reach);
+    if (nb < 0) {
+        s->n_blocks = 0;
+        s->sep_block = -1;
+        return VTB_OK;
+    }
     s->block_start[nb] = n;
     s->band_off[nb] = total;
+    if (has_sep) {
+        const int ok = build_separator(s, nb, a, e, row_first, row_start, row_val);
+        if (ok == VTB_E_NOMEM) return VTB_E_NOMEM;
+        if (!ok) { /* not a separator after all: the envelope sweep serves */
+            s->n_blocks = 0;
+            s->sep_block = -1;
+            return VTB_OK;
+        }
+    }
     s->band_fwd = calloc(total + 1, sizeof(double));
     s->band_bwd = calloc(total + 1, sizeof(double));
     if (s->band_fwd == NULL || s->band_bwd == NULL) return VTB_E_NOMEM;
     for (int b = 0; b < nb; ++b) {
         const int start = s->block_start[b], bw = s->block_bw[b];
+        if (b == s->sep_block) continue;
         for (int i = start; i < s->block_start[b + 1]; ++i) {
             const double *l = row_val + row_start[i] - row_first[i];
             for (int j = row_first[i]; j < i; ++j) {
@@ -102,15 +211,24 @@ static void band_solve_one(const struct vtb_band *sp, int blk, const double *b, 
 
 /* A block's sweeps read and write only its own rows of b and x (the
  * blocks do not couple), so x may alias b. */
-void vtb_band_solve(const struct vtb_band *s, const struct vtb_band_pair *pair, const double *b,
-                    double *x)
+int vtb_band_solve(const struct vtb_band *s, const struct vtb_band_pair *pair, const double *b,
+                   double *x)
 {
-    if (pair != NULL && s->n_blocks == 2 && s->block_bw[0] == pair->bw[0] &&
-        s->block_bw[1] == pair->bw[1]) {
+    if (pair != NULL && !pair->twisted && s->n_blocks == 2 && s->sep_block < 0 &&
+        s->block_bw[0] == pair->bw[0] && s->block_bw[1] == pair->bw[1]) {
         pair->solve(s, b, x);
-        return;
+        return 1;
     }
+    if (pair != NULL && pair->twisted && s->n_blocks == 4 && s->sep_block == 2 &&
+        s->block_bw[0] == pair->bw[0] && s->block_bw[1] == pair->bw[0] &&
+        s->block_bw[3] == pair->bw[1] && s->block_start[1] >= pair->bw[0] &&
+        s->block_start[2] - s->block_start[1] >= pair->bw[0]) {
+        pair->solve(s, b, x);
+        return 1;
+    }
+    if (s->sep_block >= 0) return 0;
     for (int blk = 0; blk < s->n_blocks; ++blk) band_solve_one(s, blk, b, x);
+    return 1;
 }
 
 /* A tridiagonal block's sweeps with the result added to x, over the rows

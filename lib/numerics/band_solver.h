@@ -23,42 +23,69 @@
 /* The widest band kept; a wider block leaves the solve to the envelope. */
 #define VTB_BAND_MAX 8
 
+/* The most rows a separator may have (struct vtb_band). */
+#define VTB_BAND_SEP_MAX 8
+
 /* The factor as diagonal blocks of narrow bands: block b is rows
  * block_start[b] .. block_start[b + 1] - 1 with half-bandwidth
  * block_bw[b]; row i of it keeps L[i][i - k] at
  * band_fwd[band_off[b] + (i - start) bw + k - 1] and L[i + k][i] at
- * band_bwd[...] likewise, zeros outside the block.  perm, dinv and work
- * are the owner's (the factor's ordering, 1 / D, n doubles of scratch). */
+ * band_bwd[...] likewise, zeros outside the block.
+ *
+ * At most one block may be a separator (block_bw -1, sep_block its index,
+ * -1 if none): at most VTB_BAND_SEP_MAX rows whose envelope reaches back
+ * across earlier blocks (an ordering that cuts a band in two halves, each
+ * swept towards the separator, which comes after both: "burning at both
+ * ends").  Its rows are kept sparsely: row r of it (0 ..) holds
+ * L[start + r][sep_col[q]] = sep_val[q], q = sep_ptr[r] .. sep_ptr[r + 1] - 1,
+ * every column either a separator row or one of the last max(bw, 1) rows
+ * of an earlier block, which is then joined (block_joined[b] 1) and no
+ * longer a block of its own.  No later row reaches back to the separator.
+ * sep_corr (one a row before the separator, zeros but while a solve uses
+ * them) carries the separator's terms into those last rows' backward
+ * sweep.  perm, dinv and work are the owner's (the factor's ordering,
+ * 1 / D, n doubles of scratch). */
 struct vtb_band {
     int n_blocks; /* 0: some block is wider than VTB_BAND_MAX */
     int *block_start, *block_bw;
     size_t *band_off;
     double *band_fwd, *band_bwd;
+    int sep_block;
+    unsigned char *block_joined;
+    int *sep_ptr, *sep_col;
+    double *sep_val, *sep_corr;
     const int *perm;
     const double *dinv;
     double *work;
 };
 
-/* A solve of blocks 0 and 1 together, for the half-bandwidths bw[0] and
- * bw[1] (VTB_BAND_PAIR_SOLVER makes one). */
+/* A solve of the blocks together (VTB_BAND_PAIR_SOLVER makes one):
+ * twisted 0: blocks 0 and 1, of half-bandwidths bw[0] and bw[1];
+ * twisted 1 (VTB_BAND_TWIST_SOLVER): blocks 0 and 1 of half-bandwidth
+ * bw[0] joined by the separator, block 2, and block 3 of bw[1]. */
 struct vtb_band_pair {
     int bw[2];
+    int twisted;
     void (*solve)(const struct vtb_band *band, const double *b, double *x);
 };
 
 /* Split the envelope of an n x n unit lower factor (row i holds columns
  * row_first[i] .. i - 1 from row_val + row_start[i]) into diagonal blocks
  * (a row's envelope never reaches back before its block) and copy each
- * into a band of its own width.  VTB_OK (n_blocks 0 if a block is too
- * wide) or VTB_E_NOMEM. */
+ * into a band of its own width; rows whose envelope is wider than
+ * VTB_BAND_MAX (and the rows between them) are a separator if they can
+ * be (struct vtb_band).  VTB_OK (n_blocks 0 if a block is too wide, or
+ * wide rows are no separator) or VTB_E_NOMEM. */
 VTB_HIDDEN int vtb_band_build(struct vtb_band *band, int n, const int *row_first,
                               const size_t *row_start, const double *row_val);
 VTB_HIDDEN void vtb_band_free(struct vtb_band *band);
 
 /* x = A^-1 b, x and b may alias: with pair's solve when the blocks are
- * exactly its two (pair may be NULL), else block by block. */
-VTB_HIDDEN void vtb_band_solve(const struct vtb_band *band, const struct vtb_band_pair *pair,
-                               const double *b, double *x);
+ * exactly its own (pair may be NULL), else block by block.  0 if it did
+ * not solve: a separator that pair does not solve (the caller solves
+ * otherwise), 1 if it did. */
+VTB_HIDDEN int vtb_band_solve(const struct vtb_band *band, const struct vtb_band_pair *pair,
+                              const double *b, double *x);
 
 /* x += A_blk^-1 b on block blk's rows alone (A_blk: the rows and columns
  * of A the block holds, which couple with no other row): reads those rows
@@ -157,20 +184,28 @@ VTB_BAND_INLINE void forward_rest(struct band_sweep *s, const double *b, const i
 }
 
 /* Backward (D L' z = y, x = P' z): BW rows from the end, which are left
- * (backward_chunk: if they are). */
-VTB_BAND_INLINE void backward_rows(struct band_sweep *s, double *x, const int BW)
+ * (backward_chunk: if they are); corr (NULL: none) the separator's terms,
+ * by the block's rows, subtracted first. */
+VTB_BAND_INLINE void backward_rows_corr(struct band_sweep *s, double *x, const int BW,
+                                        const double *corr)
 {
     VTB_UNROLL
     for (int c = 0; c < BW; ++c) {
         s->f -= BW;
         const int i = s->i - c;
         double acc = s->w[i] * s->dinv[i];
+        if (corr != NULL) acc -= corr[i];
         VTB_UNROLL
         for (int k = BW - 1; k >= 0; --k) acc -= s->f[k] * s->r[(c - 1 - k + 2 * BW) % BW];
         s->r[c] = acc;
         x[s->perm[i]] = acc;
     }
     s->i -= BW;
+}
+
+VTB_BAND_INLINE void backward_rows(struct band_sweep *s, double *x, const int BW)
+{
+    backward_rows_corr(s, x, BW, NULL);
 }
 
 VTB_BAND_INLINE int backward_chunk(struct band_sweep *s, double *x, const int BW)
@@ -205,24 +240,28 @@ VTB_BAND_INLINE int lagging(const struct band_sweep *A, int a_done, const struct
     return (long long)b_done * A->rows <= (long long)a_done * B->rows;
 }
 
-/* band_solve_pair's fixed schedule: chunk c of a (if c < CA), then chunk
- * c of b (if c < CB), for c = 0 .. 7, written out (a loop over c, even
- * with VTB_UNROLL, stays a loop with tests in it). */
-#define VTB_PAIR_STEP(c, STEP_A, STEP_B)                                                       \
+/* The fixed schedules of band_solve_pair and band_solve_twist: for
+ * c = 0 .. 7, chunk c of a and of a2 (if c < CA), then chunk c of b (if
+ * c < CB), written out (a loop over c, even with VTB_UNROLL, stays a loop
+ * with tests in it). */
+#define VTB_BAND_STEP(c, STEP_A, STEP_A2, STEP_B)                                              \
     do {                                                                                       \
-        if ((c) < CA) STEP_A;                                                                  \
+        if ((c) < CA) {                                                                        \
+            STEP_A;                                                                            \
+            STEP_A2;                                                                           \
+        }                                                                                      \
         if ((c) < CB) STEP_B;                                                                  \
     } while (0)
-#define VTB_PAIR_SCHEDULE(STEP_A, STEP_B)                                                      \
+#define VTB_BAND_SCHEDULE(STEP_A, STEP_A2, STEP_B)                                             \
     do {                                                                                       \
-        VTB_PAIR_STEP(0, STEP_A, STEP_B);                                                      \
-        VTB_PAIR_STEP(1, STEP_A, STEP_B);                                                      \
-        VTB_PAIR_STEP(2, STEP_A, STEP_B);                                                      \
-        VTB_PAIR_STEP(3, STEP_A, STEP_B);                                                      \
-        VTB_PAIR_STEP(4, STEP_A, STEP_B);                                                      \
-        VTB_PAIR_STEP(5, STEP_A, STEP_B);                                                      \
-        VTB_PAIR_STEP(6, STEP_A, STEP_B);                                                      \
-        VTB_PAIR_STEP(7, STEP_A, STEP_B);                                                      \
+        VTB_BAND_STEP(0, STEP_A, STEP_A2, STEP_B);                                             \
+        VTB_BAND_STEP(1, STEP_A, STEP_A2, STEP_B);                                             \
+        VTB_BAND_STEP(2, STEP_A, STEP_A2, STEP_B);                                             \
+        VTB_BAND_STEP(3, STEP_A, STEP_A2, STEP_B);                                             \
+        VTB_BAND_STEP(4, STEP_A, STEP_A2, STEP_B);                                             \
+        VTB_BAND_STEP(5, STEP_A, STEP_A2, STEP_B);                                             \
+        VTB_BAND_STEP(6, STEP_A, STEP_A2, STEP_B);                                             \
+        VTB_BAND_STEP(7, STEP_A, STEP_A2, STEP_B);                                             \
     } while (0)
 
 /* Solve blocks a and b (half-bandwidths BWA, BWB) together: the two
@@ -245,7 +284,7 @@ VTB_BAND_INLINE void band_solve_pair(const struct vtb_band *sp, int a, int b_blk
     else B = (struct band_sweep){.rows = 0, .i = 0}; /* block a alone: B has no rows */
     if (CA > 0)
         while (A.i + CA * BWA <= A.rows && B.i + CB * BWB <= B.rows) {
-            VTB_PAIR_SCHEDULE(forward_rows(&A, b, BWA), forward_rows(&B, b, BWB));
+            VTB_BAND_SCHEDULE(forward_rows(&A, b, BWA), (void)0, forward_rows(&B, b, BWB));
         }
     while (forward_chunk(&A, b, BWA))
         while (lagging(&A, A.i, &B, B.i) && forward_chunk(&B, b, BWB)) continue;
@@ -259,7 +298,7 @@ VTB_BAND_INLINE void band_solve_pair(const struct vtb_band *sp, int a, int b_blk
     else B = (struct band_sweep){.rows = 0, .i = -1};
     if (CA > 0)
         while (A.i - CA * BWA + 1 >= 0 && B.i - CB * BWB + 1 >= 0) {
-            VTB_PAIR_SCHEDULE(backward_rows(&A, x, BWA), backward_rows(&B, x, BWB));
+            VTB_BAND_SCHEDULE(backward_rows(&A, x, BWA), (void)0, backward_rows(&B, x, BWB));
         }
     while (backward_chunk(&A, x, BWA))
         while (lagging(&A, A.rows - 1 - A.i, &B, B.rows - 1 - B.i) && backward_chunk(&B, x, BWB))
@@ -277,10 +316,88 @@ VTB_BAND_INLINE void band_solve_pair(const struct vtb_band *sp, int a, int b_blk
  * CA BWA : CB BWB the blocks' rows). */
 #define VTB_BAND_PAIR_SOLVER(NAME, BWA, BWB, CA, CB)                                           \
     _Static_assert((CA) >= 1 && (CA) <= 8 && (CB) >= 1 && (CB) <= 8,                         \
-                   "VTB_PAIR_SCHEDULE writes out 8 steps");                                    \
+                   "VTB_BAND_SCHEDULE writes out 8 steps");                                    \
     static void NAME(const struct vtb_band *band, const double *b, double *x)                  \
     {                                                                                          \
         band_solve_pair(band, 0, 1, b, x, BWA, BWB, CA, CB);                                   \
+    }
+
+/* The separator's rows (struct vtb_band), after every forward sweep of
+ * the blocks before it: forward, then backward, leaving in sep_corr the
+ * terms of its rows in the backward sweeps of the blocks it joins. */
+VTB_BAND_INLINE void separator_solve(const struct vtb_band *sp, const double *b, double *x)
+{
+    const int a = sp->block_start[sp->sep_block], e = sp->block_start[sp->sep_block + 1];
+    const int *restrict perm = sp->perm, *restrict ptr = sp->sep_ptr, *restrict col = sp->sep_col;
+    const double *restrict val = sp->sep_val, *restrict dinv = sp->dinv;
+    double *restrict w = sp->work, *restrict corr = sp->sep_corr;
+    for (int i = a; i < e; ++i) {
+        double acc = b[perm[i]];
+        for (int q = ptr[i - a]; q < ptr[i - a + 1]; ++q) acc -= val[q] * w[col[q]];
+        w[i] = acc;
+    }
+    for (int i = a; i < e; ++i) w[i] *= dinv[i];
+    for (int q = 0; q < ptr[e - a]; ++q)
+        if (col[q] < a) corr[col[q]] = 0.0;
+    for (int i = e - 1; i >= a; --i) {
+        const double z = w[i];
+        x[perm[i]] = z;
+        for (int q = ptr[i - a]; q < ptr[i - a + 1]; ++q) {
+            if (col[q] >= a) w[col[q]] -= val[q] * z;
+            else corr[col[q]] += val[q] * z;
+        }
+    }
+}
+
+/* Solve the twisted factor (struct vtb_band_pair, twisted 1): the halves
+ * 0 and 1 (half-bandwidth BW, at least BW rows each) and block 3 (BWB)
+ * swept together, CA chunks of each half with CB of block 3 at a time
+ * (their rows about CA BW : CB BWB) then chunk by chunk, three chains of
+ * about a third of the rows each; the separator (block 2) between the
+ * forward and the backward sweeps, whose terms enter the halves' first
+ * backward chunk.  x may alias b. */
+VTB_BAND_INLINE void band_solve_twist(const struct vtb_band *sp, const double *b, double *x,
+                                      const int BW, const int BWB, const int CA, const int CB)
+{
+    struct band_sweep A, A2, B;
+    sweep_start(&A, sp, 0, 0);
+    sweep_start(&A2, sp, 1, 0);
+    sweep_start(&B, sp, 3, 0);
+    while (A.i + CA * BW <= A.rows && A2.i + CA * BW <= A2.rows && B.i + CB * BWB <= B.rows) {
+        VTB_BAND_SCHEDULE(forward_rows(&A, b, BW), forward_rows(&A2, b, BW),
+                          forward_rows(&B, b, BWB));
+    }
+    for (int more = 1; more;)
+        more = forward_chunk(&A, b, BW) | forward_chunk(&A2, b, BW) | forward_chunk(&B, b, BWB);
+    forward_rest(&A, b, BW);
+    forward_rest(&A2, b, BW);
+    forward_rest(&B, b, BWB);
+    separator_solve(sp, b, x);
+    sweep_start(&A, sp, 0, 1);
+    sweep_start(&A2, sp, 1, 1);
+    sweep_start(&B, sp, 3, 1);
+    backward_rows_corr(&A, x, BW, sp->sep_corr + sp->block_start[0]);
+    backward_rows_corr(&A2, x, BW, sp->sep_corr + sp->block_start[1]);
+    while (A.i - CA * BW + 1 >= 0 && A2.i - CA * BW + 1 >= 0 && B.i - CB * BWB + 1 >= 0) {
+        VTB_BAND_SCHEDULE(backward_rows(&A, x, BW), backward_rows(&A2, x, BW),
+                          backward_rows(&B, x, BWB));
+    }
+    for (int more = 1; more;)
+        more = backward_chunk(&A, x, BW) | backward_chunk(&A2, x, BW) | backward_chunk(&B, x, BWB);
+    backward_rest(&A, x, BW);
+    backward_rest(&A2, x, BW);
+    backward_rest(&B, x, BWB);
+}
+
+/* Define `static void NAME(const struct vtb_band *, const double *b,
+ * double *x)`: the twisted factor (band_solve_twist) of halves of
+ * half-bandwidth BW and a last block of BWB. */
+#define VTB_BAND_TWIST_SOLVER(NAME, BW, BWB, CA, CB)                                           \
+    _Static_assert((CA) >= 1 && (CA) <= 8 && (CB) >= 1 && (CB) <= 8,                         \
+                   "VTB_BAND_SCHEDULE writes out 8 steps");                                    \
+    static void NAME(const struct vtb_band *band, const double *b, double *x)                  \
+    {                                                                                          \
+        band_solve_twist(band, b, x, BW, BWB, CA, CB);                                         \
     }
 
 #endif

@@ -306,10 +306,7 @@ static void restore_workspace_shape(vtb_spd *s)
 int vtb_spd_solve(vtb_spd *s, const double *b, double *x)
 {
     if (s->perm != NULL) {
-        if (s->band.n_blocks > 0) {
-            vtb_band_solve(&s->band, s->pair, b, x);
-            return VTB_OK;
-        }
+        if (s->band.n_blocks > 0 && vtb_band_solve(&s->band, s->pair, b, x)) return VTB_OK;
         const size_t n = s->n;
         const int *restrict perm = s->perm;
         double *restrict w = s->work;
@@ -335,6 +332,9 @@ int vtb_spd_block_of(const vtb_spd *s, int row, int *rows)
     while (s->perm[k] != row) ++k; /* a permutation: it is there */
     int blk = 0;
     while (s->band.block_start[blk + 1] <= k) ++blk;
+    /* the separator's rows and the blocks it joins couple with others */
+    if (blk == s->band.sep_block || (s->band.block_joined != NULL && s->band.block_joined[blk]))
+        return -1;
     *rows = s->band.block_start[blk + 1] - s->band.block_start[blk];
     return blk;
 }

@@ -12,6 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "band_solver.h"
 #include "sparse_solver.h"
 #include "rail_fe.h"
 #include "vtb_check.h"
@@ -76,7 +77,9 @@ static double relative_residual(const struct system *sy, const double *x, const 
     return rmax / (amax * xmax);
 }
 
-/* Solve with the given ordering and with CHOLMOD's own; compare. */
+/* Solve with the given ordering and with CHOLMOD's own; compare.
+ * expect_band_envelope: 0 a wide envelope, 1 narrow bands, 2 the twisted
+ * ordering's bands and separator (solved with vtb_fe_twisted_pair). */
 static void compare(const char *what, const struct system *sy, const int *perm,
                     int expect_band_envelope)
 {
@@ -87,8 +90,10 @@ static void compare(const char *what, const struct system *sy, const int *perm,
     CHECK_INT("reference factor (CHOLMOD, AMD)", st, VTB_OK);
     st = vtb_spd_create_ordered((size_t)n, sy->nnz, sy->rows, sy->fe.col, sy->vals, perm, &ord,
                                 err);
-    /* the integrator's solve: the rail's two bands together */
-    if (st == VTB_OK) vtb_spd_set_band_pair(ord, vtb_fe_band_pair(&sy->fe));
+    /* the rails' bands together (the twisted ones: the integrator's) */
+    if (st == VTB_OK)
+        vtb_spd_set_band_pair(ord, expect_band_envelope == 2 ? vtb_fe_twisted_pair(&sy->fe)
+                                                             : vtb_fe_band_pair(&sy->fe));
     check(st == VTB_OK, "%s: ordered factor status %d (%s)", what, st, err);
     if (ref == NULL || ord == NULL) {
         vtb_spd_free(ref);
@@ -98,12 +103,22 @@ static void compare(const char *what, const struct system *sy, const int *perm,
     size_t env = vtb_spd_envelope_size(ord);
     printf("%s: %d DOFs, factor nnz %zu (AMD), envelope %zu (ordered)\n", what, n,
            vtb_spd_factor_nnz(ref), env);
-    if (expect_band_envelope)
+    if (expect_band_envelope == 1)
         /* bending rows reach back at most 5 DOFs (two nodes of the
          * zig-zag), axial ones 2: at most 1 + 5 (2/3) + 2 (1/3) = 5 a DOF */
         check(env <= 5 * (size_t)n, "%s: envelope %zu <= 5 n = %d (two narrow bands)", what, env,
               5 * n);
-    else
+    else if (expect_band_envelope == 2) {
+        /* the same bands, and the separator's few rows reaching back
+         * across the second half (at most n each) */
+        check(env <= 5 * (size_t)n + VTB_BAND_SEP_MAX * (size_t)n,
+              "%s: envelope %zu <= 5 n + %d n (bands and a separator)", what, env,
+              VTB_BAND_SEP_MAX);
+        /* the halves couple through the separator: no block of their own */
+        int hrows = -1;
+        check(vtb_spd_block_of(ord, perm[0], &hrows) == -1 && hrows == 0,
+              "%s: the first half is joined to the separator (no block of its own)", what);
+    } else
         check(env > 5 * (size_t)n, "%s: envelope %zu > 5 n = %d (a wide border)", what, env,
               5 * n);
     double *b = malloc((size_t)n * sizeof(double)), *x_ref = malloc((size_t)n * sizeof(double)),
@@ -230,6 +245,12 @@ static void track_case(const char *what, int kind, double length, double per_spa
         split &= axial == (k >= 2 * n / 3);
     }
     check(split, "%s: the ordering puts bending (z, th) before axial (x)", what);
+    /* the integrator's: the bending band cut in two halves and a separator */
+    int *twisted = malloc((size_t)n * sizeof(int));
+    vtb_fe_twisted_ordering(&sy.fe, twisted);
+    snprintf(name, sizeof name, "%s, twisted ordering", what);
+    compare(name, &sy, twisted, 2);
+    free(twisted);
     /* axial first, then bending: two bands in the other order, solved
      * one after the other rather than together */
     int *swapped = malloc((size_t)n * sizeof(int));
