@@ -249,12 +249,16 @@ void vtb_fe_band_ordering(const struct vtb_fe *fe, int *perm)
 
 void vtb_fe_twisted_ordering(const struct vtb_fe *fe, int *perm)
 {
-    const int nn = fe->n_nodes, n_sep = fe->periodic ? 2 : 1;
+    const int nn = fe->n_nodes;
     /* the band ordering's positions of nodes with bending DOFs: p0 .. p1 */
     int p0 = 0, p1 = nn - 1;
     while (p0 < nn && fe->node_dof[3 * band_node(fe, p0)] < 0) ++p0;
     while (p1 >= 0 && fe->node_dof[3 * band_node(fe, p1)] < 0) --p1;
-    const int nb = p1 - p0 + 1, half = (nb - n_sep) / 2;
+    /* halves of as many nodes (the solve sweeps them as twins): a
+     * separator of 1 or 2 nodes along a long track, 2 or 3 round the ring */
+    const int nb = p1 - p0 + 1;
+    const int n_sep = (fe->periodic ? 2 : 1) + (nb - (fe->periodic ? 2 : 1)) % 2;
+    const int half = (nb - n_sep) / 2;
     if (nb < 4 + n_sep) { /* too short to cut */
         vtb_fe_band_ordering(fe, perm);
         return;

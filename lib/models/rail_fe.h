@@ -72,13 +72,14 @@ VTB_HIDDEN const struct vtb_band_pair *vtb_fe_band_pair(const struct vtb_fe *fe)
 
 /* The band ordering with its bending band cut in two ("burnt at both
  * ends", the integrator's): the bending DOFs of its first half of nodes in
- * order, those of the second half from the last node back, then the
- * separator between them (one node along a long track; round the ring the
- * two nodes, one each side, that cut it in two arcs), then the axial DOFs
- * as before.  The factor is two bands of the same width, which sweep
- * independently, and the separator's few rows reaching into both halves'
- * ends (band_solver.h); a bending band of fewer than 4 nodes and the
- * separator is not cut (vtb_fe_band_ordering). */
+ * order, those of the second half, as many nodes, from the last node
+ * back, then the separator between them (1 or 2 nodes along a long track;
+ * round the ring 2 or 3, on both sides, that cut it in two arcs), then the
+ * axial DOFs as before.  The factor is two bands of the same width and
+ * rows, which sweep independently (as a pair of doubles where the
+ * compiler has them), and the separator's few rows reaching into both
+ * halves' ends (band_solver.h).  A bending band of fewer than 4 nodes and
+ * the separator is not cut (vtb_fe_band_ordering). */
 VTB_HIDDEN void vtb_fe_twisted_ordering(const struct vtb_fe *fe, int *perm);
 
 /* Its solve (struct vtb_band_pair, twisted): the two halves and the axial

@@ -17,6 +17,12 @@ void vtb_band_free(struct vtb_band *s)
     free(s->sep_col);
     free(s->sep_val);
     free(s->sep_corr);
+    free(s->twin_fwd);
+    free(s->twin_bwd);
+    free(s->twin_dinv);
+    free(s->twin_work);
+    s->twin_fwd = s->twin_bwd = s->twin_dinv = s->twin_work = NULL;
+    s->twins = 0;
     s->block_start = s->block_bw = NULL;
     s->band_off = NULL;
     s->band_fwd = s->band_bwd = NULL;
@@ -116,6 +122,47 @@ static int build_separator(struct vtb_band *s, int nb, int a, int e, const int *
     return 1;
 }
 
+/* n doubles, 16-byte aligned, zeros. */
+static double *twin_alloc(size_t n)
+{
+    const size_t bytes = (n * sizeof(double) + 15) / 16 * 16 + 16;
+    double *p = aligned_alloc(16, bytes);
+    if (p != NULL)
+        for (size_t k = 0; k < bytes / sizeof(double); ++k) p[k] = 0.0;
+    return p;
+}
+
+/* Halves 0 and 1 as twins (struct vtb_band), if they are two of the same
+ * rows and width joined by the separator, block 2. */
+static int build_twins(struct vtb_band *s)
+{
+    s->twins = 0;
+    if (!VTB_HAVE_PAIR || s->n_blocks < 3 || s->sep_block != 2 || !s->block_joined[0] ||
+        !s->block_joined[1])
+        return VTB_OK;
+    const int rows = s->block_start[1], bw = s->block_bw[0];
+    if (s->block_start[2] - rows != rows || s->block_bw[1] != bw || bw < 1 || rows < bw)
+        return VTB_OK;
+    const size_t m = (size_t)rows * (size_t)bw;
+    s->twin_fwd = twin_alloc(2 * m);
+    s->twin_bwd = twin_alloc(2 * m);
+    s->twin_dinv = twin_alloc(2 * (size_t)rows);
+    s->twin_work = twin_alloc(2 * (size_t)rows);
+    if (s->twin_fwd == NULL || s->twin_bwd == NULL || s->twin_dinv == NULL ||
+        s->twin_work == NULL)
+        return VTB_E_NOMEM;
+    for (int h = 0; h < 2; ++h) {
+        for (size_t q = 0; q < m; ++q) {
+            s->twin_fwd[2 * q + (size_t)h] = s->band_fwd[s->band_off[h] + q];
+            s->twin_bwd[2 * q + (size_t)h] = s->band_bwd[s->band_off[h] + q];
+        }
+        for (int i = 0; i < rows; ++i)
+            s->twin_dinv[2 * (size_t)i + (size_t)h] = s->dinv[s->block_start[h] + i];
+    }
+    s->twins = 1;
+    return VTB_OK;
+}
+
 /* Split the envelope into diagonal blocks (a row's envelope never reaches
  * back before its block) and a separator, if any, and copy each block into
  * a band of its own width. */
@@ -183,7 +230,7 @@ int vtb_band_build(struct vtb_band *s, int n, const int *row_first, const size_t
         }
     }
     s->n_blocks = nb;
-    return VTB_OK;
+    return build_twins(s);
 }
 
 /* A block of the diagonal alone (half-bandwidth 0). */

@@ -11,7 +11,11 @@
  * block by block.  A caller that knows its matrix's two blocks (the rail:
  * rail_fe.c) instantiates a solve of the pair for their widths with
  * VTB_BAND_PAIR_SOLVER and hands it over as a struct vtb_band_pair:
- * the widths come from the caller, never from a table in here.
+ * the widths come from the caller, never from a table in here.  A band
+ * cut in two halves by a separator (the rail's twisted ordering) solves
+ * its halves and the other block as three chains together
+ * (VTB_BAND_TWIST_SOLVER), the halves as pairs of doubles if they are
+ * twins.
  */
 #ifndef VTB_BAND_SOLVER_H
 #define VTB_BAND_SOLVER_H
@@ -19,6 +23,7 @@
 #include <stddef.h>
 
 #include "internal.h"
+#include "pair.h"
 
 /* The widest band kept; a wider block leaves the solve to the envelope. */
 #define VTB_BAND_MAX 8
@@ -43,8 +48,13 @@
  * longer a block of its own.  No later row reaches back to the separator.
  * sep_corr (one a row before the separator, zeros but while a solve uses
  * them) carries the separator's terms into those last rows' backward
- * sweep.  perm, dinv and work are the owner's (the factor's ordering,
- * 1 / D, n doubles of scratch). */
+ * sweep.  Halves 0 and 1 of the same rows and width before the separator
+ * (the twisted ordering's) are also kept interleaved, row i of both as a
+ * pair (twins 1): twin_fwd and twin_bwd as band_fwd and band_bwd with two
+ * doubles an entry, twin_dinv their 1 / D, twin_work scratch, 16-byte
+ * aligned, so that a sweep of pairs runs both at once.  perm, dinv and
+ * work are the owner's (the factor's ordering, 1 / D, n doubles of
+ * scratch). */
 struct vtb_band {
     int n_blocks; /* 0: some block is wider than VTB_BAND_MAX */
     int *block_start, *block_bw;
@@ -54,6 +64,8 @@ struct vtb_band {
     unsigned char *block_joined;
     int *sep_ptr, *sep_col;
     double *sep_val, *sep_corr;
+    int twins;
+    double *twin_fwd, *twin_bwd, *twin_dinv, *twin_work;
     const int *perm;
     const double *dinv;
     double *work;
@@ -389,6 +401,155 @@ VTB_BAND_INLINE void band_solve_twist(const struct vtb_band *sp, const double *b
     backward_rest(&B, x, BWB);
 }
 
+#if VTB_HAVE_PAIR
+/* The halves' rows as pairs (struct vtb_band, twins): lane 0 of block 0,
+ * lane 1 of block 1, each lane's arithmetic that of band_sweep's. */
+typedef double band_twin __attribute__((vector_size(16)));
+
+struct band_sweep2 {
+    int rows, i;
+    const int *perm0, *perm1;
+    const band_twin *f, *dinv;
+    band_twin *w;
+    band_twin r[VTB_BAND_MAX];
+};
+
+VTB_BAND_INLINE void sweep2_start(struct band_sweep2 *s, const struct vtb_band *sp, int backward)
+{
+    const int bw = sp->block_bw[0];
+    s->rows = sp->block_start[1];
+    s->perm0 = sp->perm;
+    s->perm1 = sp->perm + sp->block_start[1];
+    s->dinv = (const band_twin *)(const void *)sp->twin_dinv;
+    s->w = (band_twin *)(void *)sp->twin_work;
+    s->i = backward ? s->rows - 1 : 0;
+    s->f = (const band_twin *)(const void *)(backward ? sp->twin_bwd : sp->twin_fwd) +
+           (backward ? (size_t)s->rows * bw : 0);
+    for (int k = 0; k < VTB_BAND_MAX; ++k) s->r[k] = (band_twin){0.0, 0.0};
+}
+
+VTB_BAND_INLINE void forward2_rows(struct band_sweep2 *s, const double *b, const int BW)
+{
+    VTB_UNROLL
+    for (int c = 0; c < BW; ++c, s->f += BW) {
+        band_twin acc = {b[s->perm0[s->i + c]], b[s->perm1[s->i + c]]};
+        VTB_UNROLL
+        for (int k = BW - 1; k >= 0; --k) acc -= s->f[k] * s->r[(c - 1 - k + 2 * BW) % BW];
+        s->r[c] = acc;
+        s->w[s->i + c] = acc;
+    }
+    s->i += BW;
+}
+
+VTB_BAND_INLINE int forward2_chunk(struct band_sweep2 *s, const double *b, const int BW)
+{
+    if (s->i + BW > s->rows) return 0;
+    forward2_rows(s, b, BW);
+    return 1;
+}
+
+VTB_BAND_INLINE void forward2_rest(struct band_sweep2 *s, const double *b, const int BW)
+{
+    const band_twin zero = {0.0, 0.0};
+    for (; s->i < s->rows; ++s->i, s->f += BW) {
+        const int i = s->i;
+        band_twin acc = {b[s->perm0[i]], b[s->perm1[i]]};
+        for (int k = BW - 1; k >= 0; --k) acc -= s->f[k] * (i - 1 - k >= 0 ? s->w[i - 1 - k] : zero);
+        s->w[i] = acc;
+    }
+}
+
+/* corr: the separator's terms of both halves (sep_corr), first chunk only */
+VTB_BAND_INLINE void backward2_rows(struct band_sweep2 *s, double *x, const int BW,
+                                    const double *corr0, const double *corr1)
+{
+    VTB_UNROLL
+    for (int c = 0; c < BW; ++c) {
+        s->f -= BW;
+        const int i = s->i - c;
+        band_twin acc = s->w[i] * s->dinv[i];
+        if (corr0 != NULL) acc -= (band_twin){corr0[i], corr1[i]};
+        VTB_UNROLL
+        for (int k = BW - 1; k >= 0; --k) acc -= s->f[k] * s->r[(c - 1 - k + 2 * BW) % BW];
+        s->r[c] = acc;
+        x[s->perm0[i]] = acc[0];
+        x[s->perm1[i]] = acc[1];
+    }
+    s->i -= BW;
+}
+
+VTB_BAND_INLINE int backward2_chunk(struct band_sweep2 *s, double *x, const int BW)
+{
+    if (s->i - BW + 1 < 0) return 0;
+    backward2_rows(s, x, BW, NULL, NULL);
+    return 1;
+}
+
+VTB_BAND_INLINE void backward2_rest(struct band_sweep2 *s, double *x, const int BW)
+{
+    const band_twin zero = {0.0, 0.0};
+    for (int c = 0; c < BW; ++c)
+        if (s->i + BW - c < s->rows) s->w[s->i + BW - c] = s->r[c];
+    for (; s->i >= 0; --s->i) {
+        const int i = s->i;
+        s->f -= BW;
+        band_twin acc = s->w[i] * s->dinv[i];
+        for (int k = BW - 1; k >= 0; --k)
+            acc -= s->f[k] * (i + 1 + k < s->rows ? s->w[i + 1 + k] : zero);
+        s->w[i] = acc;
+        x[s->perm0[i]] = acc[0];
+        x[s->perm1[i]] = acc[1];
+    }
+}
+
+/* band_solve_twist with the halves as twins: one sweep of pairs for both
+ * (the same arithmetic lane by lane), with block 3 beside it; the
+ * halves' last rows go to work for the separator. */
+VTB_BAND_INLINE void band_solve_twins(const struct vtb_band *sp, const double *b, double *x,
+                                      const int BW, const int BWB, const int CA, const int CB)
+{
+    struct band_sweep2 A;
+    struct band_sweep B;
+    sweep2_start(&A, sp, 0);
+    sweep_start(&B, sp, 3, 0);
+    while (A.i + CA * BW <= A.rows && B.i + CB * BWB <= B.rows) {
+        VTB_BAND_SCHEDULE(forward2_rows(&A, b, BW), (void)0, forward_rows(&B, b, BWB));
+    }
+    for (int more = 1; more;) more = forward2_chunk(&A, b, BW) | forward_chunk(&B, b, BWB);
+    forward2_rest(&A, b, BW);
+    forward_rest(&B, b, BWB);
+    for (int i = A.rows - BW; i < A.rows; ++i) { /* at least BW rows */
+        sp->work[i] = A.w[i][0];
+        sp->work[A.rows + i] = A.w[i][1];
+    }
+    separator_solve(sp, b, x);
+    sweep2_start(&A, sp, 1);
+    sweep_start(&B, sp, 3, 1);
+    backward2_rows(&A, x, BW, sp->sep_corr, sp->sep_corr + A.rows);
+    while (A.i - CA * BW + 1 >= 0 && B.i - CB * BWB + 1 >= 0) {
+        VTB_BAND_SCHEDULE(backward2_rows(&A, x, BW, NULL, NULL), (void)0,
+                          backward_rows(&B, x, BWB));
+    }
+    for (int more = 1; more;) more = backward2_chunk(&A, x, BW) | backward_chunk(&B, x, BWB);
+    backward2_rest(&A, x, BW);
+    backward_rest(&B, x, BWB);
+}
+#endif
+
+/* The twisted solve: with twins if the halves are kept so, else
+ * band_solve_twist. */
+VTB_BAND_INLINE void band_solve_twisted(const struct vtb_band *sp, const double *b, double *x,
+                                        const int BW, const int BWB, const int CA, const int CB)
+{
+#if VTB_HAVE_PAIR
+    if (sp->twins) {
+        band_solve_twins(sp, b, x, BW, BWB, CA, CB);
+        return;
+    }
+#endif
+    band_solve_twist(sp, b, x, BW, BWB, CA, CB);
+}
+
 /* Define `static void NAME(const struct vtb_band *, const double *b,
  * double *x)`: the twisted factor (band_solve_twist) of halves of
  * half-bandwidth BW and a last block of BWB. */
@@ -397,7 +558,7 @@ VTB_BAND_INLINE void band_solve_twist(const struct vtb_band *sp, const double *b
                    "VTB_BAND_SCHEDULE writes out 8 steps");                                    \
     static void NAME(const struct vtb_band *band, const double *b, double *x)                  \
     {                                                                                          \
-        band_solve_twist(band, b, x, BW, BWB, CA, CB);                                         \
+        band_solve_twisted(band, b, x, BW, BWB, CA, CB);                                       \
     }
 
 #endif

@@ -9,8 +9,8 @@
  *    factor as diagonal blocks of narrow bands (band_solver.c), with the
  *    caller's solve of a pair of blocks if it gave one
  *    (vtb_spd_set_band_pair).  This is the library's track solve: the
- *    rail's two-band ordering (rail_fe.c) gives blocks well within
- *    VTB_BAND_MAX.  An ordering with a wider block is solved over the
+ *    rail's twisted ordering (rail_fe.c) gives blocks well within
+ *    VTB_BAND_MAX and a separator of a few rows.  An ordering with a wider block is solved over the
  *    factor's envelope instead; the library's track never needs that,
  *    and it stays as the general case that keeps "any permutation solves
  *    correctly" true (tests/unit/test_track_solve.c checks it).
@@ -57,9 +57,10 @@ VTB_HIDDEN int vtb_spd_create_ordered(size_t n, size_t nnz, const int *rows, con
                                       const double *vals, const int *perm, vtb_spd **out,
                                       char *err);
 
-/* The caller's solve of the band factor's two blocks together, used when
- * their half-bandwidths are pair->bw (band_solver.h); NULL: block by
- * block.  pair must outlive s (a static one does). */
+/* The caller's solve of the band factor's blocks together, used when
+ * they are pair's (band_solver.h: two blocks of half-bandwidths pair->bw,
+ * or the twisted layout); NULL: block by block (a factor with a separator:
+ * over the envelope).  pair must outlive s (a static one does). */
 VTB_HIDDEN void vtb_spd_set_band_pair(vtb_spd *s, const struct vtb_band_pair *pair);
 
 /* Solve A x = b; x and b may alias.  0 on success, VTB_E_SOLVER on a
@@ -67,9 +68,10 @@ VTB_HIDDEN void vtb_spd_set_band_pair(vtb_spd *s, const struct vtb_band_pair *pa
 VTB_HIDDEN int vtb_spd_solve(vtb_spd *s, const double *b, double *x);
 
 /* The band factor's diagonal block that holds row `row` of A, and its
- * number of rows into *rows; -1 if the solves do not run over bands (the
- * blocks couple with no other rows: a block's solve is a solve of A's
- * rows and columns it holds). */
+ * number of rows into *rows; -1 (and 0 rows) if the solves do not run
+ * over bands, or the row is a separator's or in a block that it joins
+ * (band_solver.h): the blocks returned couple with no other rows, so a
+ * block's solve is a solve of A's rows and columns it holds. */
 VTB_HIDDEN int vtb_spd_block_of(const vtb_spd *s, int row, int *rows);
 
 /* The rows of A that block blk holds (as many as vtb_spd_block_of gave). */

@@ -79,7 +79,9 @@ static double relative_residual(const struct system *sy, const double *x, const 
 
 /* Solve with the given ordering and with CHOLMOD's own; compare.
  * expect_band_envelope: 0 a wide envelope, 1 narrow bands, 2 the twisted
- * ordering's bands and separator (solved with vtb_fe_twisted_pair). */
+ * ordering's bands and separator (solved with vtb_fe_twisted_pair), 3 the
+ * same with the two-band solve (vtb_fe_band_pair), which does not fit:
+ * the envelope sweep solves. */
 static void compare(const char *what, const struct system *sy, const int *perm,
                     int expect_band_envelope)
 {
@@ -94,6 +96,7 @@ static void compare(const char *what, const struct system *sy, const int *perm,
     if (st == VTB_OK)
         vtb_spd_set_band_pair(ord, expect_band_envelope == 2 ? vtb_fe_twisted_pair(&sy->fe)
                                                              : vtb_fe_band_pair(&sy->fe));
+    if (expect_band_envelope == 3) expect_band_envelope = 2;
     check(st == VTB_OK, "%s: ordered factor status %d (%s)", what, st, err);
     if (ref == NULL || ord == NULL) {
         vtb_spd_free(ref);
@@ -223,6 +226,30 @@ static void compare(const char *what, const struct system *sy, const int *perm,
     vtb_spd_free(ord);
 }
 
+/* The band ordering's bending rows cut as vtb_fe_twisted_ordering cuts
+ * them, but a third of the way along: the first third of the nodes, the
+ * rest from the last back, then the separator (2 nodes round the ring, 1
+ * along a long track); the axial rows as they are. */
+static void off_centre_twist(const struct vtb_fe *fe, const int *band, int *out)
+{
+    const int n = fe->n_dof, nb = 2 * n / 3 / 2; /* bending nodes, 2 rows each */
+    const int n_sep = fe->periodic ? 2 : 1, h1 = nb / 3;
+    int k = 0;
+    for (int p = 0; p < h1; ++p, k += 2) {
+        out[k] = band[2 * p];
+        out[k + 1] = band[2 * p + 1];
+    }
+    for (int p = nb - 1; p >= h1 + n_sep; --p, k += 2) {
+        out[k] = band[2 * p];
+        out[k + 1] = band[2 * p + 1];
+    }
+    for (int p = h1; p < h1 + n_sep; ++p, k += 2) {
+        out[k] = band[2 * p];
+        out[k + 1] = band[2 * p + 1];
+    }
+    for (; k < n; ++k) out[k] = band[k];
+}
+
 static void track_case(const char *what, int kind, double length, double per_span)
 {
     struct system sy;
@@ -249,6 +276,13 @@ static void track_case(const char *what, int kind, double length, double per_spa
     int *twisted = malloc((size_t)n * sizeof(int));
     vtb_fe_twisted_ordering(&sy.fe, twisted);
     snprintf(name, sizeof name, "%s, twisted ordering", what);
+    compare(name, &sy, twisted, 2);
+    snprintf(name, sizeof name, "%s, twisted ordering, two-band solve", what);
+    compare(name, &sy, twisted, 3);
+    /* cut elsewhere: halves of different rows, which the solve sweeps
+     * each on its own (not as twins) */
+    off_centre_twist(&sy.fe, perm, twisted);
+    snprintf(name, sizeof name, "%s, twisted off centre", what);
     compare(name, &sy, twisted, 2);
     free(twisted);
     /* axial first, then bending: two bands in the other order, solved
