@@ -3,6 +3,7 @@
 #include "band_solver.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 
 void vtb_band_free(struct vtb_band *s)
@@ -14,20 +15,19 @@ void vtb_band_free(struct vtb_band *s)
     free(s->band_bwd);
     free(s->block_joined);
     free(s->sep_ptr);
+    free(s->sep_mid);
     free(s->sep_col);
     free(s->sep_val);
     free(s->sep_corr);
-    free(s->twin_fwd);
-    free(s->twin_bwd);
-    free(s->twin_dinv);
-    free(s->twin_work);
+    free(s->twin_mem);
+    s->twin_mem = NULL;
     s->twin_fwd = s->twin_bwd = s->twin_dinv = s->twin_work = NULL;
     s->twins = 0;
     s->block_start = s->block_bw = NULL;
     s->band_off = NULL;
     s->band_fwd = s->band_bwd = NULL;
     s->block_joined = NULL;
-    s->sep_ptr = s->sep_col = NULL;
+    s->sep_ptr = s->sep_mid = s->sep_col = NULL;
     s->sep_val = s->sep_corr = NULL;
     s->n_blocks = 0;
     s->sep_block = -1;
@@ -93,18 +93,19 @@ static int build_separator(struct vtb_band *s, int nb, int a, int e, const int *
         for (int j = row_first[i]; j < i; ++j) count += l[j] != 0.0;
     }
     s->sep_ptr = malloc((size_t)(e - a + 1) * sizeof(int));
+    s->sep_mid = malloc((size_t)(e - a) * sizeof(int));
     s->sep_col = malloc((count + 1) * sizeof(int));
     s->sep_val = malloc((count + 1) * sizeof(double));
     s->sep_corr = calloc((size_t)a + 1, sizeof(double));
     s->block_joined = calloc((size_t)nb + 1, 1);
-    if (s->sep_ptr == NULL || s->sep_col == NULL || s->sep_val == NULL || s->sep_corr == NULL ||
+    if (s->sep_ptr == NULL || s->sep_mid == NULL || s->sep_col == NULL || s->sep_val == NULL || s->sep_corr == NULL ||
         s->block_joined == NULL)
         return VTB_E_NOMEM;
     int q = 0, blk = 0;
     for (int i = a; i < e; ++i) {
-        s->sep_ptr[i - a] = q;
+        s->sep_ptr[i - a] = s->sep_mid[i - a] = q;
         const double *l = row_val + row_start[i] - row_first[i];
-        for (int j = row_first[i]; j < i; ++j) {
+        for (int j = row_first[i]; j < i; ++j) { /* by columns: the blocks' first */
             if (l[j] == 0.0) continue;
             if (j < a) {
                 while (s->block_start[blk + 1] <= j) ++blk;
@@ -112,6 +113,7 @@ static int build_separator(struct vtb_band *s, int nb, int a, int e, const int *
                 const int tail = s->block_bw[blk] > 1 ? s->block_bw[blk] : 1;
                 if (j < s->block_start[blk + 1] - tail) return 0;
                 s->block_joined[blk] = 1;
+                s->sep_mid[i - a] = q + 1;
             }
             s->sep_col[q] = j;
             s->sep_val[q] = l[j];
@@ -120,16 +122,6 @@ static int build_separator(struct vtb_band *s, int nb, int a, int e, const int *
     }
     s->sep_ptr[e - a] = q;
     return 1;
-}
-
-/* n doubles, 16-byte aligned, zeros. */
-static double *twin_alloc(size_t n)
-{
-    const size_t bytes = (n * sizeof(double) + 15) / 16 * 16 + 16;
-    double *p = aligned_alloc(16, bytes);
-    if (p != NULL)
-        for (size_t k = 0; k < bytes / sizeof(double); ++k) p[k] = 0.0;
-    return p;
 }
 
 /* Halves 0 and 1 as twins (struct vtb_band), if they are two of the same
@@ -144,13 +136,14 @@ static int build_twins(struct vtb_band *s)
     if (s->block_start[2] - rows != rows || s->block_bw[1] != bw || bw < 1 || rows < bw)
         return VTB_OK;
     const size_t m = (size_t)rows * (size_t)bw;
-    s->twin_fwd = twin_alloc(2 * m);
-    s->twin_bwd = twin_alloc(2 * m);
-    s->twin_dinv = twin_alloc(2 * (size_t)rows);
-    s->twin_work = twin_alloc(2 * (size_t)rows);
-    if (s->twin_fwd == NULL || s->twin_bwd == NULL || s->twin_dinv == NULL ||
-        s->twin_work == NULL)
-        return VTB_E_NOMEM;
+    /* one block for the four, 16-byte aligned (each a whole number of pairs) */
+    s->twin_mem = calloc(4 * m + 4 * (size_t)rows + 2, sizeof(double));
+    if (s->twin_mem == NULL) return VTB_E_NOMEM;
+    double *p = s->twin_mem + ((uintptr_t)s->twin_mem % 16 != 0);
+    s->twin_fwd = p;
+    s->twin_bwd = p + 2 * m;
+    s->twin_dinv = p + 4 * m;
+    s->twin_work = p + 4 * m + 2 * (size_t)rows;
     for (int h = 0; h < 2; ++h) {
         for (size_t q = 0; q < m; ++q) {
             s->twin_fwd[2 * q + (size_t)h] = s->band_fwd[s->band_off[h] + q];

@@ -43,16 +43,16 @@
  * swept towards the separator, which comes after both: "burning at both
  * ends").  Its rows are kept sparsely: row r of it (0 ..) holds
  * L[start + r][sep_col[q]] = sep_val[q], q = sep_ptr[r] .. sep_ptr[r + 1] - 1,
- * every column either a separator row or one of the last max(bw, 1) rows
- * of an earlier block, which is then joined (block_joined[b] 1) and no
- * longer a block of its own.  No later row reaches back to the separator.
+ * every column either one of the last max(bw, 1) rows of an earlier block
+ * (q < sep_mid[r]), which is then joined (block_joined[b] 1) and no
+ * longer a block of its own, or a separator row.  No later row reaches back to the separator.
  * sep_corr (one a row before the separator, zeros but while a solve uses
  * them) carries the separator's terms into those last rows' backward
  * sweep.  Halves 0 and 1 of the same rows and width before the separator
  * (the twisted ordering's) are also kept interleaved, row i of both as a
  * pair (twins 1): twin_fwd and twin_bwd as band_fwd and band_bwd with two
  * doubles an entry, twin_dinv their 1 / D, twin_work scratch, 16-byte
- * aligned, so that a sweep of pairs runs both at once.  perm, dinv and
+ * aligned in twin_mem, so that a sweep of pairs runs both at once.  perm, dinv and
  * work are the owner's (the factor's ordering, 1 / D, n doubles of
  * scratch). */
 struct vtb_band {
@@ -62,10 +62,10 @@ struct vtb_band {
     double *band_fwd, *band_bwd;
     int sep_block;
     unsigned char *block_joined;
-    int *sep_ptr, *sep_col;
+    int *sep_ptr, *sep_mid, *sep_col;
     double *sep_val, *sep_corr;
     int twins;
-    double *twin_fwd, *twin_bwd, *twin_dinv, *twin_work;
+    double *twin_mem, *twin_fwd, *twin_bwd, *twin_dinv, *twin_work;
     const int *perm;
     const double *dinv;
     double *work;
@@ -146,7 +146,6 @@ struct band_sweep {
     double r[VTB_BAND_MAX];
 };
 
-
 VTB_BAND_INLINE void sweep_start(struct band_sweep *s, const struct vtb_band *sp, int blk,
                                  int backward)
 {
@@ -161,88 +160,99 @@ VTB_BAND_INLINE void sweep_start(struct band_sweep *s, const struct vtb_band *sp
     for (int k = 0; k < VTB_BAND_MAX; ++k) s->r[k] = 0.0;
 }
 
-/* Forward (L y = P b): BW rows, which the block has left (forward_chunk:
- * if it has them).  The chain from one row to the next is one multiply
- * and one subtract, the newest term coming last. */
-VTB_BAND_INLINE void forward_rows(struct band_sweep *s, const double *b, const int BW)
-{
-    VTB_UNROLL
-    for (int c = 0; c < BW; ++c, s->f += BW) {
-        double acc = b[s->perm[s->i + c]];
-        VTB_UNROLL
-        for (int k = BW - 1; k >= 0; --k) acc -= s->f[k] * s->r[(c - 1 - k + 2 * BW) % BW];
-        s->r[c] = acc;
-        s->w[s->i + c] = acc;
+/* The sweeps of a struct SW of values T (ZERO: T's zero), named P##...:
+ * B_OF(s, b, i), X_PUT(s, x, i, v) and CORR_OF(s, corr, i) read row i's
+ * right-hand side, write its result and read its separator terms.
+ *
+ * P##forward_rows: forward (L y = P b), BW rows, which the block has left
+ * (P##forward_chunk: if it has them).  The chain from one row to the next
+ * is one multiply and one subtract, the newest term coming last.
+ * P##forward_rest: the last rows, fewer than BW.
+ * P##backward_rows_corr: backward (D L' z = y, x = P' z), BW rows from the
+ * end, which are left (P##backward_chunk: if they are); corr (NULL: none)
+ * the separator's terms, by the block's rows, subtracted first.
+ * P##backward_rest: the first rows, fewer than BW; the chunks' last rows,
+ * which they kept in r alone, go to w first (none if there was no chunk). */
+#define VTB_BAND_SWEEPS(P, SW, T, ZERO, B_OF, X_PUT, CORR_OF)                                  \
+    VTB_BAND_INLINE void P##forward_rows(struct SW *s, const double *b, const int BW)           \
+    {                                                                                          \
+        VTB_UNROLL                                                                             \
+        for (int c = 0; c < BW; ++c, s->f += BW) {                                             \
+            T acc = B_OF(s, b, s->i + c);                                                      \
+            VTB_UNROLL                                                                         \
+            for (int k = BW - 1; k >= 0; --k) acc -= s->f[k] * s->r[(c - 1 - k + 2 * BW) % BW]; \
+            s->r[c] = acc;                                                                     \
+            s->w[s->i + c] = acc;                                                              \
+        }                                                                                      \
+        s->i += BW;                                                                            \
+    }                                                                                          \
+                                                                                               \
+    VTB_BAND_INLINE int P##forward_chunk(struct SW *s, const double *b, const int BW)           \
+    {                                                                                          \
+        if (s->i + BW > s->rows) return 0;                                                     \
+        P##forward_rows(s, b, BW);                                                             \
+        return 1;                                                                              \
+    }                                                                                          \
+                                                                                               \
+    VTB_BAND_INLINE void P##forward_rest(struct SW *s, const double *b, const int BW)           \
+    {                                                                                          \
+        for (; s->i < s->rows; ++s->i, s->f += BW) {                                           \
+            const int i = s->i;                                                                \
+            T acc = B_OF(s, b, i);                                                             \
+            for (int k = BW - 1; k >= 0; --k)                                                  \
+                acc -= s->f[k] * (i - 1 - k >= 0 ? s->w[i - 1 - k] : (ZERO));                  \
+            s->w[i] = acc;                                                                     \
+        }                                                                                      \
+    }                                                                                          \
+                                                                                               \
+    VTB_BAND_INLINE void P##backward_rows_corr(struct SW *s, double *x, const int BW,           \
+                                               const double *corr)                             \
+    {                                                                                          \
+        VTB_UNROLL                                                                             \
+        for (int c = 0; c < BW; ++c) {                                                         \
+            s->f -= BW;                                                                        \
+            const int i = s->i - c;                                                            \
+            T acc = s->w[i] * s->dinv[i];                                                      \
+            if (corr != NULL) acc -= CORR_OF(s, corr, i);                                      \
+            VTB_UNROLL                                                                         \
+            for (int k = BW - 1; k >= 0; --k) acc -= s->f[k] * s->r[(c - 1 - k + 2 * BW) % BW]; \
+            s->r[c] = acc;                                                                     \
+            X_PUT(s, x, i, acc);                                                               \
+        }                                                                                      \
+        s->i -= BW;                                                                            \
+    }                                                                                          \
+                                                                                               \
+    VTB_BAND_INLINE void P##backward_rows(struct SW *s, double *x, const int BW)                \
+    {                                                                                          \
+        P##backward_rows_corr(s, x, BW, NULL);                                                 \
+    }                                                                                          \
+                                                                                               \
+    VTB_BAND_INLINE int P##backward_chunk(struct SW *s, double *x, const int BW)                \
+    {                                                                                          \
+        if (s->i - BW + 1 < 0) return 0;                                                       \
+        P##backward_rows(s, x, BW);                                                            \
+        return 1;                                                                              \
+    }                                                                                          \
+                                                                                               \
+    VTB_BAND_INLINE void P##backward_rest(struct SW *s, double *x, const int BW)                \
+    {                                                                                          \
+        for (int c = 0; c < BW; ++c)                                                           \
+            if (s->i + BW - c < s->rows) s->w[s->i + BW - c] = s->r[c];                        \
+        for (; s->i >= 0; --s->i) {                                                            \
+            const int i = s->i;                                                                \
+            s->f -= BW;                                                                        \
+            T acc = s->w[i] * s->dinv[i];                                                      \
+            for (int k = BW - 1; k >= 0; --k)                                                  \
+                acc -= s->f[k] * (i + 1 + k < s->rows ? s->w[i + 1 + k] : (ZERO));             \
+            s->w[i] = acc;                                                                     \
+            X_PUT(s, x, i, acc);                                                               \
+        }                                                                                      \
     }
-    s->i += BW;
-}
 
-VTB_BAND_INLINE int forward_chunk(struct band_sweep *s, const double *b, const int BW)
-{
-    if (s->i + BW > s->rows) return 0;
-    forward_rows(s, b, BW);
-    return 1;
-}
-
-/* The last rows of the forward sweep, fewer than BW. */
-VTB_BAND_INLINE void forward_rest(struct band_sweep *s, const double *b, const int BW)
-{
-    for (; s->i < s->rows; ++s->i, s->f += BW) {
-        const int i = s->i;
-        double acc = b[s->perm[i]];
-        for (int k = BW - 1; k >= 0; --k) acc -= s->f[k] * (i - 1 - k >= 0 ? s->w[i - 1 - k] : 0.0);
-        s->w[i] = acc;
-    }
-}
-
-/* Backward (D L' z = y, x = P' z): BW rows from the end, which are left
- * (backward_chunk: if they are); corr (NULL: none) the separator's terms,
- * by the block's rows, subtracted first. */
-VTB_BAND_INLINE void backward_rows_corr(struct band_sweep *s, double *x, const int BW,
-                                        const double *corr)
-{
-    VTB_UNROLL
-    for (int c = 0; c < BW; ++c) {
-        s->f -= BW;
-        const int i = s->i - c;
-        double acc = s->w[i] * s->dinv[i];
-        if (corr != NULL) acc -= corr[i];
-        VTB_UNROLL
-        for (int k = BW - 1; k >= 0; --k) acc -= s->f[k] * s->r[(c - 1 - k + 2 * BW) % BW];
-        s->r[c] = acc;
-        x[s->perm[i]] = acc;
-    }
-    s->i -= BW;
-}
-
-VTB_BAND_INLINE void backward_rows(struct band_sweep *s, double *x, const int BW)
-{
-    backward_rows_corr(s, x, BW, NULL);
-}
-
-VTB_BAND_INLINE int backward_chunk(struct band_sweep *s, double *x, const int BW)
-{
-    if (s->i - BW + 1 < 0) return 0;
-    backward_rows(s, x, BW);
-    return 1;
-}
-
-/* The first rows, fewer than BW; the chunks' last rows, which they kept
- * in r alone, go to w first (none if there was no chunk). */
-VTB_BAND_INLINE void backward_rest(struct band_sweep *s, double *x, const int BW)
-{
-    for (int c = 0; c < BW; ++c)
-        if (s->i + BW - c < s->rows) s->w[s->i + BW - c] = s->r[c];
-    for (; s->i >= 0; --s->i) {
-        const int i = s->i;
-        s->f -= BW;
-        double acc = s->w[i] * s->dinv[i];
-        for (int k = BW - 1; k >= 0; --k)
-            acc -= s->f[k] * (i + 1 + k < s->rows ? s->w[i + 1 + k] : 0.0);
-        s->w[i] = acc;
-        x[s->perm[i]] = acc;
-    }
-}
+#define VTB_BAND_B_OF(s, b, i) ((b)[(s)->perm[i]])
+#define VTB_BAND_X_PUT(s, x, i, v) ((x)[(s)->perm[i]] = (v))
+#define VTB_BAND_CORR_OF(s, corr, i) ((corr)[i])
+VTB_BAND_SWEEPS(, band_sweep, double, 0.0, VTB_BAND_B_OF, VTB_BAND_X_PUT, VTB_BAND_CORR_OF)
 
 /* Whether block B is behind block A in proportion to their rows (done:
  * the rows each has swept). */
@@ -340,7 +350,8 @@ VTB_BAND_INLINE void band_solve_pair(const struct vtb_band *sp, int a, int b_blk
 VTB_BAND_INLINE void separator_solve(const struct vtb_band *sp, const double *b, double *x)
 {
     const int a = sp->block_start[sp->sep_block], e = sp->block_start[sp->sep_block + 1];
-    const int *restrict perm = sp->perm, *restrict ptr = sp->sep_ptr, *restrict col = sp->sep_col;
+    const int *restrict perm = sp->perm, *restrict ptr = sp->sep_ptr, *restrict col = sp->sep_col,
+                       *restrict mid = sp->sep_mid;
     const double *restrict val = sp->sep_val, *restrict dinv = sp->dinv;
     double *restrict w = sp->work, *restrict corr = sp->sep_corr;
     for (int i = a; i < e; ++i) {
@@ -349,15 +360,13 @@ VTB_BAND_INLINE void separator_solve(const struct vtb_band *sp, const double *b,
         w[i] = acc;
     }
     for (int i = a; i < e; ++i) w[i] *= dinv[i];
-    for (int q = 0; q < ptr[e - a]; ++q)
-        if (col[q] < a) corr[col[q]] = 0.0;
+    for (int r = 0; r < e - a; ++r) /* the blocks' columns come first in a row */
+        for (int q = ptr[r]; q < mid[r]; ++q) corr[col[q]] = 0.0;
     for (int i = e - 1; i >= a; --i) {
         const double z = w[i];
         x[perm[i]] = z;
-        for (int q = ptr[i - a]; q < ptr[i - a + 1]; ++q) {
-            if (col[q] >= a) w[col[q]] -= val[q] * z;
-            else corr[col[q]] += val[q] * z;
-        }
+        for (int q = mid[i - a]; q < ptr[i - a + 1]; ++q) w[col[q]] -= val[q] * z;
+        for (int q = ptr[i - a]; q < mid[i - a]; ++q) corr[col[q]] += val[q] * z;
     }
 }
 
@@ -408,7 +417,7 @@ typedef double band_twin __attribute__((vector_size(16)));
 
 struct band_sweep2 {
     int rows, i;
-    const int *perm0, *perm1;
+    const int *perm; /* lane 1's at perm + rows */
     const band_twin *f, *dinv;
     band_twin *w;
     band_twin r[VTB_BAND_MAX];
@@ -418,8 +427,7 @@ VTB_BAND_INLINE void sweep2_start(struct band_sweep2 *s, const struct vtb_band *
 {
     const int bw = sp->block_bw[0];
     s->rows = sp->block_start[1];
-    s->perm0 = sp->perm;
-    s->perm1 = sp->perm + sp->block_start[1];
+    s->perm = sp->perm;
     s->dinv = (const band_twin *)(const void *)sp->twin_dinv;
     s->w = (band_twin *)(void *)sp->twin_work;
     s->i = backward ? s->rows - 1 : 0;
@@ -428,79 +436,13 @@ VTB_BAND_INLINE void sweep2_start(struct band_sweep2 *s, const struct vtb_band *
     for (int k = 0; k < VTB_BAND_MAX; ++k) s->r[k] = (band_twin){0.0, 0.0};
 }
 
-VTB_BAND_INLINE void forward2_rows(struct band_sweep2 *s, const double *b, const int BW)
-{
-    VTB_UNROLL
-    for (int c = 0; c < BW; ++c, s->f += BW) {
-        band_twin acc = {b[s->perm0[s->i + c]], b[s->perm1[s->i + c]]};
-        VTB_UNROLL
-        for (int k = BW - 1; k >= 0; --k) acc -= s->f[k] * s->r[(c - 1 - k + 2 * BW) % BW];
-        s->r[c] = acc;
-        s->w[s->i + c] = acc;
-    }
-    s->i += BW;
-}
-
-VTB_BAND_INLINE int forward2_chunk(struct band_sweep2 *s, const double *b, const int BW)
-{
-    if (s->i + BW > s->rows) return 0;
-    forward2_rows(s, b, BW);
-    return 1;
-}
-
-VTB_BAND_INLINE void forward2_rest(struct band_sweep2 *s, const double *b, const int BW)
-{
-    const band_twin zero = {0.0, 0.0};
-    for (; s->i < s->rows; ++s->i, s->f += BW) {
-        const int i = s->i;
-        band_twin acc = {b[s->perm0[i]], b[s->perm1[i]]};
-        for (int k = BW - 1; k >= 0; --k) acc -= s->f[k] * (i - 1 - k >= 0 ? s->w[i - 1 - k] : zero);
-        s->w[i] = acc;
-    }
-}
-
-/* corr: the separator's terms of both halves (sep_corr), first chunk only */
-VTB_BAND_INLINE void backward2_rows(struct band_sweep2 *s, double *x, const int BW,
-                                    const double *corr0, const double *corr1)
-{
-    VTB_UNROLL
-    for (int c = 0; c < BW; ++c) {
-        s->f -= BW;
-        const int i = s->i - c;
-        band_twin acc = s->w[i] * s->dinv[i];
-        if (corr0 != NULL) acc -= (band_twin){corr0[i], corr1[i]};
-        VTB_UNROLL
-        for (int k = BW - 1; k >= 0; --k) acc -= s->f[k] * s->r[(c - 1 - k + 2 * BW) % BW];
-        s->r[c] = acc;
-        x[s->perm0[i]] = acc[0];
-        x[s->perm1[i]] = acc[1];
-    }
-    s->i -= BW;
-}
-
-VTB_BAND_INLINE int backward2_chunk(struct band_sweep2 *s, double *x, const int BW)
-{
-    if (s->i - BW + 1 < 0) return 0;
-    backward2_rows(s, x, BW, NULL, NULL);
-    return 1;
-}
-
-VTB_BAND_INLINE void backward2_rest(struct band_sweep2 *s, double *x, const int BW)
-{
-    const band_twin zero = {0.0, 0.0};
-    for (int c = 0; c < BW; ++c)
-        if (s->i + BW - c < s->rows) s->w[s->i + BW - c] = s->r[c];
-    for (; s->i >= 0; --s->i) {
-        const int i = s->i;
-        s->f -= BW;
-        band_twin acc = s->w[i] * s->dinv[i];
-        for (int k = BW - 1; k >= 0; --k)
-            acc -= s->f[k] * (i + 1 + k < s->rows ? s->w[i + 1 + k] : zero);
-        s->w[i] = acc;
-        x[s->perm0[i]] = acc[0];
-        x[s->perm1[i]] = acc[1];
-    }
-}
+/* rows i of both halves: lane 1's at i + rows in the factor */
+#define VTB_TWIN_B_OF(s, b, i) ((band_twin){(b)[(s)->perm[i]], (b)[(s)->perm[(s)->rows + (i)]]})
+#define VTB_TWIN_X_PUT(s, x, i, v)                                                             \
+    ((x)[(s)->perm[i]] = (v)[0], (x)[(s)->perm[(s)->rows + (i)]] = (v)[1])
+#define VTB_TWIN_CORR_OF(s, corr, i) ((band_twin){(corr)[i], (corr)[(s)->rows + (i)]})
+VTB_BAND_SWEEPS(twin_, band_sweep2, band_twin, ((band_twin){0.0, 0.0}), VTB_TWIN_B_OF,
+                VTB_TWIN_X_PUT, VTB_TWIN_CORR_OF)
 
 /* band_solve_twist with the halves as twins: one sweep of pairs for both
  * (the same arithmetic lane by lane), with block 3 beside it; the
@@ -513,10 +455,10 @@ VTB_BAND_INLINE void band_solve_twins(const struct vtb_band *sp, const double *b
     sweep2_start(&A, sp, 0);
     sweep_start(&B, sp, 3, 0);
     while (A.i + CA * BW <= A.rows && B.i + CB * BWB <= B.rows) {
-        VTB_BAND_SCHEDULE(forward2_rows(&A, b, BW), (void)0, forward_rows(&B, b, BWB));
+        VTB_BAND_SCHEDULE(twin_forward_rows(&A, b, BW), (void)0, forward_rows(&B, b, BWB));
     }
-    for (int more = 1; more;) more = forward2_chunk(&A, b, BW) | forward_chunk(&B, b, BWB);
-    forward2_rest(&A, b, BW);
+    for (int more = 1; more;) more = twin_forward_chunk(&A, b, BW) | forward_chunk(&B, b, BWB);
+    twin_forward_rest(&A, b, BW);
     forward_rest(&B, b, BWB);
     for (int i = A.rows - BW; i < A.rows; ++i) { /* at least BW rows */
         sp->work[i] = A.w[i][0];
@@ -525,13 +467,13 @@ VTB_BAND_INLINE void band_solve_twins(const struct vtb_band *sp, const double *b
     separator_solve(sp, b, x);
     sweep2_start(&A, sp, 1);
     sweep_start(&B, sp, 3, 1);
-    backward2_rows(&A, x, BW, sp->sep_corr, sp->sep_corr + A.rows);
+    twin_backward_rows_corr(&A, x, BW, sp->sep_corr);
     while (A.i - CA * BW + 1 >= 0 && B.i - CB * BWB + 1 >= 0) {
-        VTB_BAND_SCHEDULE(backward2_rows(&A, x, BW, NULL, NULL), (void)0,
+        VTB_BAND_SCHEDULE(twin_backward_rows(&A, x, BW), (void)0,
                           backward_rows(&B, x, BWB));
     }
-    for (int more = 1; more;) more = backward2_chunk(&A, x, BW) | backward_chunk(&B, x, BWB);
-    backward2_rest(&A, x, BW);
+    for (int more = 1; more;) more = twin_backward_chunk(&A, x, BW) | backward_chunk(&B, x, BWB);
+    twin_backward_rest(&A, x, BW);
     backward_rest(&B, x, BWB);
 }
 #endif
