@@ -185,11 +185,12 @@ class CaseFiles(vtbtest.ToolTest):
         self.assertEqual(json.loads(p.stdout)["time_s"], 0.01)
 
     def test_progress_on_stderr_only(self):
-        # 12 s simulated take about a second, several times the 0.25 s
-        # between two progress lines
-        p = self.run_tool(self.cli, "--tmax", 12, "--progress")
+        # 8 s simulated at dt 2e-5 s (400 000 steps) take well over a
+        # second, several times the 0.25 s between two progress lines (the
+        # default dt's 12 s took about 0.25 s once the step got faster)
+        p = self.run_tool(self.cli, "--tmax", 8, "--dt", 2e-5, "--progress")
         self.assertRegex(p.stderr, r"t [0-9.]+ s  v [0-9.]+ km/h  [0-9.]+ m  [0-9]+ steps/s  ETA")
-        self.assertEqual(json.loads(p.stdout)["time_s"], 12.0)  # stdout: one JSON object
+        self.assertEqual(json.loads(p.stdout)["time_s"], 8.0)  # stdout: one JSON object
         self.assertEqual(self.run_tool(self.cli, "--tmax", 3).stderr, "")  # not a terminal
         self.assertEqual(self.run_tool(self.cli, "--tmax", 3, "--progress",
                                        "--no-progress").stderr, "")

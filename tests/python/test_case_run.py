@@ -152,9 +152,10 @@ class CaseRun(vtbtest.ToolTest):
         self.assertGreater(stop["braking_distance_m"], 0.0)
 
     def test_progress_eta(self):
-        # 12 s simulated, about a second of wall time: several lines, each
-        # with an ETA in tenths of a second that falls as the run goes on
-        p = self.run_tool(self.cli, "--tmax", 12, "--progress")
+        # 8 s simulated at dt 2e-5 s, well over a second of wall time:
+        # several lines, each with an ETA in tenths of a second that falls
+        # as the run goes on
+        p = self.run_tool(self.cli, "--tmax", 8, "--dt", 2e-5, "--progress")
         etas = [float(x) for x in re.findall(r"ETA ([0-9.]+) s", p.stderr)]
         self.assertGreater(len(etas), 0, p.stderr)
         self.assertNotIn("ETA 0 s", p.stderr)
