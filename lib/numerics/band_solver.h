@@ -380,8 +380,12 @@ VTB_BAND_INLINE void band_solve_pair(const struct vtb_band *sp, int a, int b_blk
 
 /* The separator's rows (struct vtb_band), after every forward sweep of
  * the blocks before it: forward, then backward, leaving in sep_corr the
- * terms of its rows in the backward sweeps of the blocks it joins. */
-VTB_BAND_INLINE void separator_solve(const struct vtb_band *sp, const double *b, double *x)
+ * terms of its rows in the backward sweeps of the blocks it joins, the
+ * twisted factor's halves 0 and 1 of half-bandwidth BW: the separator's
+ * columns there are among their last BW rows (vtb_band_build), which the
+ * halves' first backward rows read. */
+VTB_BAND_INLINE void separator_solve(const struct vtb_band *sp, const double *b, double *x,
+                                     const int BW)
 {
     const int a = sp->block_start[sp->sep_block], e = sp->block_start[sp->sep_block + 1];
     const int *restrict perm = sp->perm, *restrict ptr = sp->sep_ptr, *restrict col = sp->sep_col,
@@ -394,8 +398,11 @@ VTB_BAND_INLINE void separator_solve(const struct vtb_band *sp, const double *b,
         w[i] = acc;
     }
     for (int i = a; i < e; ++i) w[i] *= dinv[i];
-    for (int r = 0; r < e - a; ++r) /* the blocks' columns come first in a row */
-        for (int q = ptr[r]; q < mid[r]; ++q) corr[col[q]] = 0.0;
+    for (int h = 0; h < 2; ++h) {
+        double *restrict c = corr + sp->block_start[h + 1] - BW;
+        VTB_UNROLL
+        for (int k = 0; k < BW; ++k) c[k] = 0.0;
+    }
     for (int i = e - 1; i >= a; --i) {
         const double z = w[i];
         x[perm[i]] = z;
@@ -427,7 +434,7 @@ VTB_BAND_INLINE void band_solve_twist(const struct vtb_band *sp, const double *b
     forward_rest(&A, b, BW);
     forward_rest(&A2, b, BW);
     forward_rest(&B, b, BWB);
-    separator_solve(sp, b, x);
+    separator_solve(sp, b, x, BW);
     sweep_start(&A, sp, 0, 1);
     sweep_start(&A2, sp, 1, 1);
     sweep_start(&B, sp, 3, 1);
@@ -498,7 +505,7 @@ VTB_BAND_INLINE void band_solve_twins(const struct vtb_band *sp, const double *b
         sp->work[i] = A.w[i][0];
         sp->work[A.rows + i] = A.w[i][1];
     }
-    separator_solve(sp, b, x);
+    separator_solve(sp, b, x, BW);
     sweep2_start(&A, sp, 1);
     sweep_start(&B, sp, 3, 1);
     twin_backward_rows_corr(&A, x, BW, sp->sep_corr);
