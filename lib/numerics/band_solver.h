@@ -323,6 +323,14 @@ VTB_BAND_INLINE int lagging(const struct band_sweep *A, int a_done, const struct
         VTB_BAND_STEP(7, STEP_A, STEP_A2, STEP_B);                                             \
     } while (0)
 
+/* How many times a fixed schedule of sa rows of one sweep with sb of
+ * another fits in the ra and rb rows they have left. */
+VTB_BAND_INLINE int schedule_count(int ra, int sa, int rb, int sb)
+{
+    const int na = ra / sa, nb = rb / sb;
+    return na < nb ? na : nb;
+}
+
 /* Solve blocks a and b (half-bandwidths BWA, BWB) together: the two
  * sweeps' chains are independent, so interleaving their rows keeps the
  * processor busy while each row waits for the one before.  CA > 0: a
@@ -342,7 +350,9 @@ VTB_BAND_INLINE void band_solve_pair(const struct vtb_band *sp, int a, int b_blk
     if (b_blk >= 0) sweep_start(&B, sp, b_blk, 0);
     else B = (struct band_sweep){.rows = 0, .i = 0}; /* block a alone: B has no rows */
     if (CA > 0)
-        while (A.i + CA * BWA <= A.rows && B.i + CB * BWB <= B.rows) {
+        for (int n = schedule_count(A.rows - A.i, CA > 0 ? CA * BWA : 1, B.rows - B.i,
+                                    CB > 0 ? CB * BWB : 1);
+             n > 0; --n) {
             VTB_BAND_SCHEDULE(forward_rows(&A, b, BWA), (void)0, forward_rows(&B, b, BWB));
         }
     while (forward_chunk(&A, b, BWA))
@@ -356,7 +366,9 @@ VTB_BAND_INLINE void band_solve_pair(const struct vtb_band *sp, int a, int b_blk
     if (b_blk >= 0) sweep_start(&B, sp, b_blk, 1);
     else B = (struct band_sweep){.rows = 0, .i = -1};
     if (CA > 0)
-        while (A.i - CA * BWA + 1 >= 0 && B.i - CB * BWB + 1 >= 0) {
+        for (int n = schedule_count(A.i + 1, CA > 0 ? CA * BWA : 1, B.i + 1,
+                                    CB > 0 ? CB * BWB : 1);
+             n > 0; --n) {
             VTB_BAND_SCHEDULE(backward_rows(&A, x, BWA), (void)0, backward_rows(&B, x, BWB));
         }
     while (backward_chunk(&A, x, BWA))
@@ -425,7 +437,8 @@ VTB_BAND_INLINE void band_solve_twist(const struct vtb_band *sp, const double *b
     sweep_start(&A, sp, 0, 0);
     sweep_start(&A2, sp, 1, 0);
     sweep_start(&B, sp, 3, 0);
-    while (A.i + CA * BW <= A.rows && A2.i + CA * BW <= A2.rows && B.i + CB * BWB <= B.rows) {
+    const int fwd_left = A.rows - A.i < A2.rows - A2.i ? A.rows - A.i : A2.rows - A2.i;
+    for (int n = schedule_count(fwd_left, CA * BW, B.rows - B.i, CB * BWB); n > 0; --n) {
         VTB_BAND_SCHEDULE(forward_rows(&A, b, BW), forward_rows(&A2, b, BW),
                           forward_rows(&B, b, BWB));
     }
@@ -440,7 +453,8 @@ VTB_BAND_INLINE void band_solve_twist(const struct vtb_band *sp, const double *b
     sweep_start(&B, sp, 3, 1);
     backward_rows_corr(&A, x, BW, sp->sep_corr + sp->block_start[0]);
     backward_rows_corr(&A2, x, BW, sp->sep_corr + sp->block_start[1]);
-    while (A.i - CA * BW + 1 >= 0 && A2.i - CA * BW + 1 >= 0 && B.i - CB * BWB + 1 >= 0) {
+    const int bwd_left = A.i < A2.i ? A.i + 1 : A2.i + 1;
+    for (int n = schedule_count(bwd_left, CA * BW, B.i + 1, CB * BWB); n > 0; --n) {
         VTB_BAND_SCHEDULE(backward_rows(&A, x, BW), backward_rows(&A2, x, BW),
                           backward_rows(&B, x, BWB));
     }
@@ -495,7 +509,7 @@ VTB_BAND_INLINE void band_solve_twins(const struct vtb_band *sp, const double *b
     struct band_sweep B;
     sweep2_start(&A, sp, 0);
     sweep_start(&B, sp, 3, 0);
-    while (A.i + CA * BW <= A.rows && B.i + CB * BWB <= B.rows) {
+    for (int n = schedule_count(A.rows - A.i, CA * BW, B.rows - B.i, CB * BWB); n > 0; --n) {
         VTB_BAND_SCHEDULE(twin_forward_rows(&A, b, BW), (void)0, forward_rows(&B, b, BWB));
     }
     for (int more = 1; more;) more = twin_forward_chunk(&A, b, BW) | forward_chunk(&B, b, BWB);
@@ -509,7 +523,7 @@ VTB_BAND_INLINE void band_solve_twins(const struct vtb_band *sp, const double *b
     sweep2_start(&A, sp, 1);
     sweep_start(&B, sp, 3, 1);
     twin_backward_rows_corr(&A, x, BW, sp->sep_corr);
-    while (A.i - CA * BW + 1 >= 0 && B.i - CB * BWB + 1 >= 0) {
+    for (int n = schedule_count(A.i + 1, CA * BW, B.i + 1, CB * BWB); n > 0; --n) {
         VTB_BAND_SCHEDULE(twin_backward_rows(&A, x, BW), (void)0,
                           backward_rows(&B, x, BWB));
     }
