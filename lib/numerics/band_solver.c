@@ -20,7 +20,9 @@ void vtb_band_free(struct vtb_band *s)
     free(s->sep_val);
     free(s->sep_corr);
     free(s->twin_mem);
+    free(s->twin_perm);
     s->twin_mem = NULL;
+    s->twin_perm = NULL;
     s->twin_fwd = s->twin_bwd = s->twin_dinv = s->twin_work = NULL;
     s->twins = 0;
     s->block_start = s->block_bw = NULL;
@@ -138,7 +140,8 @@ static int build_twins(struct vtb_band *s)
     const size_t m = (size_t)rows * (size_t)bw;
     /* one block for the four, 16-byte aligned (each a whole number of pairs) */
     s->twin_mem = calloc(4 * m + 4 * (size_t)rows + 2, sizeof(double));
-    if (s->twin_mem == NULL) return VTB_E_NOMEM;
+    s->twin_perm = malloc(2 * (size_t)rows * sizeof(int));
+    if (s->twin_mem == NULL || s->twin_perm == NULL) return VTB_E_NOMEM;
     double *p = s->twin_mem + ((uintptr_t)s->twin_mem % 16 != 0);
     s->twin_fwd = p;
     s->twin_bwd = p + 2 * m;
@@ -149,8 +152,10 @@ static int build_twins(struct vtb_band *s)
             s->twin_fwd[2 * q + (size_t)h] = s->band_fwd[s->band_off[h] + q];
             s->twin_bwd[2 * q + (size_t)h] = s->band_bwd[s->band_off[h] + q];
         }
-        for (int i = 0; i < rows; ++i)
+        for (int i = 0; i < rows; ++i) {
             s->twin_dinv[2 * (size_t)i + (size_t)h] = s->dinv[s->block_start[h] + i];
+            s->twin_perm[2 * (size_t)i + (size_t)h] = s->perm[s->block_start[h] + i];
+        }
     }
     s->twins = 1;
     return VTB_OK;

@@ -52,7 +52,9 @@
  * (the twisted ordering's) are also kept interleaved, row i of both as a
  * pair (twins 1): twin_fwd and twin_bwd as band_fwd and band_bwd with two
  * doubles an entry, twin_dinv their 1 / D, twin_work scratch, 16-byte
- * aligned in twin_mem, so that a sweep of pairs runs both at once.  perm, dinv and
+ * aligned in twin_mem, so that a sweep of pairs runs both at once;
+ * twin_perm their rows of perm likewise (row i of the halves at 2 i and
+ * 2 i + 1).  perm, dinv and
  * work are the owner's (the factor's ordering, 1 / D, n doubles of
  * scratch).  avx: the pair solvers run their AVX build (VTB_BAND_DISPATCH;
  * vtb_band_build sets it if the processor has AVX, the owner may clear it). */
@@ -67,6 +69,7 @@ struct vtb_band {
     double *sep_val, *sep_corr;
     int twins;
     double *twin_mem, *twin_fwd, *twin_bwd, *twin_dinv, *twin_work;
+    int *twin_perm;
     const int *perm;
     const double *dinv;
     double *work;
@@ -472,7 +475,7 @@ typedef double band_twin __attribute__((vector_size(16)));
 
 struct band_sweep2 {
     int rows, i;
-    const int *perm; /* lane 1's at perm + rows */
+    const int *perm; /* twin_perm: row i's lanes at 2 i, 2 i + 1 */
     const band_twin *f, *dinv;
     band_twin *w;
     band_twin r[VTB_BAND_MAX];
@@ -482,7 +485,7 @@ VTB_BAND_INLINE void sweep2_start(struct band_sweep2 *s, const struct vtb_band *
 {
     const int bw = sp->block_bw[0];
     s->rows = sp->block_start[1];
-    s->perm = sp->perm;
+    s->perm = sp->twin_perm;
     s->dinv = (const band_twin *)(const void *)sp->twin_dinv;
     s->w = (band_twin *)(void *)sp->twin_work;
     s->i = backward ? s->rows - 1 : 0;
@@ -491,10 +494,10 @@ VTB_BAND_INLINE void sweep2_start(struct band_sweep2 *s, const struct vtb_band *
     for (int k = 0; k < VTB_BAND_MAX; ++k) s->r[k] = (band_twin){0.0, 0.0};
 }
 
-/* rows i of both halves: lane 1's at i + rows in the factor */
-#define VTB_TWIN_B_OF(s, b, i) ((band_twin){(b)[(s)->perm[i]], (b)[(s)->perm[(s)->rows + (i)]]})
+/* rows i of both halves (lane 1's at i + rows in the factor) */
+#define VTB_TWIN_B_OF(s, b, i) ((band_twin){(b)[(s)->perm[2 * (i)]], (b)[(s)->perm[2 * (i) + 1]]})
 #define VTB_TWIN_X_PUT(s, x, i, v)                                                             \
-    ((x)[(s)->perm[i]] = (v)[0], (x)[(s)->perm[(s)->rows + (i)]] = (v)[1])
+    ((x)[(s)->perm[2 * (i)]] = (v)[0], (x)[(s)->perm[2 * (i) + 1]] = (v)[1])
 #define VTB_TWIN_CORR_OF(s, corr, i) ((band_twin){(corr)[i], (corr)[(s)->rows + (i)]})
 VTB_BAND_SWEEPS(twin_, band_sweep2, band_twin, ((band_twin){0.0, 0.0}), VTB_TWIN_B_OF,
                 VTB_TWIN_X_PUT, VTB_TWIN_CORR_OF)
