@@ -84,10 +84,51 @@ static int factor_is_positive_definite(const cholmod_factor *L)
     return 1;
 }
 
+/* The upper triangle as CSC directly, when no column has a duplicate and
+ * the entries of each column come in increasing rows (the track's matrix,
+ * given by rows): the same sorted, packed matrix cholmod_triplet_to_sparse
+ * makes of it (it copies an entry met once), without its transposes.
+ * NULL with *general = 1 when the input is not so, for the general path. */
+static cholmod_sparse *upper_csc_sorted(size_t n, size_t nnz, const int *rows, const int *cols,
+                                        const double *vals, cholmod_common *c, int *general)
+{
+    *general = 0;
+    size_t m = 0;
+    for (size_t k = 0; k < nnz; ++k) m += rows[k] <= cols[k];
+    cholmod_sparse *A = cholmod_allocate_sparse(n, n, m, 1, 1, 1, CHOLMOD_REAL, c);
+    if (A == NULL) return NULL;
+    int *ap = A->p, *ai = A->i;
+    double *ax = A->x;
+    memset(ap, 0, (n + 1) * sizeof(int));
+    for (size_t k = 0; k < nnz; ++k)
+        if (rows[k] <= cols[k]) ++ap[cols[k] + 1];
+    for (size_t j = 0; j < n; ++j) ap[j + 1] += ap[j];
+    /* ap[j] runs as column j's fill position, then is shifted back */
+    for (size_t k = 0; k < nnz; ++k) {
+        if (rows[k] > cols[k]) continue;
+        int q = ap[cols[k]]++;
+        ai[q] = rows[k];
+        ax[q] = vals[k];
+    }
+    for (size_t j = n; j > 0; --j) ap[j] = ap[j - 1];
+    ap[0] = 0;
+    for (size_t j = 0; j < n; ++j)
+        for (int q = ap[j] + 1; q < ap[j + 1]; ++q)
+            if (ai[q - 1] >= ai[q]) {
+                cholmod_free_sparse(&A, c);
+                *general = 1;
+                return NULL;
+            }
+    return A;
+}
+
 static cholmod_sparse *upper_triangle_csc(size_t n, size_t nnz, const int *rows,
                                           const int *cols, const double *vals,
                                           cholmod_common *c)
 {
+    int general;
+    cholmod_sparse *S = upper_csc_sorted(n, nnz, rows, cols, vals, c, &general);
+    if (!general) return S;
     cholmod_triplet *T = cholmod_allocate_triplet(n, n, nnz, 1, CHOLMOD_REAL, c);
     if (T == NULL) return NULL;
     int *ti = T->i, *tj = T->j;
