@@ -162,10 +162,17 @@ int vtbi_factor_track(vtb_integrator *it, int effective, vtb_spd **out)
             vals[q] = v;
         }
     /* bands (two bending halves, axial) and a separator: the solves sweep
-     * them without indices, three chains at once */
-    vtb_fe_twisted_ordering(fe, perm);
-    int s = vtb_spd_create_ordered((size_t)fe->n_dof, nnz, rows, fe->col, vals, perm, out,
+     * them without indices, three chains at once; K alone has the pattern
+     * and ordering of the effective matrix, whose analysis it reuses */
+    int s;
+    if (!effective && it->tp.solver != NULL) {
+        s = vtb_spd_create_like(it->tp.solver, (size_t)fe->n_dof, nnz, rows, fe->col, vals, out,
+                                it->err);
+    } else {
+        vtb_fe_twisted_ordering(fe, perm);
+        s = vtb_spd_create_ordered((size_t)fe->n_dof, nnz, rows, fe->col, vals, perm, out,
                                    it->err);
+    }
     if (s == VTB_OK) vtb_spd_set_band_pair(*out, vtb_fe_twisted_pair(fe));
     free(rows);
     free(vals);

@@ -13,6 +13,9 @@
 struct vtb_spd {
     cholmod_common common;
     cholmod_factor *L;
+    /* CHOLMOD's symbolic analysis of the caller's ordering, before the
+     * numeric factorization (vtb_spd_create_like factors with a copy) */
+    cholmod_factor *symbolic;
     cholmod_dense *B;
     cholmod_dense *X; /* reused by cholmod_solve2 */
     cholmod_dense *Y; /* workspace of cholmod_solve2 */
@@ -47,6 +50,7 @@ void vtb_spd_free(vtb_spd *s)
 {
     if (s == NULL) return;
     cholmod_free_factor(&s->L, &s->common);
+    cholmod_free_factor(&s->symbolic, &s->common);
     cholmod_free_dense(&s->B, &s->common);
     cholmod_free_dense(&s->X, &s->common);
     cholmod_free_dense(&s->Y, &s->common);
@@ -200,7 +204,8 @@ static int build_envelope(vtb_spd *s)
 }
 
 static int spd_create(size_t n, size_t nnz, const int *rows, const int *cols,
-                      const double *vals, const int *perm, vtb_spd **out, char *err)
+                      const double *vals, const int *perm, const vtb_spd *like, vtb_spd **out,
+                      char *err)
 {
     if (out == NULL) return VTB_E_NULL;
     *out = NULL;
@@ -235,9 +240,15 @@ static int spd_create(size_t n, size_t nnz, const int *rows, const int *cols,
         vtb_spd_free(s);
         return vtb_fail(err, VTB_E_NOMEM, "sparse solver: cannot build the matrix");
     }
-    s->L = perm != NULL ? cholmod_analyze_p(A, (int *)perm, NULL, 0, &s->common)
-                        : cholmod_analyze(A, &s->common);
-    int ok = s->L != NULL && cholmod_factorize(A, s->L, &s->common);
+    if (like != NULL)
+        s->L = cholmod_copy_factor(like->symbolic, &s->common);
+    else
+        s->L = perm != NULL ? cholmod_analyze_p(A, (int *)perm, NULL, 0, &s->common)
+                            : cholmod_analyze(A, &s->common);
+    /* the ordered analysis kept for vtb_spd_create_like */
+    if (perm != NULL && s->L != NULL) s->symbolic = cholmod_copy_factor(s->L, &s->common);
+    int ok = s->L != NULL && (perm == NULL || s->symbolic != NULL) &&
+             cholmod_factorize(A, s->L, &s->common);
     cholmod_free_sparse(&A, &s->common);
     if (!ok || s->common.status == CHOLMOD_OUT_OF_MEMORY) {
         int status = s->common.status == CHOLMOD_OUT_OF_MEMORY ? VTB_E_NOMEM : VTB_E_SOLVER;
@@ -281,7 +292,7 @@ static int spd_create(size_t n, size_t nnz, const int *rows, const int *cols,
 int vtb_spd_create(size_t n, size_t nnz, const int *rows, const int *cols,
                    const double *vals, vtb_spd **out, char *err)
 {
-    return spd_create(n, nnz, rows, cols, vals, NULL, out, err);
+    return spd_create(n, nnz, rows, cols, vals, NULL, NULL, out, err);
 }
 
 int vtb_spd_create_ordered(size_t n, size_t nnz, const int *rows, const int *cols,
@@ -305,7 +316,18 @@ int vtb_spd_create_ordered(size_t n, size_t nnz, const int *rows, const int *col
         seen[perm[k]] = 1;
     }
     free(seen);
-    return spd_create(n, nnz, rows, cols, vals, perm, out, err);
+    return spd_create(n, nnz, rows, cols, vals, perm, NULL, out, err);
+}
+
+int vtb_spd_create_like(const vtb_spd *like, size_t n, size_t nnz, const int *rows,
+                        const int *cols, const double *vals, vtb_spd **out, char *err)
+{
+    if (out == NULL) return VTB_E_NULL;
+    *out = NULL;
+    if (like == NULL || like->symbolic == NULL || like->n != n)
+        return vtb_fail(err, VTB_E_INVALID,
+                        "sparse solver: no ordered factor of %zu rows to factor like", n);
+    return spd_create(n, nnz, rows, cols, vals, like->perm, like, out, err);
 }
 
 /* L D L' w = w in place, over the envelope. */

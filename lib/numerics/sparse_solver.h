@@ -57,6 +57,19 @@ VTB_HIDDEN int vtb_spd_create_ordered(size_t n, size_t nnz, const int *rows, con
                                       const double *vals, const int *perm, vtb_spd **out,
                                       char *err);
 
+/*
+ * As vtb_spd_create_ordered(), for a matrix with the nonzero pattern that
+ * like's was given with (the same rows and cols; other values): like's
+ * ordering and CHOLMOD's symbolic analysis of it are reused, so that only
+ * the numeric factorization runs.  The factor is the one that
+ * vtb_spd_create_ordered() would make of the same input with like's
+ * ordering.  like must come from vtb_spd_create_ordered() (VTB_E_INVALID
+ * otherwise); n must be like's.
+ */
+VTB_HIDDEN int vtb_spd_create_like(const vtb_spd *like, size_t n, size_t nnz, const int *rows,
+                                   const int *cols, const double *vals, vtb_spd **out,
+                                   char *err);
+
 /* The caller's solve of the band factor's blocks together, used when
  * they are pair's (band_solver.h: two blocks of half-bandwidths pair->bw,
  * or the twisted layout); NULL: block by block (a factor with a separator:

@@ -5,7 +5,8 @@
  * effective track matrix, on the ring, a finer ring and the long track;
  * the node-by-node mass and stiffness products against element-by-element
  * sums; the envelope sweep that serves orderings which are not narrow bands; and
- * the ordering's checks.
+ * the ordering's checks; a factor that reuses another's analysis
+ * (vtb_spd_create_like) and triplets out of order, bit for bit.
  */
 #include <math.h>
 #include <stdio.h>
@@ -366,6 +367,88 @@ static void bad_orderings(void)
     free_system(&sy);
 }
 
+/* Solve with s on the rhs b into x (the twisted pair's solve, as the
+ * integrator's); the solver freed. */
+static void solve_free(vtb_spd *s, const struct vtb_fe *fe, const double *b, double *x)
+{
+    vtb_spd_set_band_pair(s, vtb_fe_twisted_pair(fe));
+    vtb_spd_solve(s, b, x);
+    vtb_spd_free(s);
+}
+
+/* vtb_spd_create_like (the static K's factor with the effective matrix's
+ * analysis) and the general triplet path (entries out of order) give the
+ * factor of vtb_spd_create_ordered: the same solves bit for bit. */
+static void factor_like(void)
+{
+    struct system sy;
+    if (build_system(VTB_TRACK_CIRCULAR, 0.0, 0.0, &sy) != VTB_OK) return;
+    const int n = sy.fe.n_dof;
+    int *perm = malloc((size_t)n * sizeof(int));
+    double *kv = malloc(sy.nnz * sizeof(double));
+    double *b = malloc((size_t)n * sizeof(double));
+    double *x[3];
+    for (int i = 0; i < 3; ++i) x[i] = calloc((size_t)n, sizeof(double));
+    for (size_t q = 0; q < sy.nnz; ++q) kv[q] = sy.fe.k[q];
+    for (int i = 0; i < n; ++i) {
+        rng_state ^= rng_state << 13;
+        rng_state ^= rng_state >> 7;
+        rng_state ^= rng_state << 17;
+        b[i] = (double)(rng_state >> 11) / 9007199254740992.0 - 0.5;
+    }
+    vtb_fe_twisted_ordering(&sy.fe, perm);
+    char err[VTB_ERRMSG_SIZE] = "";
+    vtb_spd *eff = NULL, *fresh = NULL, *like = NULL, *general = NULL;
+    int st = vtb_spd_create_ordered((size_t)n, sy.nnz, sy.rows, sy.fe.col, sy.vals, perm, &eff,
+                                    err);
+    check(st == VTB_OK, "effective matrix factored: %d (\"%s\")", st, err);
+    st = vtb_spd_create_ordered((size_t)n, sy.nnz, sy.rows, sy.fe.col, kv, perm, &fresh, err);
+    check(st == VTB_OK, "K factored with its own analysis: %d (\"%s\")", st, err);
+    if (eff != NULL) {
+        st = vtb_spd_create_like(eff, (size_t)n, sy.nnz, sy.rows, sy.fe.col, kv, &like, err);
+        check(st == VTB_OK, "K factored with the effective matrix's analysis: %d (\"%s\")",
+              st, err);
+        vtb_spd *bad = NULL;
+        st = vtb_spd_create_like(eff, (size_t)n - 1, sy.nnz, sy.rows, sy.fe.col, kv, &bad, err);
+        check(st == VTB_E_INVALID && bad == NULL, "a size other than like's is rejected: %d", st);
+    }
+    /* the triplets in reverse: columns come in decreasing rows */
+    int *rr = malloc(sy.nnz * sizeof(int)), *rc = malloc(sy.nnz * sizeof(int));
+    double *rv = malloc(sy.nnz * sizeof(double));
+    for (size_t q = 0; q < sy.nnz; ++q) {
+        rr[q] = sy.rows[sy.nnz - 1 - q];
+        rc[q] = sy.fe.col[sy.nnz - 1 - q];
+        rv[q] = kv[sy.nnz - 1 - q];
+    }
+    st = vtb_spd_create_ordered((size_t)n, sy.nnz, rr, rc, rv, perm, &general, err);
+    check(st == VTB_OK, "K factored from reversed triplets: %d (\"%s\")", st, err);
+    vtb_spd *none = NULL;
+    st = vtb_spd_create_like(NULL, (size_t)n, sy.nnz, sy.rows, sy.fe.col, kv, &none, err);
+    check(st == VTB_E_INVALID && none == NULL, "a NULL like is rejected: %d", st);
+    if (fresh != NULL && like != NULL && general != NULL) {
+        solve_free(fresh, &sy.fe, b, x[0]);
+        solve_free(like, &sy.fe, b, x[1]);
+        solve_free(general, &sy.fe, b, x[2]);
+        check(memcmp(x[0], x[1], (size_t)n * sizeof(double)) == 0,
+              "K's solve with the reused analysis = its own, bit for bit");
+        check(memcmp(x[0], x[2], (size_t)n * sizeof(double)) == 0,
+              "K's solve from reversed triplets = from rows in order, bit for bit");
+    } else {
+        vtb_spd_free(fresh);
+        vtb_spd_free(like);
+        vtb_spd_free(general);
+    }
+    vtb_spd_free(eff);
+    for (int i = 0; i < 3; ++i) free(x[i]);
+    free(rr);
+    free(rc);
+    free(rv);
+    free(b);
+    free(kv);
+    free(perm);
+    free_system(&sy);
+}
+
 int main(void)
 {
     track_case("default ring (120 m)", VTB_TRACK_CIRCULAR, 0.0, 0.0);
@@ -379,5 +462,6 @@ int main(void)
     products("ring of 3 spans", VTB_TRACK_CIRCULAR, 1.8, 0.0);
     products("long track", VTB_TRACK_LONG, 720.0, 0.0);
     bad_orderings();
+    factor_like();
     return check_summary("test_track_solve");
 }
