@@ -16,6 +16,9 @@ struct vtb_spd {
     /* CHOLMOD's symbolic analysis of the caller's ordering, before the
      * numeric factorization (vtb_spd_create_like factors with a copy) */
     cholmod_factor *symbolic;
+    /* 1: CHOLMOD factored P A P', built here, in its natural ordering (the
+     * caller's ordering is perm); 0: A, in its own or the given ordering */
+    int natural;
     cholmod_dense *B;
     cholmod_dense *X; /* reused by cholmod_solve2 */
     cholmod_dense *Y; /* workspace of cholmod_solve2 */
@@ -88,41 +91,71 @@ static int factor_is_positive_definite(const cholmod_factor *L)
     return 1;
 }
 
-/* The upper triangle as CSC directly, when no column has a duplicate and
- * the entries of each column come in increasing rows (the track's matrix,
- * given by rows): the same sorted, packed matrix cholmod_triplet_to_sparse
- * makes of it (it copies an entry met once), without its transposes.
- * NULL with *general = 1 when the input is not so, for the general path. */
+/* The upper triangle of P A P' (perm[k]: the row of A that comes k-th;
+ * NULL: A itself) as CSC directly, each column in increasing rows: the
+ * sorted, packed matrix that CHOLMOD's cholmod_triplet_to_sparse, and for
+ * an ordering the permuting transposes of its analysis and factorization,
+ * make of it (an entry met once is copied), without those transposes.
+ * Entries below A's diagonal are ignored.  NULL with *general = 1 when an
+ * entry comes twice (duplicates are summed: the general path), NULL with
+ * *general = 0 when out of memory. */
 static cholmod_sparse *upper_csc_sorted(size_t n, size_t nnz, const int *rows, const int *cols,
-                                        const double *vals, cholmod_common *c, int *general)
+                                        const double *vals, const int *perm, cholmod_common *c,
+                                        int *general)
 {
     *general = 0;
     size_t m = 0;
     for (size_t k = 0; k < nnz; ++k) m += rows[k] <= cols[k];
-    cholmod_sparse *A = cholmod_allocate_sparse(n, n, m, 1, 1, 1, CHOLMOD_REAL, c);
-    if (A == NULL) return NULL;
+    int *pinv = malloc(n * sizeof(int)), *row_ptr = calloc(n + 1, sizeof(int));
+    int *t_col = malloc((m > 0 ? m : 1) * sizeof(int));
+    double *t_val = malloc((m > 0 ? m : 1) * sizeof(double));
+    cholmod_sparse *A = NULL;
+    if (pinv == NULL || row_ptr == NULL || t_col == NULL || t_val == NULL) goto done;
+    for (size_t k = 0; k < n; ++k) pinv[perm != NULL ? perm[k] : (int)k] = (int)k;
+    /* by rows of P A P' first, then by columns in that order: each
+     * column's rows come increasing */
+    for (size_t k = 0; k < nnz; ++k)
+        if (rows[k] <= cols[k]) {
+            int a = pinv[rows[k]], b = pinv[cols[k]];
+            ++row_ptr[(a < b ? a : b) + 1];
+        }
+    for (size_t i = 0; i < n; ++i) row_ptr[i + 1] += row_ptr[i];
+    for (size_t k = 0; k < nnz; ++k)
+        if (rows[k] <= cols[k]) {
+            int a = pinv[rows[k]], b = pinv[cols[k]];
+            int q = row_ptr[a < b ? a : b]++;
+            t_col[q] = a < b ? b : a;
+            t_val[q] = vals[k];
+        }
+    /* row_ptr[i] is now row i + 1's start */
+    A = cholmod_allocate_sparse(n, n, m, 1, 1, 1, CHOLMOD_REAL, c);
+    if (A == NULL) goto done;
     int *ap = A->p, *ai = A->i;
     double *ax = A->x;
     memset(ap, 0, (n + 1) * sizeof(int));
-    for (size_t k = 0; k < nnz; ++k)
-        if (rows[k] <= cols[k]) ++ap[cols[k] + 1];
+    for (size_t q = 0; q < m; ++q) ++ap[t_col[q] + 1];
     for (size_t j = 0; j < n; ++j) ap[j + 1] += ap[j];
     /* ap[j] runs as column j's fill position, then is shifted back */
-    for (size_t k = 0; k < nnz; ++k) {
-        if (rows[k] > cols[k]) continue;
-        int q = ap[cols[k]]++;
-        ai[q] = rows[k];
-        ax[q] = vals[k];
-    }
+    for (size_t i = 0, q = 0; i < n; ++i)
+        for (; q < (size_t)row_ptr[i]; ++q) {
+            int at = ap[t_col[q]]++;
+            ai[at] = (int)i;
+            ax[at] = t_val[q];
+        }
     for (size_t j = n; j > 0; --j) ap[j] = ap[j - 1];
     ap[0] = 0;
-    for (size_t j = 0; j < n; ++j)
+    for (size_t j = 0; j < n && A != NULL; ++j)
         for (int q = ap[j] + 1; q < ap[j + 1]; ++q)
-            if (ai[q - 1] >= ai[q]) {
+            if (ai[q - 1] == ai[q]) {
                 cholmod_free_sparse(&A, c);
                 *general = 1;
-                return NULL;
+                break;
             }
+done:
+    free(pinv);
+    free(row_ptr);
+    free(t_col);
+    free(t_val);
     return A;
 }
 
@@ -131,7 +164,7 @@ static cholmod_sparse *upper_triangle_csc(size_t n, size_t nnz, const int *rows,
                                           cholmod_common *c)
 {
     int general;
-    cholmod_sparse *S = upper_csc_sorted(n, nnz, rows, cols, vals, c, &general);
+    cholmod_sparse *S = upper_csc_sorted(n, nnz, rows, cols, vals, NULL, c, &general);
     if (!general) return S;
     cholmod_triplet *T = cholmod_allocate_triplet(n, n, nnz, 1, CHOLMOD_REAL, c);
     if (T == NULL) return NULL;
@@ -151,8 +184,9 @@ static cholmod_sparse *upper_triangle_csc(size_t n, size_t nnz, const int *rows,
     return A;
 }
 
-/* Copy the simplicial LDL' factor into the envelope layout. */
-static int build_envelope(vtb_spd *s)
+/* Copy the simplicial LDL' factor into the envelope layout; given: the
+ * ordering of a factor of P A P' (NULL: CHOLMOD's, L->Perm). */
+static int build_envelope(vtb_spd *s, const int *given)
 {
     const cholmod_factor *L = s->L;
     const size_t n = s->n;
@@ -169,7 +203,7 @@ static int build_envelope(vtb_spd *s)
         s->row_start == NULL || s->col_start == NULL || s->dinv == NULL || s->work == NULL)
         return VTB_E_NOMEM;
     for (size_t i = 0; i < n; ++i) {
-        s->perm[i] = lp != NULL ? lp[i] : (int)i;
+        s->perm[i] = given != NULL ? given[i] : lp != NULL ? lp[i] : (int)i;
         s->row_first[i] = (int)i;
         s->col_last[i] = (int)i;
     }
@@ -228,23 +262,32 @@ static int spd_create(size_t n, size_t nnz, const int *rows, const int *cols,
     s->common.supernodal = CHOLMOD_SIMPLICIAL; /* banded and small: LDL' is fastest */
     s->common.final_ll = 0;
 
+    /* With an ordering, P A P' itself (CHOLMOD's natural ordering: no
+     * permuting transposes in its analysis and factorization, the same
+     * matrix factored); duplicates: A with the ordering given. */
+    cholmod_sparse *A = NULL;
+    int general = 1;
     if (perm != NULL) {
-        /* exactly the caller's ordering: no postordering of the etree */
-        s->common.nmethods = 1;
-        s->common.method[0].ordering = CHOLMOD_GIVEN;
-        s->common.postorder = 0;
+        A = upper_csc_sorted(n, nnz, rows, cols, vals, perm, &s->common, &general);
+        s->natural = A != NULL;
     }
-
-    cholmod_sparse *A = upper_triangle_csc(n, nnz, rows, cols, vals, &s->common);
+    if (general) A = upper_triangle_csc(n, nnz, rows, cols, vals, &s->common);
     if (A == NULL) {
         vtb_spd_free(s);
         return vtb_fail(err, VTB_E_NOMEM, "sparse solver: cannot build the matrix");
     }
-    if (like != NULL)
+    if (perm != NULL) {
+        /* exactly that ordering: no postordering of the etree */
+        s->common.nmethods = 1;
+        s->common.method[0].ordering = s->natural ? CHOLMOD_NATURAL : CHOLMOD_GIVEN;
+        s->common.postorder = 0;
+    }
+    if (like != NULL && like->natural == s->natural)
         s->L = cholmod_copy_factor(like->symbolic, &s->common);
+    else if (perm != NULL)
+        s->L = cholmod_analyze_p(A, s->natural ? NULL : (int *)perm, NULL, 0, &s->common);
     else
-        s->L = perm != NULL ? cholmod_analyze_p(A, (int *)perm, NULL, 0, &s->common)
-                            : cholmod_analyze(A, &s->common);
+        s->L = cholmod_analyze(A, &s->common);
     /* the ordered analysis kept for vtb_spd_create_like */
     if (perm != NULL && s->L != NULL) s->symbolic = cholmod_copy_factor(s->L, &s->common);
     int ok = s->L != NULL && (perm == NULL || s->symbolic != NULL) &&
@@ -264,7 +307,7 @@ static int spd_create(size_t n, size_t nnz, const int *rows, const int *cols,
                         n);
     }
     if (perm != NULL) {
-        if (build_envelope(s) != VTB_OK) {
+        if (build_envelope(s, s->natural ? perm : NULL) != VTB_OK) {
             vtb_spd_free(s);
             return vtb_fail(err, VTB_E_NOMEM, "sparse solver: out of memory");
         }

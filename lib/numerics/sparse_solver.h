@@ -46,7 +46,9 @@ VTB_HIDDEN int vtb_spd_create(size_t n, size_t nnz, const int *rows,
 /*
  * As vtb_spd_create(), with the ordering given: perm[k] is the row of A
  * that comes k-th in the factor (a permutation of 0..n-1).  CHOLMOD still
- * factors (simplicial LDL', no fill-reducing ordering of its own); the
+ * factors (simplicial LDL', no fill-reducing ordering of its own: P A P'
+ * is built here and factored in CHOLMOD's natural ordering, or, if the
+ * triplets repeat an entry, A with the ordering given); the
  * solves then run over the factor's envelope, copied out as contiguous
  * rows (forward) and columns (backward) with the permutation applied once:
  * no index per nonzero.  An ordering that makes A a band (or blocks of

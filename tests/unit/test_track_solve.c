@@ -6,7 +6,8 @@
  * the node-by-node mass and stiffness products against element-by-element
  * sums; the envelope sweep that serves orderings which are not narrow bands; and
  * the ordering's checks; a factor that reuses another's analysis
- * (vtb_spd_create_like) and triplets out of order, bit for bit.
+ * (vtb_spd_create_like), triplets out of order and duplicates, bit for
+ * bit.
  */
 #include <math.h>
 #include <stdio.h>
@@ -377,8 +378,9 @@ static void solve_free(vtb_spd *s, const struct vtb_fe *fe, const double *b, dou
 }
 
 /* vtb_spd_create_like (the static K's factor with the effective matrix's
- * analysis) and the general triplet path (entries out of order) give the
- * factor of vtb_spd_create_ordered: the same solves bit for bit. */
+ * analysis), triplets out of order, and the general path (duplicates,
+ * summed: CHOLMOD permutes A itself) give the factor of
+ * vtb_spd_create_ordered: the same solves bit for bit. */
 static void factor_like(void)
 {
     struct system sy;
@@ -387,8 +389,8 @@ static void factor_like(void)
     int *perm = malloc((size_t)n * sizeof(int));
     double *kv = malloc(sy.nnz * sizeof(double));
     double *b = malloc((size_t)n * sizeof(double));
-    double *x[3];
-    for (int i = 0; i < 3; ++i) x[i] = calloc((size_t)n, sizeof(double));
+    double *x[4];
+    for (int i = 0; i < 4; ++i) x[i] = calloc((size_t)n, sizeof(double));
     for (size_t q = 0; q < sy.nnz; ++q) kv[q] = sy.fe.k[q];
     for (int i = 0; i < n; ++i) {
         rng_state ^= rng_state << 13;
@@ -398,7 +400,7 @@ static void factor_like(void)
     }
     vtb_fe_twisted_ordering(&sy.fe, perm);
     char err[VTB_ERRMSG_SIZE] = "";
-    vtb_spd *eff = NULL, *fresh = NULL, *like = NULL, *general = NULL;
+    vtb_spd *eff = NULL, *fresh = NULL, *like = NULL, *general = NULL, *dup = NULL;
     int st = vtb_spd_create_ordered((size_t)n, sy.nnz, sy.rows, sy.fe.col, sy.vals, perm, &eff,
                                     err);
     check(st == VTB_OK, "effective matrix factored: %d (\"%s\")", st, err);
@@ -411,6 +413,7 @@ static void factor_like(void)
         vtb_spd *bad = NULL;
         st = vtb_spd_create_like(eff, (size_t)n - 1, sy.nnz, sy.rows, sy.fe.col, kv, &bad, err);
         check(st == VTB_E_INVALID && bad == NULL, "a size other than like's is rejected: %d", st);
+        err[0] = '\0';
     }
     /* the triplets in reverse: columns come in decreasing rows */
     int *rr = malloc(sy.nnz * sizeof(int)), *rc = malloc(sy.nnz * sizeof(int));
@@ -422,24 +425,48 @@ static void factor_like(void)
     }
     st = vtb_spd_create_ordered((size_t)n, sy.nnz, rr, rc, rv, perm, &general, err);
     check(st == VTB_OK, "K factored from reversed triplets: %d (\"%s\")", st, err);
+    /* each diagonal entry as two halves (v/2 + v/2 = v exactly) */
+    int *dr = malloc((sy.nnz + (size_t)n) * sizeof(int));
+    int *dc = malloc((sy.nnz + (size_t)n) * sizeof(int));
+    double *dv = malloc((sy.nnz + (size_t)n) * sizeof(double));
+    size_t nd = 0;
+    for (size_t q = 0; q < sy.nnz; ++q) {
+        int diag = sy.rows[q] == sy.fe.col[q];
+        dr[nd] = sy.rows[q];
+        dc[nd] = sy.fe.col[q];
+        dv[nd++] = diag ? 0.5 * kv[q] : kv[q];
+        if (diag) {
+            dr[nd] = dc[nd] = sy.rows[q];
+            dv[nd++] = 0.5 * kv[q];
+        }
+    }
+    st = vtb_spd_create_ordered((size_t)n, nd, dr, dc, dv, perm, &dup, err);
+    check(st == VTB_OK, "K factored from duplicates (summed): %d (\"%s\")", st, err);
     vtb_spd *none = NULL;
     st = vtb_spd_create_like(NULL, (size_t)n, sy.nnz, sy.rows, sy.fe.col, kv, &none, err);
     check(st == VTB_E_INVALID && none == NULL, "a NULL like is rejected: %d", st);
-    if (fresh != NULL && like != NULL && general != NULL) {
+    if (fresh != NULL && like != NULL && general != NULL && dup != NULL) {
         solve_free(fresh, &sy.fe, b, x[0]);
         solve_free(like, &sy.fe, b, x[1]);
         solve_free(general, &sy.fe, b, x[2]);
+        solve_free(dup, &sy.fe, b, x[3]);
         check(memcmp(x[0], x[1], (size_t)n * sizeof(double)) == 0,
               "K's solve with the reused analysis = its own, bit for bit");
         check(memcmp(x[0], x[2], (size_t)n * sizeof(double)) == 0,
               "K's solve from reversed triplets = from rows in order, bit for bit");
+        check(memcmp(x[0], x[3], (size_t)n * sizeof(double)) == 0,
+              "K's solve from duplicates (the general path) = without, bit for bit");
     } else {
         vtb_spd_free(fresh);
         vtb_spd_free(like);
         vtb_spd_free(general);
+        vtb_spd_free(dup);
     }
     vtb_spd_free(eff);
-    for (int i = 0; i < 3; ++i) free(x[i]);
+    for (int i = 0; i < 4; ++i) free(x[i]);
+    free(dr);
+    free(dc);
+    free(dv);
     free(rr);
     free(rc);
     free(rv);
