@@ -299,8 +299,10 @@ int main(int argc, char **argv)
         fprintf(stderr, "vtbrake-run: %s\n", err);
         return rc;
     }
-    static struct vtb_case given; /* before resolution: what --print-case shows */
-    given = c;
+    /* before resolution: what --print-case shows (a 100 kB copy, made only
+     * for it) */
+    static struct vtb_case given;
+    if (a.print_case == 1) given = c;
     if (vtbc_resolve(&c, err, sizeof err) != 0) {
         const char *colon = strchr(err, ':');
         char path[128];
