@@ -46,7 +46,9 @@ VTB_HIDDEN int vtb_spd_create(size_t n, size_t nnz, const int *rows,
 /*
  * As vtb_spd_create(), with the ordering given: perm[k] is the row of A
  * that comes k-th in the factor (a permutation of 0..n-1).  CHOLMOD still
- * factors (simplicial LDL', no fill-reducing ordering of its own); the
+ * factors (simplicial LDL', no fill-reducing ordering of its own: P A P'
+ * is built here and factored in CHOLMOD's natural ordering, or, if the
+ * triplets repeat an entry, A with the ordering given); the
  * solves then run over the factor's envelope, copied out as contiguous
  * rows (forward) and columns (backward) with the permutation applied once:
  * no index per nonzero.  An ordering that makes A a band (or blocks of
@@ -56,6 +58,19 @@ VTB_HIDDEN int vtb_spd_create(size_t n, size_t nnz, const int *rows,
 VTB_HIDDEN int vtb_spd_create_ordered(size_t n, size_t nnz, const int *rows, const int *cols,
                                       const double *vals, const int *perm, vtb_spd **out,
                                       char *err);
+
+/*
+ * As vtb_spd_create_ordered(), for a matrix with the nonzero pattern that
+ * like's was given with (the same rows and cols; other values): like's
+ * ordering and CHOLMOD's symbolic analysis of it are reused, so that only
+ * the numeric factorization runs.  The factor is the one that
+ * vtb_spd_create_ordered() would make of the same input with like's
+ * ordering.  like must come from vtb_spd_create_ordered() (VTB_E_INVALID
+ * otherwise); n must be like's.
+ */
+VTB_HIDDEN int vtb_spd_create_like(const vtb_spd *like, size_t n, size_t nnz, const int *rows,
+                                   const int *cols, const double *vals, vtb_spd **out,
+                                   char *err);
 
 /* The caller's solve of the band factor's blocks together, used when
  * they are pair's (band_solver.h: two blocks of half-bandwidths pair->bw,
