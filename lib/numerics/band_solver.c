@@ -161,15 +161,6 @@ static int build_twins(struct vtb_band *s)
     return VTB_OK;
 }
 
-int vtb_band_have_avx(void)
-{
-#if VTB_BAND_HAVE_AVX
-    return __builtin_cpu_supports("avx") != 0;
-#else
-    return 0;
-#endif
-}
-
 /* Split the envelope into diagonal blocks (a row's envelope never reaches
  * back before its block) and a separator, if any, and copy each block into
  * a band of its own width. */
@@ -177,7 +168,6 @@ int vtb_band_build(struct vtb_band *s, int n, const int *row_first, const size_t
                    const double *row_val)
 {
     s->sep_block = -1;
-    s->avx = vtb_band_have_avx();
     int *reach = malloc((size_t)n * sizeof(int)); /* min row_first over rows >= i */
     s->block_start = malloc(((size_t)n + 1) * sizeof(int));
     s->block_bw = malloc((size_t)n * sizeof(int));

@@ -56,8 +56,7 @@
  * twin_perm their rows of perm likewise (row i of the halves at 2 i and
  * 2 i + 1).  perm, dinv and
  * work are the owner's (the factor's ordering, 1 / D, n doubles of
- * scratch).  avx: the pair solvers run their AVX build (VTB_BAND_DISPATCH;
- * vtb_band_build sets it if the processor has AVX, the owner may clear it). */
+ * scratch). */
 struct vtb_band {
     int n_blocks; /* 0: some block is wider than VTB_BAND_MAX */
     int *block_start, *block_bw;
@@ -73,7 +72,6 @@ struct vtb_band {
     const int *perm;
     const double *dinv;
     double *work;
-    int avx;
 };
 
 /* A solve of the blocks together (VTB_BAND_PAIR_SOLVER makes one):
@@ -96,10 +94,6 @@ struct vtb_band_pair {
 VTB_HIDDEN int vtb_band_build(struct vtb_band *band, int n, const int *row_first,
                               const size_t *row_start, const double *row_val);
 VTB_HIDDEN void vtb_band_free(struct vtb_band *band);
-
-/* Whether the pair solvers' AVX build can run (VTB_BAND_DISPATCH): built
- * with one, and the processor and the system have AVX. */
-VTB_HIDDEN int vtb_band_have_avx(void);
 
 /* x = A^-1 b, x and b may alias: with pair's solve when the blocks are
  * exactly its own (pair may be NULL), else block by block.  0 if it did
@@ -127,37 +121,6 @@ VTB_HIDDEN void vtb_band_solve_block_add(const struct vtb_band *band, int blk, c
 VTB_HIDDEN double vtb_band_block_decay(const struct vtb_band *band, int blk);
 VTB_HIDDEN void vtb_band_solve_block_add_near(const struct vtb_band *band, int blk,
                                               const double *b, double *x, int r0, int r1, int w);
-
-/* The solvers of VTB_BAND_PAIR_SOLVER and VTB_BAND_TWIST_SOLVER are
- * compiled twice on x86 with GCC or Clang: for the baseline (SSE2) and
- * with the AVX instruction set (its three-operand forms save the copy
- * before each multiply: about a fifth of the ring solve's instructions).
- * Both do the same IEEE operations in the same order, double precision,
- * no fused multiply-add (AVX has none), so their results are the same
- * bit for bit; struct vtb_band's avx (vtb_band_build: whether the
- * processor has AVX) picks one. */
-#if (defined(__GNUC__) || defined(__clang__)) && (defined(__x86_64__) || defined(__i386__)) && \
-    !defined(__AVX__)
-#define VTB_BAND_HAVE_AVX 1
-#define VTB_BAND_DISPATCH(NAME, CALL)                                                          \
-    __attribute__((target("avx"))) static void NAME##_avx(const struct vtb_band *band,         \
-                                                          const double *b, double *x)          \
-    {                                                                                          \
-        CALL;                                                                                  \
-    }                                                                                          \
-    static void NAME(const struct vtb_band *band, const double *b, double *x)                  \
-    {                                                                                          \
-        if (band->avx) {                                                                       \
-            NAME##_avx(band, b, x);                                                            \
-            return;                                                                            \
-        }                                                                                      \
-        CALL;                                                                                  \
-    }
-#else
-#define VTB_BAND_HAVE_AVX 0
-#define VTB_BAND_DISPATCH(NAME, CALL)                                                          \
-    static void NAME(const struct vtb_band *band, const double *b, double *x) { CALL; }
-#endif
 
 /* ---- the sweeps, for VTB_BAND_PAIR_SOLVER and band_solver.c ---- */
 
@@ -391,7 +354,10 @@ VTB_BAND_INLINE void band_solve_pair(const struct vtb_band *sp, int a, int b_blk
 #define VTB_BAND_PAIR_SOLVER(NAME, BWA, BWB, CA, CB)                                           \
     _Static_assert((CA) >= 1 && (CA) <= 8 && (CB) >= 1 && (CB) <= 8,                         \
                    "VTB_BAND_SCHEDULE writes out 8 steps");                                    \
-    VTB_BAND_DISPATCH(NAME, band_solve_pair(band, 0, 1, b, x, BWA, BWB, CA, CB))
+    static void NAME(const struct vtb_band *band, const double *b, double *x)                  \
+    {                                                                                          \
+        band_solve_pair(band, 0, 1, b, x, BWA, BWB, CA, CB);                                   \
+    }
 
 /* The separator's rows (struct vtb_band), after every forward sweep of
  * the blocks before it: forward, then backward, leaving in sep_corr the
@@ -556,6 +522,9 @@ VTB_BAND_INLINE void band_solve_twisted(const struct vtb_band *sp, const double 
 #define VTB_BAND_TWIST_SOLVER(NAME, BW, BWB, CA, CB)                                           \
     _Static_assert((CA) >= 1 && (CA) <= 8 && (CB) >= 1 && (CB) <= 8,                         \
                    "VTB_BAND_SCHEDULE writes out 8 steps");                                    \
-    VTB_BAND_DISPATCH(NAME, band_solve_twisted(band, b, x, BW, BWB, CA, CB))
+    static void NAME(const struct vtb_band *band, const double *b, double *x)                  \
+    {                                                                                          \
+        band_solve_twisted(band, b, x, BW, BWB, CA, CB);                                       \
+    }
 
 #endif

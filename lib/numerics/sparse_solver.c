@@ -480,9 +480,3 @@ size_t vtb_spd_envelope_size(const vtb_spd *s)
 }
 
 void vtb_spd_set_band_pair(vtb_spd *s, const struct vtb_band_pair *pair) { s->pair = pair; }
-
-int vtb_spd_set_band_avx(vtb_spd *s, int on)
-{
-    s->band.avx = on && vtb_band_have_avx();
-    return s->band.avx;
-}

@@ -78,12 +78,6 @@ VTB_HIDDEN int vtb_spd_create_like(const vtb_spd *like, size_t n, size_t nnz, co
  * over the envelope).  pair must outlive s (a static one does). */
 VTB_HIDDEN void vtb_spd_set_band_pair(vtb_spd *s, const struct vtb_band_pair *pair);
 
-/* Let the band pair's solve run its AVX build (on 1, the default where the
- * processor has it) or the baseline one (0); the same results bit for bit
- * (band_solver.h, VTB_BAND_DISPATCH).  Returns whether the AVX build now
- * serves (0 if there is none or the processor lacks AVX). */
-VTB_HIDDEN int vtb_spd_set_band_avx(vtb_spd *s, int on);
-
 /* Solve A x = b; x and b may alias.  0 on success, VTB_E_SOLVER on a
  * CHOLMOD failure. */
 VTB_HIDDEN int vtb_spd_solve(vtb_spd *s, const double *b, double *x);

@@ -148,16 +148,6 @@ static void compare(const char *what, const struct system *sy, const int *perm,
           worst_diff);
     check(worst_res < 1e-14, "%s: residual %.3g < 1e-14 (CHOLMOD's own: %.3g)", what, worst_res,
           worst_res_ref);
-    /* the band pair's AVX build (where the processor has it) and the
-     * baseline one: the same bits */
-    const int had_avx = vtb_spd_set_band_avx(ord, 1);
-    vtb_spd_solve(ord, b, x_ref);
-    vtb_spd_set_band_avx(ord, 0);
-    vtb_spd_solve(ord, b, x);
-    check(memcmp(x, x_ref, (size_t)n * sizeof(double)) == 0,
-          "%s: the solve's %s and baseline builds agree bit for bit", what,
-          had_avx ? "AVX" : "(no AVX here) baseline");
-    vtb_spd_set_band_avx(ord, 1);
     /* a block's solve alone (the rail law's axial correction): the
      * block of the last row in the ordering gives the full solve's rows
      * there, whatever b holds elsewhere, and leaves the other rows */
