@@ -77,6 +77,25 @@ struct sweep {
 /* k x, or x itself when `unit` says that k is 1 (which the product gives
  * bit for bit: a3 and a4 of the default Newmark, beta 1/4, gamma 1/2). */
 static inline vtb_pair scaled(double k, vtb_pair x, int unit) { return unit ? x : k * x; }
+
+/* A running sum of the lanes of pairs, lane after lane: with SSE2 it
+ * stays in the low lane of a register (addsd, unpckhpd, addsd a pair),
+ * where GCC's own code for damp += x[0]; damp += x[1] copies it twice. */
+#if defined(__SSE2__)
+typedef __m128d lane_sum;
+static inline lane_sum lane_sum_start(double s) { return _mm_set_sd(s); }
+static inline lane_sum lane_sum_add(lane_sum acc, vtb_pair x)
+{
+    acc = _mm_add_sd(acc, (__m128d)x);
+    return _mm_add_sd(acc, _mm_unpackhi_pd((__m128d)x, (__m128d)x));
+}
+static inline double lane_sum_value(lane_sum acc) { return _mm_cvtsd_f64(acc); }
+#else
+typedef double lane_sum;
+static inline lane_sum lane_sum_start(double s) { return s; }
+static inline lane_sum lane_sum_add(lane_sum acc, vtb_pair x) { return acc + x[0] + x[1]; }
+static inline double lane_sum_value(lane_sum acc) { return acc; }
+#endif
 #endif
 
 /* The Newmark update of every DOF: u, ud, udd move on to u_new; returns
@@ -95,6 +114,7 @@ static inline double update_sweep(const struct sweep *sw, int n, int history, in
     int i0 = 0;
     (void)unit; /* the pairs' only */
 #if VTB_HAVE_PAIR
+    lane_sum sum = lane_sum_start(damp);
     for (; i0 + 2 <= n; i0 += 2) {
         vtb_pair x = vtb_pair_load(un + i0), cs = vtb_pair_load(c_sup + i0);
         vtb_pair d = x - vtb_pair_load(u + i0);
@@ -102,8 +122,7 @@ static inline double update_sweep(const struct sweep *sw, int n, int history, in
         vtb_pair v_new = nm->a1 * d - scaled(nm->a4, v, unit) - nm->a5 * a;
         vtb_pair a_new = nm->a0 * d - nm->a2 * v - scaled(nm->a3, a, unit);
         vtb_pair work = cs * d * (0.5 * (v + v_new));
-        damp += work[0]; /* summed in the scalar loop's order */
-        damp += work[1];
+        sum = lane_sum_add(sum, work); /* in the scalar loop's order */
         vtb_pair_store(u + i0, x);
         vtb_pair_store(ud + i0, v_new);
         vtb_pair_store(udd + i0, a_new);
@@ -114,6 +133,7 @@ static inline double update_sweep(const struct sweep *sw, int n, int history, in
             vtb_pair_store(cw + i0, cs * c);
         }
     }
+    damp = lane_sum_value(sum);
 #endif
     for (int i = i0; i < n; ++i) {
         double d = un[i] - u[i];
