@@ -324,6 +324,56 @@ static inline void node_out(const double *restrict S, const double *l, const dou
 #if VTB_HAVE_PAIR
 static inline vtb_pair both(double x) { return (vtb_pair){x, x}; }
 
+/* (*lo, *hi) as a pair (with SSE2 movsd, movhpd) */
+static inline vtb_pair load_lanes(const double *lo, const double *hi)
+{
+#if defined(__SSE2__)
+    return (vtb_pair)_mm_loadh_pd(_mm_load_sd(lo), hi);
+#else
+    return (vtb_pair){*lo, *hi};
+#endif
+}
+
+/* (x[0], y[0]) and (x[1], y[1]) (unpcklpd, shufpd) */
+static inline vtb_pair low_low(vtb_pair x, vtb_pair y)
+{
+#if defined(__SSE2__)
+    return (vtb_pair)_mm_unpacklo_pd((__m128d)x, (__m128d)y);
+#else
+    return (vtb_pair){x[0], y[0]};
+#endif
+}
+
+static inline vtb_pair high_high(vtb_pair x, vtb_pair y)
+{
+#if defined(__SSE2__)
+    return (vtb_pair)_mm_unpackhi_pd((__m128d)x, (__m128d)y);
+#else
+    return (vtb_pair){x[1], y[1]};
+#endif
+}
+
+/* vtb_pair_store, as movupd with SSE2 (GCC merges the memcpy of three
+ * adjacent pairs into a copy through the stack) */
+static inline void store_pair(double *p, vtb_pair x)
+{
+#if defined(__SSE2__)
+    _mm_storeu_pd(p, (__m128d)x);
+#else
+    vtb_pair_store(p, x);
+#endif
+}
+
+/* (x[1], y[0]) */
+static inline vtb_pair high_low(vtb_pair x, vtb_pair y)
+{
+#if defined(__SSE2__)
+    return (vtb_pair)_mm_shuffle_pd((__m128d)x, (__m128d)y, 1);
+#else
+    return (vtb_pair){x[1], y[0]};
+#endif
+}
+
 /* node_out over the free nodes k0 .. k0 + 2 m - 1, two at a time in pairs
  * of doubles: a node's z and th rows (node_rows' o[0], o[1]) in the two
  * lanes of one pair, the x rows of the two nodes in another; the same
@@ -338,37 +388,35 @@ static inline void node_pairs(const double *restrict S, const double *restrict w
     /* the nodes before (p) and at (a) the pair's first: z, th both lanes, x */
     const double *wp = w + 3 * (k0 - 1);
     vtb_pair zp = both(wp[0]), tp = both(wp[1]), za = both(wp[3]), ta = both(wp[4]);
-    double xp = wp[2], xa = wp[5];
-    for (int j = 0; j < m; ++j) {
-        const int i = 3 * (k0 + 2 * j); /* the pair's first DOF */
+    vtb_pair xpa = load_lanes(wp + 2, wp + 5); /* x of the nodes p and a */
+    const int i_end = 3 * (k0 + 2 * m);
+    for (int i = 3 * k0; i < i_end; i += 6) { /* the pair's first DOF */
         const double *wb = w + i + 3;
         vtb_pair zb = both(wb[0]), tb = both(wb[1]), zn = both(wb[3]), tn = both(wb[4]);
-        double xb = wb[2], xn = wb[5];
+        vtb_pair xbn = load_lanes(wb + 2, wb + 5);
         vtb_pair oa = S0 * zp + S1 * tp + S2 * za + S3 * ta + S4 * zb + S5 * tb;
         vtb_pair ob = S0 * za + S1 * ta + S2 * zb + S3 * tb + S4 * zn + S5 * tn;
-        vtb_pair ox = S12 * (vtb_pair){xp, xa} + S13 * (vtb_pair){xa, xb} +
-                      S14 * (vtb_pair){xb, xn};
+        vtb_pair ox = S12 * xpa + S13 * high_low(xpa, xbn) + S14 * xbn;
+        /* the rows in DOF order: (z, th) of a, (x of a, z of b), (th, x) of b */
+        vtb_pair o1 = low_low(ox, ob), o2 = high_high(ob, ox);
         if (with_add) {
             oa += vtb_pair_load(add + i);
-            ob += vtb_pair_load(add + i + 3);
-            ox += (vtb_pair){add[i + 2], add[i + 5]};
+            o1 += vtb_pair_load(add + i + 2);
+            o2 += vtb_pair_load(add + i + 4);
         }
-        vtb_pair_store(out + i, oa);
-        out[i + 2] = ox[0];
-        vtb_pair_store(out + i + 3, ob);
-        out[i + 5] = ox[1];
+        store_pair(out + i, oa);
+        store_pair(out + i + 2, o1);
+        store_pair(out + i + 4, o2);
         if (with_add) {
-            vtb_pair_store(out2 + i, oa);
-            out2[i + 2] = ox[0];
-            vtb_pair_store(out2 + i + 3, ob);
-            out2[i + 5] = ox[1];
+            store_pair(out2 + i, oa);
+            store_pair(out2 + i + 2, o1);
+            store_pair(out2 + i + 4, o2);
         }
         zp = zb;
         tp = tb;
-        xp = xb;
         za = zn;
         ta = tn;
-        xa = xn;
+        xpa = xbn;
     }
 }
 #endif
