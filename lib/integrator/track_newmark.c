@@ -96,6 +96,33 @@ static inline lane_sum lane_sum_start(double s) { return s; }
 static inline lane_sum lane_sum_add(lane_sum acc, vtb_pair x) { return acc + x[0] + x[1]; }
 static inline double lane_sum_value(lane_sum acc) { return acc; }
 #endif
+
+/* The Newmark update of DOFs i, i + 1 as a pair (update_sweep's), the
+ * damping work added to sum. */
+static inline lane_sum update_pair(const struct sweep *sw, int i, int history, int unit,
+                                   lane_sum sum)
+{
+    const struct vtbi_newmark *nm = &sw->nm;
+    double *restrict u = sw->u + i, *restrict ud = sw->ud + i, *restrict udd = sw->udd + i;
+    const double *restrict un = sw->un + i, *restrict c_sup = sw->c_sup + i;
+    vtb_pair x = vtb_pair_load(un), cs = vtb_pair_load(c_sup);
+    vtb_pair d = x - vtb_pair_load(u);
+    vtb_pair v = vtb_pair_load(ud), a = vtb_pair_load(udd);
+    vtb_pair v_new = nm->a1 * d - scaled(nm->a4, v, unit) - nm->a5 * a;
+    vtb_pair a_new = nm->a0 * d - nm->a2 * v - scaled(nm->a3, a, unit);
+    vtb_pair work = cs * d * (0.5 * (v + v_new));
+    sum = lane_sum_add(sum, work); /* in the scalar loop's order */
+    vtb_pair_store(u, x);
+    vtb_pair_store(ud, v_new);
+    vtb_pair_store(udd, a_new);
+    if (history) {
+        vtb_pair c = nm->a1 * x + scaled(nm->a4, v_new, unit) + nm->a5 * a_new;
+        vtb_pair_store(sw->wm + i,
+                       nm->a0 * x + nm->a2 * v_new + scaled(nm->a3, a_new, unit) + sw->ar * c);
+        vtb_pair_store(sw->cw + i, cs * c);
+    }
+    return sum;
+}
 #endif
 
 /* The Newmark update of every DOF: u, ud, udd move on to u_new; returns
@@ -115,23 +142,13 @@ static inline double update_sweep(const struct sweep *sw, int n, int history, in
     (void)unit; /* the pairs' only */
 #if VTB_HAVE_PAIR
     lane_sum sum = lane_sum_start(damp);
-    for (; i0 + 2 <= n; i0 += 2) {
-        vtb_pair x = vtb_pair_load(un + i0), cs = vtb_pair_load(c_sup + i0);
-        vtb_pair d = x - vtb_pair_load(u + i0);
-        vtb_pair v = vtb_pair_load(ud + i0), a = vtb_pair_load(udd + i0);
-        vtb_pair v_new = nm->a1 * d - scaled(nm->a4, v, unit) - nm->a5 * a;
-        vtb_pair a_new = nm->a0 * d - nm->a2 * v - scaled(nm->a3, a, unit);
-        vtb_pair work = cs * d * (0.5 * (v + v_new));
-        sum = lane_sum_add(sum, work); /* in the scalar loop's order */
-        vtb_pair_store(u + i0, x);
-        vtb_pair_store(ud + i0, v_new);
-        vtb_pair_store(udd + i0, a_new);
-        if (history) {
-            vtb_pair c = nm->a1 * x + scaled(nm->a4, v_new, unit) + nm->a5 * a_new;
-            vtb_pair_store(wm + i0,
-                           nm->a0 * x + nm->a2 * v_new + scaled(nm->a3, a_new, unit) + ar * c);
-            vtb_pair_store(cw + i0, cs * c);
-        }
+    for (; i0 + 4 <= n; i0 += 4) { /* two pairs a pass: half the loop's counting */
+        sum = update_pair(sw, i0, history, unit, sum);
+        sum = update_pair(sw, i0 + 2, history, unit, sum);
+    }
+    if (i0 + 2 <= n) {
+        sum = update_pair(sw, i0, history, unit, sum);
+        i0 += 2;
     }
     damp = lane_sum_value(sum);
 #endif
