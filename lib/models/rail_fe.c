@@ -374,6 +374,54 @@ static inline vtb_pair high_low(vtb_pair x, vtb_pair y)
 #endif
 }
 
+/* node_pairs' constants: the z and th rows of S (ms or ks) as pairs of
+ * lanes, the x row's entries in both lanes. */
+struct node_pair_rows {
+    vtb_pair S0, S1, S2, S3, S4, S5, S12, S13, S14; /* z/th rows' lanes, x rows' */
+};
+
+/* What node_pairs carries from a pair of nodes to the next: z and th of
+ * the nodes before (p) and at (a) the pair's first, both lanes, their x. */
+struct node_pair_carry {
+    vtb_pair zp, tp, za, ta, xpa;
+};
+
+/* One pair of node_pairs, its first DOF i. */
+static inline void node_pair(const struct node_pair_rows *R, struct node_pair_carry *c,
+                             const double *restrict w, int with_add,
+                             const double *restrict add, double *restrict out,
+                             double *restrict out2, int i)
+{
+    const double *wb = w + i + 3;
+    vtb_pair zb = both(wb[0]), tb = both(wb[1]), zn = both(wb[3]), tn = both(wb[4]);
+    vtb_pair xbn = load_lanes(wb + 2, wb + 5);
+    vtb_pair oa = R->S0 * c->zp + R->S1 * c->tp + R->S2 * c->za + R->S3 * c->ta + R->S4 * zb +
+                  R->S5 * tb;
+    vtb_pair ob = R->S0 * c->za + R->S1 * c->ta + R->S2 * zb + R->S3 * tb + R->S4 * zn +
+                  R->S5 * tn;
+    vtb_pair ox = R->S12 * c->xpa + R->S13 * high_low(c->xpa, xbn) + R->S14 * xbn;
+    /* the rows in DOF order: (z, th) of a, (x of a, z of b), (th, x) of b */
+    vtb_pair o1 = low_low(ox, ob), o2 = high_high(ob, ox);
+    if (with_add) {
+        oa += vtb_pair_load(add + i);
+        o1 += vtb_pair_load(add + i + 2);
+        o2 += vtb_pair_load(add + i + 4);
+    }
+    store_pair(out + i, oa);
+    store_pair(out + i + 2, o1);
+    store_pair(out + i + 4, o2);
+    if (with_add) {
+        store_pair(out2 + i, oa);
+        store_pair(out2 + i + 2, o1);
+        store_pair(out2 + i + 4, o2);
+    }
+    c->zp = zb;
+    c->tp = tb;
+    c->za = zn;
+    c->ta = tn;
+    c->xpa = xbn;
+}
+
 /* node_out over the free nodes k0 .. k0 + 2 m - 1, two at a time in pairs
  * of doubles: a node's z and th rows (node_rows' o[0], o[1]) in the two
  * lanes of one pair, the x rows of the two nodes in another; the same
@@ -382,42 +430,19 @@ static inline void node_pairs(const double *restrict S, const double *restrict w
                               const double *restrict add, double *restrict out,
                               double *restrict out2, int k0, int m)
 {
-    const vtb_pair S0 = {S[0], S[6]}, S1 = {S[1], S[7]}, S2 = {S[2], S[8]}, S3 = {S[3], S[9]},
-                   S4 = {S[4], S[10]}, S5 = {S[5], S[11]};
-    const double S12 = S[12], S13 = S[13], S14 = S[14];
-    /* the nodes before (p) and at (a) the pair's first: z, th both lanes, x */
+    const struct node_pair_rows R = {{S[0], S[6]},  {S[1], S[7]},  {S[2], S[8]},
+                                     {S[3], S[9]},  {S[4], S[10]}, {S[5], S[11]},
+                                     both(S[12]),   both(S[13]),   both(S[14])};
     const double *wp = w + 3 * (k0 - 1);
-    vtb_pair zp = both(wp[0]), tp = both(wp[1]), za = both(wp[3]), ta = both(wp[4]);
-    vtb_pair xpa = load_lanes(wp + 2, wp + 5); /* x of the nodes p and a */
+    struct node_pair_carry c = {both(wp[0]), both(wp[1]), both(wp[3]), both(wp[4]),
+                                load_lanes(wp + 2, wp + 5)};
+    int i = 3 * k0;
     const int i_end = 3 * (k0 + 2 * m);
-    for (int i = 3 * k0; i < i_end; i += 6) { /* the pair's first DOF */
-        const double *wb = w + i + 3;
-        vtb_pair zb = both(wb[0]), tb = both(wb[1]), zn = both(wb[3]), tn = both(wb[4]);
-        vtb_pair xbn = load_lanes(wb + 2, wb + 5);
-        vtb_pair oa = S0 * zp + S1 * tp + S2 * za + S3 * ta + S4 * zb + S5 * tb;
-        vtb_pair ob = S0 * za + S1 * ta + S2 * zb + S3 * tb + S4 * zn + S5 * tn;
-        vtb_pair ox = S12 * xpa + S13 * high_low(xpa, xbn) + S14 * xbn;
-        /* the rows in DOF order: (z, th) of a, (x of a, z of b), (th, x) of b */
-        vtb_pair o1 = low_low(ox, ob), o2 = high_high(ob, ox);
-        if (with_add) {
-            oa += vtb_pair_load(add + i);
-            o1 += vtb_pair_load(add + i + 2);
-            o2 += vtb_pair_load(add + i + 4);
-        }
-        store_pair(out + i, oa);
-        store_pair(out + i + 2, o1);
-        store_pair(out + i + 4, o2);
-        if (with_add) {
-            store_pair(out2 + i, oa);
-            store_pair(out2 + i + 2, o1);
-            store_pair(out2 + i + 4, o2);
-        }
-        zp = zb;
-        tp = tb;
-        za = zn;
-        ta = tn;
-        xpa = xbn;
+    for (; i + 6 < i_end; i += 12) { /* two pairs a pass: no copies of the carry */
+        node_pair(&R, &c, w, with_add, add, out, out2, i);
+        node_pair(&R, &c, w, with_add, add, out, out2, i + 6);
     }
+    if (i < i_end) node_pair(&R, &c, w, with_add, add, out, out2, i);
 }
 #endif
 
