@@ -75,7 +75,13 @@ struct sweep {
 
 #if VTB_HAVE_PAIR
 /* k x, or x itself when `unit` says that k is 1 (which the product gives
- * bit for bit: a3 and a4 of the default Newmark, beta 1/4, gamma 1/2). */
+ * bit for bit: a3 and a4 of the default Newmark, beta 1/4, gamma 1/2).
+ * `unit` also says that a5 is 0 (the default's too), and the pairs then
+ * drop the terms a5 udd: y - 0 a and y + 0 a are y for every finite a
+ * except the sign of an exact zero y (-0 - 0 a is +0 where a < 0, -0 +
+ * 0 a is +0 where a >= 0); for a udd of inf or NaN they give NaN where y
+ * stays as it is, but then udd_new (which takes - udd) is not finite
+ * either. */
 static inline vtb_pair scaled(double k, vtb_pair x, int unit) { return unit ? x : k * x; }
 
 /* A running sum of the lanes of pairs, lane after lane: with SSE2 it
@@ -108,7 +114,7 @@ static inline lane_sum update_pair(const struct sweep *sw, int i, int history, i
     vtb_pair x = vtb_pair_load(un), cs = vtb_pair_load(c_sup);
     vtb_pair d = x - vtb_pair_load(u);
     vtb_pair v = vtb_pair_load(ud), a = vtb_pair_load(udd);
-    vtb_pair v_new = nm->a1 * d - scaled(nm->a4, v, unit) - nm->a5 * a;
+    vtb_pair v_new = unit ? nm->a1 * d - v : nm->a1 * d - nm->a4 * v - nm->a5 * a;
     vtb_pair a_new = nm->a0 * d - nm->a2 * v - scaled(nm->a3, a, unit);
     vtb_pair work = cs * d * (0.5 * (v + v_new));
     sum = lane_sum_add(sum, work); /* in the scalar loop's order */
@@ -116,7 +122,7 @@ static inline lane_sum update_pair(const struct sweep *sw, int i, int history, i
     vtb_pair_store(ud, v_new);
     vtb_pair_store(udd, a_new);
     if (history) {
-        vtb_pair c = nm->a1 * x + scaled(nm->a4, v_new, unit) + nm->a5 * a_new;
+        vtb_pair c = unit ? nm->a1 * x + v_new : nm->a1 * x + nm->a4 * v_new + nm->a5 * a_new;
         vtb_pair_store(sw->wm + i,
                        nm->a0 * x + nm->a2 * v_new + scaled(nm->a3, a_new, unit) + sw->ar * c);
         vtb_pair_store(sw->cw + i, cs * c);
@@ -129,7 +135,7 @@ static inline lane_sum update_pair(const struct sweep *sw, int i, int history, i
  * the supports' damping work c_sup d (ud + v_new) / 2 summed in DOF order.
  * With `history` the next step's wm and c_sup wc too, from the new state
  * held in registers, as vtbi_track_history computes them.  `unit`: a3 and
- * a4 are 1 (their products are skipped in the pairs). */
+ * a4 are 1 and a5 is 0 (their products are skipped in the pairs). */
 static inline double update_sweep(const struct sweep *sw, int n, int history, int unit)
 {
     const struct vtbi_newmark *nm = &sw->nm;
@@ -180,8 +186,8 @@ double vtbi_track_update(vtb_integrator *it)
         it->ts.hist_ready = it->ts.rhs_is_hist = 0;
         return update_sweep(&sw, fe->n_dof, 0, 0);
     }
-    double damp = sw.nm.a3 == 1.0 && sw.nm.a4 == 1.0 ? update_sweep(&sw, fe->n_dof, 1, 1)
-                                                     : update_sweep(&sw, fe->n_dof, 1, 0);
+    const int unit = sw.nm.a3 == 1.0 && sw.nm.a4 == 1.0 && sw.nm.a5 == 0.0;
+    double damp = unit ? update_sweep(&sw, fe->n_dof, 1, 1) : update_sweep(&sw, fe->n_dof, 1, 0);
     vtb_fe_mass_product_add(fe, sw.wm, sw.cw, it->ts.rhs_hist, it->ts.rhs);
     it->ts.hist_ready = it->ts.rhs_is_hist = 1;
     return damp;
