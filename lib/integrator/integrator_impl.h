@@ -344,6 +344,29 @@ static inline double vtbi_dot6(const int dof[6], const double n[6], const double
     return s;
 }
 
+/* vtbi_dot6 of a rail point's vertical weights nz or dnz, which are 0 on
+ * the axial DOFs 2 and 5 (vtb_fe_locate), and of its axial weights nx, 0
+ * but on 2 and 5.  The same sums without the zero terms: those add +-0 to
+ * a sum that starts at +0 and so is never -0, which leaves it as it is
+ * (for finite v). */
+static inline double vtbi_dot6_z(const int dof[6], const double n[6], const double *v)
+{
+    double s = 0.0;
+    if (dof[0] >= 0) s += n[0] * v[dof[0]];
+    if (dof[1] >= 0) s += n[1] * v[dof[1]];
+    if (dof[3] >= 0) s += n[3] * v[dof[3]];
+    if (dof[4] >= 0) s += n[4] * v[dof[4]];
+    return s;
+}
+
+static inline double vtbi_dot6_x(const int dof[6], const double n[6], const double *v)
+{
+    double s = 0.0;
+    if (dof[2] >= 0) s += n[2] * v[dof[2]];
+    if (dof[5] >= 0) s += n[5] * v[dof[5]];
+    return s;
+}
+
 /* Brake ramp of a car at time t: 0 before its brake time (the train's
  * plus the car's delay), then linear to 1 over the rise time. */
 static inline double vtbi_ramp(const vtb_integrator *it, const struct vtbi_car *car, double t)

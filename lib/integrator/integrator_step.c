@@ -333,8 +333,8 @@ static int load_track(vtb_integrator *it, struct vtbi_step *st, int iter)
     for (int c = 0; c < it->n_cars; ++c) {
         struct vtbi_car_step *cs = &it->car_steps[c];
         for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
-            cs->rv.z[k] = vtbi_dot6(cs->pts[k].dof, cs->pts[k].nz, it->ts.u_new);
-            cs->rv.slope[k] = vtbi_dot6(cs->pts[k].dof, cs->pts[k].dnz, it->ts.u_new);
+            cs->rv.z[k] = vtbi_dot6_z(cs->pts[k].dof, cs->pts[k].nz, it->ts.u_new);
+            cs->rv.slope[k] = vtbi_dot6_z(cs->pts[k].dof, cs->pts[k].dnz, it->ts.u_new);
             cs->rv.cz[k] = cs->pts[k].cz;
             cs->rv.dcz[k] = cs->pts[k].dcz;
         }
@@ -557,14 +557,14 @@ static int step_check(vtb_integrator *it, struct vtbi_step *st)
 
 /* ---- phase 5: commit the track ------------------------------------------ */
 
-/* Sum of n[a] (un - u)[dof[a]]: vtbi_dot6 of the step's increment, read
- * before u is overwritten. */
-static double dot6_increment(const int dof[6], const double n[6], const double *un,
-                             const double *u)
+/* Sum of n[a] (un - u)[dof[a]] for a rail point's axial weights nx:
+ * vtbi_dot6_x of the step's increment, read before u is overwritten. */
+static double dot6_x_increment(const int dof[6], const double n[6], const double *un,
+                               const double *u)
 {
     double s = 0.0;
-    for (int a = 0; a < 6; ++a)
-        if (dof[a] >= 0) s += n[a] * (un[dof[a]] - u[dof[a]]);
+    if (dof[2] >= 0) s += n[2] * (un[dof[2]] - u[dof[2]]);
+    if (dof[5] >= 0) s += n[5] * (un[dof[5]] - u[dof[5]]);
     return s;
 }
 
@@ -590,8 +590,8 @@ static void step_commit_track(vtb_integrator *it)
         const struct vtbi_car *car = &it->cars[c];
         const struct vtbi_car_step *cs = &it->car_steps[c];
         for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
-            double old_x = dot6_increment(car->vs.w[k].point.dof, car->vs.w[k].point.nx, un, u);
-            double new_x = dot6_increment(cs->pts[k].dof, cs->pts[k].nx, un, u);
+            double old_x = dot6_x_increment(car->vs.w[k].point.dof, car->vs.w[k].point.nx, un, u);
+            double new_x = dot6_x_increment(cs->pts[k].dof, cs->pts[k].nx, un, u);
             it->en.creep_on_rail += 0.5 * (car->vs.w[k].F * old_x + cs->e[k].F * new_x);
             /* and on the loaded element's own stretching, which stores it
              * (1/2 cx F^2, in the elastic energy) */
@@ -694,9 +694,9 @@ static void step_commit_wheels(vtb_integrator *it, const struct vtbi_step *st)
                  * the bent rail's at the load point, half of d(cz P)/dx */
                 const struct vtb_rail_point *pt = &cs->pts[k];
                 w->point = *pt;
-                w->rail_z = vtbi_dot6(pt->dof, pt->nz, it->ts.u) - pt->cz * e->P;
-                w->rail_x = vtbi_dot6(pt->dof, pt->nx, it->ts.u) + pt->cx * e->F;
-                w->rail_slope = vtbi_dot6(pt->dof, pt->dnz, it->ts.u) - 0.5 * pt->dcz * e->P;
+                w->rail_z = vtbi_dot6_z(pt->dof, pt->nz, it->ts.u) - pt->cz * e->P;
+                w->rail_x = vtbi_dot6_x(pt->dof, pt->nx, it->ts.u) + pt->cx * e->F;
+                w->rail_slope = vtbi_dot6_z(pt->dof, pt->dnz, it->ts.u) - 0.5 * pt->dcz * e->P;
             }
             if (locked && moving) ws->locked_time += st->dt;
             if (w->creepage > ws->max_creepage) ws->max_creepage = w->creepage;

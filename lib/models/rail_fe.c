@@ -431,9 +431,14 @@ void vtb_fe_mass_product_add(const struct vtb_fe *fe, const double *restrict w,
 double vtb_fe_track_position(const struct vtb_fe *fe, double x)
 {
     if (!fe->periodic) return x;
-    double s = fmod(x, fe->length);
-    if (s < 0.0) s += fe->length;
-    if (s >= fe->length) s = 0.0;
+    /* fmod's result is exact: x itself on the first lap and x - L on the
+     * second (exact there, L/2 <= x <= 2L), so those skip the call */
+    const double L = fe->length;
+    if (x >= 0.0 && x < L) return x;
+    if (x >= L && x < 2.0 * L) return x - L;
+    double s = fmod(x, L);
+    if (s < 0.0) s += L;
+    if (s >= L) s = 0.0;
     return s;
 }
 
@@ -460,7 +465,8 @@ int vtb_fe_locate(const struct vtb_fe *fe, double x, struct vtb_rail_point *pt)
 {
     double s = vtb_fe_track_position(fe, x);
     if (!fe->periodic && (s < 0.0 || s > fe->length)) return -1;
-    int e = (int)floor(s / fe->l);
+    /* s >= 0 here (or NaN): truncation is floor, without the call */
+    int e = (int)(s / fe->l);
     if (e >= fe->n_elements) e = fe->n_elements - 1;
     if (e < 0) e = 0;
     double l = fe->l, xi = s / l - e;
