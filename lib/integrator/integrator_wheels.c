@@ -51,9 +51,10 @@ static inline void hertz_with_compliance(double kH, const double *gz, const doub
             vtb_pair g = yp[h] + a[h] * yp[h] * sy - Dp[h];
             vtb_pair dg = 1.0 + b[h] * sy;
             vtb_pair step = g / dg;
-            vtb_pair yn = yp[h] - step;
-            yn = vtb_pair_select(yn <= 0.0, ymin, yn);
-            yp[h] = vtb_pair_select(on[h], yn, yp[h]);
+            /* a stopped lane steps by +0, which keeps its y (> 0, and
+             * its finite step unused) */
+            vtb_pair yn = yp[h] - (vtb_pair)((vtb_mask)step & on[h]);
+            yp[h] = vtb_pair_select(yn <= 0.0, ymin, yn);
             vtb_pair astep = (vtb_pair)((vtb_mask)step & ~sign);
             on[h] &= ~(astep <= tol[h]);
             still |= on[h];
