@@ -22,7 +22,9 @@
  *     element's own bending included;
  *  5. supports, monitors and base motion with 4 elements a span, on the
  *     ring and the long track: one support per span end, support forces
- *     carry the wheel loads, a monitor reads the rail.
+ *     carry the wheel loads, a monitor reads the rail;
+ *  6. on the ring, a chainage's track position and element are fmod's and
+ *     floor's bit for bit (vtb_fe_locate skips both on the first laps).
  */
 #include <math.h>
 #include <stdio.h>
@@ -497,6 +499,51 @@ static void test_supports(const struct reference *ref)
     }
 }
 
+/* ---- 6. the ring's track position: fmod's, bit for bit ------------------- */
+
+static void test_ring_position(void)
+{
+    vtb_track *t;
+    vtb_track_create(VTB_TRACK_CIRCULAR, &t);
+    vtb_track_set(t, VTB_TRACK_ELEMENTS_PER_SPAN, 2);
+    struct vtb_fe fe;
+    CHECK_TRUE("ring mesh builds", vtb_fe_build(t, &fe, NULL) == 0);
+    vtb_track_free(t);
+    const double L = fe.length;
+    const double edges[] = {0.0, -0.0, L, 2.0 * L, -L, -2.0 * L, 3.0 * L, 0.5 * fe.l};
+    int bad_s = 0, bad_e = 0, n = 0;
+    for (int q = 0; q < (int)(sizeof edges / sizeof edges[0]); ++q)
+        for (int d = -3; d <= 3; ++d) {
+            double x = edges[q];
+            for (int k = 0; k < (d < 0 ? -d : d); ++k) x = nextafter(x, d < 0 ? -1e300 : 1e300);
+            for (int lap = 0; lap < 2; ++lap, ++n) {
+                /* the reference: fmod into [0, L), as before the fast paths */
+                double r = fmod(x, L);
+                if (r < 0.0) r += L;
+                if (r >= L) r = 0.0;
+                double s = vtb_fe_track_position(&fe, x);
+                if (memcmp(&r, &s, sizeof r) != 0) ++bad_s;
+                struct vtb_rail_point pt;
+                vtb_fe_locate(&fe, x, &pt);
+                int e = (int)floor(r / fe.l);
+                if (e >= fe.n_elements) e = fe.n_elements - 1;
+                if (pt.element != e || pt.xi != r / fe.l - e) ++bad_e;
+                x += 0.37 * fe.l; /* and a point inside the element */
+            }
+        }
+    for (int i = 0; i <= 3000; ++i, ++n) {
+        double x = -1.5 * L + 4.5 * L * i / 3000.0, r = fmod(x, L);
+        if (r < 0.0) r += L;
+        if (r >= L) r = 0.0;
+        double s = vtb_fe_track_position(&fe, x);
+        if (memcmp(&r, &s, sizeof r) != 0) ++bad_s;
+    }
+    printf("  ring position: %d chainages checked\n", n);
+    CHECK_TRUE("ring position is fmod's bit for bit", bad_s == 0);
+    CHECK_TRUE("ring element and place are floor's", bad_e == 0);
+    vtb_fe_free(&fe);
+}
+
 int main(void)
 {
     test_keys();
@@ -509,6 +556,7 @@ int main(void)
     test_local_response();
     test_monitor_in_loaded_element(&ref);
     test_supports(&ref);
+    test_ring_position();
     free(ref.L);
     return check_summary("test_rail_mesh");
 }
