@@ -19,9 +19,11 @@
  *                        step_over_library_solve;
  *   breakdown_cpu_us     the library's kernels timed on the run's last state,
  *                        times the calls a step makes: the full track solve,
- *                        the history's mass product, the incremental rail
- *                        updates of the later passes, and the rest (vehicle
- *                        Newton and contact, the history and commit sweeps).
+ *                        the history's mass product (as the step makes it:
+ *                        with the support damping's term, vtb_fe_mass_product_add),
+ *                        the incremental rail updates of the later passes,
+ *                        and the rest (vehicle Newton and contact, the
+ *                        Newmark update sweep that prepares the history).
  * --cars N brakes a train of N default cars (all at 7 kN m); on the ring,
  * for N > 1, the shortest ring of whole support spacings that holds the
  * train's wheel span plus 20 m each side (as vtbrake-run chooses it); on the
@@ -117,7 +119,7 @@ static double bare_solve_seconds(const vtb_track *t, int n_solves, int ordered, 
  * a run left (its track solve, the history's mass product, one
  * incremental rail update of the second and later passes), each times the
  * number of calls a step makes; the rest (the vehicles' Newton, contact
- * laws, the history and commit sweeps, bookkeeping) is the step's time
+ * laws, the Newmark update sweep, bookkeeping) is the step's time
  * less these. */
 struct breakdown {
     double solve, product, incremental;
@@ -129,6 +131,14 @@ static struct breakdown time_kernels(vtb_integrator *it, int n_calls)
     if (!it->tp.has_track) return b;
     const int n = it->tp.fe.n_dof;
     double *x = calloc((size_t)n + 1, sizeof(double)), *y = calloc((size_t)n + 1, sizeof(double));
+    double *add = calloc((size_t)n + 1, sizeof(double)), *y2 = calloc((size_t)n + 1, sizeof(double));
+    if (x == NULL || y == NULL || add == NULL || y2 == NULL) {
+        free(x);
+        free(y);
+        free(add);
+        free(y2);
+        return b;
+    }
     for (int i = 0; i < n; ++i) x[i] = it->ts.rhs_hist[i];
     double t0 = cpu_now();
     for (int k = 0; k < n_calls; ++k) {
@@ -136,11 +146,19 @@ static struct breakdown time_kernels(vtb_integrator *it, int n_calls)
         vtb_spd_solve(it->tp.solver, x, y);
     }
     b.solve = (cpu_now() - t0) / n_calls;
-    for (int i = 0; i < n; ++i) x[i] = it->ts.u[i];
+    /* the history's mass product as the step makes it: with the support
+     * damping's term added and written twice (track_newmark.c), but for
+     * free ends, which keep the CSR product */
+    for (int i = 0; i < n; ++i) {
+        x[i] = it->ts.u[i];
+        add[i] = it->tp.fe.support_damping[i] * it->ts.ud[i];
+    }
+    const int fused = !it->tp.fe.free_ends;
     t0 = cpu_now();
     for (int k = 0; k < n_calls; ++k) {
         x[k % n] += 1e-9;
-        vtb_fe_element_product(&it->tp.fe, 'm', x, y);
+        if (fused) vtb_fe_mass_product_add(&it->tp.fe, x, add, y, y2);
+        else vtb_fe_element_product(&it->tp.fe, 'm', x, y);
     }
     b.product = (cpu_now() - t0) / n_calls;
     /* the loads moved by the last step: a fair sample of what a pass moves */
@@ -153,6 +171,8 @@ static struct breakdown time_kernels(vtb_integrator *it, int n_calls)
     }
     free(x);
     free(y);
+    free(add);
+    free(y2);
     return b;
 }
 
