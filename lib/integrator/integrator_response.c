@@ -335,39 +335,6 @@ void vtbi_update_track_incrementally(vtb_integrator *it, const struct vtbi_car_s
 
 /* ---- the axial responses: u += a G(node) + b G(node + 1) over windows --- */
 
-/* u += the stored responses to axial loads a at element e's first node
- * and b at its second, in one sweep over the window (the second node's
- * response is the first's window shifted by one node; both nodes must
- * satisfy vtbi_axial_load_local). */
-void vtbi_add_axial_element_load(vtb_integrator *it, int e, double a, double b, double *u)
-{
-    const struct vtb_fe *fe = &it->tp.fe;
-    const int nn = fe->n_nodes, n = fe->n_dof, ps = fe->per_span, wx = it->tp.green_wx,
-              lx = 2 * wx + 1;
-    const int n1 = e + 1 == nn ? 0 : e + 1;
-    const double *g0 = it->tp.green_x + (size_t)phase(e, ps) * lx,
-                 *g1 = it->tp.green_x + (size_t)phase(n1, ps) * lx;
-    int j = e - wx;
-    if (j < 0) j += nn;
-    int r = fe->node_dof[3 * j] + 2;
-    u[r] += a * g0[0];
-    /* the inner nodes in runs that do not wrap round the ring */
-    for (int o = 1; o < lx;) {
-        r += 3;
-        if (r >= n) r -= n;
-        int m = (n - r + 2) / 3; /* nodes from r before the wrap */
-        if (m > lx - o) m = lx - o;
-        double *restrict ur = u + r;
-        const double *restrict p0 = g0 + o, *restrict p1 = g1 + o - 1;
-        for (int i = 0; i < m; ++i) ur[3 * i] += a * p0[i] + b * p1[i];
-        o += m;
-        r += 3 * (m - 1);
-    }
-    r += 3;
-    if (r >= n) r -= n;
-    u[r] += b * g1[lx - 1];
-}
-
 /* u[3 i] += a p0[i] + b p1[i] for i < m, and then c q0[i] + d q1[i] (q
  * NULL: not), two nodes a pair (each lane the scalar expression, the same
  * roundings). */
@@ -398,6 +365,37 @@ static inline void axial_run(double *restrict u, int m, double a, double b,
     }
 #endif
     for (; i < m; ++i) u[3 * i] = u[3 * i] + (a * p0[i] + b * p1[i]) + (c * q0[i] + d * q1[i]);
+}
+
+/* u += the stored responses to axial loads a at element e's first node
+ * and b at its second, in one sweep over the window (the second node's
+ * response is the first's window shifted by one node; both nodes must
+ * satisfy vtbi_axial_load_local). */
+void vtbi_add_axial_element_load(vtb_integrator *it, int e, double a, double b, double *u)
+{
+    const struct vtb_fe *fe = &it->tp.fe;
+    const int nn = fe->n_nodes, n = fe->n_dof, ps = fe->per_span, wx = it->tp.green_wx,
+              lx = 2 * wx + 1;
+    const int n1 = e + 1 == nn ? 0 : e + 1;
+    const double *g0 = it->tp.green_x + (size_t)phase(e, ps) * lx,
+                 *g1 = it->tp.green_x + (size_t)phase(n1, ps) * lx;
+    int j = e - wx;
+    if (j < 0) j += nn;
+    int r = fe->node_dof[3 * j] + 2;
+    u[r] += a * g0[0];
+    /* the inner nodes in runs that do not wrap round the ring */
+    for (int o = 1; o < lx;) {
+        r += 3;
+        if (r >= n) r -= n;
+        int m = (n - r + 2) / 3; /* nodes from r before the wrap */
+        if (m > lx - o) m = lx - o;
+        axial_run(u + r, m, a, b, g0 + o, g1 + o - 1, 0.0, 0.0, NULL, NULL);
+        o += m;
+        r += 3 * (m - 1);
+    }
+    r += 3;
+    if (r >= n) r -= n;
+    u[r] += b * g1[lx - 1];
 }
 
 /* One load of the creep update through the padded rows: the window's
