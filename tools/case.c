@@ -815,6 +815,9 @@ static double ring_for_train(double span, double spacing)
 {
     double need = span + 2.0 * RING_MARGIN;
     double n = ceil(need / spacing);
+    /* past 2^52 spacings n + 1 rounds to n: no whole count to find, and the
+     * library refuses a ring that long anyway */
+    if (!(n < 0x1p52)) return n * spacing;
     if ((n - 1.0) * spacing >= need) n -= 1.0; /* need / spacing rounded up past a whole */
     while (n * spacing < need) n += 1.0;
     return n * spacing;
