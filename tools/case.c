@@ -1071,8 +1071,9 @@ static json_t *case_tree(const struct vtb_case *c, const struct vtb_case *ref, i
     add_numbers(track, VTB_KEYS_TRACK, c->track, edit ? ref->track : NULL);
     if (edit && isnan(c->track[VTB_TRACK_LENGTH])) json_object_del(track, "length");
     json_t *grad;
-    if (edit && c->n_segments == 1 && c->segment_x[0] == 0.0) {
-        grad = c->segment_permille[0] != 0.0 ? json_real(c->segment_permille[0]) : NULL;
+    /* same(), not ==: a -0.0 the reader kept must print (the resolved case shows it) */
+    if (edit && c->n_segments == 1 && same(c->segment_x[0], 0.0)) {
+        grad = !same(c->segment_permille[0], 0.0) ? json_real(c->segment_permille[0]) : NULL;
     } else {
         grad = json_array();
         for (int k = 0; k < c->n_segments; ++k)
@@ -1125,9 +1126,9 @@ static json_t *case_tree(const struct vtb_case *c, const struct vtb_case *ref, i
         json_t *o = json_pack("{s:f, s:f}", "x_begin", l->x_begin, "x_end", l->x_end);
         const double v[] = {l->qx, l->qz};
         for (int j = 0; j < 2; ++j)
-            if (!edit || v[j] != 0.0) json_object_set_new(o, load_keys[j + 2], json_real(v[j]));
+            if (!edit || !same(v[j], 0.0)) json_object_set_new(o, load_keys[j + 2], json_real(v[j]));
         if (!edit || l->moving) json_object_set_new(o, "moving", json_boolean(l->moving));
-        if (!edit || l->ramp != 0.0) json_object_set_new(o, "ramp", json_real(l->ramp));
+        if (!edit || !same(l->ramp, 0.0)) json_object_set_new(o, "ramp", json_real(l->ramp));
         json_array_append_new(loads, o);
     }
     if (edit && c->n_loads == 0) json_decref(loads);
