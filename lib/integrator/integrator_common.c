@@ -20,13 +20,35 @@ double vtbi_body_chainage(const struct vtbi_car *car, int dof)
     return x0 + car->vp.wheel_offset[k] + q[dof];
 }
 
+/* The gradient under body b at chainage x: the segment it was last found
+ * on while x stays inside it (the track's copy never changes, so the
+ * segment holds), else the profile's, which becomes the body's. */
+static double body_gradient(const vtb_integrator *it, struct vtbi_vehicle_state *vs, int b,
+                            double x)
+{
+    if (vs->grade_lo[b] <= x && x < vs->grade_hi[b]) return vs->grade_permille[b];
+    vs->grade_permille[b] = vtb_gradient_segment(it->tp.track, x, &vs->hint_grad[3 * b + 2],
+                                                 &vs->grade_lo[b], &vs->grade_hi[b]);
+    return vs->grade_permille[b];
+}
+
+void vtbi_grade_forces_x(const vtb_integrator *it, struct vtbi_car *car, double *fx)
+{
+    for (int b = 0; b < VTBI_BODIES; ++b) {
+        const int i = 3 * b + 2;
+        fx[b] = car->vp.mass_diag[i] * G_ACC *
+                body_gradient(it, &car->vs, b, vtbi_body_chainage(car, i)) / 1000.0;
+    }
+}
+
 void vtbi_grade_forces(const vtb_integrator *it, struct vtbi_car *car, double *f)
 {
-    for (int i = 0; i < ND; ++i) f[i] = 0.0;
-    for (int i = 2; i < ND; i += 3)
-        f[i] = car->vp.mass_diag[i] * G_ACC *
-               vtb_gradient_at(it->tp.track, vtbi_body_chainage(car, i), &car->vs.hint_grad[i]) /
-               1000.0;
+    double fx[VTBI_BODIES];
+    vtbi_grade_forces_x(it, car, fx);
+    for (int b = 0; b < VTBI_BODIES; ++b) {
+        f[3 * b] = f[3 * b + 1] = 0.0;
+        f[3 * b + 2] = fx[b];
+    }
 }
 
 double vtbi_running_resistance(const vtb_integrator *it, const struct vtbi_car *car, double v,

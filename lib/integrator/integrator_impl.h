@@ -50,6 +50,7 @@
 #define NB 9                    /* body DOFs: 0..8 */
 #define NW (3 * VTB_CAR_WHEELS) /* wheel DOFs: 9..20 */
 #define ND VTB_NUM_DOF
+#define VTBI_BODIES (ND / 3) /* car body, two bogies, the wheels: z, rotation, x each */
 #define G_ACC 9.81
 
 /* Iteration limits of the wheel solve. */
@@ -177,6 +178,10 @@ struct vtbi_vehicle_state {
     double P_prev[VTB_CAR_WHEELS], F_prev[VTB_CAR_WHEELS]; /* contact forces one step back */
     struct wheel_summary ws[VTB_CAR_WHEELS];
     size_t hint_irr[VTB_CAR_WHEELS], hint_grad[ND]; /* profile segment caches */
+    /* the gradient segment each body (car body, bogies, wheels: its x DOF
+     * 3 b + 2) was last found on, [grade_lo, grade_hi), and its gradient
+     * (vtbi_grade_forces_x); (0, 0), empty, at the start */
+    double grade_lo[VTBI_BODIES], grade_hi[VTBI_BODIES], grade_permille[VTBI_BODIES];
     /* step scratch: the Newmark history force and its condensed wheel part */
     double H[ND];
     double gw[NW];
@@ -399,6 +404,9 @@ static inline void vtbi_car_coupler_pull(const vtb_integrator *it, int c, double
 VTB_HIDDEN double vtbi_body_chainage(const struct vtbi_car *car, int dof);
 /* Grade forces on the longitudinal DOFs at the current positions. */
 VTB_HIDDEN void vtbi_grade_forces(const vtb_integrator *it, struct vtbi_car *car, double *f);
+/* The same forces on the longitudinal DOFs only: fx[b] on DOF 3 b + 2
+ * (vtbi_grade_forces' f[3 b + 2], bit for bit; the others are 0). */
+VTB_HIDDEN void vtbi_grade_forces_x(const vtb_integrator *it, struct vtbi_car *car, double *fx);
 /* The running resistance on a car body moving at v (docs/resistance.md):
  * half the car's Davis law with the tunnel factor and, for the leading
  * car, the lead term; positive against forward motion, 0 at rest, and at

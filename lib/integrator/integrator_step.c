@@ -60,8 +60,10 @@ static int step_fail(vtb_integrator *it, int status)
  * they have the same (vtb_sparse21_grouped_pair_product: each sum as the
  * single product sums it), and
  * gw = H_w - R H_b two wheel rows at a time (each row's sum in the order
- * of the body DOFs): the same roundings as the products one by one. */
-static void vehicle_history(const vtb_integrator *it, struct vtbi_car *car, const double *grade)
+ * of the body DOFs): the same roundings as the products one by one.
+ * grade_x: the applied longitudinal forces on DOFs 3 b + 2. */
+static void vehicle_history(const vtb_integrator *it, struct vtbi_car *car,
+                            const double *grade_x)
 {
     double tmp_m[ND], Kq[ND], Cv[ND];
     const struct vtbi_newmark nm = it->nm;
@@ -87,11 +89,15 @@ static void vehicle_history(const vtb_integrator *it, struct vtbi_car *car, cons
         vtb_sparse21_product(&car->vp.K_sparse, car->vs.q, Kq);
         vtb_sparse21_product(&car->vp.C_sparse, tmp_c, Cv);
     }
+    /* the applied forces: weight on the z DOFs (0 - m g), the grade's on
+     * the x DOFs, none on the rotations */
     double *H = car->vs.H;
-    for (int i = 0; i < ND; ++i) {
-        double f = grade[i];
-        if (i % 3 == 0) f -= car->vp.mass_diag[i] * G_ACC;
-        H[i] = f - Kq[i] + car->vp.mass_diag[i] * tmp_m[i] + Cv[i];
+    const double *m = car->vp.mass_diag;
+    for (int b = 0; b < VTBI_BODIES; ++b) {
+        const int i = 3 * b;
+        H[i] = (0.0 - m[i] * G_ACC) - Kq[i] + m[i] * tmp_m[i] + Cv[i];
+        H[i + 1] = 0.0 - Kq[i + 1] + m[i + 1] * tmp_m[i + 1] + Cv[i + 1];
+        H[i + 2] = grade_x[b] - Kq[i + 2] + m[i + 2] * tmp_m[i + 2] + Cv[i + 2];
     }
 #if VTB_HAVE_PAIR
     vtb_pair g[NW / 2];
@@ -144,13 +150,13 @@ static int step_begin(vtb_integrator *it, struct vtbi_step *st)
         double rmp = vtbi_ramp(it, car, st->t1);
         for (int k = 0; k < VTB_CAR_WHEELS; ++k)
             cs->torque[k] = it->law == VTB_CONTACT_RIGID ? 0.0 : car->target_torque[k] * rmp;
-        double grade[ND];
-        vtbi_grade_forces(it, car, grade);
+        double grade_x[VTBI_BODIES]; /* on DOF 3 b + 2 */
+        vtbi_grade_forces_x(it, car, grade_x);
         /* the running resistance, from the speed at the step's start (its
          * time constant is minutes: explicit is exact enough) */
         cs->resistance = vtbi_running_resistance(it, car, car->vs.qd[DOF_XC], dt);
-        if (cs->resistance != 0.0) grade[DOF_XC] -= cs->resistance;
-        vehicle_history(it, car, grade);
+        if (cs->resistance != 0.0) grade_x[DOF_XC / 3] -= cs->resistance;
+        vehicle_history(it, car, grade_x);
     }
     /* the track's history, unless the last step's update left it ready
      * (track_newmark.c) */

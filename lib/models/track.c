@@ -278,6 +278,18 @@ double vtb_gradient_at(const vtb_track *t, double x, size_t *hint)
     return t->gradient_permille[segment_of(t->gradient_x, t->n_gradient, x, hint)];
 }
 
+double vtb_gradient_segment(const vtb_track *t, double x, size_t *hint, double *lo, double *hi)
+{
+    const double *xs = t->gradient_x;
+    const size_t n = t->n_gradient, j = segment_of(xs, n, x, hint);
+    /* segment_of gives j for every x in [xs[j], xs[j + 1]), the first
+     * segment below xs[1] and the last from xs[n - 1] on (the chainages
+     * are finite and strictly increasing, vtb_track_set_gradient) */
+    *lo = j == 0 ? -INFINITY : xs[j];
+    *hi = j + 1 < n ? xs[j + 1] : INFINITY;
+    return t->gradient_permille[j];
+}
+
 double vtb_gradient_integral(const vtb_track *t, double x)
 {
     /* Integral from 0: sum the segments between 0 and x with signs. */

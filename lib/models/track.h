@@ -35,6 +35,11 @@ VTB_HIDDEN vtb_track *vtb_track_clone(const vtb_track *t);
 
 /* Gradient (per mille) at chainage x; *hint caches the segment. */
 VTB_HIDDEN double vtb_gradient_at(const vtb_track *t, double x, size_t *hint);
+/* vtb_gradient_at, and the chainages [*lo, *hi) over which that gradient
+ * holds (its segment; -INFINITY and INFINITY at the profile's ends): a
+ * caller may keep the value for any x inside them. */
+VTB_HIDDEN double vtb_gradient_segment(const vtb_track *t, double x, size_t *hint, double *lo,
+                                       double *hi);
 /* Integral of the gradient (per mille times m) from 0 to x, exact for the
  * piecewise-constant profile. */
 VTB_HIDDEN double vtb_gradient_integral(const vtb_track *t, double x);
