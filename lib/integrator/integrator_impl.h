@@ -372,6 +372,37 @@ static inline double vtbi_dot6_x(const int dof[6], const double n[6], const doub
     return s;
 }
 
+/* vtbi_dot6_z of a rail point's two vertical weights nz and dnz in one
+ * sweep: *z = vtbi_dot6_z(dof, nz, v), *slope = vtbi_dot6_z(dof, dnz, v),
+ * the same sums. */
+static inline void vtbi_dot6_z2(const int dof[6], const double nz[6], const double dnz[6],
+                                const double *v, double *z, double *slope)
+{
+    double s = 0.0, t = 0.0;
+    if (dof[0] >= 0) {
+        const double w = v[dof[0]];
+        s += nz[0] * w;
+        t += dnz[0] * w;
+    }
+    if (dof[1] >= 0) {
+        const double w = v[dof[1]];
+        s += nz[1] * w;
+        t += dnz[1] * w;
+    }
+    if (dof[3] >= 0) {
+        const double w = v[dof[3]];
+        s += nz[3] * w;
+        t += dnz[3] * w;
+    }
+    if (dof[4] >= 0) {
+        const double w = v[dof[4]];
+        s += nz[4] * w;
+        t += dnz[4] * w;
+    }
+    *z = s;
+    *slope = t;
+}
+
 /* Brake ramp of a car at time t: 0 before its brake time (the train's
  * plus the car's delay), then linear to 1 over the rise time. */
 static inline double vtbi_ramp(const vtb_integrator *it, const struct vtbi_car *car, double t)
@@ -511,9 +542,14 @@ struct vtbi_car_step {
     /* the vehicle/track iterate */
     struct rail_view rv;
     double F_guess[VTB_CAR_WHEELS];
-    struct vtb_rail_point pts[VTB_CAR_WHEELS]; /* rail points under the wheels */
-    /* the loads the rail solution u_new carries */
-    struct vtb_rail_point pts_loaded[VTB_CAR_WHEELS];
+    /* the rail points under the wheels (pts), and those of the loads the
+     * rail solution u_new carries (pts_loaded): each points at one of
+     * pt_buf's two sets, the same one once a pass has loaded the rail at
+     * pts; a pass's locate takes the other (load_track); NULL before the
+     * first */
+    struct vtb_rail_point *pts, *pts_loaded;
+    struct vtb_rail_point pt_buf[2][VTB_CAR_WHEELS];
+    /* the loads u_new carries */
     double P_loaded[VTB_CAR_WHEELS], F_loaded[VTB_CAR_WHEELS];
     double dq[ND];
     struct wheel_eval e[VTB_CAR_WHEELS];

@@ -65,39 +65,53 @@ static int step_fail(vtb_integrator *it, int status)
 static void vehicle_history(const vtb_integrator *it, struct vtbi_car *car,
                             const double *grade_x)
 {
-    double tmp_m[ND], Kq[ND], Cv[ND];
     const struct vtbi_newmark nm = it->nm;
-    const double *qd = car->vs.qd, *qdd = car->vs.qdd;
+    const double *q = car->vs.q, *qd = car->vs.qd, *qdd = car->vs.qdd;
+    const double *m = car->vp.mass_diag;
+    double *H = car->vs.H;
+    /* the applied forces: weight on the z DOFs (0 - m g), the grade's on
+     * the x DOFs, none on the rotations */
+    double f[ND];
+    for (int b = 0; b < VTBI_BODIES; ++b) {
+        f[3 * b] = 0.0 - m[3 * b] * G_ACC;
+        f[3 * b + 1] = 0.0;
+        f[3 * b + 2] = grade_x[b];
+    }
+#if VTB_HAVE_PAIR
     if (car->vp.KC_grouped) {
+        /* x = (q, a4 qd + a5 qdd) interleaved, y = (K q, C ...) likewise;
+         * two DOFs a pair, each lane the scalar expression */
+        const vtb_pair a2 = {nm.a2, nm.a2}, a3 = {nm.a3, nm.a3}, a4 = {nm.a4, nm.a4},
+                       a5 = {nm.a5, nm.a5};
         double x[2 * ND], y[2 * ND];
-        for (int i = 0; i < ND; ++i) {
-            tmp_m[i] = nm.a2 * qd[i] + nm.a3 * qdd[i];
-            x[2 * i] = car->vs.q[i];
+        int i = 0;
+        for (; i + 2 <= ND; i += 2) {
+            const vtb_pair c = a4 * vtb_pair_load(qd + i) + a5 * vtb_pair_load(qdd + i);
+            vtb_pair_store(x + 2 * i, (vtb_pair){q[i], c[0]});
+            vtb_pair_store(x + 2 * i + 2, (vtb_pair){q[i + 1], c[1]});
+        }
+        for (; i < ND; ++i) {
+            x[2 * i] = q[i];
             x[2 * i + 1] = nm.a4 * qd[i] + nm.a5 * qdd[i];
         }
         vtb_sparse21_grouped_pair_product(&car->vp.KC_group, x, y);
-        for (int i = 0; i < ND; ++i) {
-            Kq[i] = y[2 * i];
-            Cv[i] = y[2 * i + 1];
+        for (i = 0; i + 2 <= ND; i += 2) {
+            const vtb_pair y0 = vtb_pair_load(y + 2 * i), y1 = vtb_pair_load(y + 2 * i + 2);
+            const vtb_pair Kq = {y0[0], y1[0]}, Cv = {y0[1], y1[1]};
+            const vtb_pair tm = a2 * vtb_pair_load(qd + i) + a3 * vtb_pair_load(qdd + i);
+            vtb_pair_store(H + i, vtb_pair_load(f + i) - Kq + vtb_pair_load(m + i) * tm + Cv);
         }
-    } else {
-        double tmp_c[ND];
-        for (int i = 0; i < ND; ++i) {
-            tmp_m[i] = nm.a2 * qd[i] + nm.a3 * qdd[i];
-            tmp_c[i] = nm.a4 * qd[i] + nm.a5 * qdd[i];
-        }
-        vtb_sparse21_product(&car->vp.K_sparse, car->vs.q, Kq);
+        for (; i < ND; ++i)
+            H[i] = f[i] - y[2 * i] + m[i] * (nm.a2 * qd[i] + nm.a3 * qdd[i]) + y[2 * i + 1];
+    } else
+#endif
+    {
+        double tmp_c[ND], Kq[ND], Cv[ND];
+        for (int i = 0; i < ND; ++i) tmp_c[i] = nm.a4 * qd[i] + nm.a5 * qdd[i];
+        vtb_sparse21_product(&car->vp.K_sparse, q, Kq);
         vtb_sparse21_product(&car->vp.C_sparse, tmp_c, Cv);
-    }
-    /* the applied forces: weight on the z DOFs (0 - m g), the grade's on
-     * the x DOFs, none on the rotations */
-    double *H = car->vs.H;
-    const double *m = car->vp.mass_diag;
-    for (int b = 0; b < VTBI_BODIES; ++b) {
-        const int i = 3 * b;
-        H[i] = (0.0 - m[i] * G_ACC) - Kq[i] + m[i] * tmp_m[i] + Cv[i];
-        H[i + 1] = 0.0 - Kq[i + 1] + m[i + 1] * tmp_m[i + 1] + Cv[i + 1];
-        H[i + 2] = grade_x[b] - Kq[i + 2] + m[i + 2] * tmp_m[i + 2] + Cv[i + 2];
+        for (int i = 0; i < ND; ++i)
+            H[i] = f[i] - Kq[i] + m[i] * (nm.a2 * qd[i] + nm.a3 * qdd[i]) + Cv[i];
     }
 #if VTB_HAVE_PAIR
     vtb_pair g[NW / 2];
@@ -304,6 +318,8 @@ static int load_track(vtb_integrator *it, struct vtbi_step *st, int iter)
     }
     for (int c = 0; c < it->n_cars; ++c) {
         struct vtbi_car_step *cs = &it->car_steps[c];
+        /* the set the loads u_new carries keeps its points */
+        cs->pts = cs->pts_loaded == cs->pt_buf[0] ? cs->pt_buf[1] : cs->pt_buf[0];
         for (int k = 0; k < VTB_CAR_WHEELS; ++k)
             if (vtb_fe_locate(&it->tp.fe, cs->rv.x_at[k], &cs->pts[k]) != 0)
                 return vtb_fail(it->err, VTB_E_RANGE,
@@ -323,8 +339,8 @@ static int load_track(vtb_integrator *it, struct vtbi_step *st, int iter)
     }
     for (int c = 0; c < it->n_cars; ++c) {
         struct vtbi_car_step *cs = &it->car_steps[c];
+        cs->pts_loaded = cs->pts; /* u_new carries the loads at pts now */
         for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
-            cs->pts_loaded[k] = cs->pts[k];
             cs->P_loaded[k] = cs->rv.P_guess[k];
             cs->F_loaded[k] = cs->F_guess[k];
         }
@@ -339,8 +355,8 @@ static int load_track(vtb_integrator *it, struct vtbi_step *st, int iter)
     for (int c = 0; c < it->n_cars; ++c) {
         struct vtbi_car_step *cs = &it->car_steps[c];
         for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
-            cs->rv.z[k] = vtbi_dot6_z(cs->pts[k].dof, cs->pts[k].nz, it->ts.u_new);
-            cs->rv.slope[k] = vtbi_dot6_z(cs->pts[k].dof, cs->pts[k].dnz, it->ts.u_new);
+            vtbi_dot6_z2(cs->pts[k].dof, cs->pts[k].nz, cs->pts[k].dnz, it->ts.u_new,
+                         &cs->rv.z[k], &cs->rv.slope[k]);
             cs->rv.cz[k] = cs->pts[k].cz;
             cs->rv.dcz[k] = cs->pts[k].dcz;
         }
@@ -700,9 +716,11 @@ static void step_commit_wheels(vtb_integrator *it, const struct vtbi_step *st)
                  * the bent rail's at the load point, half of d(cz P)/dx */
                 const struct vtb_rail_point *pt = &cs->pts[k];
                 w->point = *pt;
-                w->rail_z = vtbi_dot6_z(pt->dof, pt->nz, it->ts.u) - pt->cz * e->P;
+                double z, slope;
+                vtbi_dot6_z2(pt->dof, pt->nz, pt->dnz, it->ts.u, &z, &slope);
+                w->rail_z = z - pt->cz * e->P;
                 w->rail_x = vtbi_dot6_x(pt->dof, pt->nx, it->ts.u) + pt->cx * e->F;
-                w->rail_slope = vtbi_dot6_z(pt->dof, pt->dnz, it->ts.u) - 0.5 * pt->dcz * e->P;
+                w->rail_slope = slope - 0.5 * pt->dcz * e->P;
             }
             if (locked && moving) ws->locked_time += st->dt;
             if (w->creepage > ws->max_creepage) ws->max_creepage = w->creepage;
