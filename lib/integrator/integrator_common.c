@@ -23,8 +23,8 @@ double vtbi_body_chainage(const struct vtbi_car *car, int dof)
 /* The gradient under body b at chainage x: the segment it was last found
  * on while x stays inside it (the track's copy never changes, so the
  * segment holds), else the profile's, which becomes the body's. */
-static double body_gradient(const vtb_integrator *it, struct vtbi_vehicle_state *vs, int b,
-                            double x)
+static inline double body_gradient(const vtb_integrator *it, struct vtbi_vehicle_state *vs, int b,
+                                   double x)
 {
     if (vs->grade_lo[b] <= x && x < vs->grade_hi[b]) return vs->grade_permille[b];
     vs->grade_permille[b] = vtb_gradient_segment(it->tp.track, x, &vs->hint_grad[3 * b + 2],
@@ -34,11 +34,17 @@ static double body_gradient(const vtb_integrator *it, struct vtbi_vehicle_state 
 
 void vtbi_grade_forces_x(const vtb_integrator *it, struct vtbi_car *car, double *fx)
 {
-    for (int b = 0; b < VTBI_BODIES; ++b) {
-        const int i = 3 * b + 2;
-        fx[b] = car->vp.mass_diag[i] * G_ACC *
-                body_gradient(it, &car->vs, b, vtbi_body_chainage(car, i)) / 1000.0;
-    }
+    /* the bodies' chainages as vtbi_body_chainage gives them */
+    const double x0 = car->x0, lc = car->vp.veh[VTB_VEHICLE_LC];
+    const double *q = car->vs.q;
+    double x[VTBI_BODIES];
+    x[0] = x0 + q[DOF_XC];
+    x[1] = x0 + lc + q[DOF_XT1];
+    x[2] = x0 - lc + q[DOF_XT2];
+    for (int k = 0; k < VTB_CAR_WHEELS; ++k) x[3 + k] = x0 + car->vp.wheel_offset[k] + q[DOF_XW(k)];
+    for (int b = 0; b < VTBI_BODIES; ++b)
+        fx[b] = car->vp.mass_diag[3 * b + 2] * G_ACC * body_gradient(it, &car->vs, b, x[b]) /
+                1000.0;
 }
 
 void vtbi_grade_forces(const vtb_integrator *it, struct vtbi_car *car, double *f)

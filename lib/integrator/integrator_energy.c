@@ -8,6 +8,7 @@
 #include <math.h>
 
 #include "integrator_impl.h"
+#include "pair.h"
 
 double vtbi_potential_energy(const vtb_integrator *it)
 {
@@ -88,11 +89,17 @@ void vtbi_accumulate_vehicle_energy(vtb_integrator *it, const struct vtbi_step *
         const double Rw = car->vp.veh[VTB_VEHICLE_RW];
         const double *dq = cs->dq, *qdd_new = cs->qdd_new;
         double vbar[ND], Cv[ND];
-        for (int i = 0; i < ND; ++i) vbar[i] = 0.5 * (car->vs.qd[i] + cs->qd_new[i]);
+        int i = 0;
+#if VTB_HAVE_PAIR
+        for (; i + 2 <= ND; i += 2)
+            vtb_pair_store(vbar + i,
+                           0.5 * (vtb_pair_load(car->vs.qd + i) + vtb_pair_load(cs->qd_new + i)));
+#endif
+        for (; i < ND; ++i) vbar[i] = 0.5 * (car->vs.qd[i] + cs->qd_new[i]);
         if (car->vp.C_grouped) vtb_sparse21_grouped_product(&car->vp.C_group, vbar, Cv);
         else vtb_sparse21_product(&car->vp.C_sparse, vbar, Cv);
         double d = 0.0;
-        for (int i = 0; i < ND; ++i) d += dq[i] * Cv[i];
+        for (i = 0; i < ND; ++i) d += dq[i] * Cv[i];
         it->en.suspension_damping += d;
         /* the running resistance: the mean of the forces the step's two
          * ends saw, times the car body's travel */

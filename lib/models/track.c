@@ -306,7 +306,9 @@ double vtb_gradient_integral(const vtb_track *t, double x)
     return x < 0.0 ? -total : total;
 }
 
-int vtb_irregularity_at(const vtb_track *t, double x, size_t *hint, double *r, double *slope)
+/* vtb_irregularity_at past its smooth rail (track.h) */
+int vtb_irregularity_sampled_at(const vtb_track *t, double x, size_t *hint, double *r,
+                                double *slope)
 {
     size_t n = t->n_irregularity;
     *r = *slope = 0.0;

@@ -44,8 +44,21 @@ VTB_HIDDEN double vtb_gradient_segment(const vtb_track *t, double x, size_t *hin
  * piecewise-constant profile. */
 VTB_HIDDEN double vtb_gradient_integral(const vtb_track *t, double x);
 /* Irregularity r(x) and slope r'(x); returns 0, or -1 if x is outside the
- * sampled range (then r = r' = 0).  A smooth rail is 0 everywhere. */
-VTB_HIDDEN int vtb_irregularity_at(const vtb_track *t, double x, size_t *hint, double *r,
-                                   double *slope);
+ * sampled range (then r = r' = 0).  A smooth rail is 0 everywhere
+ * (vtb_irregularity_at, inline; vtb_irregularity_sampled_at is the same
+ * past that test). */
+VTB_HIDDEN int vtb_irregularity_sampled_at(const vtb_track *t, double x, size_t *hint, double *r,
+                                           double *slope);
+static inline int vtb_irregularity_at(const vtb_track *t, double x, size_t *hint, double *r,
+                                      double *slope)
+{
+    /* a smooth rail without a call (the step asks for every wheel in every
+     * pass) */
+    if (t->n_irregularity == 0) {
+        *r = *slope = 0.0;
+        return 0;
+    }
+    return vtb_irregularity_sampled_at(t, x, hint, r, slope);
+}
 
 #endif
