@@ -583,6 +583,11 @@ struct vtbi_step {
     double tol;
     int max_iter;
     int iter;
+    /* the car steps' rail views (rv.z, rv.slope) are the rail's at the
+     * points pts under u_new as the step ends: nothing moved its bending
+     * DOFs after the last pass read them (the creep update moves only the
+     * axial ones), so the wheels' commit takes them as they are */
+    int rail_view_current;
 };
 
 /* track_newmark.c: the track's Newmark history right-hand side into

@@ -157,6 +157,7 @@ static int step_begin(vtb_integrator *it, struct vtbi_step *st)
     st->t1 = it->run.t + st->dt;
     st->tol = it->opt[VTB_OPT_TOLERANCE];
     st->max_iter = (int)it->opt[VTB_OPT_MAX_ITERATIONS];
+    st->rail_view_current = 0;
     const double dt = st->dt;
     for (int c = 0; c < it->n_cars; ++c) {
         struct vtbi_car *car = &it->cars[c];
@@ -361,6 +362,7 @@ static int load_track(vtb_integrator *it, struct vtbi_step *st, int iter)
             cs->rv.dcz[k] = cs->pts[k].dcz;
         }
     }
+    st->rail_view_current = 1;
     return VTB_OK;
 }
 
@@ -378,7 +380,7 @@ static int load_track(vtb_integrator *it, struct vtbi_step *st, int iter)
  * only the axial DOFs, which couple with no bending DOF in the factor),
  * or a full solve where those do not reach.  The vehicles are not solved
  * again: their forces rest on the rail they were solved against. */
-static int load_track_with_accepted_creep(vtb_integrator *it, const struct vtbi_step *st)
+static int load_track_with_accepted_creep(vtb_integrator *it, struct vtbi_step *st)
 {
     const int nn = it->tp.fe.n_nodes;
     /* on the ring every node's response applies (vtbi_axial_load_local) */
@@ -410,12 +412,17 @@ static int load_track_with_accepted_creep(vtb_integrator *it, const struct vtbi_
         if (m > 0) vtbi_add_axial_element_loads(it, m, e, a, b, it->ts.u_new);
     }
     if (!local) {
+        st->rail_view_current = 0;
         track_rhs(it, 1);
         if (vtb_spd_solve(it->tp.solver, it->ts.rhs, it->ts.u_new) != VTB_OK)
             return vtb_fail(it->err, VTB_E_SOLVER, "track solve failed at t = %g s", st->t1);
     }
     return VTB_OK;
 }
+
+/* fmax(a, b) without the call: the larger, or the one that is not NaN
+ * (both NaN: NaN); a and b are not -0 (moduli). */
+static inline double fmax_inline(double a, double b) { return a >= b || b != b ? a : b; }
 
 /* The couplers' law at the cars' new iterate; returns the largest change
  * of a coupler force from the one the cars were solved with, and makes
@@ -461,8 +468,8 @@ static int step_couple(vtb_integrator *it, struct vtbi_step *st)
         for (int c = 0; c < it->n_cars; ++c) {
             const struct vtbi_car_step *cs = &it->car_steps[c];
             for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
-                double d = fmax(fabs(cs->e[k].P - cs->rv.P_guess[k]),
-                                fabs(cs->e[k].F - cs->F_guess[k]));
+                double d = fmax_inline(fabs(cs->e[k].P - cs->rv.P_guess[k]),
+                                       fabs(cs->e[k].F - cs->F_guess[k]));
                 if (d > change) change = d;
             }
         }
@@ -502,6 +509,10 @@ static int step_couple(vtb_integrator *it, struct vtbi_step *st)
                                       "iterations at t = %g s",
                                       st->tol, st->max_iter, st->t1));
     st->iter = iter > st->max_iter ? st->max_iter : iter;
+    /* a host's iteration or section 11's laws and loads may move the rail
+     * after the last pass read it */
+    if (it->iteration_callback != NULL || it->rl.active || it->rl.n_law > 0)
+        st->rail_view_current = 0;
     if (it->tp.has_track) {
         int s = load_track_with_accepted_creep(it, st);
         if (s != VTB_OK) return step_fail(it, s);
@@ -532,6 +543,28 @@ static double zero_unless_nonfinite(const double *a, const double *b, const doub
     return z;
 }
 
+/* vtbi_newmark_velocity and vtbi_newmark_acceleration of a car's ND DOFs,
+ * two a pair (each lane the scalar expression). */
+static void newmark_end_state(const struct vtbi_newmark *nm, const double *dq, const double *qd,
+                              const double *qdd, double *qd_new, double *qdd_new)
+{
+    int i = 0;
+#if VTB_HAVE_PAIR
+    const vtb_pair a0 = {nm->a0, nm->a0}, a1 = {nm->a1, nm->a1}, a2 = {nm->a2, nm->a2},
+                   a3 = {nm->a3, nm->a3}, a4 = {nm->a4, nm->a4}, a5 = {nm->a5, nm->a5};
+    for (; i + 2 <= ND; i += 2) {
+        const vtb_pair d = vtb_pair_load(dq + i), v = vtb_pair_load(qd + i),
+                       a = vtb_pair_load(qdd + i);
+        vtb_pair_store(qdd_new + i, a0 * d - a2 * v - a3 * a);
+        vtb_pair_store(qd_new + i, a1 * d - a4 * v - a5 * a);
+    }
+#endif
+    for (; i < ND; ++i) {
+        qdd_new[i] = vtbi_newmark_acceleration(nm, dq[i], qd[i], qdd[i]);
+        qd_new[i] = vtbi_newmark_velocity(nm, dq[i], qd[i], qdd[i]);
+    }
+}
+
 /* The new vehicle velocities and accelerations, the torques that act, and
  * a finite check before anything is overwritten. */
 static int step_check(vtb_integrator *it, struct vtbi_step *st)
@@ -540,11 +573,7 @@ static int step_check(vtb_integrator *it, struct vtbi_step *st)
         const struct vtbi_car *car = &it->cars[c];
         struct vtbi_car_step *cs = &it->car_steps[c];
         const double Rw = car->vp.veh[VTB_VEHICLE_RW];
-        for (int i = 0; i < ND; ++i) {
-            cs->qdd_new[i] =
-                vtbi_newmark_acceleration(&it->nm, cs->dq[i], car->vs.qd[i], car->vs.qdd[i]);
-            cs->qd_new[i] = vtbi_newmark_velocity(&it->nm, cs->dq[i], car->vs.qd[i], car->vs.qdd[i]);
-        }
+        newmark_end_state(&it->nm, cs->dq, car->vs.qd, car->vs.qdd, cs->qd_new, cs->qdd_new);
         for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
             cs->tau_new[k] = cs->torque[k];
             if (cs->locked[k]) {
@@ -716,8 +745,9 @@ static void step_commit_wheels(vtb_integrator *it, const struct vtbi_step *st)
                  * the bent rail's at the load point, half of d(cz P)/dx */
                 const struct vtb_rail_point *pt = &cs->pts[k];
                 w->point = *pt;
-                double z, slope;
-                vtbi_dot6_z2(pt->dof, pt->nz, pt->dnz, it->ts.u, &z, &slope);
+                double z = cs->rv.z[k], slope = cs->rv.slope[k];
+                if (!st->rail_view_current)
+                    vtbi_dot6_z2(pt->dof, pt->nz, pt->dnz, it->ts.u, &z, &slope);
                 w->rail_z = z - pt->cz * e->P;
                 w->rail_x = vtbi_dot6_x(pt->dof, pt->nx, it->ts.u) + pt->cx * e->F;
                 w->rail_slope = slope - 0.5 * pt->dcz * e->P;
@@ -737,11 +767,14 @@ static void step_commit_vehicles(vtb_integrator *it, const struct vtbi_step *st)
     for (int c = 0; c < it->n_cars; ++c) {
         struct vtbi_car *car = &it->cars[c];
         const struct vtbi_car_step *cs = &it->car_steps[c];
-        for (int i = 0; i < ND; ++i) {
-            car->vs.q[i] += cs->dq[i];
-            car->vs.qd[i] = cs->qd_new[i];
-            car->vs.qdd[i] = cs->qdd_new[i];
-        }
+        int i = 0;
+#if VTB_HAVE_PAIR
+        for (; i + 2 <= ND; i += 2)
+            vtb_pair_store(car->vs.q + i, vtb_pair_load(car->vs.q + i) + vtb_pair_load(cs->dq + i));
+#endif
+        for (; i < ND; ++i) car->vs.q[i] += cs->dq[i];
+        memcpy(car->vs.qd, cs->qd_new, sizeof car->vs.qd);
+        memcpy(car->vs.qdd, cs->qdd_new, sizeof car->vs.qdd);
         car->resistance = cs->resistance;
         if (-car->vs.qdd[DOF_XC] > car->max_deceleration)
             car->max_deceleration = -car->vs.qdd[DOF_XC];
