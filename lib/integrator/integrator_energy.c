@@ -108,34 +108,40 @@ void vtbi_accumulate_vehicle_energy(vtb_integrator *it, const struct vtbi_step *
             it->en.resistance += wr;
             car->resistance_work += wr;
         }
+        /* the wheels' works, summed wheel by wheel as into the account
+         * (the sums in locals: the same additions in the same order) */
+        const int rigid = it->law == VTB_CONTACT_RIGID, has_track = it->tp.has_track;
+        const int reaction = car->vp.veh[VTB_VEHICLE_BRAKE_REACTION] != 0.0;
+        double brake = it->en.brake, creep = it->en.creep, profile = it->en.profile;
         for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
             const struct wheel_state *w = &car->vs.w[k];
             const struct wheel_eval *e = &cs->e[k];
             int gp = DOF_PHI(k), gx = DOF_XW(k);
             double Fbar = 0.5 * (w->F + e->F);
-            if (it->law == VTB_CONTACT_RIGID) {
+            if (rigid) {
                 /* the prescribed motion takes the energy: F on x, Jw phi'' on spin */
                 double Qn = car->vp.mass_diag[gp] * car->vs.qdd[gp],
                        Q1 = car->vp.mass_diag[gp] * qdd_new[gp];
-                it->en.brake += Fbar * dq[gx] - 0.5 * (Qn + Q1) * dq[gp];
+                brake += Fbar * dq[gx] - 0.5 * (Qn + Q1) * dq[gp];
             } else {
                 double tbar = 0.5 * (w->torque + cs->tau_new[k]);
                 double rot = dq[gp];
-                if (car->vp.veh[VTB_VEHICLE_BRAKE_REACTION] != 0.0)
-                    rot += dq[DOF_THT(BOGIE_OF_WHEEL(k))];
-                it->en.brake += tbar * rot;
+                if (reaction) rot += dq[DOF_THT(BOGIE_OF_WHEEL(k))];
+                brake += tbar * rot;
                 double fw = Fbar * (dq[gx] - Rw * dq[gp]);
-                it->en.creep += fw;
+                creep += fw;
                 car->vs.ws[k].frictional_work += fw;
             }
             /* the profile's work: P times the slope of the rail top under
              * the moving wheel (the bent rail's, with half the slope of the
              * loaded element's own deflection cz P, as in rail_slope) */
             double pw_old = w->P * (w->irregularity_slope + w->rail_slope) * car->vs.qd[gx];
-            double rail_slope_new =
-                it->tp.has_track ? cs->rv.slope[k] - 0.5 * cs->rv.dcz[k] * e->P : 0.0;
+            double rail_slope_new = has_track ? cs->rv.slope[k] - 0.5 * cs->rv.dcz[k] * e->P : 0.0;
             double pw_new = e->P * (e->r_slope + rail_slope_new) * cs->qd_new[gx];
-            it->en.profile += 0.5 * dt * (pw_old + pw_new);
+            profile += 0.5 * dt * (pw_old + pw_new);
         }
+        it->en.brake = brake;
+        it->en.creep = creep;
+        it->en.profile = profile;
     }
 }
