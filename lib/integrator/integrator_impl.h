@@ -379,26 +379,17 @@ static inline void vtbi_dot6_z2(const int dof[6], const double nz[6], const doub
                                 const double *v, double *z, double *slope)
 {
     double s = 0.0, t = 0.0;
-    if (dof[0] >= 0) {
-        const double w = v[dof[0]];
-        s += nz[0] * w;
-        t += dnz[0] * w;
+#define VTBI_DOT6_Z2_TERM(a)                                                                       \
+    if (dof[a] >= 0) {                                                                             \
+        const double w = v[dof[a]];                                                                \
+        s += nz[a] * w;                                                                            \
+        t += dnz[a] * w;                                                                           \
     }
-    if (dof[1] >= 0) {
-        const double w = v[dof[1]];
-        s += nz[1] * w;
-        t += dnz[1] * w;
-    }
-    if (dof[3] >= 0) {
-        const double w = v[dof[3]];
-        s += nz[3] * w;
-        t += dnz[3] * w;
-    }
-    if (dof[4] >= 0) {
-        const double w = v[dof[4]];
-        s += nz[4] * w;
-        t += dnz[4] * w;
-    }
+    VTBI_DOT6_Z2_TERM(0)
+    VTBI_DOT6_Z2_TERM(1)
+    VTBI_DOT6_Z2_TERM(3)
+    VTBI_DOT6_Z2_TERM(4)
+#undef VTBI_DOT6_Z2_TERM
     *z = s;
     *slope = t;
 }
