@@ -57,7 +57,7 @@ double vtbi_elastic_energy(const vtb_integrator *it)
         for (int c = 0; c < it->n_cars; ++c)
             for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
                 const struct wheel_state *w = &it->cars[c].vs.w[k];
-                e += 0.5 * (w->point.cz * w->P * w->P + w->point.cx * w->F * w->F);
+                e += 0.5 * (w->point->cz * w->P * w->P + w->point->cx * w->F * w->F);
             }
     /* Hertz: the integral of kH y^1.5 dy is 0.4 P y */
     for (int c = 0; c < it->n_cars; ++c)

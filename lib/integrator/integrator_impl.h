@@ -117,7 +117,9 @@ struct wheel_state {
     /* VTB_OPT_STAND_HOLD_AT_REST: the wheel has come to rest while the
      * train stands and is held from then on */
     int at_rest;
-    struct vtb_rail_point point; /* rail point under the wheel */
+    /* the rail point under the wheel: in its car's pt_set (set by init,
+     * then by each step's commit, which points it at the step's set) */
+    const struct vtb_rail_point *point;
 };
 
 struct wheel_summary {
@@ -182,6 +184,10 @@ struct vtbi_vehicle_state {
      * 3 b + 2) was last found on, [grade_lo, grade_hi), and its gradient
      * (vtbi_grade_forces_x); (0, 0), empty, at the start */
     double grade_lo[VTBI_BODIES], grade_hi[VTBI_BODIES], grade_permille[VTBI_BODIES];
+    /* three sets of rail points under the wheels: the committed state's
+     * (w[k].point), and the two a step's passes locate into in turn, the
+     * last pass's and the one before it (vtbi_car_step pts, pts_loaded) */
+    struct vtb_rail_point pt_set[3][VTB_CAR_WHEELS];
     /* step scratch: the Newmark history force and its condensed wheel part */
     double H[ND];
     double gw[NW];
@@ -534,12 +540,11 @@ struct vtbi_car_step {
     struct rail_view rv;
     double F_guess[VTB_CAR_WHEELS];
     /* the rail points under the wheels (pts), and those of the loads the
-     * rail solution u_new carries (pts_loaded): each points at one of
-     * pt_buf's two sets, the same one once a pass has loaded the rail at
-     * pts; a pass's locate takes the other (load_track); NULL before the
-     * first */
+     * rail solution u_new carries (pts_loaded): each points at one of the
+     * car's pt_set, the same one once a pass has loaded the rail at pts; a
+     * pass's locate takes a set that is neither that nor the committed
+     * state's (load_track); NULL before the first */
     struct vtb_rail_point *pts, *pts_loaded;
-    struct vtb_rail_point pt_buf[2][VTB_CAR_WHEELS];
     /* the loads u_new carries */
     double P_loaded[VTB_CAR_WHEELS], F_loaded[VTB_CAR_WHEELS];
     double dq[ND];

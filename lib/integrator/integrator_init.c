@@ -288,7 +288,10 @@ static int static_equilibrium(vtb_integrator *it)
                 w->y = pow(P / it->contact_p[VTB_CONTACT_KH], 2.0 / 3.0);
                 vtb_irregularity_at(it->tp.track, x, &car->vs.hint_irr[k], &w->irregularity,
                                     &w->irregularity_slope);
-                if (it->tp.has_track) vtb_fe_locate(&it->tp.fe, x, &w->point);
+                /* the committed state's set (vtbi_vehicle_state pt_set) */
+                struct vtb_rail_point *pt = &car->vs.pt_set[0][k];
+                w->point = pt;
+                if (it->tp.has_track) vtb_fe_locate(&it->tp.fe, x, pt);
             }
         }
         if (it->tp.has_track && pass == 0) {
@@ -301,7 +304,7 @@ static int static_equilibrium(vtb_integrator *it)
                 struct vtb_rail_point pts[VTB_CAR_WHEELS];
                 double P[VTB_CAR_WHEELS], F[VTB_CAR_WHEELS] = {0};
                 for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
-                    pts[k] = car->vs.w[k].point;
+                    pts[k] = *car->vs.w[k].point;
                     P[k] = car->vs.w[k].P;
                 }
                 vtbi_add_wheel_loads(pts, P, F, it->ts.rhs);
@@ -328,10 +331,10 @@ static int static_equilibrium(vtb_integrator *it)
             for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
                 struct wheel_state *w = &it->cars[c].vs.w[k];
                 w->rail_z = it->tp.has_track
-                                ? vtbi_dot6(w->point.dof, w->point.nz, it->ts.u) - w->point.cz * w->P
+                                ? vtbi_dot6(w->point->dof, w->point->nz, it->ts.u) - w->point->cz * w->P
                                 : 0.0;
-                w->rail_slope = it->tp.has_track ? vtbi_dot6(w->point.dof, w->point.dnz, it->ts.u) -
-                                                       0.5 * w->point.dcz * w->P
+                w->rail_slope = it->tp.has_track ? vtbi_dot6(w->point->dof, w->point->dnz, it->ts.u) -
+                                                       0.5 * w->point->dcz * w->P
                                                  : 0.0;
                 w->rail_x = 0.0;
             }

@@ -139,7 +139,7 @@ static double rail_response(const vtb_integrator *it, const struct vtb_rail_poin
             for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
                 const struct wheel_state *w = &it->cars[c].vs.w[k];
                 double gz, gx;
-                vtb_fe_local_response(&it->tp.fe, &w->point, pt, &gz, &gx);
+                vtb_fe_local_response(&it->tp.fe, w->point, pt, &gz, &gx);
                 v += key == 0 ? -gz * w->P : gx * w->F;
             }
     return v;

@@ -318,9 +318,16 @@ static int load_track(vtb_integrator *it, struct vtbi_step *st, int iter)
         return VTB_OK;
     }
     for (int c = 0; c < it->n_cars; ++c) {
+        struct vtbi_car *car = &it->cars[c];
         struct vtbi_car_step *cs = &it->car_steps[c];
-        /* the set the loads u_new carries keeps its points */
-        cs->pts = cs->pts_loaded == cs->pt_buf[0] ? cs->pt_buf[1] : cs->pt_buf[0];
+        /* the sets the loads u_new carries and the committed state hold
+         * keep their points */
+        struct vtb_rail_point *set = car->vs.pt_set[0];
+        for (int j = 0; j < 3; ++j) {
+            set = car->vs.pt_set[j];
+            if (set != cs->pts_loaded && set != car->vs.w[0].point) break;
+        }
+        cs->pts = set;
         for (int k = 0; k < VTB_CAR_WHEELS; ++k)
             if (vtb_fe_locate(&it->tp.fe, cs->rv.x_at[k], &cs->pts[k]) != 0)
                 return vtb_fail(it->err, VTB_E_RANGE,
@@ -641,7 +648,7 @@ static void step_commit_track(vtb_integrator *it)
         const struct vtbi_car *car = &it->cars[c];
         const struct vtbi_car_step *cs = &it->car_steps[c];
         for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
-            double old_x = dot6_x_increment(car->vs.w[k].point.dof, car->vs.w[k].point.nx, un, u);
+            double old_x = dot6_x_increment(car->vs.w[k].point->dof, car->vs.w[k].point->nx, un, u);
             double new_x = dot6_x_increment(cs->pts[k].dof, cs->pts[k].nx, un, u);
             it->en.creep_on_rail += 0.5 * (car->vs.w[k].F * old_x + cs->e[k].F * new_x);
             /* and on the loaded element's own stretching, which stores it
@@ -649,7 +656,7 @@ static void step_commit_track(vtb_integrator *it)
             if (it->tp.fe.element_bending)
                 it->en.creep_on_rail +=
                     0.5 * (cs->pts[k].cx * cs->e[k].F * cs->e[k].F -
-                           car->vs.w[k].point.cx * car->vs.w[k].F * car->vs.w[k].F);
+                           car->vs.w[k].point->cx * car->vs.w[k].F * car->vs.w[k].F);
         }
     }
     const double ar = it->tp.track->p[VTB_TRACK_AR], br = it->tp.track->p[VTB_TRACK_BR];
@@ -744,7 +751,7 @@ static void step_commit_wheels(vtb_integrator *it, const struct vtbi_step *st)
                  * loaded element's own bending (0 when off); the slope is
                  * the bent rail's at the load point, half of d(cz P)/dx */
                 const struct vtb_rail_point *pt = &cs->pts[k];
-                w->point = *pt;
+                w->point = pt; /* the next step's locate keeps this set */
                 double z = cs->rv.z[k], slope = cs->rv.slope[k];
                 if (!st->rail_view_current)
                     vtbi_dot6_z2(pt->dof, pt->nz, pt->dnz, it->ts.u, &z, &slope);

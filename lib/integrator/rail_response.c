@@ -212,7 +212,7 @@ int vtb_integrator_solve_static(vtb_integrator *it)
         struct vtb_rail_point pts[VTB_CAR_WHEELS];
         double P[VTB_CAR_WHEELS], F[VTB_CAR_WHEELS];
         for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
-            pts[k] = car->vs.w[k].point;
+            pts[k] = *car->vs.w[k].point;
             P[k] = car->vs.w[k].P;
             F[k] = car->vs.w[k].F;
         }
