@@ -450,6 +450,26 @@ static void test_profiles(void)
     }
     CHECK_INT("gradient at chainages (segment j from x_start[j], first and last extended)", bad,
               0);
+    /* the segment around a chainage (the grade forces keep its gradient
+     * while a body stays inside): x inside, the same gradient up to its
+     * ends, the neighbours' (distinct here) past them */
+    bad = 0;
+    for (size_t i = 0; i < sizeof at / sizeof at[0]; ++i) {
+        double lo, hi, x = at[i].x;
+        double g = vtb_gradient_segment(t, x, &hint, &lo, &hi);
+        int ok = g == at[i].g && lo <= x && x < hi;
+        if (lo != -INFINITY)
+            ok = ok && vtb_gradient_at(t, lo, NULL) == g &&
+                 vtb_gradient_at(t, nextafter(lo, -INFINITY), NULL) != g;
+        if (hi != INFINITY)
+            ok = ok && vtb_gradient_at(t, nextafter(hi, -INFINITY), NULL) == g &&
+                 vtb_gradient_at(t, hi, NULL) != g;
+        if (!ok) {
+            ++bad;
+            printf("  gradient segment at %g: %g on [%g, %g), want %g\n", x, g, lo, hi, at[i].g);
+        }
+    }
+    CHECK_INT("gradient segment: [x_start[j], x_start[j + 1]), the ends open", bad, 0);
     /* integral from 0, piecewise by hand */
     const struct {
         double x, want;
