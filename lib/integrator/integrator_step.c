@@ -643,22 +643,26 @@ static void step_commit_track(vtb_integrator *it)
     double *restrict u = it->ts.u, *restrict ud = it->ts.ud, *restrict udd = it->ts.udd;
     const double *restrict un = it->ts.u_new, *restrict c_sup = it->tp.fe.support_damping;
     double *restrict du = it->ts.work1, *restrict vb = it->ts.work2;
-    /* the creep work on the rail, at the wheels' DOFs before u moves on */
+    /* the creep work on the rail, at the wheels' DOFs before u moves on
+     * (summed in a local: the same additions in the same order) */
+    const int bending = it->tp.fe.element_bending;
+    double creep_on_rail = it->en.creep_on_rail;
     for (int c = 0; c < it->n_cars; ++c) {
         const struct vtbi_car *car = &it->cars[c];
         const struct vtbi_car_step *cs = &it->car_steps[c];
         for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
-            double old_x = dot6_x_increment(car->vs.w[k].point->dof, car->vs.w[k].point->nx, un, u);
-            double new_x = dot6_x_increment(cs->pts[k].dof, cs->pts[k].nx, un, u);
-            it->en.creep_on_rail += 0.5 * (car->vs.w[k].F * old_x + cs->e[k].F * new_x);
+            const struct vtb_rail_point *op = car->vs.w[k].point, *np = &cs->pts[k];
+            double old_x = dot6_x_increment(op->dof, op->nx, un, u);
+            double new_x = dot6_x_increment(np->dof, np->nx, un, u);
+            creep_on_rail += 0.5 * (car->vs.w[k].F * old_x + cs->e[k].F * new_x);
             /* and on the loaded element's own stretching, which stores it
              * (1/2 cx F^2, in the elastic energy) */
-            if (it->tp.fe.element_bending)
-                it->en.creep_on_rail +=
-                    0.5 * (cs->pts[k].cx * cs->e[k].F * cs->e[k].F -
-                           car->vs.w[k].point->cx * car->vs.w[k].F * car->vs.w[k].F);
+            if (bending)
+                creep_on_rail += 0.5 * (np->cx * cs->e[k].F * cs->e[k].F -
+                                        op->cx * car->vs.w[k].F * car->vs.w[k].F);
         }
     }
+    it->en.creep_on_rail = creep_on_rail;
     const double ar = it->tp.track->p[VTB_TRACK_AR], br = it->tp.track->p[VTB_TRACK_BR];
     const int base = it->ts.base_active || it->ts.base_active_old;
     const int rayleigh = ar != 0.0 || br != 0.0;
