@@ -117,17 +117,49 @@ static inline void hertz_with_compliance(double kH, const double *gz, const doub
 #endif
 }
 
+/* What the wheels' evaluations in one Newton solve share, formed once: the
+ * parts of their sums and products that depend on the step's start and
+ * the rail view only, each formed as the full expression forms it (the
+ * same operations in the same order on the same operands). */
+struct wheel_fixed {
+    double x[VTB_CAR_WHEELS];     /* x0 + wheel offset + q_x */
+    double slope[VTB_CAR_WHEELS]; /* rail top's slope: slope - dcz P_guess */
+    double gzP[VTB_CAR_WHEELS];   /* gz P_guess */
+    double gz_load[VTB_CAR_WHEELS];
+    /* Newmark's velocity a1 d - a4 v - a5 a: a4 v and a5 a, of the wheel's
+     * longitudinal (x) and spin (phi) DOFs */
+    double a4v_x[VTB_CAR_WHEELS], a5a_x[VTB_CAR_WHEELS];
+    double a4v_phi[VTB_CAR_WHEELS], a5a_phi[VTB_CAR_WHEELS];
+};
+
+static void fix_wheels(const vtb_integrator *it, const struct vtbi_car *car,
+                       const struct rail_view *rv, struct wheel_fixed *wf)
+{
+    const double gz = it->tp.has_track ? it->tp.gz : 0.0;
+    for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
+        const int gxi = DOF_XW(k), gpi = DOF_PHI(k);
+        wf->x[k] = car->x0 + car->vp.wheel_offset[k] + car->vs.q[gxi];
+        wf->slope[k] = rv->slope[k] - rv->dcz[k] * rv->P_guess[k];
+        wf->gzP[k] = gz * rv->P_guess[k];
+        wf->gz_load[k] = gz + rv->cz[k];
+        wf->a4v_x[k] = it->nm.a4 * car->vs.qd[gxi];
+        wf->a5a_x[k] = it->nm.a5 * car->vs.qdd[gxi];
+        wf->a4v_phi[k] = it->nm.a4 * car->vs.qd[gpi];
+        wf->a5a_phi[k] = it->nm.a5 * car->vs.qdd[gpi];
+    }
+}
+
 /* Wheel k's Hertz compression D (before the rail yields under the actual
  * load), the compliance gz that load sees and the rail top's slope along
  * the track; e receives the irregularity under the wheel. */
 static int wheel_geometry(vtb_integrator *it, struct vtbi_car *car, int k, const struct rail_view *rv,
-                          const double *dq, struct wheel_eval *e, double *D, double *gz_load,
-                          double *slope_out)
+                          const struct wheel_fixed *wf, const double *dq, struct wheel_eval *e,
+                          double *D)
 {
     const int iz = DOF_ZW(k) - NB, ix = DOF_XW(k) - NB;
-    const int gzi = DOF_ZW(k), gxi = DOF_XW(k);
+    const int gzi = DOF_ZW(k);
     double z = car->vs.q[gzi] + dq[iz];
-    double x = car->x0 + car->vp.wheel_offset[k] + car->vs.q[gxi] + dq[ix];
+    double x = wf->x[k] + dq[ix];
     double r, rs;
     if (vtb_irregularity_at(it->tp.track, x, &car->vs.hint_irr[k], &r, &rs) != 0)
         return vtb_fail(it->err, VTB_E_RANGE,
@@ -140,15 +172,11 @@ static int wheel_geometry(vtb_integrator *it, struct vtbi_car *car, int k, const
      * load, yielding by gz per newton more (the track's point compliance)
      * and by cz per newton of the actual load (the loaded element's own
      * bending, 0 when off): z_top = z + gz (P_guess - P) - cz P.  So the
-     * Hertz compression is y = D - (gz + cz) P.  Along the rail the top
-     * moves with the nodal slope and, the load moving with the wheel, with
-     * -dcz P_guess. */
-    double gz = it->tp.has_track ? it->tp.gz : 0.0;
-    double slope = rv->slope[k] - rv->dcz[k] * rv->P_guess[k];
-    double zr = rv->z[k] + slope * (x - rv->x_at[k]);
-    *D = zr + gz * rv->P_guess[k] + r - z;
-    *gz_load = gz + rv->cz[k];
-    *slope_out = slope;
+     * Hertz compression is y = D - (gz + cz) P (gz + cz: wf->gz_load).
+     * Along the rail the top moves with the nodal slope and, the load
+     * moving with the wheel, with -dcz P_guess (wf->slope). */
+    double zr = rv->z[k] + wf->slope[k] * (x - rv->x_at[k]);
+    *D = zr + wf->gzP[k] + r - z;
     return VTB_OK;
 }
 
@@ -156,13 +184,13 @@ static int wheel_geometry(vtb_integrator *it, struct vtbi_car *car, int k, const
  * Hertz load e->P and dP/dD from hertz_with_compliance; pc: the Polach
  * constants (vtb_polach_prepare of it->contact_p). */
 static inline void wheel_forces(const vtb_integrator *it, const struct vtbi_car *car, int k,
-                                const struct vtb_polach_consts *pc, const double *dq,
-                                double dP_dD, double slope, int derivatives,
-                                struct wheel_eval *e)
+                                const struct vtb_polach_consts *pc,
+                                const struct wheel_fixed *wf, const double *dq, double dP_dD,
+                                int derivatives, struct wheel_eval *e)
 {
     const double Rw = car->vp.veh[VTB_VEHICLE_RW];
     const int iphi = DOF_PHI(k) - NB, ix = DOF_XW(k) - NB;
-    const int gpi = DOF_PHI(k), gxi = DOF_XW(k);
+    const double slope = wf->slope[k];
     if (derivatives) {
         e->dP_dz = -dP_dD;
         e->dP_dx = dP_dD * (slope + e->r_slope);
@@ -173,8 +201,9 @@ static inline void wheel_forces(const vtb_integrator *it, const struct vtbi_car 
     e->mu = it->contact_p[VTB_CONTACT_MU0];
     if (it->law != VTB_CONTACT_POLACH) return;
     double a1 = it->nm.a1;
-    double v = vtbi_newmark_velocity(&it->nm, dq[ix], car->vs.qd[gxi], car->vs.qdd[gxi]);
-    double om = vtbi_newmark_velocity(&it->nm, dq[iphi], car->vs.qd[gpi], car->vs.qdd[gpi]);
+    /* vtbi_newmark_velocity of the wheel's x and phi */
+    double v = a1 * dq[ix] - wf->a4v_x[k] - wf->a5a_x[k];
+    double om = a1 * dq[iphi] - wf->a4v_phi[k] - wf->a5a_phi[k];
     double slip = v - Rw * om;
     double w = fabs(slip), sgn = slip >= 0.0 ? 1.0 : -1.0;
     double vmin = it->contact_p[VTB_CONTACT_V_MIN];
@@ -201,19 +230,21 @@ static inline void wheel_forces(const vtb_integrator *it, const struct vtbi_car 
  * as they were. */
 static inline int evaluate_wheels(vtb_integrator *it, struct vtbi_car *car,
                                   const struct rail_view *rv, const struct vtb_polach_consts *pc,
-                                  const double *dq, int derivatives, struct wheel_eval *e)
+                                  const struct wheel_fixed *wf, const double *dq,
+                                  int derivatives, struct wheel_eval *e)
 {
-    double D[VTB_CAR_WHEELS], gz[VTB_CAR_WHEELS], slope[VTB_CAR_WHEELS];
+    double D[VTB_CAR_WHEELS];
     double P[VTB_CAR_WHEELS], dP_dD[VTB_CAR_WHEELS], y[VTB_CAR_WHEELS];
     for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
-        int s = wheel_geometry(it, car, k, rv, dq, &e[k], &D[k], &gz[k], &slope[k]);
+        int s = wheel_geometry(it, car, k, rv, wf, dq, &e[k], &D[k]);
         if (s != VTB_OK) return s;
     }
-    hertz_with_compliance(it->contact_p[VTB_CONTACT_KH], gz, D, P, dP_dD, y, derivatives);
+    hertz_with_compliance(it->contact_p[VTB_CONTACT_KH], wf->gz_load, D, P, dP_dD, y,
+                          derivatives);
     for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
         e[k].P = P[k];
         e[k].y = y[k];
-        wheel_forces(it, car, k, pc, dq, dP_dD[k], slope[k], derivatives, &e[k]);
+        wheel_forces(it, car, k, pc, wf, dq, dP_dD[k], derivatives, &e[k]);
     }
     return VTB_OK;
 }
@@ -310,12 +341,12 @@ static void condensed_product(const struct vtbi_vehicle_plan *vp, const double *
  * condensed wheel equations (constraint rows: dq - target). */
 static int wheel_residual(vtb_integrator *it, struct vtbi_car *car, const double *gw,
                           const struct rail_view *rv, const struct vtb_polach_consts *pc,
-                          const int *locked, const double *torque,
-                          const struct wheel_constraints *wc, const double *dq,
-                          struct wheel_eval *e, double *r)
+                          const struct wheel_fixed *wf, const int *locked,
+                          const double *torque, const struct wheel_constraints *wc,
+                          const double *dq, struct wheel_eval *e, double *r)
 {
     const double Rw = car->vp.veh[VTB_VEHICLE_RW];
-    int s = evaluate_wheels(it, car, rv, pc, dq, 1, e);
+    int s = evaluate_wheels(it, car, rv, pc, wf, dq, 1, e);
     if (s != VTB_OK) return s;
     condensed_product(&car->vp, dq, r);
     for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
@@ -410,16 +441,20 @@ static int newton_wheels(vtb_integrator *it, struct vtbi_car *car, const double 
     int piv[NW];
     struct wheel_constraints wc;
     struct vtb_polach_consts pc;
+    struct wheel_fixed wf;
     vtb_polach_prepare(it->contact_p, &pc);
+    fix_wheels(it, car, rv, &wf);
     find_constraints(it, car, locked, t1, &wc);
     /* J keeps S's spin structure unless a locked wheel's caliper reaction
      * couples its spin to the bogie's other rows */
     int spin = car->vp.S_spin;
     if (car->vp.veh[VTB_VEHICLE_BRAKE_REACTION] != 0.0)
         for (int k = 0; k < VTB_CAR_WHEELS; ++k) spin &= !locked[k];
-    int s = wheel_residual(it, car, gw, rv, &pc, locked, torque, &wc, dq, e, r);
+    int s = wheel_residual(it, car, gw, rv, &pc, &wf, locked, torque, &wc, dq, e, r);
     if (s != VTB_OK) return s;
-    double norm = residual_norm(car, &wc, r);
+    /* the first residual's size is wanted only by a first correction
+     * that is not accepted (the backtracking's test) */
+    double norm = 0.0;
     for (int iter = 0; iter < NEWTON_MAX; ++iter) {
         wheel_jacobian(car, locked, &wc, e, J);
         memcpy(delta, r, sizeof delta);
@@ -449,13 +484,14 @@ static int newton_wheels(vtb_integrator *it, struct vtbi_car *car, const double 
             for (int a = 0; a < NW; ++a) dq[a] -= delta[a];
             /* the wheel forces there (neither its residual nor the forces'
              * derivatives are wanted) */
-            return evaluate_wheels(it, car, rv, &pc, dq, 0, e);
+            return evaluate_wheels(it, car, rv, &pc, &wf, dq, 0, e);
         }
+        if (iter == 0) norm = residual_norm(car, &wc, r);
         double lambda = 1.0, norm_trial = norm;
         for (int halving = 0; halving < NEWTON_HALVINGS; ++halving, lambda *= 0.5) {
             for (int a = 0; a < NW; ++a) trial[a] = dq[a] - lambda * delta[a];
-            s = wheel_residual(it, car, gw, rv, &pc, locked, torque, &wc, trial, e_trial,
-                               r_trial);
+            s = wheel_residual(it, car, gw, rv, &pc, &wf, locked, torque, &wc, trial,
+                               e_trial, r_trial);
             if (s != VTB_OK) return s;
             norm_trial = residual_norm(car, &wc, r_trial);
             if (norm_trial <= (1.0 - ARMIJO_C * lambda) * norm) break;
