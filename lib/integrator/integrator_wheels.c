@@ -4,6 +4,7 @@
  * S = K_ww - K_wb K_bb^-1 K_bw), Hertz through the rail's point compliance,
  * Polach creep, and the brake's lock/release complementarity.
  */
+#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -424,6 +425,38 @@ static double residual_norm(const struct vtbi_car *car, const struct wheel_const
     return sqrt(sum);
 }
 
+/* The largest correction of a Newton step in metres, the spin DOFs' as
+ * Rw phi; not finite (NaN or an infinity) if any is not.  Two DOFs a
+ * pair where the compiler has vector types: a DOF's correction is
+ * delta times 1 (itself, exactly) or Rw, and the largest of values >= 0
+ * is the same in any order. */
+static double largest_correction(double Rw, const double *delta)
+{
+#if VTB_HAVE_PAIR
+    const vtb_pair scale[3] = {{1.0, Rw}, {1.0, 1.0}, {Rw, 1.0}};
+    const vtb_mask sign = {(long long)0x8000000000000000ULL, (long long)0x8000000000000000ULL};
+    const vtb_pair huge = {DBL_MAX, DBL_MAX};
+    vtb_pair big = {0.0, 0.0};
+    vtb_mask finite = {-1, -1};
+    for (int h = 0; h < NW / 2; ++h) {
+        const vtb_pair c = (vtb_pair)((vtb_mask)(vtb_pair_load(delta + 2 * h) * scale[h % 3]) &
+                                      ~sign);
+        finite &= c <= huge; /* false for NaN and the infinities */
+        big = vtb_pair_select(c > big, c, big);
+    }
+    if ((finite[0] & finite[1]) == 0) return NAN;
+    return big[1] > big[0] ? big[1] : big[0];
+#else
+    double biggest = 0.0;
+    for (int a = 0; a < NW; ++a) {
+        double corr = a % 3 == 1 ? Rw * delta[a] : delta[a];
+        if (!vtb_finite(corr)) return corr;
+        if (fabs(corr) > biggest) biggest = fabs(corr);
+    }
+    return biggest;
+#endif
+}
+
 /* Newton on the 12 wheel DOFs for the given lock pattern.  dq (12) holds
  * the initial guess and receives the solution; e[VTB_CAR_WHEELS] the wheel forces.
  * The creep force saturates (an arctan-like curve), on which plain Newton
@@ -470,13 +503,9 @@ static int newton_wheels(vtb_integrator *it, struct vtbi_car *car, const double 
         }
         if (spin_factor) vtb_lu_solve_spin(J, delta);
         else vtb_lu_solve(NW, J, piv, delta);
-        double biggest = 0.0;
-        for (int a = 0; a < NW; ++a) {
-            double corr = a % 3 == 1 ? Rw * delta[a] : delta[a];
-            if (!vtb_finite(corr))
-                return vtb_fail(it->err, VTB_E_NUMERIC, "vehicle Newton diverged at t = %g s", t1);
-            if (fabs(corr) > biggest) biggest = fabs(corr);
-        }
+        const double biggest = largest_correction(Rw, delta);
+        if (!vtb_finite(biggest))
+            return vtb_fail(it->err, VTB_E_NUMERIC, "vehicle Newton diverged at t = %g s", t1);
         /* Newton converges quadratically: after a correction below
          * NEWTON_ACCEPT the remaining error is far below round-off, so the
          * corrected point is accepted without a confirming iteration. */
