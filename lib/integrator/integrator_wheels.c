@@ -181,46 +181,65 @@ static int wheel_geometry(vtb_integrator *it, struct vtbi_car *car, int k, const
     return VTB_OK;
 }
 
-/* Wheel k's forces and, with derivatives, their derivatives, given its
- * Hertz load e->P and dP/dD from hertz_with_compliance; pc: the Polach
- * constants (vtb_polach_prepare of it->contact_p). */
-static inline void wheel_forces(const vtb_integrator *it, const struct vtbi_car *car, int k,
-                                const struct vtb_polach_consts *pc,
-                                const struct wheel_fixed *wf, const double *dq, double dP_dD,
-                                int derivatives, struct wheel_eval *e)
+/* A wheel's creep: its longitudinal and slip velocities, the slip's size
+ * and sign, the creepage and the speed it is relative to. */
+struct wheel_creep {
+    double v, slip, w, sgn, vv, cr;
+};
+
+/* Wheel k's creep at dq, as the Polach law is evaluated with it */
+static inline void wheel_creep(const vtb_integrator *it, const struct vtbi_car *car, int k,
+                               const struct wheel_fixed *wf, const double *dq,
+                               struct wheel_creep *c)
 {
     const double Rw = car->vp.veh[VTB_VEHICLE_RW];
     const int iphi = DOF_PHI(k) - NB, ix = DOF_XW(k) - NB;
-    const double slope = wf->slope[k];
+    const double a1 = it->nm.a1;
+    /* vtbi_newmark_velocity of the wheel's x and phi */
+    const double v = a1 * dq[ix] - wf->a4v_x[k] - wf->a5a_x[k];
+    const double om = a1 * dq[iphi] - wf->a4v_phi[k] - wf->a5a_phi[k];
+    const double vmin = it->contact_p[VTB_CONTACT_V_MIN];
+    c->v = v;
+    c->slip = v - Rw * om;
+    c->w = fabs(c->slip);
+    c->sgn = c->slip >= 0.0 ? 1.0 : -1.0;
+    c->vv = fabs(v) > vmin ? fabs(v) : vmin;
+    c->cr = c->w / c->vv;
+}
+
+/* Wheel k's forces and, with derivatives, their derivatives, given its
+ * Hertz load e->P and dP/dD from hertz_with_compliance, its creep c and
+ * the Polach law's values pr there (Polach contact; else c and pr NULL). */
+static inline void wheel_forces(const vtb_integrator *it, const struct vtbi_car *car, int k,
+                                const struct wheel_fixed *wf, double dP_dD,
+                                const struct wheel_creep *c, const struct vtb_polach4 *pr,
+                                int derivatives, struct wheel_eval *e)
+{
     if (derivatives) {
         e->dP_dz = -dP_dD;
-        e->dP_dx = dP_dD * (slope + e->r_slope);
+        e->dP_dx = dP_dD * (wf->slope[k] + e->r_slope);
         e->dF_dz = e->dF_dx = e->dF_dphi = 0.0;
     }
-    e->F = 0.0;
-    e->creepage = e->slip = 0.0;
-    e->mu = it->contact_p[VTB_CONTACT_MU0];
-    if (it->law != VTB_CONTACT_POLACH) return;
-    double a1 = it->nm.a1;
-    /* vtbi_newmark_velocity of the wheel's x and phi */
-    double v = a1 * dq[ix] - wf->a4v_x[k] - wf->a5a_x[k];
-    double om = a1 * dq[iphi] - wf->a4v_phi[k] - wf->a5a_phi[k];
-    double slip = v - Rw * om;
-    double w = fabs(slip), sgn = slip >= 0.0 ? 1.0 : -1.0;
-    double vmin = it->contact_p[VTB_CONTACT_V_MIN];
-    double vv = fabs(v) > vmin ? fabs(v) : vmin;
-    double cr = w / vv;
-    struct vtb_polach_result pr;
-    vtb_polach_eval_prepared(pc, e->P, cr, w, derivatives, &pr);
-    e->F = sgn * pr.force;
-    e->creepage = cr;
-    e->slip = slip;
-    e->mu = pr.mu;
+    if (c == NULL) {
+        e->F = 0.0;
+        e->creepage = e->slip = 0.0;
+        e->mu = it->contact_p[VTB_CONTACT_MU0];
+        return;
+    }
+    const double Rw = car->vp.veh[VTB_VEHICLE_RW];
+    const double a1 = it->nm.a1;
+    const double v = c->v, w = c->w, sgn = c->sgn, vv = c->vv;
+    const double vmin = it->contact_p[VTB_CONTACT_V_MIN];
+    e->F = sgn * pr->force[k];
+    e->creepage = c->cr;
+    e->slip = c->slip;
+    e->mu = pr->mu[k];
     if (!derivatives) return;
-    double dF_dslip = pr.d_creep / vv + pr.d_slip;
-    double dF_dv = fabs(v) > vmin ? sgn * pr.d_creep * (-w / (vv * vv)) * (v >= 0 ? 1.0 : -1.0)
+    const double d_creep = pr->d_creep[k];
+    double dF_dslip = d_creep / vv + pr->d_slip[k];
+    double dF_dv = fabs(v) > vmin ? sgn * d_creep * (-w / (vv * vv)) * (v >= 0 ? 1.0 : -1.0)
                                   : 0.0;
-    double dF_dP = sgn * pr.d_load;
+    double dF_dP = sgn * pr->d_load[k];
     e->dF_dx = (dF_dslip + dF_dv) * a1 + dF_dP * e->dP_dx;
     e->dF_dphi = -dF_dslip * Rw * a1;
     e->dF_dz = dF_dP * e->dP_dz;
@@ -228,7 +247,8 @@ static inline void wheel_forces(const vtb_integrator *it, const struct vtbi_car 
 
 /* The car's wheels at dq: geometry, Hertz, creep; the forces'
  * derivatives (for the Jacobian) only with derivatives, else e's are left
- * as they were. */
+ * as they were.  The Polach law for the four wheels at once
+ * (vtb_polach_eval4), pc its constants. */
 static inline int evaluate_wheels(vtb_integrator *it, struct vtbi_car *car,
                                   const struct rail_view *rv, const struct vtb_polach_consts *pc,
                                   const struct wheel_fixed *wf, const double *dq,
@@ -245,8 +265,23 @@ static inline int evaluate_wheels(vtb_integrator *it, struct vtbi_car *car,
     for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
         e[k].P = P[k];
         e[k].y = y[k];
-        wheel_forces(it, car, k, pc, wf, dq, dP_dD[k], derivatives, &e[k]);
     }
+    if (it->law != VTB_CONTACT_POLACH) {
+        for (int k = 0; k < VTB_CAR_WHEELS; ++k)
+            wheel_forces(it, car, k, wf, dP_dD[k], NULL, NULL, derivatives, &e[k]);
+        return VTB_OK;
+    }
+    struct wheel_creep c[VTB_CAR_WHEELS];
+    double cr[VTB_CAR_WHEELS], w[VTB_CAR_WHEELS];
+    for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
+        wheel_creep(it, car, k, wf, dq, &c[k]);
+        cr[k] = c[k].cr;
+        w[k] = c[k].w;
+    }
+    struct vtb_polach4 pr;
+    vtb_polach_eval4(pc, P, cr, w, derivatives, &pr);
+    for (int k = 0; k < VTB_CAR_WHEELS; ++k)
+        wheel_forces(it, car, k, wf, dP_dD[k], &c[k], &pr, derivatives, &e[k]);
     return VTB_OK;
 }
 

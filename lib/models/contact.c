@@ -5,6 +5,7 @@
 #include <stdlib.h>
 
 #include "keys.h"
+#include "pair.h"
 
 static const double PI = 3.14159265358979323846;
 
@@ -150,6 +151,7 @@ void vtb_polach_prepare(const double *p, struct vtb_polach_consts *c)
     /* gradient of tangential stress per unit creepage, times creepage */
     c->stiffness = p[VTB_CONTACT_G] * PI * p[VTB_CONTACT_SEMI_A] * p[VTB_CONTACT_SEMI_B] *
                    p[VTB_CONTACT_C11] / 4.0;
+    c->scale = 2.0 / PI;
 }
 
 static inline void polach_body(const struct vtb_polach_consts *c, double P, double creepage,
@@ -188,6 +190,90 @@ void vtb_polach_eval_prepared(const struct vtb_polach_consts *c, double P, doubl
 {
     if (derivatives) polach_body(c, P, creepage, w, 1, out);
     else polach_body(c, P, creepage, w, 0, out);
+}
+
+/* polach_body of contact j of four, into out's j-th entries */
+static inline void polach_one(const struct vtb_polach_consts *c, const double *P,
+                              const double *creepage, const double *w, int derivatives, int j,
+                              struct vtb_polach4 *out)
+{
+    struct vtb_polach_result r;
+    polach_body(c, P[j], creepage[j], w[j], derivatives, &r);
+    out->force[j] = r.force;
+    out->mu[j] = r.mu;
+    if (derivatives) {
+        out->d_creep[j] = r.d_creep;
+        out->d_slip[j] = r.d_slip;
+        out->d_load[j] = r.d_load;
+    }
+}
+
+#if VTB_HAVE_PAIR
+/* polach_body's operations on two contacts at once, lane by lane, where
+ * every contact has load and friction and no creepage saturates (eps <
+ * 1e150): polach_body's branches taken the same way in every lane.  Else
+ * contact by contact.  exp and atan lane by lane, in phases, so that
+ * little is live across their calls. */
+static void polach_pairs(const struct vtb_polach_consts *c, const double *P_in,
+                         const double *creepage, const double *w_in, int derivatives,
+                         struct vtb_polach4 *out)
+{
+    enum { NP = 2 };
+    double decay_a[4], se_a[4], atan_a[4];
+    for (int j = 0; j < 4; ++j) decay_a[j] = exp(-c->B * w_in[j]);
+    vtb_pair mu[NP], P[NP], eps[NP], ae[NP];
+    int plain = 1;
+    for (int h = 0; h < NP; ++h) {
+        const vtb_pair decay = vtb_pair_load(decay_a + 2 * h);
+        mu[h] = c->mu0 * (c->one_minus_A * decay + c->A);
+        P[h] = vtb_pair_load(P_in + 2 * h);
+        plain &= P[h][0] > 0.0 && P[h][1] > 0.0 && mu[h][0] > 0.0 && mu[h][1] > 0.0;
+    }
+    if (!plain) {
+        for (int j = 0; j < 4; ++j) polach_one(c, P_in, creepage, w_in, derivatives, j, out);
+        return;
+    }
+    for (int h = 0; h < NP; ++h) {
+        eps[h] = c->stiffness * vtb_pair_load(creepage + 2 * h) / (P[h] * mu[h]);
+        /* beyond 1e150 the force is saturated to round-off, and (k eps)^2
+         * would overflow into NaN: polach_body caps it */
+        plain &= eps[h][0] < 1e150 && eps[h][1] < 1e150;
+        ae[h] = c->kA * eps[h];
+        vtb_pair_store(se_a + 2 * h, c->kS * eps[h]);
+    }
+    if (!plain) {
+        for (int j = 0; j < 4; ++j) polach_one(c, P_in, creepage, w_in, derivatives, j, out);
+        return;
+    }
+    for (int j = 0; j < 4; ++j) atan_a[j] = atan(se_a[j]);
+    for (int h = 0; h < NP; ++h) {
+        vtb_pair_store(out->mu + 2 * h, mu[h]);
+        const vtb_pair se = vtb_pair_load(se_a + 2 * h);
+        const vtb_pair phi = ae[h] / (1.0 + ae[h] * ae[h]) + vtb_pair_load(atan_a + 2 * h);
+        vtb_pair_store(out->force + 2 * h, c->scale * mu[h] * P[h] * phi);
+        if (!derivatives) continue;
+        const vtb_pair dmu_dw = c->dmu * vtb_pair_load(decay_a + 2 * h);
+        const vtb_pair dphi = c->kA * (1.0 - ae[h] * ae[h]) /
+                                  ((1.0 + ae[h] * ae[h]) * (1.0 + ae[h] * ae[h])) +
+                              c->kS / (1.0 + se * se);
+        vtb_pair_store(out->d_creep + 2 * h, c->scale * dphi * c->stiffness);
+        /* eps ~ 1/mu and ~ 1/P: d(mu P phi)/dmu = P (phi - eps phi') */
+        const vtb_pair d_mu = c->scale * P[h] * (phi - eps[h] * dphi);
+        vtb_pair_store(out->d_slip + 2 * h, d_mu * dmu_dw);
+        vtb_pair_store(out->d_load + 2 * h, c->scale * mu[h] * (phi - eps[h] * dphi));
+    }
+}
+#endif
+
+void vtb_polach_eval4(const struct vtb_polach_consts *c, const double *P, const double *creepage,
+                      const double *w, int derivatives, struct vtb_polach4 *out)
+{
+#if VTB_HAVE_PAIR
+    if (derivatives) polach_pairs(c, P, creepage, w, 1, out);
+    else polach_pairs(c, P, creepage, w, 0, out);
+#else
+    for (int j = 0; j < 4; ++j) polach_one(c, P, creepage, w, derivatives, j, out);
+#endif
 }
 
 void vtb_polach_eval(const double *p, double P, double creepage, double w,

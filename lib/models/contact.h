@@ -34,6 +34,7 @@ struct vtb_polach_consts {
     double mu0, A, one_minus_A, B, kA, kS;
     double dmu;       /* -mu0 (1 - A) B */
     double stiffness; /* G pi a b c11 / 4 */
+    double scale;     /* 2 / pi */
 };
 
 VTB_HIDDEN void vtb_polach_prepare(const double *p, struct vtb_polach_consts *c);
@@ -42,5 +43,15 @@ VTB_HIDDEN void vtb_polach_prepare(const double *p, struct vtb_polach_consts *c)
 VTB_HIDDEN void vtb_polach_eval_prepared(const struct vtb_polach_consts *c, double P,
                                          double creepage, double w, int derivatives,
                                          struct vtb_polach_result *out);
+
+/* vtb_polach_eval_prepared of four contacts (a car's wheels), P[j],
+ * creepage[j], w[j] -> force[j], ..., the same bits: their arithmetic
+ * two a pair where the compiler has vector types. */
+struct vtb_polach4 {
+    double force[4], mu[4], d_creep[4], d_slip[4], d_load[4];
+};
+VTB_HIDDEN void vtb_polach_eval4(const struct vtb_polach_consts *c, const double *P,
+                                 const double *creepage, const double *w, int derivatives,
+                                 struct vtb_polach4 *out);
 
 #endif

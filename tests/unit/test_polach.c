@@ -202,6 +202,46 @@ static void test_preset(int surface, const char *label)
         snprintf(name, sizeof name, "%s: vtb_polach_eval_prepared == vtb_polach_eval (of %d)",
                  label, total);
         CHECK_INT(name, same, total);
+        /* four at once (the vehicle's wheels), with and without the
+         * derivatives: each contact's bits, also where one has no load,
+         * no friction (mu0 = 0) or a saturated creepage (eps capped) */
+        static const double loads[] = {60e3, 0.0, 15e3, 110e3, 5e-3};
+        static const double creeps[] = {1e-3, 0.0, 0.05, 1e160, 1e-7, 2.0};
+        int same4 = 0, total4 = 0;
+        for (int zero_mu = 0; zero_mu < 2; ++zero_mu) {
+            struct vtb_polach_consts q = pc;
+            if (zero_mu) q.mu0 = 0.0;
+            for (int t = 0; t < 300; ++t) {
+                double P4[4], cr4[4], w4[4];
+                for (int j = 0; j < 4; ++j) {
+                    const int u = (t * 7 + j * 3 + t / 5 * j) % 30;
+                    /* mostly loaded and unsaturated, as the Newton's wheels */
+                    P4[j] = t % 4 == 0 ? loads[u % 5] : loads[(u % 2) * 2 + (u % 3 == 0) * 1];
+                    if (t % 4 != 0 && P4[j] == 0.0) P4[j] = 45e3;
+                    cr4[j] = t % 3 == 0 ? creeps[u % 6] : creeps[(u % 3) == 1 ? 2 : 0] * (1 + j);
+                    w4[j] = 0.37 * u;
+                }
+                struct vtb_polach4 a, b;
+                vtb_polach_eval4(&q, P4, cr4, w4, 1, &a);
+                vtb_polach_eval4(&q, P4, cr4, w4, 0, &b);
+                int ok = 1;
+                for (int j = 0; j < 4; ++j) {
+                    struct vtb_polach_result r;
+                    vtb_polach_eval_prepared(&q, P4[j], cr4[j], w4[j], 1, &r);
+                    const double got[5] = {a.force[j], a.mu[j], a.d_creep[j], a.d_slip[j],
+                                           a.d_load[j]};
+                    const double want[5] = {r.force, r.mu, r.d_creep, r.d_slip, r.d_load};
+                    ok &= memcmp(got, want, sizeof got) == 0;
+                    ok &= memcmp(&b.force[j], &r.force, sizeof r.force) == 0 &&
+                          memcmp(&b.mu[j], &r.mu, sizeof r.mu) == 0;
+                }
+                same4 += ok;
+                ++total4;
+            }
+        }
+        snprintf(name, sizeof name, "%s: vtb_polach_eval4 == vtb_polach_eval_prepared (of %d)",
+                 label, total4);
+        CHECK_INT(name, same4, total4);
     }
     {
         double F = NAN;
