@@ -12,6 +12,16 @@
 #include "integrator_impl.h"
 #include "pair.h"
 
+/* The wheels' evaluation: its body inlined in two functions, with and
+ * without the derivatives, each its own code. */
+#if defined(__GNUC__)
+#define WHEELS_INLINE static inline __attribute__((always_inline))
+#define WHEELS_NOINLINE static __attribute__((noinline))
+#else
+#define WHEELS_INLINE static inline
+#define WHEELS_NOINLINE static
+#endif
+
 /* Hertz against the rail seen through its compliance gz, for the car's
  * wheels at once: P = kH y^1.5 with y = D - gz P.  Each wheel runs its own
  * Newton iteration with its own stopping test, exactly as one wheel alone
@@ -249,7 +259,7 @@ static inline void wheel_forces(const vtb_integrator *it, const struct vtbi_car 
  * derivatives (for the Jacobian) only with derivatives, else e's are left
  * as they were.  The Polach law for the four wheels at once
  * (vtb_polach_eval4), pc its constants. */
-static inline int evaluate_wheels(vtb_integrator *it, struct vtbi_car *car,
+WHEELS_INLINE int evaluate_wheels_body(vtb_integrator *it, struct vtbi_car *car,
                                   const struct rail_view *rv, const struct vtb_polach_consts *pc,
                                   const struct wheel_fixed *wf, const double *dq,
                                   int derivatives, struct wheel_eval *e)
@@ -283,6 +293,24 @@ static inline int evaluate_wheels(vtb_integrator *it, struct vtbi_car *car,
     for (int k = 0; k < VTB_CAR_WHEELS; ++k)
         wheel_forces(it, car, k, wf, dP_dD[k], &c[k], &pr, derivatives, &e[k]);
     return VTB_OK;
+}
+
+WHEELS_NOINLINE int evaluate_wheels_derivatives(vtb_integrator *it, struct vtbi_car *car,
+                                                const struct rail_view *rv,
+                                                const struct vtb_polach_consts *pc,
+                                                const struct wheel_fixed *wf, const double *dq,
+                                                struct wheel_eval *e)
+{
+    return evaluate_wheels_body(it, car, rv, pc, wf, dq, 1, e);
+}
+
+WHEELS_NOINLINE int evaluate_wheels_forces(vtb_integrator *it, struct vtbi_car *car,
+                                           const struct rail_view *rv,
+                                           const struct vtb_polach_consts *pc,
+                                           const struct wheel_fixed *wf, const double *dq,
+                                           struct wheel_eval *e)
+{
+    return evaluate_wheels_body(it, car, rv, pc, wf, dq, 0, e);
 }
 
 /* Kinematic constraints on wheel DOFs: returns 1 and the target increment
@@ -382,7 +410,7 @@ static int wheel_residual(vtb_integrator *it, struct vtbi_car *car, const double
                           const double *dq, struct wheel_eval *e, double *r)
 {
     const double Rw = car->vp.veh[VTB_VEHICLE_RW];
-    int s = evaluate_wheels(it, car, rv, pc, wf, dq, 1, e);
+    int s = evaluate_wheels_derivatives(it, car, rv, pc, wf, dq, e);
     if (s != VTB_OK) return s;
     condensed_product(&car->vp, dq, r);
     for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
@@ -548,7 +576,7 @@ static int newton_wheels(vtb_integrator *it, struct vtbi_car *car, const double 
             for (int a = 0; a < NW; ++a) dq[a] -= delta[a];
             /* the wheel forces there (neither its residual nor the forces'
              * derivatives are wanted) */
-            return evaluate_wheels(it, car, rv, &pc, &wf, dq, 0, e);
+            return evaluate_wheels_forces(it, car, rv, &pc, &wf, dq, e);
         }
         if (iter == 0) norm = residual_norm(car, &wc, r);
         double lambda = 1.0, norm_trial = norm;
