@@ -28,6 +28,21 @@
  * would; they are advanced side by side because each iteration is a chain
  * of a square root and a division, and four independent chains overlap
  * where one waits. */
+#if VTB_HAVE_PAIR
+/* The lanes of x > 0 (a NaN's not), as a mask.  Where SSE2 is, by its
+ * comparison: GCC keeps a mask of the vector comparison x > 0.0 that is
+ * combined with another or kept across a loop as a vector of booleans,
+ * which it moves lane by lane through integer registers. */
+static inline vtb_mask pair_positive(vtb_pair x)
+{
+#if defined(__SSE2__)
+    return (vtb_mask)_mm_cmpgt_pd((__m128d)x, _mm_setzero_pd());
+#else
+    return x > 0.0;
+#endif
+}
+#endif
+
 static inline void hertz_with_compliance(double kH, const double *gz, const double *D,
                                          double *P, double *dP_dD, double *y_out,
                                          int derivatives)
@@ -48,7 +63,7 @@ static inline void hertz_with_compliance(double kH, const double *gz, const doub
         Dp[h] = vtb_pair_load(D + 2 * h);
         /* g(y) = y + gz kH y^1.5 - D is increasing and convex: Newton from
          * y = D decreases monotonically to the root. */
-        iterating[h] = on[h] = (Dp[h] > 0.0) & (g2[h] > 0.0);
+        iterating[h] = on[h] = pair_positive(Dp[h]) & pair_positive(g2[h]);
         any |= on[h];
         yp[h] = vtb_pair_select(on[h], Dp[h], one);
         a[h] = g2[h] * kH;       /* gz kH, as gz[k] * kH * y * sy groups it */
@@ -75,7 +90,7 @@ static inline void hertz_with_compliance(double kH, const double *gz, const doub
     /* the scalar form's end, lane by lane: P = kH y sqrt(y) and
      * dP/dD = kc / (1 + gz kc), kc = 1.5 kH sqrt(y), or 0 where D <= 0 */
     for (int h = 0; h < NP; ++h) {
-        const vtb_mask pos = Dp[h] > 0.0;
+        const vtb_mask pos = pair_positive(Dp[h]);
         const vtb_pair y = vtb_pair_select(iterating[h], yp[h], Dp[h]);
         const vtb_pair yr = vtb_pair_select(pos, y, one);
         const vtb_pair sy = vtb_pair_sqrt(yr);
