@@ -176,8 +176,12 @@ VTB_INLINE_BODY int lu_factor_unpivoted_body(int n, double *A, int *piv, int spi
             double f = A[i * n + k] * inv;
             A[i * n + k] = f;
             if (spin && SPIN_ZERO_L(i, k)) continue;
-            unsure |= !(fabs(f) < 0.5);
-            if (f == 0.0) continue;
+            /* unsure |= !(|f| < 0.5); a 0 multiplier (below 1/2) needs no
+             * row operation: one test of |f| for both where it is below
+             * 1/2 (then not a NaN, and 0 where it is <= 0) */
+            const double af = fabs(f);
+            if (!(af < 0.5)) unsure = 1;
+            else if (af <= 0.0) continue;
             if (spin) subtract_multiple_nonspin(k, f, &A[k * n], &A[i * n]);
             else subtract_multiple(n - k - 1, f, &A[k * n + k + 1], &A[i * n + k + 1]);
         }
