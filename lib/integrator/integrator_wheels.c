@@ -270,6 +270,97 @@ static inline void wheel_forces(const vtb_integrator *it, const struct vtbi_car 
     e->dF_dz = dF_dP * e->dP_dz;
 }
 
+#if VTB_HAVE_PAIR && defined(__SSE2__)
+/* x where the mask m is set, else y, by SSE2's logic (a mask of its
+ * comparisons: see pair_positive) */
+static inline vtb_pair pair_choose(__m128d m, vtb_pair x, vtb_pair y)
+{
+    return (vtb_pair)_mm_or_pd(_mm_and_pd(m, (__m128d)x), _mm_andnot_pd(m, (__m128d)y));
+}
+
+/* Lane 0 of a, lane 0 of b */
+static inline vtb_pair pair_of(double a, double b) { return (vtb_pair){a, b}; }
+
+/* wheel_creep, the Polach law and wheel_forces (Polach contact) for the
+ * car's four wheels, two a pair: each lane does the scalar forms'
+ * operations in their order; their choices (the slip's and the speed's
+ * sign, the speed floor v_min) by SSE2's comparisons, NaN lanes as the
+ * scalar tests take them (maxpd(|v|, v_min) is |v| > v_min ? |v| :
+ * v_min). */
+static inline void creep_forces_pairs(const vtb_integrator *it, const struct vtbi_car *car,
+                                      const struct vtb_polach_consts *pc,
+                                      const struct wheel_fixed *wf, const double *dq,
+                                      const double *P, const double *dP_dD, int derivatives,
+                                      struct wheel_eval *e)
+{
+    enum { NP = VTB_CAR_WHEELS / 2 };
+    const double Rw = car->vp.veh[VTB_VEHICLE_RW];
+    const double a1 = it->nm.a1;
+    const double vmin = it->contact_p[VTB_CONTACT_V_MIN];
+    const __m128d zero = _mm_setzero_pd(), vmin2 = _mm_set1_pd(vmin);
+    const vtb_pair one = {1.0, 1.0}, minus_one = {-1.0, -1.0};
+    const vtb_mask sign = {(long long)0x8000000000000000ULL, (long long)0x8000000000000000ULL};
+    double cr[VTB_CAR_WHEELS], w[VTB_CAR_WHEELS];
+    vtb_pair v[NP], slip[NP], wp[NP], sgn[NP], vv[NP], crp[NP];
+    for (int h = 0; h < NP; ++h) {
+        const int k0 = 2 * h, k1 = 2 * h + 1;
+        /* vtbi_newmark_velocity of the wheels' x and phi */
+        const vtb_pair dx = pair_of(dq[DOF_XW(k0) - NB], dq[DOF_XW(k1) - NB]);
+        const vtb_pair dphi = pair_of(dq[DOF_PHI(k0) - NB], dq[DOF_PHI(k1) - NB]);
+        v[h] = a1 * dx - vtb_pair_load(wf->a4v_x + k0) - vtb_pair_load(wf->a5a_x + k0);
+        const vtb_pair om =
+            a1 * dphi - vtb_pair_load(wf->a4v_phi + k0) - vtb_pair_load(wf->a5a_phi + k0);
+        slip[h] = v[h] - Rw * om;
+        wp[h] = (vtb_pair)((vtb_mask)slip[h] & ~sign);
+        sgn[h] = pair_choose(_mm_cmpge_pd((__m128d)slip[h], zero), one, minus_one);
+        const vtb_pair av = (vtb_pair)((vtb_mask)v[h] & ~sign);
+        vv[h] = (vtb_pair)_mm_max_pd((__m128d)av, vmin2);
+        crp[h] = wp[h] / vv[h];
+        vtb_pair_store(cr + k0, crp[h]);
+        vtb_pair_store(w + k0, wp[h]);
+    }
+    struct vtb_polach4 pr;
+    vtb_polach_eval4(pc, P, cr, w, derivatives, &pr);
+    for (int h = 0; h < NP; ++h) {
+        const int k0 = 2 * h, k1 = 2 * h + 1;
+        const vtb_pair F = sgn[h] * vtb_pair_load(pr.force + k0);
+        e[k0].F = F[0];
+        e[k1].F = F[1];
+        e[k0].creepage = crp[h][0];
+        e[k1].creepage = crp[h][1];
+        e[k0].slip = slip[h][0];
+        e[k1].slip = slip[h][1];
+        e[k0].mu = pr.mu[k0];
+        e[k1].mu = pr.mu[k1];
+        if (!derivatives) continue;
+        const vtb_pair dPD = vtb_pair_load(dP_dD + k0);
+        const vtb_pair dP_dz = -dPD;
+        const vtb_pair dP_dx = dPD * (vtb_pair_load(wf->slope + k0) +
+                                      pair_of(e[k0].r_slope, e[k1].r_slope));
+        const vtb_pair d_creep = vtb_pair_load(pr.d_creep + k0);
+        const vtb_pair dF_dslip = d_creep / vv[h] + vtb_pair_load(pr.d_slip + k0);
+        const vtb_pair av = (vtb_pair)((vtb_mask)v[h] & ~sign);
+        const vtb_pair sv = pair_choose(_mm_cmpge_pd((__m128d)v[h], zero), one, minus_one);
+        const vtb_pair dv = sgn[h] * d_creep * (-wp[h] / (vv[h] * vv[h])) * sv;
+        const vtb_pair dF_dv = (vtb_pair)_mm_and_pd(_mm_cmpgt_pd((__m128d)av, vmin2), (__m128d)dv);
+        const vtb_pair dF_dP = sgn[h] * vtb_pair_load(pr.d_load + k0);
+        const vtb_pair dF_dx = (dF_dslip + dF_dv) * a1 + dF_dP * dP_dx;
+        const vtb_pair dF_dphi = -dF_dslip * Rw * a1;
+        const vtb_pair dF_dz = dF_dP * dP_dz;
+        e[k0].dP_dz = dP_dz[0];
+        e[k1].dP_dz = dP_dz[1];
+        e[k0].dP_dx = dP_dx[0];
+        e[k1].dP_dx = dP_dx[1];
+        e[k0].dF_dx = dF_dx[0];
+        e[k1].dF_dx = dF_dx[1];
+        e[k0].dF_dphi = dF_dphi[0];
+        e[k1].dF_dphi = dF_dphi[1];
+        e[k0].dF_dz = dF_dz[0];
+        e[k1].dF_dz = dF_dz[1];
+    }
+}
+#endif
+
 /* The car's wheels at dq: geometry, Hertz, creep; the forces'
  * derivatives (for the Jacobian) only with derivatives, else e's are left
  * as they were.  The Polach law for the four wheels at once
@@ -296,6 +387,9 @@ WHEELS_INLINE int evaluate_wheels_body(vtb_integrator *it, struct vtbi_car *car,
             wheel_forces(it, car, k, wf, dP_dD[k], NULL, NULL, derivatives, &e[k]);
         return VTB_OK;
     }
+#if VTB_HAVE_PAIR && defined(__SSE2__)
+    creep_forces_pairs(it, car, pc, wf, dq, P, dP_dD, derivatives, e);
+#else
     struct wheel_creep c[VTB_CAR_WHEELS];
     double cr[VTB_CAR_WHEELS], w[VTB_CAR_WHEELS];
     for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
@@ -307,6 +401,7 @@ WHEELS_INLINE int evaluate_wheels_body(vtb_integrator *it, struct vtbi_car *car,
     vtb_polach_eval4(pc, P, cr, w, derivatives, &pr);
     for (int k = 0; k < VTB_CAR_WHEELS; ++k)
         wheel_forces(it, car, k, wf, dP_dD[k], &c[k], &pr, derivatives, &e[k]);
+#endif
     return VTB_OK;
 }
 
