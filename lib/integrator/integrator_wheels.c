@@ -12,8 +12,8 @@
 #include "integrator_impl.h"
 #include "pair.h"
 
-/* The wheels' evaluation: its body inlined in two functions, with and
- * without the derivatives, each its own code. */
+/* The wheels' evaluation: its body inlined twice in one function, with
+ * and without the derivatives, each its own code. */
 #if defined(__GNUC__)
 #define WHEELS_INLINE static inline __attribute__((always_inline))
 #define WHEELS_NOINLINE static __attribute__((noinline))
@@ -405,21 +405,13 @@ WHEELS_INLINE int evaluate_wheels_body(vtb_integrator *it, struct vtbi_car *car,
     return VTB_OK;
 }
 
-WHEELS_NOINLINE int evaluate_wheels_derivatives(vtb_integrator *it, struct vtbi_car *car,
-                                                const struct rail_view *rv,
-                                                const struct vtb_polach_consts *pc,
-                                                const struct wheel_fixed *wf, const double *dq,
-                                                struct wheel_eval *e)
+/* evaluate_wheels_body for each case, its own code */
+WHEELS_NOINLINE int evaluate_wheels(vtb_integrator *it, struct vtbi_car *car,
+                                    const struct rail_view *rv, const struct vtb_polach_consts *pc,
+                                    const struct wheel_fixed *wf, const double *dq,
+                                    int derivatives, struct wheel_eval *e)
 {
-    return evaluate_wheels_body(it, car, rv, pc, wf, dq, 1, e);
-}
-
-WHEELS_NOINLINE int evaluate_wheels_forces(vtb_integrator *it, struct vtbi_car *car,
-                                           const struct rail_view *rv,
-                                           const struct vtb_polach_consts *pc,
-                                           const struct wheel_fixed *wf, const double *dq,
-                                           struct wheel_eval *e)
-{
+    if (derivatives) return evaluate_wheels_body(it, car, rv, pc, wf, dq, 1, e);
     return evaluate_wheels_body(it, car, rv, pc, wf, dq, 0, e);
 }
 
@@ -520,7 +512,7 @@ static int wheel_residual(vtb_integrator *it, struct vtbi_car *car, const double
                           const double *dq, struct wheel_eval *e, double *r)
 {
     const double Rw = car->vp.veh[VTB_VEHICLE_RW];
-    int s = evaluate_wheels_derivatives(it, car, rv, pc, wf, dq, e);
+    int s = evaluate_wheels(it, car, rv, pc, wf, dq, 1, e);
     if (s != VTB_OK) return s;
     condensed_product(&car->vp, dq, r);
     for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
@@ -686,7 +678,7 @@ static int newton_wheels(vtb_integrator *it, struct vtbi_car *car, const double 
             for (int a = 0; a < NW; ++a) dq[a] -= delta[a];
             /* the wheel forces there (neither its residual nor the forces'
              * derivatives are wanted) */
-            return evaluate_wheels_forces(it, car, rv, &pc, &wf, dq, e);
+            return evaluate_wheels(it, car, rv, &pc, &wf, dq, 0, e);
         }
         if (iter == 0) norm = residual_norm(car, &wc, r);
         double lambda = 1.0, norm_trial = norm;
