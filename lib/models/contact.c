@@ -209,6 +209,16 @@ static inline void polach_one(const struct vtb_polach_consts *c, const double *P
 }
 
 #if VTB_HAVE_PAIR
+/* Whether a < b in both lanes (not where either is a NaN) */
+static inline int both_below(vtb_pair a, vtb_pair b)
+{
+#if defined(__SSE2__)
+    return _mm_movemask_pd(_mm_cmplt_pd((__m128d)a, (__m128d)b)) == 3;
+#else
+    return a[0] < b[0] && a[1] < b[1];
+#endif
+}
+
 /* polach_body's operations on two contacts at once, lane by lane, where
  * every contact has load and friction and no creepage saturates (eps <
  * 1e150): polach_body's branches taken the same way in every lane.  Else
@@ -219,6 +229,7 @@ static void polach_pairs(const struct vtb_polach_consts *c, const double *P_in,
                          struct vtb_polach4 *out)
 {
     enum { NP = 2 };
+    const vtb_pair zero = {0.0, 0.0}, cap = {1e150, 1e150};
     double decay_a[4], se_a[4], atan_a[4];
     for (int j = 0; j < 4; ++j) decay_a[j] = exp(-c->B * w_in[j]);
     vtb_pair mu[NP], P[NP], eps[NP], ae[NP];
@@ -227,7 +238,7 @@ static void polach_pairs(const struct vtb_polach_consts *c, const double *P_in,
         const vtb_pair decay = vtb_pair_load(decay_a + 2 * h);
         mu[h] = c->mu0 * (c->one_minus_A * decay + c->A);
         P[h] = vtb_pair_load(P_in + 2 * h);
-        plain &= P[h][0] > 0.0 && P[h][1] > 0.0 && mu[h][0] > 0.0 && mu[h][1] > 0.0;
+        plain &= both_below(zero, P[h]) & both_below(zero, mu[h]);
     }
     if (!plain) {
         for (int j = 0; j < 4; ++j) polach_one(c, P_in, creepage, w_in, derivatives, j, out);
@@ -237,7 +248,7 @@ static void polach_pairs(const struct vtb_polach_consts *c, const double *P_in,
         eps[h] = c->stiffness * vtb_pair_load(creepage + 2 * h) / (P[h] * mu[h]);
         /* beyond 1e150 the force is saturated to round-off, and (k eps)^2
          * would overflow into NaN: polach_body caps it */
-        plain &= eps[h][0] < 1e150 && eps[h][1] < 1e150;
+        plain &= both_below(eps[h], cap);
         ae[h] = c->kA * eps[h];
         vtb_pair_store(se_a + 2 * h, c->kS * eps[h]);
     }
