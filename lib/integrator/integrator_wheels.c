@@ -4,6 +4,7 @@
  * S = K_ww - K_wb K_bb^-1 K_bw), Hertz through the rail's point compliance,
  * Polach creep, and the brake's lock/release complementarity.
  */
+#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -11,12 +12,37 @@
 #include "integrator_impl.h"
 #include "pair.h"
 
+/* The wheels' evaluation: its body inlined twice in one function, with
+ * and without the derivatives, each its own code. */
+#if defined(__GNUC__)
+#define WHEELS_INLINE static inline __attribute__((always_inline))
+#define WHEELS_NOINLINE static __attribute__((noinline))
+#else
+#define WHEELS_INLINE static inline
+#define WHEELS_NOINLINE static
+#endif
+
 /* Hertz against the rail seen through its compliance gz, for the car's
  * wheels at once: P = kH y^1.5 with y = D - gz P.  Each wheel runs its own
  * Newton iteration with its own stopping test, exactly as one wheel alone
  * would; they are advanced side by side because each iteration is a chain
  * of a square root and a division, and four independent chains overlap
  * where one waits. */
+#if VTB_HAVE_PAIR
+/* The lanes of x > 0 (a NaN's not), as a mask.  Where SSE2 is, by its
+ * comparison: GCC keeps a mask of the vector comparison x > 0.0 that is
+ * combined with another or kept across a loop as a vector of booleans,
+ * which it moves lane by lane through integer registers. */
+static inline vtb_mask pair_positive(vtb_pair x)
+{
+#if defined(__SSE2__)
+    return (vtb_mask)_mm_cmpgt_pd((__m128d)x, _mm_setzero_pd());
+#else
+    return x > 0.0;
+#endif
+}
+#endif
+
 static inline void hertz_with_compliance(double kH, const double *gz, const double *D,
                                          double *P, double *dP_dD, double *y_out,
                                          int derivatives)
@@ -37,7 +63,7 @@ static inline void hertz_with_compliance(double kH, const double *gz, const doub
         Dp[h] = vtb_pair_load(D + 2 * h);
         /* g(y) = y + gz kH y^1.5 - D is increasing and convex: Newton from
          * y = D decreases monotonically to the root. */
-        iterating[h] = on[h] = (Dp[h] > 0.0) & (g2[h] > 0.0);
+        iterating[h] = on[h] = pair_positive(Dp[h]) & pair_positive(g2[h]);
         any |= on[h];
         yp[h] = vtb_pair_select(on[h], Dp[h], one);
         a[h] = g2[h] * kH;       /* gz kH, as gz[k] * kH * y * sy groups it */
@@ -64,7 +90,7 @@ static inline void hertz_with_compliance(double kH, const double *gz, const doub
     /* the scalar form's end, lane by lane: P = kH y sqrt(y) and
      * dP/dD = kc / (1 + gz kc), kc = 1.5 kH sqrt(y), or 0 where D <= 0 */
     for (int h = 0; h < NP; ++h) {
-        const vtb_mask pos = Dp[h] > 0.0;
+        const vtb_mask pos = pair_positive(Dp[h]);
         const vtb_pair y = vtb_pair_select(iterating[h], yp[h], Dp[h]);
         const vtb_pair yr = vtb_pair_select(pos, y, one);
         const vtb_pair sy = vtb_pair_sqrt(yr);
@@ -117,17 +143,49 @@ static inline void hertz_with_compliance(double kH, const double *gz, const doub
 #endif
 }
 
+/* What the wheels' evaluations in one Newton solve share, formed once: the
+ * parts of their sums and products that depend on the step's start and
+ * the rail view only, each formed as the full expression forms it (the
+ * same operations in the same order on the same operands). */
+struct wheel_fixed {
+    double x[VTB_CAR_WHEELS];     /* x0 + wheel offset + q_x */
+    double slope[VTB_CAR_WHEELS]; /* rail top's slope: slope - dcz P_guess */
+    double gzP[VTB_CAR_WHEELS];   /* gz P_guess */
+    double gz_load[VTB_CAR_WHEELS];
+    /* Newmark's velocity a1 d - a4 v - a5 a: a4 v and a5 a, of the wheel's
+     * longitudinal (x) and spin (phi) DOFs */
+    double a4v_x[VTB_CAR_WHEELS], a5a_x[VTB_CAR_WHEELS];
+    double a4v_phi[VTB_CAR_WHEELS], a5a_phi[VTB_CAR_WHEELS];
+};
+
+static void fix_wheels(const vtb_integrator *it, const struct vtbi_car *car,
+                       const struct rail_view *rv, struct wheel_fixed *wf)
+{
+    const double gz = it->tp.has_track ? it->tp.gz : 0.0;
+    for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
+        const int gxi = DOF_XW(k), gpi = DOF_PHI(k);
+        wf->x[k] = car->x0 + car->vp.wheel_offset[k] + car->vs.q[gxi];
+        wf->slope[k] = rv->slope[k] - rv->dcz[k] * rv->P_guess[k];
+        wf->gzP[k] = gz * rv->P_guess[k];
+        wf->gz_load[k] = gz + rv->cz[k];
+        wf->a4v_x[k] = it->nm.a4 * car->vs.qd[gxi];
+        wf->a5a_x[k] = it->nm.a5 * car->vs.qdd[gxi];
+        wf->a4v_phi[k] = it->nm.a4 * car->vs.qd[gpi];
+        wf->a5a_phi[k] = it->nm.a5 * car->vs.qdd[gpi];
+    }
+}
+
 /* Wheel k's Hertz compression D (before the rail yields under the actual
  * load), the compliance gz that load sees and the rail top's slope along
  * the track; e receives the irregularity under the wheel. */
 static int wheel_geometry(vtb_integrator *it, struct vtbi_car *car, int k, const struct rail_view *rv,
-                          const double *dq, struct wheel_eval *e, double *D, double *gz_load,
-                          double *slope_out)
+                          const struct wheel_fixed *wf, const double *dq, struct wheel_eval *e,
+                          double *D)
 {
     const int iz = DOF_ZW(k) - NB, ix = DOF_XW(k) - NB;
-    const int gzi = DOF_ZW(k), gxi = DOF_XW(k);
+    const int gzi = DOF_ZW(k);
     double z = car->vs.q[gzi] + dq[iz];
-    double x = car->x0 + car->vp.wheel_offset[k] + car->vs.q[gxi] + dq[ix];
+    double x = wf->x[k] + dq[ix];
     double r, rs;
     if (vtb_irregularity_at(it->tp.track, x, &car->vs.hint_irr[k], &r, &rs) != 0)
         return vtb_fail(it->err, VTB_E_RANGE,
@@ -140,82 +198,221 @@ static int wheel_geometry(vtb_integrator *it, struct vtbi_car *car, int k, const
      * load, yielding by gz per newton more (the track's point compliance)
      * and by cz per newton of the actual load (the loaded element's own
      * bending, 0 when off): z_top = z + gz (P_guess - P) - cz P.  So the
-     * Hertz compression is y = D - (gz + cz) P.  Along the rail the top
-     * moves with the nodal slope and, the load moving with the wheel, with
-     * -dcz P_guess. */
-    double gz = it->tp.has_track ? it->tp.gz : 0.0;
-    double slope = rv->slope[k] - rv->dcz[k] * rv->P_guess[k];
-    double zr = rv->z[k] + slope * (x - rv->x_at[k]);
-    *D = zr + gz * rv->P_guess[k] + r - z;
-    *gz_load = gz + rv->cz[k];
-    *slope_out = slope;
+     * Hertz compression is y = D - (gz + cz) P (gz + cz: wf->gz_load).
+     * Along the rail the top moves with the nodal slope and, the load
+     * moving with the wheel, with -dcz P_guess (wf->slope). */
+    double zr = rv->z[k] + wf->slope[k] * (x - rv->x_at[k]);
+    *D = zr + wf->gzP[k] + r - z;
     return VTB_OK;
 }
 
-/* Wheel k's forces and, with derivatives, their derivatives, given its
- * Hertz load e->P and dP/dD from hertz_with_compliance; pc: the Polach
- * constants (vtb_polach_prepare of it->contact_p). */
-static inline void wheel_forces(const vtb_integrator *it, const struct vtbi_car *car, int k,
-                                const struct vtb_polach_consts *pc, const double *dq,
-                                double dP_dD, double slope, int derivatives,
-                                struct wheel_eval *e)
+/* A wheel's creep: its longitudinal and slip velocities, the slip's size
+ * and sign, the creepage and the speed it is relative to. */
+struct wheel_creep {
+    double v, slip, w, sgn, vv, cr;
+};
+
+/* Wheel k's creep at dq, as the Polach law is evaluated with it */
+static inline void wheel_creep(const vtb_integrator *it, const struct vtbi_car *car, int k,
+                               const struct wheel_fixed *wf, const double *dq,
+                               struct wheel_creep *c)
 {
     const double Rw = car->vp.veh[VTB_VEHICLE_RW];
     const int iphi = DOF_PHI(k) - NB, ix = DOF_XW(k) - NB;
-    const int gpi = DOF_PHI(k), gxi = DOF_XW(k);
+    const double a1 = it->nm.a1;
+    /* vtbi_newmark_velocity of the wheel's x and phi */
+    const double v = a1 * dq[ix] - wf->a4v_x[k] - wf->a5a_x[k];
+    const double om = a1 * dq[iphi] - wf->a4v_phi[k] - wf->a5a_phi[k];
+    const double vmin = it->contact_p[VTB_CONTACT_V_MIN];
+    c->v = v;
+    c->slip = v - Rw * om;
+    c->w = fabs(c->slip);
+    c->sgn = c->slip >= 0.0 ? 1.0 : -1.0;
+    c->vv = fabs(v) > vmin ? fabs(v) : vmin;
+    c->cr = c->w / c->vv;
+}
+
+/* Wheel k's forces and, with derivatives, their derivatives, given its
+ * Hertz load e->P and dP/dD from hertz_with_compliance, its creep c and
+ * the Polach law's values pr there (Polach contact; else c and pr NULL). */
+static inline void wheel_forces(const vtb_integrator *it, const struct vtbi_car *car, int k,
+                                const struct wheel_fixed *wf, double dP_dD,
+                                const struct wheel_creep *c, const struct vtb_polach4 *pr,
+                                int derivatives, struct wheel_eval *e)
+{
     if (derivatives) {
         e->dP_dz = -dP_dD;
-        e->dP_dx = dP_dD * (slope + e->r_slope);
+        e->dP_dx = dP_dD * (wf->slope[k] + e->r_slope);
         e->dF_dz = e->dF_dx = e->dF_dphi = 0.0;
     }
-    e->F = 0.0;
-    e->creepage = e->slip = 0.0;
-    e->mu = it->contact_p[VTB_CONTACT_MU0];
-    if (it->law != VTB_CONTACT_POLACH) return;
-    double a1 = it->nm.a1;
-    double v = vtbi_newmark_velocity(&it->nm, dq[ix], car->vs.qd[gxi], car->vs.qdd[gxi]);
-    double om = vtbi_newmark_velocity(&it->nm, dq[iphi], car->vs.qd[gpi], car->vs.qdd[gpi]);
-    double slip = v - Rw * om;
-    double w = fabs(slip), sgn = slip >= 0.0 ? 1.0 : -1.0;
-    double vmin = it->contact_p[VTB_CONTACT_V_MIN];
-    double vv = fabs(v) > vmin ? fabs(v) : vmin;
-    double cr = w / vv;
-    struct vtb_polach_result pr;
-    vtb_polach_eval_prepared(pc, e->P, cr, w, derivatives, &pr);
-    e->F = sgn * pr.force;
-    e->creepage = cr;
-    e->slip = slip;
-    e->mu = pr.mu;
+    if (c == NULL) {
+        e->F = 0.0;
+        e->creepage = e->slip = 0.0;
+        e->mu = it->contact_p[VTB_CONTACT_MU0];
+        return;
+    }
+    const double Rw = car->vp.veh[VTB_VEHICLE_RW];
+    const double a1 = it->nm.a1;
+    const double v = c->v, w = c->w, sgn = c->sgn, vv = c->vv;
+    const double vmin = it->contact_p[VTB_CONTACT_V_MIN];
+    e->F = sgn * pr->force[k];
+    e->creepage = c->cr;
+    e->slip = c->slip;
+    e->mu = pr->mu[k];
     if (!derivatives) return;
-    double dF_dslip = pr.d_creep / vv + pr.d_slip;
-    double dF_dv = fabs(v) > vmin ? sgn * pr.d_creep * (-w / (vv * vv)) * (v >= 0 ? 1.0 : -1.0)
+    const double d_creep = pr->d_creep[k];
+    double dF_dslip = d_creep / vv + pr->d_slip[k];
+    double dF_dv = fabs(v) > vmin ? sgn * d_creep * (-w / (vv * vv)) * (v >= 0 ? 1.0 : -1.0)
                                   : 0.0;
-    double dF_dP = sgn * pr.d_load;
+    double dF_dP = sgn * pr->d_load[k];
     e->dF_dx = (dF_dslip + dF_dv) * a1 + dF_dP * e->dP_dx;
     e->dF_dphi = -dF_dslip * Rw * a1;
     e->dF_dz = dF_dP * e->dP_dz;
 }
 
+#if VTB_HAVE_PAIR && defined(__SSE2__)
+/* x where the mask m is set, else y, by SSE2's logic (a mask of its
+ * comparisons: see pair_positive) */
+static inline vtb_pair pair_choose(__m128d m, vtb_pair x, vtb_pair y)
+{
+    return (vtb_pair)_mm_or_pd(_mm_and_pd(m, (__m128d)x), _mm_andnot_pd(m, (__m128d)y));
+}
+
+/* Lane 0 of a, lane 0 of b */
+static inline vtb_pair pair_of(double a, double b) { return (vtb_pair){a, b}; }
+
+/* wheel_creep, the Polach law and wheel_forces (Polach contact) for the
+ * car's four wheels, two a pair: each lane does the scalar forms'
+ * operations in their order; their choices (the slip's and the speed's
+ * sign, the speed floor v_min) by SSE2's comparisons, NaN lanes as the
+ * scalar tests take them (maxpd(|v|, v_min) is |v| > v_min ? |v| :
+ * v_min). */
+static inline void creep_forces_pairs(const vtb_integrator *it, const struct vtbi_car *car,
+                                      const struct vtb_polach_consts *pc,
+                                      const struct wheel_fixed *wf, const double *dq,
+                                      const double *P, const double *dP_dD, int derivatives,
+                                      struct wheel_eval *e)
+{
+    enum { NP = VTB_CAR_WHEELS / 2 };
+    const double Rw = car->vp.veh[VTB_VEHICLE_RW];
+    const double a1 = it->nm.a1;
+    const double vmin = it->contact_p[VTB_CONTACT_V_MIN];
+    const __m128d zero = _mm_setzero_pd(), vmin2 = _mm_set1_pd(vmin);
+    const vtb_pair one = {1.0, 1.0}, minus_one = {-1.0, -1.0};
+    const vtb_mask sign = {(long long)0x8000000000000000ULL, (long long)0x8000000000000000ULL};
+    double cr[VTB_CAR_WHEELS], w[VTB_CAR_WHEELS];
+    vtb_pair v[NP], slip[NP], wp[NP], sgn[NP], vv[NP], crp[NP];
+    for (int h = 0; h < NP; ++h) {
+        const int k0 = 2 * h, k1 = 2 * h + 1;
+        /* vtbi_newmark_velocity of the wheels' x and phi */
+        const vtb_pair dx = pair_of(dq[DOF_XW(k0) - NB], dq[DOF_XW(k1) - NB]);
+        const vtb_pair dphi = pair_of(dq[DOF_PHI(k0) - NB], dq[DOF_PHI(k1) - NB]);
+        v[h] = a1 * dx - vtb_pair_load(wf->a4v_x + k0) - vtb_pair_load(wf->a5a_x + k0);
+        const vtb_pair om =
+            a1 * dphi - vtb_pair_load(wf->a4v_phi + k0) - vtb_pair_load(wf->a5a_phi + k0);
+        slip[h] = v[h] - Rw * om;
+        wp[h] = (vtb_pair)((vtb_mask)slip[h] & ~sign);
+        sgn[h] = pair_choose(_mm_cmpge_pd((__m128d)slip[h], zero), one, minus_one);
+        const vtb_pair av = (vtb_pair)((vtb_mask)v[h] & ~sign);
+        vv[h] = (vtb_pair)_mm_max_pd((__m128d)av, vmin2);
+        crp[h] = wp[h] / vv[h];
+        vtb_pair_store(cr + k0, crp[h]);
+        vtb_pair_store(w + k0, wp[h]);
+    }
+    struct vtb_polach4 pr;
+    vtb_polach_eval4(pc, P, cr, w, derivatives, &pr);
+    for (int h = 0; h < NP; ++h) {
+        const int k0 = 2 * h, k1 = 2 * h + 1;
+        const vtb_pair F = sgn[h] * vtb_pair_load(pr.force + k0);
+        e[k0].F = F[0];
+        e[k1].F = F[1];
+        e[k0].creepage = crp[h][0];
+        e[k1].creepage = crp[h][1];
+        e[k0].slip = slip[h][0];
+        e[k1].slip = slip[h][1];
+        e[k0].mu = pr.mu[k0];
+        e[k1].mu = pr.mu[k1];
+        if (!derivatives) continue;
+        const vtb_pair dPD = vtb_pair_load(dP_dD + k0);
+        const vtb_pair dP_dz = -dPD;
+        const vtb_pair dP_dx = dPD * (vtb_pair_load(wf->slope + k0) +
+                                      pair_of(e[k0].r_slope, e[k1].r_slope));
+        const vtb_pair d_creep = vtb_pair_load(pr.d_creep + k0);
+        const vtb_pair dF_dslip = d_creep / vv[h] + vtb_pair_load(pr.d_slip + k0);
+        const vtb_pair av = (vtb_pair)((vtb_mask)v[h] & ~sign);
+        const vtb_pair sv = pair_choose(_mm_cmpge_pd((__m128d)v[h], zero), one, minus_one);
+        const vtb_pair dv = sgn[h] * d_creep * (-wp[h] / (vv[h] * vv[h])) * sv;
+        const vtb_pair dF_dv = (vtb_pair)_mm_and_pd(_mm_cmpgt_pd((__m128d)av, vmin2), (__m128d)dv);
+        const vtb_pair dF_dP = sgn[h] * vtb_pair_load(pr.d_load + k0);
+        const vtb_pair dF_dx = (dF_dslip + dF_dv) * a1 + dF_dP * dP_dx;
+        const vtb_pair dF_dphi = -dF_dslip * Rw * a1;
+        const vtb_pair dF_dz = dF_dP * dP_dz;
+        e[k0].dP_dz = dP_dz[0];
+        e[k1].dP_dz = dP_dz[1];
+        e[k0].dP_dx = dP_dx[0];
+        e[k1].dP_dx = dP_dx[1];
+        e[k0].dF_dx = dF_dx[0];
+        e[k1].dF_dx = dF_dx[1];
+        e[k0].dF_dphi = dF_dphi[0];
+        e[k1].dF_dphi = dF_dphi[1];
+        e[k0].dF_dz = dF_dz[0];
+        e[k1].dF_dz = dF_dz[1];
+    }
+}
+#endif
+
 /* The car's wheels at dq: geometry, Hertz, creep; the forces'
  * derivatives (for the Jacobian) only with derivatives, else e's are left
- * as they were. */
-static inline int evaluate_wheels(vtb_integrator *it, struct vtbi_car *car,
+ * as they were.  The Polach law for the four wheels at once
+ * (vtb_polach_eval4), pc its constants. */
+WHEELS_INLINE int evaluate_wheels_body(vtb_integrator *it, struct vtbi_car *car,
                                   const struct rail_view *rv, const struct vtb_polach_consts *pc,
-                                  const double *dq, int derivatives, struct wheel_eval *e)
+                                  const struct wheel_fixed *wf, const double *dq,
+                                  int derivatives, struct wheel_eval *e)
 {
-    double D[VTB_CAR_WHEELS], gz[VTB_CAR_WHEELS], slope[VTB_CAR_WHEELS];
+    double D[VTB_CAR_WHEELS];
     double P[VTB_CAR_WHEELS], dP_dD[VTB_CAR_WHEELS], y[VTB_CAR_WHEELS];
     for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
-        int s = wheel_geometry(it, car, k, rv, dq, &e[k], &D[k], &gz[k], &slope[k]);
+        int s = wheel_geometry(it, car, k, rv, wf, dq, &e[k], &D[k]);
         if (s != VTB_OK) return s;
     }
-    hertz_with_compliance(it->contact_p[VTB_CONTACT_KH], gz, D, P, dP_dD, y, derivatives);
+    hertz_with_compliance(it->contact_p[VTB_CONTACT_KH], wf->gz_load, D, P, dP_dD, y,
+                          derivatives);
     for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
         e[k].P = P[k];
         e[k].y = y[k];
-        wheel_forces(it, car, k, pc, dq, dP_dD[k], slope[k], derivatives, &e[k]);
     }
+    if (it->law != VTB_CONTACT_POLACH) {
+        for (int k = 0; k < VTB_CAR_WHEELS; ++k)
+            wheel_forces(it, car, k, wf, dP_dD[k], NULL, NULL, derivatives, &e[k]);
+        return VTB_OK;
+    }
+#if VTB_HAVE_PAIR && defined(__SSE2__)
+    creep_forces_pairs(it, car, pc, wf, dq, P, dP_dD, derivatives, e);
+#else
+    struct wheel_creep c[VTB_CAR_WHEELS];
+    double cr[VTB_CAR_WHEELS], w[VTB_CAR_WHEELS];
+    for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
+        wheel_creep(it, car, k, wf, dq, &c[k]);
+        cr[k] = c[k].cr;
+        w[k] = c[k].w;
+    }
+    struct vtb_polach4 pr;
+    vtb_polach_eval4(pc, P, cr, w, derivatives, &pr);
+    for (int k = 0; k < VTB_CAR_WHEELS; ++k)
+        wheel_forces(it, car, k, wf, dP_dD[k], &c[k], &pr, derivatives, &e[k]);
+#endif
     return VTB_OK;
+}
+
+/* evaluate_wheels_body for each case, its own code */
+WHEELS_NOINLINE int evaluate_wheels(vtb_integrator *it, struct vtbi_car *car,
+                                    const struct rail_view *rv, const struct vtb_polach_consts *pc,
+                                    const struct wheel_fixed *wf, const double *dq,
+                                    int derivatives, struct wheel_eval *e)
+{
+    if (derivatives) return evaluate_wheels_body(it, car, rv, pc, wf, dq, 1, e);
+    return evaluate_wheels_body(it, car, rv, pc, wf, dq, 0, e);
 }
 
 /* Kinematic constraints on wheel DOFs: returns 1 and the target increment
@@ -310,12 +507,12 @@ static void condensed_product(const struct vtbi_vehicle_plan *vp, const double *
  * condensed wheel equations (constraint rows: dq - target). */
 static int wheel_residual(vtb_integrator *it, struct vtbi_car *car, const double *gw,
                           const struct rail_view *rv, const struct vtb_polach_consts *pc,
-                          const int *locked, const double *torque,
-                          const struct wheel_constraints *wc, const double *dq,
-                          struct wheel_eval *e, double *r)
+                          const struct wheel_fixed *wf, const int *locked,
+                          const double *torque, const struct wheel_constraints *wc,
+                          const double *dq, struct wheel_eval *e, double *r)
 {
     const double Rw = car->vp.veh[VTB_VEHICLE_RW];
-    int s = evaluate_wheels(it, car, rv, pc, dq, 1, e);
+    int s = evaluate_wheels(it, car, rv, pc, wf, dq, 1, e);
     if (s != VTB_OK) return s;
     condensed_product(&car->vp, dq, r);
     for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
@@ -393,6 +590,38 @@ static double residual_norm(const struct vtbi_car *car, const struct wheel_const
     return sqrt(sum);
 }
 
+/* The largest correction of a Newton step in metres, the spin DOFs' as
+ * Rw phi; not finite (NaN or an infinity) if any is not.  Two DOFs a
+ * pair where the compiler has vector types: a DOF's correction is
+ * delta times 1 (itself, exactly) or Rw, and the largest of values >= 0
+ * is the same in any order. */
+static double largest_correction(double Rw, const double *delta)
+{
+#if VTB_HAVE_PAIR
+    const vtb_pair scale[3] = {{1.0, Rw}, {1.0, 1.0}, {Rw, 1.0}};
+    const vtb_mask sign = {(long long)0x8000000000000000ULL, (long long)0x8000000000000000ULL};
+    const vtb_pair huge = {DBL_MAX, DBL_MAX};
+    vtb_pair big = {0.0, 0.0};
+    vtb_mask finite = {-1, -1};
+    for (int h = 0; h < NW / 2; ++h) {
+        const vtb_pair c = (vtb_pair)((vtb_mask)(vtb_pair_load(delta + 2 * h) * scale[h % 3]) &
+                                      ~sign);
+        finite &= c <= huge; /* false for NaN and the infinities */
+        big = vtb_pair_select(c > big, c, big);
+    }
+    if ((finite[0] & finite[1]) == 0) return NAN;
+    return big[1] > big[0] ? big[1] : big[0];
+#else
+    double biggest = 0.0;
+    for (int a = 0; a < NW; ++a) {
+        double corr = a % 3 == 1 ? Rw * delta[a] : delta[a];
+        if (!vtb_finite(corr)) return corr;
+        if (fabs(corr) > biggest) biggest = fabs(corr);
+    }
+    return biggest;
+#endif
+}
+
 /* Newton on the 12 wheel DOFs for the given lock pattern.  dq (12) holds
  * the initial guess and receives the solution; e[VTB_CAR_WHEELS] the wheel forces.
  * The creep force saturates (an arctan-like curve), on which plain Newton
@@ -410,16 +639,20 @@ static int newton_wheels(vtb_integrator *it, struct vtbi_car *car, const double 
     int piv[NW];
     struct wheel_constraints wc;
     struct vtb_polach_consts pc;
+    struct wheel_fixed wf;
     vtb_polach_prepare(it->contact_p, &pc);
+    fix_wheels(it, car, rv, &wf);
     find_constraints(it, car, locked, t1, &wc);
     /* J keeps S's spin structure unless a locked wheel's caliper reaction
      * couples its spin to the bogie's other rows */
     int spin = car->vp.S_spin;
     if (car->vp.veh[VTB_VEHICLE_BRAKE_REACTION] != 0.0)
         for (int k = 0; k < VTB_CAR_WHEELS; ++k) spin &= !locked[k];
-    int s = wheel_residual(it, car, gw, rv, &pc, locked, torque, &wc, dq, e, r);
+    int s = wheel_residual(it, car, gw, rv, &pc, &wf, locked, torque, &wc, dq, e, r);
     if (s != VTB_OK) return s;
-    double norm = residual_norm(car, &wc, r);
+    /* the first residual's size is wanted only by a first correction
+     * that is not accepted (the backtracking's test) */
+    double norm = 0.0;
     for (int iter = 0; iter < NEWTON_MAX; ++iter) {
         wheel_jacobian(car, locked, &wc, e, J);
         memcpy(delta, r, sizeof delta);
@@ -435,13 +668,9 @@ static int newton_wheels(vtb_integrator *it, struct vtbi_car *car, const double 
         }
         if (spin_factor) vtb_lu_solve_spin(J, delta);
         else vtb_lu_solve(NW, J, piv, delta);
-        double biggest = 0.0;
-        for (int a = 0; a < NW; ++a) {
-            double corr = a % 3 == 1 ? Rw * delta[a] : delta[a];
-            if (!vtb_finite(corr))
-                return vtb_fail(it->err, VTB_E_NUMERIC, "vehicle Newton diverged at t = %g s", t1);
-            if (fabs(corr) > biggest) biggest = fabs(corr);
-        }
+        const double biggest = largest_correction(Rw, delta);
+        if (!vtb_finite(biggest))
+            return vtb_fail(it->err, VTB_E_NUMERIC, "vehicle Newton diverged at t = %g s", t1);
         /* Newton converges quadratically: after a correction below
          * NEWTON_ACCEPT the remaining error is far below round-off, so the
          * corrected point is accepted without a confirming iteration. */
@@ -449,13 +678,14 @@ static int newton_wheels(vtb_integrator *it, struct vtbi_car *car, const double 
             for (int a = 0; a < NW; ++a) dq[a] -= delta[a];
             /* the wheel forces there (neither its residual nor the forces'
              * derivatives are wanted) */
-            return evaluate_wheels(it, car, rv, &pc, dq, 0, e);
+            return evaluate_wheels(it, car, rv, &pc, &wf, dq, 0, e);
         }
+        if (iter == 0) norm = residual_norm(car, &wc, r);
         double lambda = 1.0, norm_trial = norm;
         for (int halving = 0; halving < NEWTON_HALVINGS; ++halving, lambda *= 0.5) {
             for (int a = 0; a < NW; ++a) trial[a] = dq[a] - lambda * delta[a];
-            s = wheel_residual(it, car, gw, rv, &pc, locked, torque, &wc, trial, e_trial,
-                               r_trial);
+            s = wheel_residual(it, car, gw, rv, &pc, &wf, locked, torque, &wc, trial,
+                               e_trial, r_trial);
             if (s != VTB_OK) return s;
             norm_trial = residual_norm(car, &wc, r_trial);
             if (norm_trial <= (1.0 - ARMIJO_C * lambda) * norm) break;
