@@ -219,12 +219,29 @@ static int point_load_local(const vtb_integrator *it, int r)
 void vtbi_add_wheel_loads(const struct vtb_rail_point *pt, const double *P, const double *F,
                           double *f)
 {
-    for (int k = 0; k < VTB_CAR_WHEELS; ++k)
+    for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
+#if VTB_HAVE_PAIR
+        /* the element's six DOFs free and in a row (the free DOFs are
+         * numbered in node and DOF order, so six that span five numbers
+         * are all free and consecutive): two a pair, each lane the
+         * scalar expression below */
+        const int d0 = pt[k].dof[0];
+        if (d0 >= 0 && pt[k].dof[5] == d0 + 5) {
+            const vtb_pair mP = {-P[k], -P[k]}, Fk = {F[k], F[k]};
+            double *fr = f + d0;
+            for (int a = 0; a < 6; a += 2)
+                vtb_pair_store(fr + a, vtb_pair_load(fr + a) +
+                                           (mP * vtb_pair_load(pt[k].nz + a) +
+                                            Fk * vtb_pair_load(pt[k].nx + a)));
+            continue;
+        }
+#endif
         for (int a = 0; a < 6; ++a) {
             int d = pt[k].dof[a];
             if (d < 0) continue;
             f[d] += -P[k] * pt[k].nz[a] + F[k] * pt[k].nx[a];
         }
+    }
 }
 
 /* Second and later vehicle/track passes change only the wheel loads: the
