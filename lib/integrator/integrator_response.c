@@ -130,7 +130,20 @@ static inline void window_run(const double *restrict f, const double *t[2][2], i
     vtb_pair a00 = {0.0, 0.0}, a01 = a00, a10 = a00, a11 = a00;
     const double *t00 = t[0][0] + o2, *t01 = t[0][1] + o2, *t10 = t[1][0] + o2,
                  *t11 = t[1][1] + o2;
-    for (int i = 0; i < m; ++i) {
+    int i = 0;
+    /* two nodes a pass, each added in turn (the same sums) */
+    for (; i + 2 <= m; i += 2) {
+        const vtb_pair fj = vtb_pair_load(f + 3 * i), fk = vtb_pair_load(f + 3 * i + 3);
+        a00 += vtb_pair_load(t00 + 2 * i) * fj;
+        a01 += vtb_pair_load(t01 + 2 * i) * fj;
+        a10 += vtb_pair_load(t10 + 2 * i) * fj;
+        a11 += vtb_pair_load(t11 + 2 * i) * fj;
+        a00 += vtb_pair_load(t00 + 2 * i + 2) * fk;
+        a01 += vtb_pair_load(t01 + 2 * i + 2) * fk;
+        a10 += vtb_pair_load(t10 + 2 * i + 2) * fk;
+        a11 += vtb_pair_load(t11 + 2 * i + 2) * fk;
+    }
+    if (i < m) {
         const vtb_pair fj = vtb_pair_load(f + 3 * i);
         a00 += vtb_pair_load(t00 + 2 * i) * fj;
         a01 += vtb_pair_load(t01 + 2 * i) * fj;
