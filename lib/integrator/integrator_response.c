@@ -444,8 +444,8 @@ struct axial_load {
  * end nodes a g0[0] + b 0 = a g0[0] and a 0 + b g1[lx - 1] = b g1[lx - 1]
  * exactly: the padded sweep over any stretch round the window adds what
  * the window's sweep adds, bit for bit. */
-static int axial_load_padded(const vtb_integrator *it, int e, double a, double b,
-                             struct axial_load *w)
+static inline int axial_load_padded(const vtb_integrator *it, int e, double a, double b,
+                                    struct axial_load *w)
 {
     if (!vtb_finite(a) || !vtb_finite(b) || !signbit(a) != !signbit(b)) return 0;
     const struct vtb_fe *fe = &it->tp.fe;
@@ -454,7 +454,8 @@ static int axial_load_padded(const vtb_integrator *it, int e, double a, double b
     w->a = a;
     w->b = b;
     w->g0 = axial_padded(it, phase(e, ps), neg);
-    w->g1 = axial_padded(it, phase(n1, ps), neg) - 1;
+    /* one element a span: both nodes' rows are phase 0's */
+    w->g1 = (ps == 1 ? w->g0 : axial_padded(it, phase(n1, ps), neg)) - 1;
     w->s = e - wx < 0 ? e - wx + nn : e - wx;
     w->r = fe->node_dof[3 * w->s] + 2;
     return 1;
