@@ -50,7 +50,7 @@ static void element_matrices(const double *p, double l, double ke[36], double me
 
 static void element_dofs(const struct vtb_fe *fe, int e, int dof[6])
 {
-    int n0 = e, n1 = (e + 1) % fe->n_nodes;
+    int n0 = e, n1 = e + 1 == fe->n_nodes ? 0 : e + 1; /* e < n_elements <= n_nodes */
     for (int d = 0; d < 3; ++d) {
         dof[d] = fe->node_dof[3 * n0 + d];
         dof[3 + d] = fe->node_dof[3 * n1 + d];
