@@ -122,9 +122,11 @@ static inline int phase(int i, int ps)
 }
 
 /* acc[k][d] += the lanes of t[k][d][o2 + 2 i + l] f[3 i + l] over m nodes
- * i (l the node's z and rotation), summed in the run first. */
+ * i (l the node's z and rotation), summed in the run first; or, if set,
+ * acc[k][d] = those sums (as += onto +0: a sum that starts at +0 is never
+ * -0, and +0 + x = x for every other x). */
 static inline void window_run(const double *restrict f, const double *t[2][2], int o2,
-                              int m, double acc[2][2][2])
+                              int m, double acc[2][2][2], int set)
 {
 #if VTB_HAVE_PAIR
     vtb_pair a00 = {0.0, 0.0}, a01 = a00, a10 = a00, a11 = a00;
@@ -150,6 +152,13 @@ static inline void window_run(const double *restrict f, const double *t[2][2], i
         a10 += vtb_pair_load(t10 + 2 * i) * fj;
         a11 += vtb_pair_load(t11 + 2 * i) * fj;
     }
+    if (set) {
+        vtb_pair_store(acc[0][0], a00);
+        vtb_pair_store(acc[0][1], a01);
+        vtb_pair_store(acc[1][0], a10);
+        vtb_pair_store(acc[1][1], a11);
+        return;
+    }
     vtb_pair_store(acc[0][0], vtb_pair_load(acc[0][0]) + a00);
     vtb_pair_store(acc[0][1], vtb_pair_load(acc[0][1]) + a01);
     vtb_pair_store(acc[1][0], vtb_pair_load(acc[1][0]) + a10);
@@ -160,7 +169,7 @@ static inline void window_run(const double *restrict f, const double *t[2][2], i
             for (int l = 0; l < 2; ++l) {
                 double sum = 0.0;
                 for (int i = 0; i < m; ++i) sum += t[k][d][o2 + 2 * i + l] * f[3 * i + l];
-                acc[k][d][l] += sum;
+                acc[k][d][l] = set ? sum : acc[k][d][l] + sum;
             }
 #endif
 }
@@ -191,14 +200,19 @@ int vtbi_rail_point_response(const vtb_integrator *it, const struct vtb_rail_poi
     int j = n0 - w;
     if (j < 0) j += nn;
     int r = fe->node_dof[3 * j];
-    double acc[2][2][2] = {{{0.0}}};
-    for (int o = -w; o <= w + 1;) {
-        int m = (n - r + 2) / 3; /* nodes from r before the wrap */
-        if (m > w + 2 - o) m = w + 2 - o;
-        window_run(f + r, t, 2 * o, m, acc);
-        o += m;
-        r += 3 * m;
-        if (r >= n) r -= n;
+    double acc[2][2][2];
+    if (r + 3 * (2 * w + 1) < n) { /* one run */
+        window_run(f + r, t, -2 * w, 2 * w + 2, acc, 1);
+    } else {
+        memset(acc, 0, sizeof acc);
+        for (int o = -w; o <= w + 1;) {
+            int m = (n - r + 2) / 3; /* nodes from r before the wrap */
+            if (m > w + 2 - o) m = w + 2 - o;
+            window_run(f + r, t, 2 * o, m, acc, 0);
+            o += m;
+            r += 3 * m;
+            if (r >= n) r -= n;
+        }
     }
     /* the point's nodal weights on the z and rotation DOFs of n0, n1 */
     const double wt[2][2] = {{pt->nz[0], pt->nz[1]}, {pt->nz[3], pt->nz[4]}};
