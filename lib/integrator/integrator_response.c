@@ -400,6 +400,18 @@ static inline void axial_run(double *restrict u, int m, double a, double b,
         return;
     }
 #if VTB_HAVE_PAIR
+    for (; i + 4 <= m; i += 4) { /* two pairs a pass */
+        vtb_pair t = a * vtb_pair_load(p0 + i) + b * vtb_pair_load(p1 + i);
+        vtb_pair w = c * vtb_pair_load(q0 + i) + d * vtb_pair_load(q1 + i);
+        vtb_pair v = (vtb_pair){u[3 * i], u[3 * i + 3]} + t + w;
+        vtb_pair t2 = a * vtb_pair_load(p0 + i + 2) + b * vtb_pair_load(p1 + i + 2);
+        vtb_pair w2 = c * vtb_pair_load(q0 + i + 2) + d * vtb_pair_load(q1 + i + 2);
+        vtb_pair v2 = (vtb_pair){u[3 * i + 6], u[3 * i + 9]} + t2 + w2;
+        u[3 * i] = v[0];
+        u[3 * i + 3] = v[1];
+        u[3 * i + 6] = v2[0];
+        u[3 * i + 9] = v2[1];
+    }
     for (; i + 2 <= m; i += 2) {
         vtb_pair t = a * vtb_pair_load(p0 + i) + b * vtb_pair_load(p1 + i);
         vtb_pair w = c * vtb_pair_load(q0 + i) + d * vtb_pair_load(q1 + i);
