@@ -121,6 +121,16 @@ static inline int phase(int i, int ps)
     return ps == 1 ? 0 : i % ps;
 }
 
+#if VTB_HAVE_PAIR
+/* Node i's products with f, each load's lanes added to its sum. */
+static inline void window_node(const double *restrict f, const double *const tt[4], int i,
+                               vtb_pair sum[4])
+{
+    const vtb_pair fi = vtb_pair_load(f + 3 * i);
+    for (int q = 0; q < 4; ++q) sum[q] += vtb_pair_load(tt[q] + 2 * i) * fi;
+}
+#endif
+
 /* acc[k][d] += the lanes of t[k][d][o2 + 2 i + l] f[3 i + l] over m nodes
  * i (l the node's z and rotation), summed in the run first; or, if set,
  * acc[k][d] = those sums (as += onto +0: a sum that starts at +0 is never
@@ -129,40 +139,16 @@ static inline void window_run(const double *restrict f, const double *t[2][2], i
                               int m, double acc[2][2][2], int set)
 {
 #if VTB_HAVE_PAIR
-    vtb_pair a00 = {0.0, 0.0}, a01 = a00, a10 = a00, a11 = a00;
-    const double *t00 = t[0][0] + o2, *t01 = t[0][1] + o2, *t10 = t[1][0] + o2,
-                 *t11 = t[1][1] + o2;
+    const double *tt[4] = {t[0][0] + o2, t[0][1] + o2, t[1][0] + o2, t[1][1] + o2};
+    vtb_pair sum[4] = {{0.0, 0.0}, {0.0, 0.0}, {0.0, 0.0}, {0.0, 0.0}};
     int i = 0;
-    /* two nodes a pass, each added in turn (the same sums) */
-    for (; i + 2 <= m; i += 2) {
-        const vtb_pair fj = vtb_pair_load(f + 3 * i), fk = vtb_pair_load(f + 3 * i + 3);
-        a00 += vtb_pair_load(t00 + 2 * i) * fj;
-        a01 += vtb_pair_load(t01 + 2 * i) * fj;
-        a10 += vtb_pair_load(t10 + 2 * i) * fj;
-        a11 += vtb_pair_load(t11 + 2 * i) * fj;
-        a00 += vtb_pair_load(t00 + 2 * i + 2) * fk;
-        a01 += vtb_pair_load(t01 + 2 * i + 2) * fk;
-        a10 += vtb_pair_load(t10 + 2 * i + 2) * fk;
-        a11 += vtb_pair_load(t11 + 2 * i + 2) * fk;
+    for (; i + 4 <= m; i += 4) /* four nodes a pass, each added in turn (the same sums) */
+        for (int k = 0; k < 4; ++k) window_node(f, tt, i + k, sum);
+    for (; i < m; ++i) window_node(f, tt, i, sum);
+    for (int q = 0; q < 4; ++q) {
+        double *aq = acc[q >> 1][q & 1];
+        vtb_pair_store(aq, set ? sum[q] : vtb_pair_load(aq) + sum[q]);
     }
-    if (i < m) {
-        const vtb_pair fj = vtb_pair_load(f + 3 * i);
-        a00 += vtb_pair_load(t00 + 2 * i) * fj;
-        a01 += vtb_pair_load(t01 + 2 * i) * fj;
-        a10 += vtb_pair_load(t10 + 2 * i) * fj;
-        a11 += vtb_pair_load(t11 + 2 * i) * fj;
-    }
-    if (set) {
-        vtb_pair_store(acc[0][0], a00);
-        vtb_pair_store(acc[0][1], a01);
-        vtb_pair_store(acc[1][0], a10);
-        vtb_pair_store(acc[1][1], a11);
-        return;
-    }
-    vtb_pair_store(acc[0][0], vtb_pair_load(acc[0][0]) + a00);
-    vtb_pair_store(acc[0][1], vtb_pair_load(acc[0][1]) + a01);
-    vtb_pair_store(acc[1][0], vtb_pair_load(acc[1][0]) + a10);
-    vtb_pair_store(acc[1][1], vtb_pair_load(acc[1][1]) + a11);
 #else
     for (int k = 0; k < 2; ++k)
         for (int d = 0; d < 2; ++d)
