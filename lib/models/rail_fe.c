@@ -51,10 +51,15 @@ static void element_matrices(const double *p, double l, double ke[36], double me
 static void element_dofs(const struct vtb_fe *fe, int e, int dof[6])
 {
     int n0 = e, n1 = e + 1 == fe->n_nodes ? 0 : e + 1; /* e < n_elements <= n_nodes */
-    for (int d = 0; d < 3; ++d) {
-        dof[d] = fe->node_dof[3 * n0 + d];
-        dof[3 + d] = fe->node_dof[3 * n1 + d];
-    }
+    /* all read before any is written: no overlap of dof and node_dof to test */
+    const int *p0 = fe->node_dof + 3 * n0, *p1 = fe->node_dof + 3 * n1;
+    const int d0 = p0[0], d1 = p0[1], d2 = p0[2], d3 = p1[0], d4 = p1[1], d5 = p1[2];
+    dof[0] = d0;
+    dof[1] = d1;
+    dof[2] = d2;
+    dof[3] = d3;
+    dof[4] = d4;
+    dof[5] = d5;
 }
 
 /* Build the mesh, the CSR pattern (a DOF couples with the DOFs of its own
