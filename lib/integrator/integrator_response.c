@@ -462,12 +462,17 @@ static inline int axial_load_padded(const vtb_integrator *it, int e, double a, d
     if (!vtb_finite(a) || !vtb_finite(b) || !signbit(a) != !signbit(b)) return 0;
     const struct vtb_fe *fe = &it->tp.fe;
     const int nn = fe->n_nodes, ps = fe->per_span, wx = it->tp.green_wx;
-    const int n1 = e + 1 == nn ? 0 : e + 1, neg = signbit(a) == 0; /* the zero's sign */
+    const int neg = signbit(a) == 0; /* the zero's sign */
     w->a = a;
     w->b = b;
-    w->g0 = axial_padded(it, phase(e, ps), neg);
-    /* one element a span: both nodes' rows are phase 0's */
-    w->g1 = (ps == 1 ? w->g0 : axial_padded(it, phase(n1, ps), neg)) - 1;
+    if (ps == 1) { /* one element a span: both nodes' rows are phase 0's */
+        w->g0 = axial_padded(it, 0, neg);
+        w->g1 = w->g0 - 1;
+    } else {
+        const int n1 = e + 1 == nn ? 0 : e + 1;
+        w->g0 = axial_padded(it, e % ps, neg);
+        w->g1 = axial_padded(it, n1 % ps, neg) - 1;
+    }
     w->s = e - wx < 0 ? e - wx + nn : e - wx;
     w->r = fe->node_dof[3 * w->s] + 2;
     return 1;
