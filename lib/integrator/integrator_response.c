@@ -121,33 +121,41 @@ static inline int phase(int i, int ps)
     return ps == 1 ? 0 : i % ps;
 }
 
+#if VTB_HAVE_PAIR
+/* Node i's products with f, each load's lanes added to its sum. */
+static inline void window_node(const double *restrict f, const double *const tt[4], int i,
+                               vtb_pair sum[4])
+{
+    const vtb_pair fi = vtb_pair_load(f + 3 * i);
+    for (int q = 0; q < 4; ++q) sum[q] += vtb_pair_load(tt[q] + 2 * i) * fi;
+}
+#endif
+
 /* acc[k][d] += the lanes of t[k][d][o2 + 2 i + l] f[3 i + l] over m nodes
- * i (l the node's z and rotation), summed in the run first. */
+ * i (l the node's z and rotation), summed in the run first; or, if set,
+ * acc[k][d] = those sums (as += onto +0: a sum that starts at +0 is never
+ * -0, and +0 + x = x for every other x). */
 static inline void window_run(const double *restrict f, const double *t[2][2], int o2,
-                              int m, double acc[2][2][2])
+                              int m, double acc[2][2][2], int set)
 {
 #if VTB_HAVE_PAIR
-    vtb_pair a00 = {0.0, 0.0}, a01 = a00, a10 = a00, a11 = a00;
-    const double *t00 = t[0][0] + o2, *t01 = t[0][1] + o2, *t10 = t[1][0] + o2,
-                 *t11 = t[1][1] + o2;
-    for (int i = 0; i < m; ++i) {
-        const vtb_pair fj = vtb_pair_load(f + 3 * i);
-        a00 += vtb_pair_load(t00 + 2 * i) * fj;
-        a01 += vtb_pair_load(t01 + 2 * i) * fj;
-        a10 += vtb_pair_load(t10 + 2 * i) * fj;
-        a11 += vtb_pair_load(t11 + 2 * i) * fj;
+    const double *tt[4] = {t[0][0] + o2, t[0][1] + o2, t[1][0] + o2, t[1][1] + o2};
+    vtb_pair sum[4] = {{0.0, 0.0}, {0.0, 0.0}, {0.0, 0.0}, {0.0, 0.0}};
+    int i = 0;
+    for (; i + 4 <= m; i += 4) /* four nodes a pass, each added in turn (the same sums) */
+        for (int k = 0; k < 4; ++k) window_node(f, tt, i + k, sum);
+    for (; i < m; ++i) window_node(f, tt, i, sum);
+    for (int q = 0; q < 4; ++q) {
+        double *aq = acc[q >> 1][q & 1];
+        vtb_pair_store(aq, set ? sum[q] : vtb_pair_load(aq) + sum[q]);
     }
-    vtb_pair_store(acc[0][0], vtb_pair_load(acc[0][0]) + a00);
-    vtb_pair_store(acc[0][1], vtb_pair_load(acc[0][1]) + a01);
-    vtb_pair_store(acc[1][0], vtb_pair_load(acc[1][0]) + a10);
-    vtb_pair_store(acc[1][1], vtb_pair_load(acc[1][1]) + a11);
 #else
     for (int k = 0; k < 2; ++k)
         for (int d = 0; d < 2; ++d)
             for (int l = 0; l < 2; ++l) {
                 double sum = 0.0;
                 for (int i = 0; i < m; ++i) sum += t[k][d][o2 + 2 * i + l] * f[3 * i + l];
-                acc[k][d][l] += sum;
+                acc[k][d][l] = set ? sum : acc[k][d][l] + sum;
             }
 #endif
 }
@@ -178,14 +186,19 @@ int vtbi_rail_point_response(const vtb_integrator *it, const struct vtb_rail_poi
     int j = n0 - w;
     if (j < 0) j += nn;
     int r = fe->node_dof[3 * j];
-    double acc[2][2][2] = {{{0.0}}};
-    for (int o = -w; o <= w + 1;) {
-        int m = (n - r + 2) / 3; /* nodes from r before the wrap */
-        if (m > w + 2 - o) m = w + 2 - o;
-        window_run(f + r, t, 2 * o, m, acc);
-        o += m;
-        r += 3 * m;
-        if (r >= n) r -= n;
+    double acc[2][2][2];
+    if (r + 3 * (2 * w + 1) < n) { /* one run */
+        window_run(f + r, t, -2 * w, 2 * w + 2, acc, 1);
+    } else {
+        memset(acc, 0, sizeof acc);
+        for (int o = -w; o <= w + 1;) {
+            int m = (n - r + 2) / 3; /* nodes from r before the wrap */
+            if (m > w + 2 - o) m = w + 2 - o;
+            window_run(f + r, t, 2 * o, m, acc, 0);
+            o += m;
+            r += 3 * m;
+            if (r >= n) r -= n;
+        }
     }
     /* the point's nodal weights on the z and rotation DOFs of n0, n1 */
     const double wt[2][2] = {{pt->nz[0], pt->nz[1]}, {pt->nz[3], pt->nz[4]}};
@@ -219,12 +232,29 @@ static int point_load_local(const vtb_integrator *it, int r)
 void vtbi_add_wheel_loads(const struct vtb_rail_point *pt, const double *P, const double *F,
                           double *f)
 {
-    for (int k = 0; k < VTB_CAR_WHEELS; ++k)
+    for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
+#if VTB_HAVE_PAIR
+        /* the element's six DOFs free and in a row (the free DOFs are
+         * numbered in node and DOF order, so six that span five numbers
+         * are all free and consecutive): two a pair, each lane the
+         * scalar expression below */
+        const int d0 = pt[k].dof[0];
+        if (d0 >= 0 && pt[k].dof[5] == d0 + 5) {
+            const vtb_pair mP = {-P[k], -P[k]}, Fk = {F[k], F[k]};
+            double *fr = f + d0;
+            for (int a = 0; a < 6; a += 2)
+                vtb_pair_store(fr + a, vtb_pair_load(fr + a) +
+                                           (mP * vtb_pair_load(pt[k].nz + a) +
+                                            Fk * vtb_pair_load(pt[k].nx + a)));
+            continue;
+        }
+#endif
         for (int a = 0; a < 6; ++a) {
             int d = pt[k].dof[a];
             if (d < 0) continue;
             f[d] += -P[k] * pt[k].nz[a] + F[k] * pt[k].nx[a];
         }
+    }
 }
 
 /* Second and later vehicle/track passes change only the wheel loads: the
@@ -356,6 +386,18 @@ static inline void axial_run(double *restrict u, int m, double a, double b,
         return;
     }
 #if VTB_HAVE_PAIR
+    for (; i + 4 <= m; i += 4) { /* two pairs a pass */
+        vtb_pair t = a * vtb_pair_load(p0 + i) + b * vtb_pair_load(p1 + i);
+        vtb_pair w = c * vtb_pair_load(q0 + i) + d * vtb_pair_load(q1 + i);
+        vtb_pair v = (vtb_pair){u[3 * i], u[3 * i + 3]} + t + w;
+        vtb_pair t2 = a * vtb_pair_load(p0 + i + 2) + b * vtb_pair_load(p1 + i + 2);
+        vtb_pair w2 = c * vtb_pair_load(q0 + i + 2) + d * vtb_pair_load(q1 + i + 2);
+        vtb_pair v2 = (vtb_pair){u[3 * i + 6], u[3 * i + 9]} + t2 + w2;
+        u[3 * i] = v[0];
+        u[3 * i + 3] = v[1];
+        u[3 * i + 6] = v2[0];
+        u[3 * i + 9] = v2[1];
+    }
     for (; i + 2 <= m; i += 2) {
         vtb_pair t = a * vtb_pair_load(p0 + i) + b * vtb_pair_load(p1 + i);
         vtb_pair w = c * vtb_pair_load(q0 + i) + d * vtb_pair_load(q1 + i);
@@ -414,17 +456,23 @@ struct axial_load {
  * end nodes a g0[0] + b 0 = a g0[0] and a 0 + b g1[lx - 1] = b g1[lx - 1]
  * exactly: the padded sweep over any stretch round the window adds what
  * the window's sweep adds, bit for bit. */
-static int axial_load_padded(const vtb_integrator *it, int e, double a, double b,
-                             struct axial_load *w)
+static inline int axial_load_padded(const vtb_integrator *it, int e, double a, double b,
+                                    struct axial_load *w)
 {
     if (!vtb_finite(a) || !vtb_finite(b) || !signbit(a) != !signbit(b)) return 0;
     const struct vtb_fe *fe = &it->tp.fe;
     const int nn = fe->n_nodes, ps = fe->per_span, wx = it->tp.green_wx;
-    const int n1 = e + 1 == nn ? 0 : e + 1, neg = signbit(a) == 0; /* the zero's sign */
+    const int neg = signbit(a) == 0; /* the zero's sign */
     w->a = a;
     w->b = b;
-    w->g0 = axial_padded(it, phase(e, ps), neg);
-    w->g1 = axial_padded(it, phase(n1, ps), neg) - 1;
+    if (ps == 1) { /* one element a span: both nodes' rows are phase 0's */
+        w->g0 = axial_padded(it, 0, neg);
+        w->g1 = w->g0 - 1;
+    } else {
+        const int n1 = e + 1 == nn ? 0 : e + 1;
+        w->g0 = axial_padded(it, e % ps, neg);
+        w->g1 = axial_padded(it, n1 % ps, neg) - 1;
+    }
     w->s = e - wx < 0 ? e - wx + nn : e - wx;
     w->r = fe->node_dof[3 * w->s] + 2;
     return 1;
