@@ -568,6 +568,12 @@ VTB_HIDDEN void vtbi_hertz_with_compliance(double kH, const double *gz, const do
 /* Solve a car for one rail view (see integrator_wheels.c). */
 VTB_HIDDEN int vtbi_solve_vehicle(vtb_integrator *it, struct vtbi_car *car,
                                   struct vtbi_car_step *cs, double t1, int warm);
+/* vtbi_solve_vehicle of car0 and then of car1, their solves run side
+ * by side: the same results, bit for bit, and the same status (car0's
+ * failure, else car1's). */
+VTB_HIDDEN int vtbi_solve_vehicle2(vtb_integrator *it, struct vtbi_car *car0,
+                                   struct vtbi_car_step *cs0, struct vtbi_car *car1,
+                                   struct vtbi_car_step *cs1, double t1, int warm);
 
 /* ---- the step (integrator_step.c) ---- */
 

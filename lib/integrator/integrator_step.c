@@ -463,10 +463,17 @@ static int step_couple(vtb_integrator *it, struct vtbi_step *st)
     int iter, converged = 0;
     for (iter = 1; iter <= st->max_iter; ++iter) {
         int s = load_track(it, st, iter);
-        for (int c = 0; c < it->n_cars && s == VTB_OK; ++c) {
+        /* two cars at a time, side by side (the same as in turn) */
+        for (int c = 0; c < it->n_cars && s == VTB_OK; c += 2) {
             struct vtbi_car_step *cs = &it->car_steps[c];
-            if (it->n_couplers > 0) vtbi_car_coupler_pull(it, c, &cs->coupler_x, &cs->coupler_th);
-            s = vtbi_solve_vehicle(it, &it->cars[c], cs, st->t1, iter > 1);
+            const int pair = c + 1 < it->n_cars;
+            if (it->n_couplers > 0) {
+                vtbi_car_coupler_pull(it, c, &cs->coupler_x, &cs->coupler_th);
+                if (pair) vtbi_car_coupler_pull(it, c + 1, &cs[1].coupler_x, &cs[1].coupler_th);
+            }
+            s = pair ? vtbi_solve_vehicle2(it, &it->cars[c], cs, &it->cars[c + 1], cs + 1,
+                                           st->t1, iter > 1)
+                     : vtbi_solve_vehicle(it, &it->cars[c], cs, st->t1, iter > 1);
         }
         if (s != VTB_OK) return step_fail(it, s);
         /* every contact force the rail was loaded with must have settled,

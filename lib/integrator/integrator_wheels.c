@@ -43,9 +43,9 @@ static inline vtb_mask pair_positive(vtb_pair x)
 }
 #endif
 
-static inline void hertz_with_compliance(double kH, const double *gz, const double *D,
-                                         double *P, double *dP_dD, double *y_out,
-                                         int derivatives)
+WHEELS_INLINE void hertz_with_compliance_n(int n, double kH, const double *gz, const double *D,
+                                           double *P, double *dP_dD, double *y_out,
+                                           int derivatives)
 {
 #if VTB_HAVE_PAIR
     /* Two wheels a pair, both pairs side by side: each lane does the scalar
@@ -53,9 +53,10 @@ static inline void hertz_with_compliance(double kH, const double *gz, const doub
      * keeps its y (the same roundings, the same iterations).  A lane that
      * never iterates holds 1 meanwhile (a root to take) and gets D back;
      * a lane with D <= 0 takes the root of 1 at the end and gets 0. */
-    enum { NP = VTB_CAR_WHEELS / 2 };
-    vtb_pair yp[NP], Dp[NP], g2[NP], a[NP], b[NP], tol[NP];
-    vtb_mask on[NP], iterating[NP], any = {0, 0};
+    enum { NPMAX = VTB_CAR_WHEELS };
+    const int NP = n / 2;
+    vtb_pair yp[NPMAX], Dp[NPMAX], g2[NPMAX], a[NPMAX], b[NPMAX], tol[NPMAX];
+    vtb_mask on[NPMAX], iterating[NPMAX], any = {0, 0};
     const vtb_mask sign = {(long long)0x8000000000000000ULL, (long long)0x8000000000000000ULL};
     const vtb_pair ymin = {HERTZ_Y_MIN, HERTZ_Y_MIN}, one = {1.0, 1.0}, zero = {0.0, 0.0};
     for (int h = 0; h < NP; ++h) {
@@ -102,9 +103,9 @@ static inline void hertz_with_compliance(double kH, const double *gz, const doub
         }
     }
 #else
-    double y[VTB_CAR_WHEELS];
-    int iterating[VTB_CAR_WHEELS], any = 0;
-    for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
+    double y[2 * VTB_CAR_WHEELS];
+    int iterating[2 * VTB_CAR_WHEELS], any = 0;
+    for (int k = 0; k < n; ++k) {
         y[k] = D[k];
         /* g(y) = y + gz kH y^1.5 - D is increasing and convex: Newton from
          * y = D decreases monotonically to the root. */
@@ -113,7 +114,7 @@ static inline void hertz_with_compliance(double kH, const double *gz, const doub
     }
     for (int i = 0; i < HERTZ_NEWTON_MAX && any; ++i) {
         any = 0;
-        for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
+        for (int k = 0; k < n; ++k) {
             if (!iterating[k]) continue;
             double sy = sqrt(y[k]);
             double g = y[k] + gz[k] * kH * y[k] * sy - D[k];
@@ -125,7 +126,7 @@ static inline void hertz_with_compliance(double kH, const double *gz, const doub
             any |= iterating[k];
         }
     }
-    for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
+    for (int k = 0; k < n; ++k) {
         if (!(D[k] > 0.0)) {
             P[k] = 0.0;
             if (derivatives) dP_dD[k] = 0.0;
@@ -141,6 +142,14 @@ static inline void hertz_with_compliance(double kH, const double *gz, const doub
         y_out[k] = y[k];
     }
 #endif
+}
+
+/* The wheels of one car (n = 4) or of two side by side (8: each car's
+ * wheels' iterations exactly as alone, their chains overlapping). */
+WHEELS_INLINE void hertz_with_compliance(double kH, const double *gz, const double *D, double *P,
+                                         double *dP_dD, double *y_out, int derivatives)
+{
+    hertz_with_compliance_n(VTB_CAR_WHEELS, kH, gz, D, P, dP_dD, y_out, derivatives);
 }
 
 /* What the wheels' evaluations in one Newton solve share, formed once: the
@@ -365,19 +374,23 @@ static inline void creep_forces_pairs(const vtb_integrator *it, const struct vtb
  * derivatives (for the Jacobian) only with derivatives, else e's are left
  * as they were.  The Polach law for the four wheels at once
  * (vtb_polach_eval4), pc its constants. */
-WHEELS_INLINE int evaluate_wheels_body(vtb_integrator *it, struct vtbi_car *car,
-                                  const struct rail_view *rv, const struct vtb_polach_consts *pc,
-                                  const struct wheel_fixed *wf, const double *dq,
-                                  int derivatives, struct wheel_eval *e)
+WHEELS_INLINE int wheels_geometry(vtb_integrator *it, struct vtbi_car *car,
+                                  const struct rail_view *rv, const struct wheel_fixed *wf,
+                                  const double *dq, struct wheel_eval *e, double *D)
 {
-    double D[VTB_CAR_WHEELS];
-    double P[VTB_CAR_WHEELS], dP_dD[VTB_CAR_WHEELS], y[VTB_CAR_WHEELS];
     for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
         int s = wheel_geometry(it, car, k, rv, wf, dq, &e[k], &D[k]);
         if (s != VTB_OK) return s;
     }
-    hertz_with_compliance(it->contact_p[VTB_CONTACT_KH], wf->gz_load, D, P, dP_dD, y,
-                          derivatives);
+    return VTB_OK;
+}
+
+/* The car's wheels' forces given their Hertz loads P (dP_dD, y) */
+WHEELS_INLINE void wheels_forces(const vtb_integrator *it, const struct vtbi_car *car,
+                                 const struct vtb_polach_consts *pc, const struct wheel_fixed *wf,
+                                 const double *dq, const double *P, const double *dP_dD,
+                                 const double *y, int derivatives, struct wheel_eval *e)
+{
     for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
         e[k].P = P[k];
         e[k].y = y[k];
@@ -385,7 +398,7 @@ WHEELS_INLINE int evaluate_wheels_body(vtb_integrator *it, struct vtbi_car *car,
     if (it->law != VTB_CONTACT_POLACH) {
         for (int k = 0; k < VTB_CAR_WHEELS; ++k)
             wheel_forces(it, car, k, wf, dP_dD[k], NULL, NULL, derivatives, &e[k]);
-        return VTB_OK;
+        return;
     }
 #if VTB_HAVE_PAIR && defined(__SSE2__)
     creep_forces_pairs(it, car, pc, wf, dq, P, dP_dD, derivatives, e);
@@ -402,7 +415,32 @@ WHEELS_INLINE int evaluate_wheels_body(vtb_integrator *it, struct vtbi_car *car,
     for (int k = 0; k < VTB_CAR_WHEELS; ++k)
         wheel_forces(it, car, k, wf, dP_dD[k], &c[k], &pr, derivatives, &e[k]);
 #endif
+}
+
+WHEELS_INLINE int evaluate_wheels_body(vtb_integrator *it, struct vtbi_car *car,
+                                  const struct rail_view *rv, const struct vtb_polach_consts *pc,
+                                  const struct wheel_fixed *wf, const double *dq,
+                                  int derivatives, struct wheel_eval *e)
+{
+    double D[VTB_CAR_WHEELS];
+    double P[VTB_CAR_WHEELS], dP_dD[VTB_CAR_WHEELS], y[VTB_CAR_WHEELS];
+    int s = wheels_geometry(it, car, rv, wf, dq, e, D);
+    if (s != VTB_OK) return s;
+    hertz_with_compliance(it->contact_p[VTB_CONTACT_KH], wf->gz_load, D, P, dP_dD, y,
+                          derivatives);
+    wheels_forces(it, car, pc, wf, dq, P, dP_dD, y, derivatives, e);
     return VTB_OK;
+}
+
+/* wheels_forces for each case, its own code */
+WHEELS_NOINLINE void wheels_forces_either(const vtb_integrator *it, const struct vtbi_car *car,
+                                          const struct vtb_polach_consts *pc,
+                                          const struct wheel_fixed *wf, const double *dq,
+                                          const double *P, const double *dP_dD, const double *y,
+                                          int derivatives, struct wheel_eval *e)
+{
+    if (derivatives) wheels_forces(it, car, pc, wf, dq, P, dP_dD, y, 1, e);
+    else wheels_forces(it, car, pc, wf, dq, P, dP_dD, y, 0, e);
 }
 
 /* evaluate_wheels_body for each case, its own code */
@@ -503,6 +541,10 @@ static void condensed_product(const struct vtbi_vehicle_plan *vp, const double *
     vtb_matvec_t(NW, vp->St, dq, r);
 }
 
+static void residual_of(const struct vtbi_car *car, const double *gw, const int *locked,
+                        const double *torque, const struct wheel_constraints *wc,
+                        const double *dq, const struct wheel_eval *e, double *r);
+
 /* Wheel forces e at dq and the residual r = S dq - gw - f_w + R f_b of the
  * condensed wheel equations (constraint rows: dq - target). */
 static int wheel_residual(vtb_integrator *it, struct vtbi_car *car, const double *gw,
@@ -511,9 +553,18 @@ static int wheel_residual(vtb_integrator *it, struct vtbi_car *car, const double
                           const double *torque, const struct wheel_constraints *wc,
                           const double *dq, struct wheel_eval *e, double *r)
 {
-    const double Rw = car->vp.veh[VTB_VEHICLE_RW];
     int s = evaluate_wheels(it, car, rv, pc, wf, dq, 1, e);
     if (s != VTB_OK) return s;
+    residual_of(car, gw, locked, torque, wc, dq, e, r);
+    return VTB_OK;
+}
+
+/* wheel_residual's r given the wheel forces e at dq */
+static void residual_of(const struct vtbi_car *car, const double *gw, const int *locked,
+                        const double *torque, const struct wheel_constraints *wc,
+                        const double *dq, const struct wheel_eval *e, double *r)
+{
+    const double Rw = car->vp.veh[VTB_VEHICLE_RW];
     condensed_product(&car->vp, dq, r);
     for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
         r[3 * k] -= gw[3 * k] + e[k].P;
@@ -530,7 +581,6 @@ static int wheel_residual(vtb_integrator *it, struct vtbi_car *car, const double
     if (wc->any)
         for (int a = 0; a < NW; ++a)
             if (wc->prescribed[a]) r[a] = dq[a] - wc->target[a];
-    return VTB_OK;
 }
 
 /* The Jacobian of wheel_residual at the point where e was evaluated:
@@ -628,76 +678,256 @@ static double largest_correction(double Rw, const double *delta)
  * can cycle when the first guess is far, as when a brake is applied at low
  * speed: a step that does not reduce the residual is halved until it
  * does (backtracking).  A full step that reduces it costs nothing extra:
- * its evaluation is the next iteration's. */
-static int newton_wheels(vtb_integrator *it, struct vtbi_car *car, const double *gw,
-                         const struct rail_view *rv, const int *locked, const double *torque,
-                         double t1, double *dq, struct wheel_eval *e)
-{
-    const double Rw = car->vp.veh[VTB_VEHICLE_RW];
-    double J[NW * NW], r[NW], delta[NW], trial[NW], r_trial[NW];
-    struct wheel_eval e_trial[VTB_CAR_WHEELS];
-    int piv[NW];
+ * its evaluation is the next iteration's.
+ *
+ * One car's solve is a struct newton_car run in steps (an evaluation of
+ * the wheels, then a Newton correction where one is due), so that two
+ * cars' solves run side by side (newton_run): each car's steps are
+ * exactly its own, in its order, with its own tests and iteration counts;
+ * the two cars' evaluations (their Hertz iterations together) and their
+ * factorizations and solves (vtb_lu_factor_spin2, vtb_lu_solve_spin2)
+ * interleave, whose chains of dependent roots and divisions then overlap. */
+enum { NEWTON_FIRST, NEWTON_TRIAL, NEWTON_FINAL, NEWTON_DONE };
+
+struct newton_car {
+    vtb_integrator *it;
+    struct vtbi_car *car;
+    const double *gw, *torque;
+    const struct rail_view *rv;
+    const int *locked;
+    double t1;
+    double *dq;
+    struct wheel_eval *e;
     struct wheel_constraints wc;
     struct vtb_polach_consts pc;
     struct wheel_fixed wf;
-    vtb_polach_prepare(it->contact_p, &pc);
-    fix_wheels(it, car, rv, &wf);
-    find_constraints(it, car, locked, t1, &wc);
+    double J[NW * NW], r[NW], delta[NW], trial[NW], r_trial[NW];
+    struct wheel_eval e_trial[VTB_CAR_WHEELS];
+    int piv[NW];
+    /* J keeps S's spin structure; its factor has it (vtb_lu_factor_spin) */
+    int spin, spin_factor;
+    int iter, halving;
+    double norm, lambda;
+    int stage;  /* the evaluation due next (NEWTON_DONE: none, status set) */
+    int status; /* VTB_OK, or the solve's failure */
+};
+
+static void newton_begin(struct newton_car *nc, vtb_integrator *it, struct vtbi_car *car,
+                         const double *gw, const struct rail_view *rv, const int *locked,
+                         const double *torque, double t1, double *dq, struct wheel_eval *e)
+{
+    nc->it = it;
+    nc->car = car;
+    nc->gw = gw;
+    nc->rv = rv;
+    nc->locked = locked;
+    nc->torque = torque;
+    nc->t1 = t1;
+    nc->dq = dq;
+    nc->e = e;
+    vtb_polach_prepare(it->contact_p, &nc->pc);
+    fix_wheels(it, car, rv, &nc->wf);
+    find_constraints(it, car, locked, t1, &nc->wc);
     /* J keeps S's spin structure unless a locked wheel's caliper reaction
      * couples its spin to the bogie's other rows */
     int spin = car->vp.S_spin;
     if (car->vp.veh[VTB_VEHICLE_BRAKE_REACTION] != 0.0)
         for (int k = 0; k < VTB_CAR_WHEELS; ++k) spin &= !locked[k];
-    int s = wheel_residual(it, car, gw, rv, &pc, &wf, locked, torque, &wc, dq, e, r);
-    if (s != VTB_OK) return s;
+    nc->spin = spin;
+    nc->spin_factor = 0;
+    nc->iter = nc->halving = 0;
     /* the first residual's size is wanted only by a first correction
      * that is not accepted (the backtracking's test) */
-    double norm = 0.0;
-    for (int iter = 0; iter < NEWTON_MAX; ++iter) {
-        wheel_jacobian(car, locked, &wc, e, J);
-        memcpy(delta, r, sizeof delta);
-        /* J is strongly diagonally dominant (the paper's case: by columns,
-         * at least 13 to 1), where the pivot search never swaps: without
-         * it, and with it only if a multiplier says it might have */
-        int spin_factor = spin && vtb_lu_factor_spin(J, piv) == 0;
-        if (!spin_factor && (spin || vtb_lu_factor_unpivoted(NW, J, piv) != 0)) {
-            wheel_jacobian(car, locked, &wc, e, J);
-            if (vtb_lu_factor(NW, J, piv) != 0)
-                return vtb_fail(it->err, VTB_E_SOLVER,
-                                "vehicle Newton matrix is singular at t = %g s", t1);
-        }
-        if (spin_factor) vtb_lu_solve_spin(J, delta);
-        else vtb_lu_solve(NW, J, piv, delta);
-        const double biggest = largest_correction(Rw, delta);
-        if (!vtb_finite(biggest))
-            return vtb_fail(it->err, VTB_E_NUMERIC, "vehicle Newton diverged at t = %g s", t1);
-        /* Newton converges quadratically: after a correction below
-         * NEWTON_ACCEPT the remaining error is far below round-off, so the
-         * corrected point is accepted without a confirming iteration. */
-        if (biggest <= NEWTON_ACCEPT) {
-            for (int a = 0; a < NW; ++a) dq[a] -= delta[a];
-            /* the wheel forces there (neither its residual nor the forces'
-             * derivatives are wanted) */
-            return evaluate_wheels(it, car, rv, &pc, &wf, dq, 0, e);
-        }
-        if (iter == 0) norm = residual_norm(car, &wc, r);
-        double lambda = 1.0, norm_trial = norm;
-        for (int halving = 0; halving < NEWTON_HALVINGS; ++halving, lambda *= 0.5) {
-            for (int a = 0; a < NW; ++a) trial[a] = dq[a] - lambda * delta[a];
-            s = wheel_residual(it, car, gw, rv, &pc, &wf, locked, torque, &wc, trial,
-                               e_trial, r_trial);
-            if (s != VTB_OK) return s;
-            norm_trial = residual_norm(car, &wc, r_trial);
-            if (norm_trial <= (1.0 - ARMIJO_C * lambda) * norm) break;
-        }
-        memcpy(dq, trial, sizeof trial);
-        memcpy(e, e_trial, sizeof e_trial);
-        memcpy(r, r_trial, sizeof r_trial);
-        norm = norm_trial;
+    nc->norm = 0.0;
+    nc->lambda = 1.0;
+    nc->stage = NEWTON_FIRST;
+    nc->status = VTB_OK;
+}
+
+static int newton_fail(struct newton_car *nc, int status)
+{
+    nc->stage = NEWTON_DONE;
+    nc->status = status;
+    return 0;
+}
+
+/* The point of the evaluation due, where its forces and residual go and
+ * whether it wants their derivatives (the final one wants neither) */
+static const double *newton_point(struct newton_car *nc, struct wheel_eval **e, double **r)
+{
+    if (nc->stage == NEWTON_TRIAL) {
+        *e = nc->e_trial;
+        *r = nc->r_trial;
+        return nc->trial;
     }
-    return vtb_fail(it->err, VTB_E_CONVERGENCE,
-                    "vehicle Newton iteration did not converge in %d iterations at t = %g s",
-                    NEWTON_MAX, t1);
+    *e = nc->e;
+    *r = nc->stage == NEWTON_FIRST ? nc->r : NULL;
+    return nc->dq;
+}
+
+/* The evaluation due, for one car */
+static void newton_evaluate(struct newton_car *nc)
+{
+    struct wheel_eval *e;
+    double *r;
+    const double *x = newton_point(nc, &e, &r);
+    int s = r != NULL ? wheel_residual(nc->it, nc->car, nc->gw, nc->rv, &nc->pc, &nc->wf,
+                                       nc->locked, nc->torque, &nc->wc, x, e, r)
+                      : evaluate_wheels(nc->it, nc->car, nc->rv, &nc->pc, &nc->wf, x, 0, e);
+    if (s != VTB_OK) newton_fail(nc, s);
+}
+
+/* The evaluations due, for two cars, their Hertz iterations side by side;
+ * where a wheel leaves the irregularity profile, one car after the other
+ * (the first car's failure ends the pair, as it would end the cars' turns) */
+WHEELS_NOINLINE void newton_evaluate2(struct newton_car *nc)
+{
+    enum { N2 = 2 * VTB_CAR_WHEELS };
+    struct wheel_eval *e[2];
+    double *r[2];
+    const double *x[2];
+    double D[N2], gz[N2], P[N2], dP_dD[N2], y[N2];
+    for (int c = 0; c < 2; ++c) x[c] = newton_point(&nc[c], &e[c], &r[c]);
+    if (wheels_geometry(nc[0].it, nc[0].car, nc[0].rv, &nc[0].wf, x[0], e[0], D) != VTB_OK ||
+        wheels_geometry(nc[1].it, nc[1].car, nc[1].rv, &nc[1].wf, x[1], e[1],
+                        D + VTB_CAR_WHEELS) != VTB_OK) {
+        newton_evaluate(&nc[0]);
+        if (nc[0].status == VTB_OK) newton_evaluate(&nc[1]);
+        return;
+    }
+    for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
+        gz[k] = nc[0].wf.gz_load[k];
+        gz[VTB_CAR_WHEELS + k] = nc[1].wf.gz_load[k];
+    }
+    const vtb_integrator *it = nc[0].it;
+    hertz_with_compliance_n(N2, it->contact_p[VTB_CONTACT_KH], gz, D, P, dP_dD, y, 1);
+    for (int c = 0; c < 2; ++c) {
+        const int o = c * VTB_CAR_WHEELS;
+        wheels_forces_either(it, nc[c].car, &nc[c].pc, &nc[c].wf, x[c], P + o, dP_dD + o,
+                             y + o, r[c] != NULL, e[c]);
+        if (r[c] != NULL)
+            residual_of(nc[c].car, nc[c].gw, nc[c].locked, nc[c].torque, &nc[c].wc, x[c], e[c],
+                        r[c]);
+    }
+}
+
+/* After the evaluation: whether a Newton correction is due (else the next
+ * evaluation is, or the solve has ended) */
+static int newton_evaluated(struct newton_car *nc)
+{
+    if (nc->stage == NEWTON_FIRST) return 1;
+    if (nc->stage == NEWTON_FINAL) {
+        nc->stage = NEWTON_DONE;
+        return 0;
+    }
+    const double norm_trial = residual_norm(nc->car, &nc->wc, nc->r_trial);
+    if (!(norm_trial <= (1.0 - ARMIJO_C * nc->lambda) * nc->norm) &&
+        ++nc->halving < NEWTON_HALVINGS) {
+        nc->lambda *= 0.5;
+        for (int a = 0; a < NW; ++a) nc->trial[a] = nc->dq[a] - nc->lambda * nc->delta[a];
+        return 0;
+    }
+    memcpy(nc->dq, nc->trial, sizeof nc->trial);
+    memcpy(nc->e, nc->e_trial, sizeof nc->e_trial);
+    memcpy(nc->r, nc->r_trial, sizeof nc->r_trial);
+    nc->norm = norm_trial;
+    if (++nc->iter == NEWTON_MAX)
+        return newton_fail(
+            nc, vtb_fail(nc->it->err, VTB_E_CONVERGENCE,
+                         "vehicle Newton iteration did not converge in %d iterations at t = %g s",
+                         NEWTON_MAX, nc->t1));
+    return 1;
+}
+
+static void newton_jacobian(struct newton_car *nc)
+{
+    wheel_jacobian(nc->car, nc->locked, &nc->wc, nc->e, nc->J);
+    memcpy(nc->delta, nc->r, sizeof nc->delta);
+}
+
+/* J is strongly diagonally dominant (the paper's case: by columns, at
+ * least 13 to 1), where the pivot search never swaps: the factor without
+ * it (vtb_lu_factor_spin's, unsure its result, where spin), and with it
+ * only if a multiplier says it might have.  Whether it was factored. */
+static int newton_factored(struct newton_car *nc, int unsure)
+{
+    nc->spin_factor = nc->spin && unsure == 0;
+    if (!nc->spin_factor && (nc->spin || vtb_lu_factor_unpivoted(NW, nc->J, nc->piv) != 0)) {
+        wheel_jacobian(nc->car, nc->locked, &nc->wc, nc->e, nc->J);
+        if (vtb_lu_factor(NW, nc->J, nc->piv) != 0)
+            return newton_fail(nc, vtb_fail(nc->it->err, VTB_E_SOLVER,
+                                            "vehicle Newton matrix is singular at t = %g s",
+                                            nc->t1));
+    }
+    return 1;
+}
+
+/* After the correction delta is solved: accept it, or try it */
+static void newton_solved(struct newton_car *nc)
+{
+    const double biggest = largest_correction(nc->car->vp.veh[VTB_VEHICLE_RW], nc->delta);
+    if (!vtb_finite(biggest)) {
+        newton_fail(nc, vtb_fail(nc->it->err, VTB_E_NUMERIC,
+                                 "vehicle Newton diverged at t = %g s", nc->t1));
+        return;
+    }
+    /* Newton converges quadratically: after a correction below
+     * NEWTON_ACCEPT the remaining error is far below round-off, so the
+     * corrected point is accepted without a confirming iteration: the
+     * wheel forces there (neither its residual nor the forces'
+     * derivatives are wanted) */
+    if (biggest <= NEWTON_ACCEPT) {
+        for (int a = 0; a < NW; ++a) nc->dq[a] -= nc->delta[a];
+        nc->stage = NEWTON_FINAL;
+        return;
+    }
+    if (nc->iter == 0) nc->norm = residual_norm(nc->car, &nc->wc, nc->r);
+    nc->lambda = 1.0;
+    nc->halving = 0;
+    for (int a = 0; a < NW; ++a) nc->trial[a] = nc->dq[a] - nc->lambda * nc->delta[a];
+    nc->stage = NEWTON_TRIAL;
+}
+
+/* Whether the pair's first car has failed: sequentially, the second car
+ * would not have been solved (nor its failure reported) */
+static int first_failed(const struct newton_car *nc) { return nc[0].status != VTB_OK; }
+
+/* Run the solves of n = 1 or 2 cars to their ends, side by side */
+static void newton_run(struct newton_car *nc, int n)
+{
+    for (;;) {
+        int live[2] = {0, 0}, want[2] = {0, 0}, unsure[2] = {0, 0};
+        for (int c = 0; c < n; ++c) live[c] = nc[c].stage != NEWTON_DONE;
+        if (!(live[0] | live[1])) return;
+        if (live[0] && live[1]) newton_evaluate2(nc);
+        else newton_evaluate(&nc[live[0] ? 0 : 1]);
+        for (int c = 0; c < n && !first_failed(nc); ++c)
+            want[c] = nc[c].stage != NEWTON_DONE && newton_evaluated(&nc[c]);
+        if (first_failed(nc)) return;
+        for (int c = 0; c < n; ++c)
+            if (want[c]) newton_jacobian(&nc[c]);
+        if (want[0] && want[1] && nc[0].spin && nc[1].spin) {
+            vtb_lu_factor_spin2(nc[0].J, nc[0].piv, nc[1].J, nc[1].piv, unsure);
+        } else {
+            for (int c = 0; c < n; ++c)
+                if (want[c] && nc[c].spin) unsure[c] = vtb_lu_factor_spin(nc[c].J, nc[c].piv);
+        }
+        for (int c = 0; c < n && !first_failed(nc); ++c)
+            if (want[c]) want[c] = newton_factored(&nc[c], unsure[c]);
+        if (first_failed(nc)) return;
+        if (want[0] && want[1] && nc[0].spin_factor && nc[1].spin_factor) {
+            vtb_lu_solve_spin2(nc[0].J, nc[0].delta, nc[1].J, nc[1].delta);
+        } else {
+            for (int c = 0; c < n; ++c) {
+                if (!want[c]) continue;
+                if (nc[c].spin_factor) vtb_lu_solve_spin(nc[c].J, nc[c].delta);
+                else vtb_lu_solve(NW, nc[c].J, nc[c].piv, nc[c].delta);
+            }
+        }
+        for (int c = 0; c < n && !first_failed(nc); ++c)
+            if (want[c]) newton_solved(&nc[c]);
+        if (first_failed(nc)) return;
+    }
 }
 
 /* Back-substitute the body DOFs of a car from its wheel increments dqw:
@@ -776,6 +1006,174 @@ static int wheel_at_rest(const vtb_integrator *it, const struct vtbi_car *car, c
     return spin && (fabs(v) <= VTBI_REST_SPEED || v * car->vs.qd[gx] <= 0.0);
 }
 
+/* One car's solve for one rail view (vtbi_solve_vehicle), its lock
+ * passes run beside another car's (solve_cars) */
+struct solve_car {
+    struct vtbi_car *car;
+    struct vtbi_car_step *cs;
+    const double *H, *gw; /* the history force, with the couplers' pull */
+    double dqw[NW];
+    int flipped[VTB_CAR_WHEELS];
+    int rested[VTB_CAR_WHEELS]; /* at_rest: held or slid once in this solve */
+};
+
+/* What the lock passes of every car in a solve share */
+struct solve_mode {
+    int hold, at_rest;
+};
+
+static void solve_begin(const vtb_integrator *it, const struct solve_mode *m,
+                        struct vtbi_car *car, struct vtbi_car_step *cs, struct solve_car *sc)
+{
+    sc->car = car;
+    sc->cs = cs;
+    /* the history force, with the couplers' pull where the car has any */
+    sc->H = car->vs.H;
+    sc->gw = car->vs.gw;
+    if (it->n_couplers > 0) {
+        for (int i = 0; i < NB; ++i) cs->H_body[i] = sc->H[i];
+        cs->H_body[DOF_XC] += cs->coupler_x;
+        cs->H_body[DOF_THC] += cs->coupler_th;
+        const double *rx = car->vp.Rt + DOF_XC * NW, *rth = car->vp.Rt + DOF_THC * NW;
+        for (int a = 0; a < NW; ++a)
+            cs->gw[a] = sc->gw[a] - rx[a] * cs->coupler_x - rth[a] * cs->coupler_th;
+        sc->H = cs->H_body;
+        sc->gw = cs->gw;
+    }
+    for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
+        cs->locked[k] = m->hold || (m->at_rest && car->vs.w[k].at_rest) ? WHEEL_HELD
+                                                                       : car->vs.w[k].locked;
+        sc->flipped[k] = sc->rested[k] = 0;
+    }
+}
+
+/* The pass's first guess: from the last vehicle/track pass if there is
+ * one, else from the constant-acceleration predictor; a wheel's vertical
+ * DOF from Newmark's own increment (average acceleration), its
+ * acceleration at the step's end changed by the change of its contact
+ * load from the last step's to the one the rail is loaded with: the wheel
+ * rings with the rail, so the constant-acceleration guess is ~3e-10 m
+ * off, and the Newton then takes a second Jacobian */
+static void solve_guess(const vtb_integrator *it, struct solve_car *sc, int warm)
+{
+    const struct vtbi_car *car = sc->car;
+    const struct rail_view *rv = &sc->cs->rv;
+    const double dt = it->opt[VTB_OPT_DT];
+    for (int a = 0; a < NW; ++a) {
+        int g = NB + a;
+        sc->dqw[a] = warm ? sc->cs->dq[g] : dt * car->vs.qd[g] + 0.5 * dt * dt * car->vs.qdd[g];
+    }
+    if (!warm)
+        for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
+            const int g = DOF_ZW(k);
+            const double a1 =
+                car->vs.qdd[g] + (rv->P_guess[k] - car->vs.w[k].P) / car->vp.mass_diag[g];
+            sc->dqw[g - NB] = dt * car->vs.qd[g] + 0.25 * dt * dt * (car->vs.qdd[g] + a1);
+        }
+}
+
+/* After the pass's Newton: whether the lock pattern changed (another
+ * pass is due) */
+static int solve_pass_end(const vtb_integrator *it, const struct solve_mode *m,
+                          struct solve_car *sc, int pass)
+{
+    const struct vtbi_car *car = sc->car;
+    struct vtbi_car_step *cs = sc->cs;
+    const double Rw = car->vp.veh[VTB_VEHICLE_RW];
+    const double *torque = cs->torque, *dqw = sc->dqw;
+    int *locked = cs->locked;
+    const struct wheel_eval *e = cs->e;
+    if (it->law != VTB_CONTACT_POLACH) return 0;
+    if (m->hold) return release_sliding(it, car, sc->H, dqw, torque, locked, e, cs->dq, NULL);
+    int changed = 0;
+    for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
+        if (sc->flipped[k] || locked[k] == WHEEL_HELD) continue;
+        int gp = DOF_PHI(k);
+        double om =
+            vtbi_newmark_velocity(&it->nm, dqw[3 * k + 1], car->vs.qd[gp], car->vs.qdd[gp]);
+        if (!locked[k] && om < 0.0) {
+            locked[k] = 1;
+            sc->flipped[k] = changed = 1;
+        } else if (locked[k] && Rw * e[k].F > torque[k]) {
+            locked[k] = 0;
+            sc->flipped[k] = changed = 1;
+        }
+    }
+    /* the lock pattern holds: who came to rest, and whether a held wheel
+     * slides (not on the last pass, whose solution is the step's) */
+    const int settle = m->at_rest && !changed && pass < LOCK_PASSES - 1;
+    if (settle)
+        for (int k = 0; k < VTB_CAR_WHEELS; ++k)
+            if (!sc->rested[k] && locked[k] != WHEEL_HELD &&
+                wheel_at_rest(it, car, locked, k, dqw)) {
+                locked[k] = WHEEL_HELD;
+                sc->rested[k] = changed = 1;
+            }
+    if (settle && !changed) {
+        /* a slid wheel stays sliding for the rest of this solve */
+        changed = release_sliding(it, car, sc->H, dqw, torque, locked, e, cs->dq, sc->rested);
+        for (int k = 0; k < VTB_CAR_WHEELS; ++k)
+            sc->flipped[k] |= sc->rested[k] && locked[k] == 1;
+    }
+    return changed;
+}
+
+static void solve_end(const vtb_integrator *it, struct solve_car *sc)
+{
+    const struct vtbi_car *car = sc->car;
+    struct vtbi_car_step *cs = sc->cs;
+    back_substitute(car, sc->H, sc->dqw, cs->locked, cs->e, cs->torque, cs->dq);
+    /* rigid contact, and a held wheel: the creep force is what holds the
+     * wheel to its prescribed motion */
+    for (int k = 0; k < VTB_CAR_WHEELS; ++k)
+        if (it->law == VTB_CONTACT_RIGID || cs->locked[k] == WHEEL_HELD)
+            cs->e[k].F = holding_force(car, k, cs->dq);
+}
+
+/* Solve n = 1 or 2 cars for their rail views, their lock passes side by
+ * side; the status as solving them in turn would give it (the first
+ * car's failure ends the solve, the second's is reported if the first
+ * solves) */
+static int solve_cars(vtb_integrator *it, int n, struct vtbi_car **car,
+                      struct vtbi_car_step **cs, double t1, int warm)
+{
+    const int standing = it->run.standing && it->law == VTB_CONTACT_POLACH;
+    struct solve_mode m;
+    m.at_rest = standing && it->opt[VTB_OPT_STAND_HOLD_AT_REST] != 0.0;
+    m.hold = standing && !m.at_rest;
+    struct solve_car sc[2];
+    int active[2] = {0, 0}, status[2] = {VTB_OK, VTB_OK};
+    for (int c = 0; c < n; ++c) {
+        solve_begin(it, &m, car[c], cs[c], &sc[c]);
+        active[c] = 1;
+    }
+    for (int pass = 0; pass < LOCK_PASSES && (active[0] | active[1]); ++pass) {
+        struct newton_car nc[2];
+        int which[2], na = 0;
+        for (int c = 0; c < n; ++c) {
+            if (!active[c]) continue;
+            solve_guess(it, &sc[c], warm && pass == 0);
+            newton_begin(&nc[na], it, car[c], sc[c].gw, &cs[c]->rv, cs[c]->locked,
+                         cs[c]->torque, t1, sc[c].dqw, cs[c]->e);
+            which[na++] = c;
+        }
+        newton_run(nc, na);
+        for (int j = 0; j < na; ++j) {
+            const int c = which[j];
+            if (nc[j].status != VTB_OK) {
+                if (c == 0) return nc[j].status;
+                status[c] = nc[j].status;
+                active[c] = 0;
+            }
+        }
+        for (int c = 0; c < n; ++c)
+            if (active[c]) active[c] = solve_pass_end(it, &m, &sc[c], pass);
+    }
+    for (int c = 0; c < n; ++c)
+        if (status[c] == VTB_OK) solve_end(it, &sc[c]);
+    return n == 2 ? status[1] : VTB_OK;
+}
+
 /* Solve a car for one rail view, with brake lock complementarity: a
  * rolling wheel whose spin would reverse locks; a locked wheel whose creep
  * torque exceeds the brake torque is released.  While the train stands
@@ -790,98 +1188,15 @@ static int wheel_at_rest(const vtb_integrator *it, const struct vtbi_car *car, c
 int vtbi_solve_vehicle(vtb_integrator *it, struct vtbi_car *car, struct vtbi_car_step *cs,
                        double t1, int warm)
 {
-    const double Rw = car->vp.veh[VTB_VEHICLE_RW];
-    const struct rail_view *rv = &cs->rv;
-    const double *torque = cs->torque;
-    double *dq_full = cs->dq;
-    struct wheel_eval *e = cs->e;
-    int *locked = cs->locked;
-    /* the history force, with the couplers' pull where the car has any */
-    const double *H = car->vs.H, *gw = car->vs.gw;
-    if (it->n_couplers > 0) {
-        for (int i = 0; i < NB; ++i) cs->H_body[i] = H[i];
-        cs->H_body[DOF_XC] += cs->coupler_x;
-        cs->H_body[DOF_THC] += cs->coupler_th;
-        const double *rx = car->vp.Rt + DOF_XC * NW, *rth = car->vp.Rt + DOF_THC * NW;
-        for (int a = 0; a < NW; ++a)
-            cs->gw[a] = gw[a] - rx[a] * cs->coupler_x - rth[a] * cs->coupler_th;
-        H = cs->H_body;
-        gw = cs->gw;
-    }
-    double dqw[NW];
-    const int standing = it->run.standing && it->law == VTB_CONTACT_POLACH;
-    const int at_rest = standing && it->opt[VTB_OPT_STAND_HOLD_AT_REST] != 0.0;
-    const int hold = standing && !at_rest;
-    for (int k = 0; k < VTB_CAR_WHEELS; ++k)
-        locked[k] = hold || (at_rest && car->vs.w[k].at_rest) ? WHEEL_HELD : car->vs.w[k].locked;
-    int flipped[VTB_CAR_WHEELS] = {0};
-    int rested[VTB_CAR_WHEELS] = {0}; /* at_rest: held or slid once in this solve */
-    for (int pass = 0; pass < LOCK_PASSES; ++pass) {
-        /* start from the last vehicle/track pass if there is one, else from
-         * the constant-acceleration predictor; a wheel's vertical DOF from
-         * Newmark's own increment (average acceleration), its acceleration
-         * at the step's end changed by the change of its contact load from
-         * the last step's to the one the rail is loaded with: the wheel
-         * rings with the rail, so the constant-acceleration guess is
-         * ~3e-10 m off, and the Newton then takes a second Jacobian */
-        double dt = it->opt[VTB_OPT_DT];
-        for (int a = 0; a < NW; ++a) {
-            int g = NB + a;
-            dqw[a] = warm && pass == 0 ? dq_full[g]
-                                       : dt * car->vs.qd[g] + 0.5 * dt * dt * car->vs.qdd[g];
-        }
-        if (!(warm && pass == 0))
-            for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
-                const int g = DOF_ZW(k);
-                const double a1 = car->vs.qdd[g] + (rv->P_guess[k] - car->vs.w[k].P) /
-                                                       car->vp.mass_diag[g];
-                dqw[g - NB] = dt * car->vs.qd[g] + 0.25 * dt * dt * (car->vs.qdd[g] + a1);
-            }
-        int s = newton_wheels(it, car, gw, rv, locked, torque, t1, dqw, e);
-        if (s != VTB_OK) return s;
-        if (it->law != VTB_CONTACT_POLACH) break;
-        int changed = 0;
-        if (hold) {
-            if (!release_sliding(it, car, H, dqw, torque, locked, e, dq_full, NULL)) break;
-            continue;
-        }
-        for (int k = 0; k < VTB_CAR_WHEELS; ++k) {
-            if (flipped[k] || locked[k] == WHEEL_HELD) continue;
-            int gp = DOF_PHI(k);
-            double om =
-                vtbi_newmark_velocity(&it->nm, dqw[3 * k + 1], car->vs.qd[gp], car->vs.qdd[gp]);
-            if (!locked[k] && om < 0.0) {
-                locked[k] = 1;
-                flipped[k] = changed = 1;
-            } else if (locked[k] && Rw * e[k].F > torque[k]) {
-                locked[k] = 0;
-                flipped[k] = changed = 1;
-            }
-        }
-        /* the lock pattern holds: who came to rest, and whether a held wheel
-         * slides (not on the last pass, whose solution is the step's) */
-        const int settle = at_rest && !changed && pass < LOCK_PASSES - 1;
-        if (settle)
-            for (int k = 0; k < VTB_CAR_WHEELS; ++k)
-                if (!rested[k] && locked[k] != WHEEL_HELD &&
-                    wheel_at_rest(it, car, locked, k, dqw)) {
-                    locked[k] = WHEEL_HELD;
-                    rested[k] = changed = 1;
-                }
-        if (settle && !changed) {
-            /* a slid wheel stays sliding for the rest of this solve */
-            changed = release_sliding(it, car, H, dqw, torque, locked, e, dq_full, rested);
-            for (int k = 0; k < VTB_CAR_WHEELS; ++k) flipped[k] |= rested[k] && locked[k] == 1;
-        }
-        if (!changed) break;
-    }
-    back_substitute(car, H, dqw, locked, e, torque, dq_full);
-    /* rigid contact, and a held wheel: the creep force is what holds the
-     * wheel to its prescribed motion */
-    for (int k = 0; k < VTB_CAR_WHEELS; ++k)
-        if (it->law == VTB_CONTACT_RIGID || locked[k] == WHEEL_HELD)
-            e[k].F = holding_force(car, k, dq_full);
-    return VTB_OK;
+    return solve_cars(it, 1, &car, &cs, t1, warm);
+}
+
+int vtbi_solve_vehicle2(vtb_integrator *it, struct vtbi_car *car0, struct vtbi_car_step *cs0,
+                        struct vtbi_car *car1, struct vtbi_car_step *cs1, double t1, int warm)
+{
+    struct vtbi_car *car[2] = {car0, car1};
+    struct vtbi_car_step *cs[2] = {cs0, cs1};
+    return solve_cars(it, 2, car, cs, t1, warm);
 }
 
 void vtbi_hertz_with_compliance(double kH, const double *gz, const double *D, double *P)
