@@ -167,7 +167,7 @@ struct wheel_fixed {
     double a4v_phi[VTB_CAR_WHEELS], a5a_phi[VTB_CAR_WHEELS];
 };
 
-static void fix_wheels(const vtb_integrator *it, const struct vtbi_car *car,
+WHEELS_INLINE void fix_wheels(const vtb_integrator *it, const struct vtbi_car *car,
                        const struct rail_view *rv, struct wheel_fixed *wf)
 {
     const double gz = it->tp.has_track ? it->tp.gz : 0.0;
@@ -187,7 +187,7 @@ static void fix_wheels(const vtb_integrator *it, const struct vtbi_car *car,
 /* Wheel k's Hertz compression D (before the rail yields under the actual
  * load), the compliance gz that load sees and the rail top's slope along
  * the track; e receives the irregularity under the wheel. */
-static int wheel_geometry(vtb_integrator *it, struct vtbi_car *car, int k, const struct rail_view *rv,
+WHEELS_INLINE int wheel_geometry(vtb_integrator *it, struct vtbi_car *car, int k, const struct rail_view *rv,
                           const struct wheel_fixed *wf, const double *dq, struct wheel_eval *e,
                           double *D)
 {
@@ -495,7 +495,7 @@ struct wheel_constraints {
     int any; /* some DOF prescribed (a locked or held wheel, rigid contact) */
 };
 
-static void find_constraints(const vtb_integrator *it, const struct vtbi_car *car,
+WHEELS_INLINE void find_constraints(const vtb_integrator *it, const struct vtbi_car *car,
                              const int *locked, double t1, struct wheel_constraints *wc)
 {
     wc->any = 0;
@@ -712,7 +712,7 @@ struct newton_car {
     int status; /* VTB_OK, or the solve's failure */
 };
 
-static void newton_begin(struct newton_car *nc, vtb_integrator *it, struct vtbi_car *car,
+WHEELS_INLINE void newton_begin(struct newton_car *nc, vtb_integrator *it, struct vtbi_car *car,
                          const double *gw, const struct rail_view *rv, const int *locked,
                          const double *torque, double t1, double *dq, struct wheel_eval *e)
 {
@@ -893,7 +893,7 @@ static void newton_solved(struct newton_car *nc)
 static int first_failed(const struct newton_car *nc) { return nc[0].status != VTB_OK; }
 
 /* Run the solves of n = 1 or 2 cars to their ends, side by side */
-static void newton_run(struct newton_car *nc, int n)
+WHEELS_INLINE void newton_run(struct newton_car *nc, int n)
 {
     for (;;) {
         int live[2] = {0, 0}, want[2] = {0, 0}, unsure[2] = {0, 0};
@@ -936,13 +936,12 @@ static void newton_run(struct newton_car *nc, int n)
  * finite) changes at most the sign of a zero sum, and a later nonzero
  * term undoes even that, so a row is summed over all its entries again
  * only where its sum is 0. */
-static void back_substitute(const struct vtbi_car *car, const double *H, const double *dqw,
-                            const int *locked, const struct wheel_eval *e, const double *torque,
-                            double *dq_full)
+WHEELS_INLINE void back_substitute_rhs(const struct vtbi_car *car, const double *H,
+                                       const double *dqw, const int *locked,
+                                       const struct wheel_eval *e, const double *torque, double *b)
 {
     const double Rw = car->vp.veh[VTB_VEHICLE_RW];
     const struct vtbi_vehicle_plan *vp = &car->vp;
-    double b[NB];
     for (int i = 0; i < NB; ++i) {
         double s = H[i];
         for (int q = vp->Kbw_row[i]; q < vp->Kbw_row[i + 1]; ++q)
@@ -956,9 +955,23 @@ static void back_substitute(const struct vtbi_car *car, const double *H, const d
     if (car->vp.veh[VTB_VEHICLE_BRAKE_REACTION] != 0.0)
         for (int k = 0; k < VTB_CAR_WHEELS; ++k)
             b[DOF_THT(BOGIE_OF_WHEEL(k))] -= locked[k] ? Rw * e[k].F : torque[k];
-    vtb_chol_solve(NB, car->vp.Lbb, b);
+}
+
+/* dq_full from the body DOFs b solved and the wheels' dqw */
+WHEELS_INLINE void back_substituted(const double *b, const double *dqw, double *dq_full)
+{
     for (int i = 0; i < NB; ++i) dq_full[i] = b[i];
     for (int a = 0; a < NW; ++a) dq_full[NB + a] = dqw[a];
+}
+
+static void back_substitute(const struct vtbi_car *car, const double *H, const double *dqw,
+                            const int *locked, const struct wheel_eval *e, const double *torque,
+                            double *dq_full)
+{
+    double b[NB];
+    back_substitute_rhs(car, H, dqw, locked, e, torque, b);
+    vtb_chol_solve(NB, car->vp.Lbb, b);
+    back_substituted(b, dqw, dq_full);
 }
 
 /* The longitudinal contact force that holds wheel k to its increment:
@@ -1022,7 +1035,7 @@ struct solve_mode {
     int hold, at_rest;
 };
 
-static void solve_begin(const vtb_integrator *it, const struct solve_mode *m,
+WHEELS_INLINE void solve_begin(const vtb_integrator *it, const struct solve_mode *m,
                         struct vtbi_car *car, struct vtbi_car_step *cs, struct solve_car *sc)
 {
     sc->car = car;
@@ -1054,7 +1067,7 @@ static void solve_begin(const vtb_integrator *it, const struct solve_mode *m,
  * load from the last step's to the one the rail is loaded with: the wheel
  * rings with the rail, so the constant-acceleration guess is ~3e-10 m
  * off, and the Newton then takes a second Jacobian */
-static void solve_guess(const vtb_integrator *it, struct solve_car *sc, int warm)
+WHEELS_INLINE void solve_guess(const vtb_integrator *it, struct solve_car *sc, int warm)
 {
     const struct vtbi_car *car = sc->car;
     const struct rail_view *rv = &sc->cs->rv;
@@ -1118,23 +1131,43 @@ static int solve_pass_end(const vtb_integrator *it, const struct solve_mode *m,
     return changed;
 }
 
-static void solve_end(const vtb_integrator *it, struct solve_car *sc)
+/* The rigid contact's and a held wheel's creep force: what holds the
+ * wheel to its prescribed motion */
+WHEELS_INLINE void solve_holding(const vtb_integrator *it, struct solve_car *sc)
 {
-    const struct vtbi_car *car = sc->car;
     struct vtbi_car_step *cs = sc->cs;
-    back_substitute(car, sc->H, sc->dqw, cs->locked, cs->e, cs->torque, cs->dq);
-    /* rigid contact, and a held wheel: the creep force is what holds the
-     * wheel to its prescribed motion */
     for (int k = 0; k < VTB_CAR_WHEELS; ++k)
         if (it->law == VTB_CONTACT_RIGID || cs->locked[k] == WHEEL_HELD)
-            cs->e[k].F = holding_force(car, k, cs->dq);
+            cs->e[k].F = holding_force(sc->car, k, cs->dq);
+}
+
+/* The solve's end: the body DOFs, the holding forces */
+WHEELS_INLINE void solve_end(const vtb_integrator *it, struct solve_car *sc)
+{
+    struct vtbi_car_step *cs = sc->cs;
+    back_substitute(sc->car, sc->H, sc->dqw, cs->locked, cs->e, cs->torque, cs->dq);
+    solve_holding(it, sc);
+}
+
+/* solve_end of two cars, their body solves side by side */
+WHEELS_INLINE void solve_end2(const vtb_integrator *it, struct solve_car *sc)
+{
+    double b[2][NB];
+    for (int c = 0; c < 2; ++c)
+        back_substitute_rhs(sc[c].car, sc[c].H, sc[c].dqw, sc[c].cs->locked, sc[c].cs->e,
+                            sc[c].cs->torque, b[c]);
+    vtb_chol_solve2(NB, sc[0].car->vp.Lbb, b[0], sc[1].car->vp.Lbb, b[1]);
+    for (int c = 0; c < 2; ++c) {
+        back_substituted(b[c], sc[c].dqw, sc[c].cs->dq);
+        solve_holding(it, &sc[c]);
+    }
 }
 
 /* Solve n = 1 or 2 cars for their rail views, their lock passes side by
  * side; the status as solving them in turn would give it (the first
  * car's failure ends the solve, the second's is reported if the first
  * solves) */
-static int solve_cars(vtb_integrator *it, int n, struct vtbi_car **car,
+WHEELS_INLINE int solve_cars(vtb_integrator *it, int n, struct vtbi_car **car,
                       struct vtbi_car_step **cs, double t1, int warm)
 {
     const int standing = it->run.standing && it->law == VTB_CONTACT_POLACH;
@@ -1157,7 +1190,8 @@ static int solve_cars(vtb_integrator *it, int n, struct vtbi_car **car,
                          cs[c]->torque, t1, sc[c].dqw, cs[c]->e);
             which[na++] = c;
         }
-        newton_run(nc, na);
+        if (na == 2) newton_run(nc, 2);
+        else if (na == 1) newton_run(nc, 1);
         for (int j = 0; j < na; ++j) {
             const int c = which[j];
             if (nc[j].status != VTB_OK) {
@@ -1169,8 +1203,12 @@ static int solve_cars(vtb_integrator *it, int n, struct vtbi_car **car,
         for (int c = 0; c < n; ++c)
             if (active[c]) active[c] = solve_pass_end(it, &m, &sc[c], pass);
     }
-    for (int c = 0; c < n; ++c)
-        if (status[c] == VTB_OK) solve_end(it, &sc[c]);
+    if (n == 2 && status[1] == VTB_OK) {
+        solve_end2(it, sc);
+    } else {
+        for (int c = 0; c < n; ++c)
+            if (status[c] == VTB_OK) solve_end(it, &sc[c]);
+    }
     return n == 2 ? status[1] : VTB_OK;
 }
 

@@ -36,22 +36,50 @@ int vtb_chol_factor(int n, double *A)
     return 0;
 }
 
+VTB_INLINE_BODY void chol_forward_row(int n, const double *L, double *b, int i)
+{
+    double s = b[i];
+    VTB_UNROLL
+    for (int k = 0; k < i; ++k) s -= L[i * n + k] * b[k];
+    b[i] = s / L[i * n + i];
+}
+
+VTB_INLINE_BODY void chol_backward_row(int n, const double *L, double *b, int i)
+{
+    double s = b[i];
+    VTB_UNROLL
+    for (int k = i + 1; k < n; ++k) s -= L[k * n + i] * b[k];
+    b[i] = s / L[i * n + i];
+}
+
 VTB_INLINE_BODY void chol_solve_body(int n, const double *L, double *b)
 {
     VTB_UNROLL
+    for (int i = 0; i < n; ++i) chol_forward_row(n, L, b, i);
+    VTB_UNROLL
+    for (int i = n - 1; i >= 0; --i) chol_backward_row(n, L, b, i);
+}
+
+/* Two solves side by side, row by row */
+VTB_INLINE_BODY void chol_solve2_body(int n, const double *La, double *a, const double *Lb,
+                                      double *b)
+{
+    VTB_UNROLL
     for (int i = 0; i < n; ++i) {
-        double s = b[i];
-        VTB_UNROLL
-        for (int k = 0; k < i; ++k) s -= L[i * n + k] * b[k];
-        b[i] = s / L[i * n + i];
+        chol_forward_row(n, La, a, i);
+        chol_forward_row(n, Lb, b, i);
     }
     VTB_UNROLL
     for (int i = n - 1; i >= 0; --i) {
-        double s = b[i];
-        VTB_UNROLL
-        for (int k = i + 1; k < n; ++k) s -= L[k * n + i] * b[k];
-        b[i] = s / L[i * n + i];
+        chol_backward_row(n, La, a, i);
+        chol_backward_row(n, Lb, b, i);
     }
+}
+
+void vtb_chol_solve2(int n, const double *La, double *a, const double *Lb, double *b)
+{
+    if (n == 9) chol_solve2_body(9, La, a, Lb, b);
+    else chol_solve2_body(n, La, a, Lb, b);
 }
 
 /* n = 9: the vehicle's body DOFs, solved once per car and pass. */
@@ -164,9 +192,8 @@ VTB_INLINE_BODY void subtract_multiple_nonspin(int k, double f, const double *x,
  * swapped no row if every multiplier is below 1/2 in size (a swap at step
  * k needs some |A[i][k]| > |A[k][k]|, a multiplier of at least 1 up to
  * its rounding); a multiplier that is not (or a NaN) makes it return 1. */
-VTB_INLINE_BODY int lu_unpivoted_step(int n, double *A, int *piv, int spin, int k)
+VTB_INLINE_BODY void lu_unpivoted_step(int n, double *A, int *piv, int spin, int k, int *unsure)
 {
-    int unsure = 0;
     piv[k] = k;
     double inv = 1.0 / A[k * n + k];
     VTB_UNROLL
@@ -178,19 +205,18 @@ VTB_INLINE_BODY int lu_unpivoted_step(int n, double *A, int *piv, int spin, int 
          * row operation: one test of |f| for both where it is below
          * 1/2 (then not a NaN, and 0 where it is <= 0) */
         const double af = fabs(f);
-        if (!(af < 0.5)) unsure = 1;
+        if (!(af < 0.5)) *unsure = 1;
         else if (af <= 0.0) continue;
         if (spin) subtract_multiple_nonspin(k, f, &A[k * n], &A[i * n]);
         else subtract_multiple(n - k - 1, f, &A[k * n + k + 1], &A[i * n + k + 1]);
     }
-    return unsure;
 }
 
 VTB_INLINE_BODY int lu_factor_unpivoted_body(int n, double *A, int *piv, int spin)
 {
     int unsure = 0;
     VTB_UNROLL
-    for (int k = 0; k < n; ++k) unsure |= lu_unpivoted_step(n, A, piv, spin, k);
+    for (int k = 0; k < n; ++k) lu_unpivoted_step(n, A, piv, spin, k, &unsure);
     /* the last pivot has no multiplier below it: lu_factor_body's test */
     unsure |= !(fabs(A[n * n - 1]) > 0.0);
     return unsure;
@@ -266,8 +292,8 @@ void vtb_lu_factor_spin2(double *A, int *pivA, double *B, int *pivB, int *unsure
     int ua = 0, ub = 0;
     VTB_UNROLL
     for (int k = 0; k < n; ++k) {
-        ua |= lu_unpivoted_step(n, A, pivA, 1, k);
-        ub |= lu_unpivoted_step(n, B, pivB, 1, k);
+        lu_unpivoted_step(n, A, pivA, 1, k, &ua);
+        lu_unpivoted_step(n, B, pivB, 1, k, &ub);
     }
     unsure[0] = ua | !(fabs(A[n * n - 1]) > 0.0);
     unsure[1] = ub | !(fabs(B[n * n - 1]) > 0.0);

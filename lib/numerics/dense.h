@@ -9,6 +9,10 @@
 VTB_HIDDEN int vtb_chol_factor(int n, double *A);
 /* Solve L L' x = b in place, L from vtb_chol_factor. */
 VTB_HIDDEN void vtb_chol_solve(int n, const double *L, double *b);
+/* vtb_chol_solve of La, a and of Lb, b side by side, row by row (each
+ * the same operations in its order): two cars' solves, whose chains of
+ * divisions overlap. */
+VTB_HIDDEN void vtb_chol_solve2(int n, const double *La, double *a, const double *Lb, double *b);
 
 /* In-place LU with partial pivoting.  Returns 0, or -1 if singular. */
 VTB_HIDDEN int vtb_lu_factor(int n, double *A, int *piv);
