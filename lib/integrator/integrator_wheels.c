@@ -684,9 +684,12 @@ static double largest_correction(double Rw, const double *delta)
  * the wheels, then a Newton correction where one is due), so that two
  * cars' solves run side by side (newton_run): each car's steps are
  * exactly its own, in its order, with its own tests and iteration counts;
- * the two cars' evaluations (their Hertz iterations together) and their
- * factorizations and solves (vtb_lu_factor_spin2, vtb_lu_solve_spin2)
- * interleave, whose chains of dependent roots and divisions then overlap. */
+ * the two cars' evaluations run together, their Hertz iterations in one
+ * loop (eight wheels, four pairs), whose chains of dependent roots and
+ * divisions then overlap; then one car's correction, then the other's.
+ * (Interleaving the two cars' 12x12 factors step by step measured
+ * slower, 8 cars 13.9 -> 14.3 us a step, and the two cars' Polach laws
+ * in one set of phases slower still.) */
 enum { NEWTON_FIRST, NEWTON_TRIAL, NEWTON_FINAL, NEWTON_DONE };
 
 struct newton_car {
@@ -906,23 +909,15 @@ WHEELS_INLINE void newton_run(struct newton_car *nc, int n)
         if (first_failed(nc)) return;
         for (int c = 0; c < n; ++c)
             if (want[c]) newton_jacobian(&nc[c]);
-        if (want[0] && want[1] && nc[0].spin && nc[1].spin) {
-            vtb_lu_factor_spin2(nc[0].J, nc[0].piv, nc[1].J, nc[1].piv, unsure);
-        } else {
-            for (int c = 0; c < n; ++c)
-                if (want[c] && nc[c].spin) unsure[c] = vtb_lu_factor_spin(nc[c].J, nc[c].piv);
-        }
+        for (int c = 0; c < n; ++c)
+            if (want[c] && nc[c].spin) unsure[c] = vtb_lu_factor_spin(nc[c].J, nc[c].piv);
         for (int c = 0; c < n && !first_failed(nc); ++c)
             if (want[c]) want[c] = newton_factored(&nc[c], unsure[c]);
         if (first_failed(nc)) return;
-        if (want[0] && want[1] && nc[0].spin_factor && nc[1].spin_factor) {
-            vtb_lu_solve_spin2(nc[0].J, nc[0].delta, nc[1].J, nc[1].delta);
-        } else {
-            for (int c = 0; c < n; ++c) {
-                if (!want[c]) continue;
-                if (nc[c].spin_factor) vtb_lu_solve_spin(nc[c].J, nc[c].delta);
-                else vtb_lu_solve(NW, nc[c].J, nc[c].piv, nc[c].delta);
-            }
+        for (int c = 0; c < n; ++c) {
+            if (!want[c]) continue;
+            if (nc[c].spin_factor) vtb_lu_solve_spin(nc[c].J, nc[c].delta);
+            else vtb_lu_solve(NW, nc[c].J, nc[c].piv, nc[c].delta);
         }
         for (int c = 0; c < n && !first_failed(nc); ++c)
             if (want[c]) newton_solved(&nc[c]);
@@ -936,12 +931,13 @@ WHEELS_INLINE void newton_run(struct newton_car *nc, int n)
  * finite) changes at most the sign of a zero sum, and a later nonzero
  * term undoes even that, so a row is summed over all its entries again
  * only where its sum is 0. */
-WHEELS_INLINE void back_substitute_rhs(const struct vtbi_car *car, const double *H,
-                                       const double *dqw, const int *locked,
-                                       const struct wheel_eval *e, const double *torque, double *b)
+static void back_substitute(const struct vtbi_car *car, const double *H, const double *dqw,
+                            const int *locked, const struct wheel_eval *e, const double *torque,
+                            double *dq_full)
 {
     const double Rw = car->vp.veh[VTB_VEHICLE_RW];
     const struct vtbi_vehicle_plan *vp = &car->vp;
+    double b[NB];
     for (int i = 0; i < NB; ++i) {
         double s = H[i];
         for (int q = vp->Kbw_row[i]; q < vp->Kbw_row[i + 1]; ++q)
@@ -955,23 +951,9 @@ WHEELS_INLINE void back_substitute_rhs(const struct vtbi_car *car, const double 
     if (car->vp.veh[VTB_VEHICLE_BRAKE_REACTION] != 0.0)
         for (int k = 0; k < VTB_CAR_WHEELS; ++k)
             b[DOF_THT(BOGIE_OF_WHEEL(k))] -= locked[k] ? Rw * e[k].F : torque[k];
-}
-
-/* dq_full from the body DOFs b solved and the wheels' dqw */
-WHEELS_INLINE void back_substituted(const double *b, const double *dqw, double *dq_full)
-{
+    vtb_chol_solve(NB, car->vp.Lbb, b);
     for (int i = 0; i < NB; ++i) dq_full[i] = b[i];
     for (int a = 0; a < NW; ++a) dq_full[NB + a] = dqw[a];
-}
-
-static void back_substitute(const struct vtbi_car *car, const double *H, const double *dqw,
-                            const int *locked, const struct wheel_eval *e, const double *torque,
-                            double *dq_full)
-{
-    double b[NB];
-    back_substitute_rhs(car, H, dqw, locked, e, torque, b);
-    vtb_chol_solve(NB, car->vp.Lbb, b);
-    back_substituted(b, dqw, dq_full);
 }
 
 /* The longitudinal contact force that holds wheel k to its increment:
@@ -1131,36 +1113,15 @@ static int solve_pass_end(const vtb_integrator *it, const struct solve_mode *m,
     return changed;
 }
 
-/* The rigid contact's and a held wheel's creep force: what holds the
- * wheel to its prescribed motion */
-WHEELS_INLINE void solve_holding(const vtb_integrator *it, struct solve_car *sc)
-{
-    struct vtbi_car_step *cs = sc->cs;
-    for (int k = 0; k < VTB_CAR_WHEELS; ++k)
-        if (it->law == VTB_CONTACT_RIGID || cs->locked[k] == WHEEL_HELD)
-            cs->e[k].F = holding_force(sc->car, k, cs->dq);
-}
-
-/* The solve's end: the body DOFs, the holding forces */
+/* The solve's end: the body DOFs; rigid contact, and a held wheel: the
+ * creep force is what holds the wheel to its prescribed motion */
 WHEELS_INLINE void solve_end(const vtb_integrator *it, struct solve_car *sc)
 {
     struct vtbi_car_step *cs = sc->cs;
     back_substitute(sc->car, sc->H, sc->dqw, cs->locked, cs->e, cs->torque, cs->dq);
-    solve_holding(it, sc);
-}
-
-/* solve_end of two cars, their body solves side by side */
-WHEELS_INLINE void solve_end2(const vtb_integrator *it, struct solve_car *sc)
-{
-    double b[2][NB];
-    for (int c = 0; c < 2; ++c)
-        back_substitute_rhs(sc[c].car, sc[c].H, sc[c].dqw, sc[c].cs->locked, sc[c].cs->e,
-                            sc[c].cs->torque, b[c]);
-    vtb_chol_solve2(NB, sc[0].car->vp.Lbb, b[0], sc[1].car->vp.Lbb, b[1]);
-    for (int c = 0; c < 2; ++c) {
-        back_substituted(b[c], sc[c].dqw, sc[c].cs->dq);
-        solve_holding(it, &sc[c]);
-    }
+    for (int k = 0; k < VTB_CAR_WHEELS; ++k)
+        if (it->law == VTB_CONTACT_RIGID || cs->locked[k] == WHEEL_HELD)
+            cs->e[k].F = holding_force(sc->car, k, cs->dq);
 }
 
 /* Solve n = 1 or 2 cars for their rail views, their lock passes side by
@@ -1203,12 +1164,8 @@ WHEELS_INLINE int solve_cars(vtb_integrator *it, int n, struct vtbi_car **car,
         for (int c = 0; c < n; ++c)
             if (active[c]) active[c] = solve_pass_end(it, &m, &sc[c], pass);
     }
-    if (n == 2 && status[1] == VTB_OK) {
-        solve_end2(it, sc);
-    } else {
-        for (int c = 0; c < n; ++c)
-            if (status[c] == VTB_OK) solve_end(it, &sc[c]);
-    }
+    for (int c = 0; c < n; ++c)
+        if (status[c] == VTB_OK) solve_end(it, &sc[c]);
     return n == 2 ? status[1] : VTB_OK;
 }
 

@@ -36,50 +36,22 @@ int vtb_chol_factor(int n, double *A)
     return 0;
 }
 
-VTB_INLINE_BODY void chol_forward_row(int n, const double *L, double *b, int i)
-{
-    double s = b[i];
-    VTB_UNROLL
-    for (int k = 0; k < i; ++k) s -= L[i * n + k] * b[k];
-    b[i] = s / L[i * n + i];
-}
-
-VTB_INLINE_BODY void chol_backward_row(int n, const double *L, double *b, int i)
-{
-    double s = b[i];
-    VTB_UNROLL
-    for (int k = i + 1; k < n; ++k) s -= L[k * n + i] * b[k];
-    b[i] = s / L[i * n + i];
-}
-
 VTB_INLINE_BODY void chol_solve_body(int n, const double *L, double *b)
 {
     VTB_UNROLL
-    for (int i = 0; i < n; ++i) chol_forward_row(n, L, b, i);
-    VTB_UNROLL
-    for (int i = n - 1; i >= 0; --i) chol_backward_row(n, L, b, i);
-}
-
-/* Two solves side by side, row by row */
-VTB_INLINE_BODY void chol_solve2_body(int n, const double *La, double *a, const double *Lb,
-                                      double *b)
-{
-    VTB_UNROLL
     for (int i = 0; i < n; ++i) {
-        chol_forward_row(n, La, a, i);
-        chol_forward_row(n, Lb, b, i);
+        double s = b[i];
+        VTB_UNROLL
+        for (int k = 0; k < i; ++k) s -= L[i * n + k] * b[k];
+        b[i] = s / L[i * n + i];
     }
     VTB_UNROLL
     for (int i = n - 1; i >= 0; --i) {
-        chol_backward_row(n, La, a, i);
-        chol_backward_row(n, Lb, b, i);
+        double s = b[i];
+        VTB_UNROLL
+        for (int k = i + 1; k < n; ++k) s -= L[k * n + i] * b[k];
+        b[i] = s / L[i * n + i];
     }
-}
-
-void vtb_chol_solve2(int n, const double *La, double *a, const double *Lb, double *b)
-{
-    if (n == 9) chol_solve2_body(9, La, a, Lb, b);
-    else chol_solve2_body(n, La, a, Lb, b);
 }
 
 /* n = 9: the vehicle's body DOFs, solved once per car and pass. */
@@ -192,31 +164,28 @@ VTB_INLINE_BODY void subtract_multiple_nonspin(int k, double f, const double *x,
  * swapped no row if every multiplier is below 1/2 in size (a swap at step
  * k needs some |A[i][k]| > |A[k][k]|, a multiplier of at least 1 up to
  * its rounding); a multiplier that is not (or a NaN) makes it return 1. */
-VTB_INLINE_BODY void lu_unpivoted_step(int n, double *A, int *piv, int spin, int k, int *unsure)
-{
-    piv[k] = k;
-    double inv = 1.0 / A[k * n + k];
-    VTB_UNROLL
-    for (int i = k + 1; i < n; ++i) {
-        double f = A[i * n + k] * inv;
-        A[i * n + k] = f;
-        if (spin && SPIN_ZERO_L(i, k)) continue;
-        /* unsure |= !(|f| < 0.5); a 0 multiplier (below 1/2) needs no
-         * row operation: one test of |f| for both where it is below
-         * 1/2 (then not a NaN, and 0 where it is <= 0) */
-        const double af = fabs(f);
-        if (!(af < 0.5)) *unsure = 1;
-        else if (af <= 0.0) continue;
-        if (spin) subtract_multiple_nonspin(k, f, &A[k * n], &A[i * n]);
-        else subtract_multiple(n - k - 1, f, &A[k * n + k + 1], &A[i * n + k + 1]);
-    }
-}
-
 VTB_INLINE_BODY int lu_factor_unpivoted_body(int n, double *A, int *piv, int spin)
 {
     int unsure = 0;
     VTB_UNROLL
-    for (int k = 0; k < n; ++k) lu_unpivoted_step(n, A, piv, spin, k, &unsure);
+    for (int k = 0; k < n; ++k) {
+        piv[k] = k;
+        double inv = 1.0 / A[k * n + k];
+        VTB_UNROLL
+        for (int i = k + 1; i < n; ++i) {
+            double f = A[i * n + k] * inv;
+            A[i * n + k] = f;
+            if (spin && SPIN_ZERO_L(i, k)) continue;
+            /* unsure |= !(|f| < 0.5); a 0 multiplier (below 1/2) needs no
+             * row operation: one test of |f| for both where it is below
+             * 1/2 (then not a NaN, and 0 where it is <= 0) */
+            const double af = fabs(f);
+            if (!(af < 0.5)) unsure = 1;
+            else if (af <= 0.0) continue;
+            if (spin) subtract_multiple_nonspin(k, f, &A[k * n], &A[i * n]);
+            else subtract_multiple(n - k - 1, f, &A[k * n + k + 1], &A[i * n + k + 1]);
+        }
+    }
     /* the last pivot has no multiplier below it: lu_factor_body's test */
     unsure |= !(fabs(A[n * n - 1]) > 0.0);
     return unsure;
@@ -244,72 +213,38 @@ int vtb_lu_factor_spin(double *A, int *piv)
  * the full sums would give as well), and subtracting 0 changes at most the
  * sign of a zero sum, which a later nonzero term undoes: a row whose sum
  * is 0 is summed again over all its terms. */
-VTB_INLINE_BODY void lu_solve_spin_forward(const double *LU, double *b, int i)
-{
-    enum { n = VTB_FIXED_N };
-    double s = b[i];
-    int skipped = 0;
-    VTB_UNROLL
-    for (int k = 0; k < i; ++k) {
-        if (SPIN_ZERO_L(i, k)) skipped = 1;
-        else s -= LU[i * n + k] * b[k];
-    }
-    if (skipped && s == 0.0) {
-        s = b[i];
-        for (int k = 0; k < i; ++k) s -= LU[i * n + k] * b[k];
-    }
-    b[i] = s;
-}
-
-VTB_INLINE_BODY void lu_solve_spin_backward(const double *LU, double *b, int i)
-{
-    enum { n = VTB_FIXED_N };
-    double s = b[i];
-    int skipped = 0;
-    VTB_UNROLL
-    for (int j = i + 1; j < n; ++j) {
-        if (SPIN_ZERO_U(j)) skipped = 1;
-        else s -= LU[i * n + j] * b[j];
-    }
-    if (skipped && s == 0.0) {
-        s = b[i];
-        for (int j = i + 1; j < n; ++j) s -= LU[i * n + j] * b[j];
-    }
-    b[i] = s / LU[i * n + i];
-}
-
 void vtb_lu_solve_spin(const double *LU, double *b)
 {
-    VTB_UNROLL
-    for (int i = 1; i < VTB_FIXED_N; ++i) lu_solve_spin_forward(LU, b, i);
-    VTB_UNROLL
-    for (int i = VTB_FIXED_N - 1; i >= 0; --i) lu_solve_spin_backward(LU, b, i);
-}
-
-void vtb_lu_factor_spin2(double *A, int *pivA, double *B, int *pivB, int *unsure)
-{
     enum { n = VTB_FIXED_N };
-    int ua = 0, ub = 0;
     VTB_UNROLL
-    for (int k = 0; k < n; ++k) {
-        lu_unpivoted_step(n, A, pivA, 1, k, &ua);
-        lu_unpivoted_step(n, B, pivB, 1, k, &ub);
-    }
-    unsure[0] = ua | !(fabs(A[n * n - 1]) > 0.0);
-    unsure[1] = ub | !(fabs(B[n * n - 1]) > 0.0);
-}
-
-void vtb_lu_solve_spin2(const double *LUa, double *a, const double *LUb, double *b)
-{
-    VTB_UNROLL
-    for (int i = 1; i < VTB_FIXED_N; ++i) {
-        lu_solve_spin_forward(LUa, a, i);
-        lu_solve_spin_forward(LUb, b, i);
+    for (int i = 1; i < n; ++i) {
+        double s = b[i];
+        int skipped = 0;
+        VTB_UNROLL
+        for (int k = 0; k < i; ++k) {
+            if (SPIN_ZERO_L(i, k)) skipped = 1;
+            else s -= LU[i * n + k] * b[k];
+        }
+        if (skipped && s == 0.0) {
+            s = b[i];
+            for (int k = 0; k < i; ++k) s -= LU[i * n + k] * b[k];
+        }
+        b[i] = s;
     }
     VTB_UNROLL
-    for (int i = VTB_FIXED_N - 1; i >= 0; --i) {
-        lu_solve_spin_backward(LUa, a, i);
-        lu_solve_spin_backward(LUb, b, i);
+    for (int i = n - 1; i >= 0; --i) {
+        double s = b[i];
+        int skipped = 0;
+        VTB_UNROLL
+        for (int j = i + 1; j < n; ++j) {
+            if (SPIN_ZERO_U(j)) skipped = 1;
+            else s -= LU[i * n + j] * b[j];
+        }
+        if (skipped && s == 0.0) {
+            s = b[i];
+            for (int j = i + 1; j < n; ++j) s -= LU[i * n + j] * b[j];
+        }
+        b[i] = s / LU[i * n + i];
     }
 }
 

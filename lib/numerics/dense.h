@@ -9,10 +9,6 @@
 VTB_HIDDEN int vtb_chol_factor(int n, double *A);
 /* Solve L L' x = b in place, L from vtb_chol_factor. */
 VTB_HIDDEN void vtb_chol_solve(int n, const double *L, double *b);
-/* vtb_chol_solve of La, a and of Lb, b side by side, row by row (each
- * the same operations in its order): two cars' solves, whose chains of
- * divisions overlap. */
-VTB_HIDDEN void vtb_chol_solve2(int n, const double *La, double *a, const double *Lb, double *b);
 
 /* In-place LU with partial pivoting.  Returns 0, or -1 if singular. */
 VTB_HIDDEN int vtb_lu_factor(int n, double *A, int *piv);
@@ -40,12 +36,6 @@ VTB_HIDDEN int vtb_lu_factor_spin(double *A, int *piv);
 /* vtb_lu_solve for a factor of vtb_lu_factor_spin that returned 0: the
  * same bits, without the terms of the structure's zeros. */
 VTB_HIDDEN void vtb_lu_solve_spin(const double *LU, double *b);
-/* vtb_lu_factor_spin of A and of B side by side, step by step (each
- * the same operations in its order): unsure[0], unsure[1] receive their
- * return values.  Two cars' factors, whose chains of divisions overlap. */
-VTB_HIDDEN void vtb_lu_factor_spin2(double *A, int *pivA, double *B, int *pivB, int *unsure);
-/* vtb_lu_solve_spin of LUa, a and of LUb, b side by side, row by row. */
-VTB_HIDDEN void vtb_lu_solve_spin2(const double *LUa, double *a, const double *LUb, double *b);
 
 /* y = A x. */
 VTB_HIDDEN void vtb_matvec(int n, const double *A, const double *x, double *y);

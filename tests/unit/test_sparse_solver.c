@@ -329,25 +329,6 @@ static void test_dense(void)
             LLt_err = fmax(LLt_err, fabs(s - S[i * DN + j]) / S[i * DN + i]);
         }
     CHECK_ABS("Cholesky: max |L L' - S| / S_ii", LLt_err, 0.0, 1e-13);
-    {
-        /* two solves side by side (this factor and itself with one row
-         * scaled): each as alone, bit for bit; n = 9 and another n */
-        double L2[DN * DN], b1[DN], b2[DN], c1[DN], c2[DN];
-        memcpy(L2, B, sizeof L2);
-        for (int j = 0; j < DN; ++j) L2[3 * DN + j] *= 1.5;
-        int same2 = 1;
-        for (int n = 9; n <= DN; n += DN - 9) {
-            for (int i = 0; i < DN; ++i) {
-                b1[i] = c1[i] = b[i];
-                b2[i] = c2[i] = uniform_pm1(&rng_state);
-            }
-            vtb_chol_solve2(n, B, b1, L2, b2);
-            vtb_chol_solve(n, B, c1);
-            vtb_chol_solve(n, L2, c2);
-            same2 &= memcmp(b1, c1, sizeof b1) == 0 && memcmp(b2, c2, sizeof b2) == 0;
-        }
-        CHECK_TRUE("vtb_chol_solve2 = vtb_chol_solve of each, bit for bit", same2);
-    }
     vtb_chol_solve(DN, B, b);
     CHECK_ABS("Cholesky solve: max |x - x*|", max_abs_diff(b, xs, DN), 0.0, 1e-12);
 
@@ -371,9 +352,6 @@ static void test_dense(void)
 static void test_spin_lu(void)
 {
     int same = 0, trials = 0, unsure = 0, agree = 0, solves = 0, solves_same = 0;
-    int pairs = 0, pairs_same = 0, pair_solves = 0, pair_solves_same = 0;
-    double prev[DN * DN]; /* the last trial's matrix, the second of a pair */
-    int have_prev = 0;
     for (int t = 0; t < 3000; ++t) {
         double A[DN * DN], U[DN * DN];
         int p1[DN], p2[DN];
@@ -387,36 +365,6 @@ static void test_spin_lu(void)
             }
         if (!vtb_lu_spin_structure(A)) continue;
         trials++;
-        if (have_prev) {
-            /* two factors side by side: each as alone, bit for bit */
-            double P0[DN * DN], P1[DN * DN], S0[DN * DN], S1[DN * DN];
-            int q0[DN], q1[DN], r0[DN], r1[DN], u2[2];
-            memcpy(P0, A, sizeof P0);
-            memcpy(P1, prev, sizeof P1);
-            memcpy(S0, A, sizeof S0);
-            memcpy(S1, prev, sizeof S1);
-            vtb_lu_factor_spin2(P0, q0, P1, q1, u2);
-            const int a0 = vtb_lu_factor_spin(S0, r0), a1 = vtb_lu_factor_spin(S1, r1);
-            pairs++;
-            pairs_same += u2[0] == a0 && u2[1] == a1 && memcmp(P0, S0, sizeof P0) == 0 &&
-                          memcmp(P1, S1, sizeof P1) == 0 && memcmp(q0, r0, sizeof q0) == 0 &&
-                          memcmp(q1, r1, sizeof q1) == 0;
-            if (a0 == 0 && a1 == 0) {
-                double b0[DN], b1[DN], c0[DN], c1[DN];
-                for (int i = 0; i < DN; ++i) {
-                    const double x = uniform_pm1(&rng_state);
-                    b0[i] = c0[i] = x;
-                    b1[i] = c1[i] = i == t % DN ? x : (x > 0.0 ? 0.0 : -0.0);
-                }
-                vtb_lu_solve_spin2(P0, b0, P1, b1);
-                vtb_lu_solve_spin(S0, c0);
-                vtb_lu_solve_spin(S1, c1);
-                pair_solves++;
-                pair_solves_same += memcmp(b0, c0, sizeof b0) == 0 && memcmp(b1, c1, sizeof b1) == 0;
-            }
-        }
-        memcpy(prev, A, sizeof prev);
-        have_prev = 1;
         memcpy(U, A, sizeof U);
         int s1 = vtb_lu_factor_unpivoted(DN, A, p1);
         int s2 = vtb_lu_factor_spin(U, p2);
@@ -446,10 +394,6 @@ static void test_spin_lu(void)
     CHECK_INT("vtb_lu_factor_spin's status = vtb_lu_factor_unpivoted's", agree, trials);
     CHECK_TRUE("some of them unsure (a multiplier >= 1/2)", unsure > 0 && unsure < trials);
     CHECK_INT("vtb_lu_factor_spin = vtb_lu_factor_unpivoted bit for bit", same, trials - unsure);
-    CHECK_INT("vtb_lu_factor_spin2 = vtb_lu_factor_spin of each, bit for bit", pairs_same, pairs);
-    CHECK_TRUE("pairs factored and solved", pairs == trials - 1 && pair_solves > 0);
-    CHECK_INT("vtb_lu_solve_spin2 = vtb_lu_solve_spin of each, bit for bit", pair_solves_same,
-              pair_solves);
 
     double A[DN * DN];
     for (int i = 0; i < DN * DN; ++i) A[i] = 0.0;
