@@ -280,13 +280,6 @@ static inline void wheel_forces(const vtb_integrator *it, const struct vtbi_car 
 }
 
 #if VTB_HAVE_PAIR && defined(__SSE2__)
-/* x where the mask m is set, else y, by SSE2's logic (a mask of its
- * comparisons: see pair_positive) */
-static inline vtb_pair pair_choose(__m128d m, vtb_pair x, vtb_pair y)
-{
-    return (vtb_pair)_mm_or_pd(_mm_and_pd(m, (__m128d)x), _mm_andnot_pd(m, (__m128d)y));
-}
-
 /* Lane 0 of a, lane 0 of b */
 static inline vtb_pair pair_of(double a, double b) { return (vtb_pair){a, b}; }
 
@@ -321,7 +314,7 @@ static inline void creep_forces_pairs(const vtb_integrator *it, const struct vtb
             a1 * dphi - vtb_pair_load(wf->a4v_phi + k0) - vtb_pair_load(wf->a5a_phi + k0);
         slip[h] = v[h] - Rw * om;
         wp[h] = (vtb_pair)((vtb_mask)slip[h] & ~sign);
-        sgn[h] = pair_choose(_mm_cmpge_pd((__m128d)slip[h], zero), one, minus_one);
+        sgn[h] = vtb_pair_select((vtb_mask)_mm_cmpge_pd((__m128d)slip[h], zero), one, minus_one);
         const vtb_pair av = (vtb_pair)((vtb_mask)v[h] & ~sign);
         vv[h] = (vtb_pair)_mm_max_pd((__m128d)av, vmin2);
         crp[h] = wp[h] / vv[h];
@@ -349,7 +342,8 @@ static inline void creep_forces_pairs(const vtb_integrator *it, const struct vtb
         const vtb_pair d_creep = vtb_pair_load(pr.d_creep + k0);
         const vtb_pair dF_dslip = d_creep / vv[h] + vtb_pair_load(pr.d_slip + k0);
         const vtb_pair av = (vtb_pair)((vtb_mask)v[h] & ~sign);
-        const vtb_pair sv = pair_choose(_mm_cmpge_pd((__m128d)v[h], zero), one, minus_one);
+        const vtb_pair sv =
+            vtb_pair_select((vtb_mask)_mm_cmpge_pd((__m128d)v[h], zero), one, minus_one);
         const vtb_pair dv = sgn[h] * d_creep * (-wp[h] / (vv[h] * vv[h])) * sv;
         const vtb_pair dF_dv = (vtb_pair)_mm_and_pd(_mm_cmpgt_pd((__m128d)av, vmin2), (__m128d)dv);
         const vtb_pair dF_dP = sgn[h] * vtb_pair_load(pr.d_load + k0);
