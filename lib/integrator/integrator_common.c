@@ -34,17 +34,10 @@ static inline double body_gradient(const vtb_integrator *it, struct vtbi_vehicle
 
 void vtbi_grade_forces_x(const vtb_integrator *it, struct vtbi_car *car, double *fx)
 {
-    /* the bodies' chainages as vtbi_body_chainage gives them */
-    const double x0 = car->x0, lc = car->vp.veh[VTB_VEHICLE_LC];
-    const double *q = car->vs.q;
-    double x[VTBI_BODIES];
-    x[0] = x0 + q[DOF_XC];
-    x[1] = x0 + lc + q[DOF_XT1];
-    x[2] = x0 - lc + q[DOF_XT2];
-    for (int k = 0; k < VTB_CAR_WHEELS; ++k) x[3 + k] = x0 + car->vp.wheel_offset[k] + q[DOF_XW(k)];
-    for (int b = 0; b < VTBI_BODIES; ++b)
-        fx[b] = car->vp.mass_diag[3 * b + 2] * G_ACC * body_gradient(it, &car->vs, b, x[b]) /
-                1000.0;
+    for (int b = 0; b < VTBI_BODIES; ++b) {
+        const double x = vtbi_body_chainage(car, 3 * b + 2);
+        fx[b] = car->vp.mass_diag[3 * b + 2] * G_ACC * body_gradient(it, &car->vs, b, x) / 1000.0;
+    }
 }
 
 void vtbi_grade_forces(const vtb_integrator *it, struct vtbi_car *car, double *f)
