@@ -151,7 +151,6 @@ void vtb_polach_prepare(const double *p, struct vtb_polach_consts *c)
     /* gradient of tangential stress per unit creepage, times creepage */
     c->stiffness = p[VTB_CONTACT_G] * PI * p[VTB_CONTACT_SEMI_A] * p[VTB_CONTACT_SEMI_B] *
                    p[VTB_CONTACT_C11] / 4.0;
-    c->scale = 2.0 / PI;
 }
 
 static inline void polach_body(const struct vtb_polach_consts *c, double P, double creepage,
@@ -229,6 +228,7 @@ static void polach_pairs(const struct vtb_polach_consts *c, const double *P_in,
                          struct vtb_polach4 *out)
 {
     enum { NP = 2 };
+    const double scale = 2.0 / PI; /* polach_body's */
     const vtb_pair zero = {0.0, 0.0}, cap = {1e150, 1e150};
     double decay_a[4], se_a[4], atan_a[4];
     for (int j = 0; j < 4; ++j) decay_a[j] = exp(-c->B * w_in[j]);
@@ -261,17 +261,17 @@ static void polach_pairs(const struct vtb_polach_consts *c, const double *P_in,
         vtb_pair_store(out->mu + 2 * h, mu[h]);
         const vtb_pair se = vtb_pair_load(se_a + 2 * h);
         const vtb_pair phi = ae[h] / (1.0 + ae[h] * ae[h]) + vtb_pair_load(atan_a + 2 * h);
-        vtb_pair_store(out->force + 2 * h, c->scale * mu[h] * P[h] * phi);
+        vtb_pair_store(out->force + 2 * h, scale * mu[h] * P[h] * phi);
         if (!derivatives) continue;
         const vtb_pair dmu_dw = c->dmu * vtb_pair_load(decay_a + 2 * h);
         const vtb_pair dphi = c->kA * (1.0 - ae[h] * ae[h]) /
                                   ((1.0 + ae[h] * ae[h]) * (1.0 + ae[h] * ae[h])) +
                               c->kS / (1.0 + se * se);
-        vtb_pair_store(out->d_creep + 2 * h, c->scale * dphi * c->stiffness);
+        vtb_pair_store(out->d_creep + 2 * h, scale * dphi * c->stiffness);
         /* eps ~ 1/mu and ~ 1/P: d(mu P phi)/dmu = P (phi - eps phi') */
-        const vtb_pair d_mu = c->scale * P[h] * (phi - eps[h] * dphi);
+        const vtb_pair d_mu = scale * P[h] * (phi - eps[h] * dphi);
         vtb_pair_store(out->d_slip + 2 * h, d_mu * dmu_dw);
-        vtb_pair_store(out->d_load + 2 * h, c->scale * mu[h] * (phi - eps[h] * dphi));
+        vtb_pair_store(out->d_load + 2 * h, scale * mu[h] * (phi - eps[h] * dphi));
     }
 }
 #endif

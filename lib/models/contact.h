@@ -34,7 +34,6 @@ struct vtb_polach_consts {
     double mu0, A, one_minus_A, B, kA, kS;
     double dmu;       /* -mu0 (1 - A) B */
     double stiffness; /* G pi a b c11 / 4 */
-    double scale;     /* 2 / pi */
 };
 
 VTB_HIDDEN void vtb_polach_prepare(const double *p, struct vtb_polach_consts *c);
